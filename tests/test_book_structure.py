@@ -103,3 +103,84 @@ def test_instructors_table_gives_every_exercise_in_its_chapter_with_its_equation
             f"{sorted(equation_numbers(entries[label]))}")
     listed = {label for row in rows.values() for label in re.findall(r"<(ex-[a-z0-9-]+)>`", row)}
     assert listed == set(exercises), f"not exercises of the book: {listed - set(exercises)}"
+
+
+# --------------------------------------------------------------------------------------------
+# A check that prints cannot fail: every chapter asserts what it checks (tests/printed_checks.py)
+
+sys.path.insert(0, str(REPO / "tests"))
+from printed_checks import notebook_shown_checks, shown_checks  # noqa: E402
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_no_chapter_shows_a_check_instead_of_asserting_it(path):
+    found = notebook_shown_checks(path)
+    assert not found, (
+        f"{path.name} shows checks that cannot fail under nbval-lax; assert them (with a message) "
+        "or call a wristlib check that raises:\n" + "\n".join(map(str, found)))
+
+
+def shown(*sources: str) -> list[str]:
+    return [f.text for f in shown_checks(list(enumerate(sources)))]
+
+
+@pytest.mark.parametrize("source", [
+    'print("agrees:", a == b)',
+    "print(x < 1e-9)",
+    'print("c in R:", c in R.free_symbols)',
+    "print(c not in R.free_symbols)",
+    "print(a is None)",
+    "print(np.allclose(a, b) and ok)",
+    "print(ok or a < b)",
+    "print(not ok)",
+    "print(all(x > 0 for x in xs))",
+    "print(any(v for v in values))",
+    "print((a == b).all())",
+    'print("close:", np.allclose(a, b))',
+    "print(np.isclose(a, b, atol=1e-9))",
+    "print(math.isclose(a, b))",
+    "print(np.array_equal(a, b))",
+    "print(expr.is_zero)",
+    "print(sp.simplify(e).equals(0))",
+    "print(M.is_symmetric())",
+    'print(f"same: {np.allclose(a, b)}")',
+    'print("same: {}".format(a == b))',
+    "print(str(a == b))",
+    "print(bool(x))",
+    'print("yes" if a == b else "no")',
+    "print((a == b, c))",
+    'print({"ok": a == b})',
+    "a == b",
+    "np.allclose(a, b)",
+    "display(a == b)",
+    "x, np.allclose(a, b)",
+    "for k in ks:\n    print(k, np.allclose(f(k), g(k)))",
+])
+def test_the_rule_catches_every_shown_check(source):
+    assert shown(source), f"not caught: {source!r}"
+
+
+def test_the_rule_catches_chapter_predicates_and_names_bound_to_checks():
+    predicate = "def is_zero(m):\n    return all(e == 0 for e in m)"
+    assert shown(predicate, "print(is_zero(M))")
+    assert shown("def agrees(a, b):\n    return np.allclose(a, b)", "print(agrees(x, y))")
+    assert shown("near = lambda a, b: abs(a - b) < 1e-9", "print(near(x, y))")
+    assert shown("ok = np.allclose(a, b)", "print('ok:', ok)")
+    assert shown("ok = a == b", "ok")
+    assert shown("def worse(a):\n    return agrees(a, 0)",
+                 "def agrees(a, b):\n    return a == b", "print(worse(1))")
+
+
+@pytest.mark.parametrize("source", [
+    "assert np.allclose(a, b), 'agree'",
+    'print("largest difference:", np.abs(a - b).max())',
+    "print(np.sum(x > 0), 'frames outside')",
+    'print(f"{np.degrees(angle):.2f}°")',
+    "fig",
+    "ok = np.allclose(a, b)\nassert ok, 'message'",
+    "%matplotlib inline\nimport numpy as np",
+    "print(sp.simplify(W * v - omega.cross(v)))",
+    "x = [a == b for a, b in pairs]\nassert all(x), 'all pairs'",
+])
+def test_the_rule_leaves_assertions_and_plain_values_alone(source):
+    assert not shown(source), f"caught by mistake: {source!r}"

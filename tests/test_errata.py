@@ -1,11 +1,15 @@
 """The errata of the paper, each proven: a SymPy identity or a numeric counterexample per erratum.
 
-The numbering follows ``book/errata.ipynb`` (``Erratum N``). Where the book's corrected form
+The numbering follows ``book/errata.ipynb`` (``Erratum N``); its two notes, which are not
+errata, are tested as ``test_note_*``. Where the book's corrected form
 lives in wristlib, the test also checks that wristlib computes the corrected form, so a proof
 here is at the same time a test of the library the chapters run on.
 """
 
 from __future__ import annotations
+
+import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -25,8 +29,11 @@ from wristlib.joints import (
     ellipse_normal_angle,
     scaled_point_angle,
     scaled_point_angle_as_printed,
+    wrist_q,
 )
 from wristlib.symbolic import lie as slie
+
+REPO = Path(__file__).resolve().parents[1]
 
 #: The paper's fitted semi-axes (Section 3.3), metres.
 PAPER_RADII = np.array([0.110, 0.0773, 0.0614])
@@ -78,6 +85,32 @@ def test_erratum_1_either_normal_gives_a_right_handed_frame_turned_by_pi(seed):
     np.testing.assert_allclose(R_other, np.diag([1.0, -1.0, -1.0]) @ R, atol=1e-12)
     p_book = to_forearm(p, q1, q2, q3)
     np.testing.assert_allclose(R_other @ (p - origin), p_book * [1, -1, -1], atol=1e-12)
+
+
+def test_erratum_1_p_prime_is_invariant_under_every_rigid_motion():
+    # Eq. (1*) symbolically: markers moved by x -> Q x + t, Q any rotation (a quaternion, not
+    # necessarily of unit length), give the same p'. The unnormalised axes turn by Q, so their
+    # lengths (and the normalisation) are unchanged, and so is each row times p - q1.
+    qa, qb, qc, qd = sp.symbols("q_a q_b q_c q_d", real=True)
+    n2 = qa**2 + qb**2 + qc**2 + qd**2
+    Q = sp.Matrix([
+        [qa**2 + qb**2 - qc**2 - qd**2, 2 * (qb * qc - qa * qd), 2 * (qb * qd + qa * qc)],
+        [2 * (qb * qc + qa * qd), qa**2 - qb**2 + qc**2 - qd**2, 2 * (qc * qd - qa * qb)],
+        [2 * (qb * qd - qa * qc), 2 * (qc * qd + qa * qb), qa**2 - qb**2 - qc**2 + qd**2],
+    ]) / n2
+    assert (Q.T * Q - sp.eye(3)).applyfunc(sp.cancel) == sp.zeros(3, 3)
+    assert sp.cancel(Q.det()) == 1
+    u, v = (sp.Matrix(sp.symbols(f"{n}1:4", real=True)) for n in ("u", "v"))
+    X, N = u, u.cross(v)  # q2 - q1 and the normal
+    Z = X.cross(N)
+    X2, N2 = Q * u, (Q * u).cross(Q * v)  # the translation cancels in differences
+    Z2 = X2.cross(N2)
+    for new, old in ((X2, X), (N2, N), (Z2, Z)):
+        assert (new - Q * old).applyfunc(lambda e: sp.cancel(sp.together(e))) == sp.zeros(3, 1)
+    # Each axis turns by Q and so does w: with QᵀQ = I every length and every row · w, hence
+    # the normalised rows of eq. (1*) times p - q1, is unchanged: (Qa)·(Qb) = aᵀQᵀQb = a·b.
+    a_, b_ = sp.Matrix(sp.symbols("a1:4", real=True)), sp.Matrix(sp.symbols("b1:4", real=True))
+    assert sp.cancel((Q * a_).dot(Q * b_) - a_.dot(b_)) == 0
 
 
 def test_erratum_1_wristlib_fixes_the_normal_by_the_marker_order():
@@ -176,10 +209,10 @@ def test_eq7_admits_the_papers_ellipsoid_but_not_every_ellipsoid():
 
 
 # --------------------------------------------------------------------------------------------
-# Erratum 4, eqs. (10) and (12): two conventions for the angle; (12) is 0/0 at ω = 0
+# Note (not an erratum), eqs. (10) and (12): two conventions; (12)'s 0/0 at ω = 0 is removable
 
 
-def test_erratum_4_rodrigues_with_the_angle_folded_in_is_eq10():
+def test_note_eq12_rodrigues_with_the_angle_folded_in_is_eq10():
     th = sp.symbols("theta", positive=True)
     u1, u2 = sp.symbols("u1 u2", real=True)
     u3 = sp.sqrt(1 - u1**2 - u2**2)  # a unit axis
@@ -191,7 +224,7 @@ def test_erratum_4_rodrigues_with_the_angle_folded_in_is_eq10():
     assert difference == sp.zeros(3, 3)
 
 
-def test_erratum_4_eq12_needs_its_limit_at_zero():
+def test_note_eq12_eq12_needs_its_limit_at_zero():
     w = sp.symbols("w1:4", real=True)
     printed = slie.rodrigues(sp.Matrix(w))
     at_zero = printed.subs(dict.fromkeys(w, 0))
@@ -203,17 +236,17 @@ def test_erratum_4_eq12_needs_its_limit_at_zero():
 
 
 @given(st.floats(-3.0, 3.0, **finite))
-def test_erratum_4_both_conventions_agree_in_wristlib(theta):
+def test_note_eq12_both_conventions_agree_in_wristlib(theta):
     axis = np.array([1.0, 2.0, 2.0]) / 3.0
     np.testing.assert_allclose(lie.exp_so3(axis * theta), lie.exp_so3(axis, theta),
                                atol=1e-15)
 
 
 # --------------------------------------------------------------------------------------------
-# Erratum 5, eqs. (13), (14), (20): ω̂ = [0, 0, 1]ᵀ and exponents without the joint variable
+# Erratum 4, eqs. (13), (14), (20): ω̂ = [0, 0, 1]ᵀ and exponents without the joint variable
 
 
-def test_erratum_5_hinge_as_printed_cannot_move():
+def test_erratum_4_hinge_as_printed_cannot_move():
     q = sp.symbols("q", real=True)
     printed = slie.se3(slie.rodrigues(sp.Matrix([0, 0, 1])), sp.zeros(3, 1))
     assert printed.diff(q) == sp.zeros(4, 4)  # a joint with no joint variable: S = 0
@@ -222,7 +255,7 @@ def test_erratum_5_hinge_as_printed_cannot_move():
 
 
 @given(angles)
-def test_erratum_5_hinge_and_circle_with_the_joint_variable(q):
+def test_erratum_4_hinge_and_circle_with_the_joint_variable(q):
     hinge = HingeJoint()
     np.testing.assert_allclose(hinge.G(q)[:3, :3], rz(q), atol=1e-15)
     np.testing.assert_allclose(hinge.S(q)[:, 0], [0, 0, 1, 0, 0, 0], atol=1e-15)
@@ -233,20 +266,20 @@ def test_erratum_5_hinge_and_circle_with_the_joint_variable(q):
 
 
 # --------------------------------------------------------------------------------------------
-# Erratum 6, eqs. (15)–(16): M is singular, and (16) normalises on the wrong side
+# Erratum 5, eqs. (15)–(16): M is singular, and (16) normalises on the wrong side
 
 a_s, b_s = sp.symbols("a b", positive=True)
 t_s = sp.symbols("theta", real=True)
 
 
-def test_erratum_6_M_of_eq15_has_no_inverse():
+def test_erratum_5_M_of_eq15_has_no_inverse():
     M = sp.diag(a_s, b_s, 0)
     assert M.det() == 0
     with pytest.raises(ValueError):
         M.inv()
 
 
-def test_erratum_6_corrected_normal_transform():
+def test_erratum_5_corrected_normal_transform():
     M = sp.diag(a_s, b_s, 1)  # the third entry never meets p^circle, whose z is 0
     n_circle = sp.Matrix([sp.cos(t_s), sp.sin(t_s), 0])
     n_ellipse = M.inv().T * n_circle
@@ -261,23 +294,39 @@ def test_erratum_6_corrected_normal_transform():
 
 
 # --------------------------------------------------------------------------------------------
-# Erratum 7, eq. (17): the normal claim is false; θ' is the polar angle of the scaled point
+# Erratum 6, eq. (18): (17) is right; (18) turns the child by θ′ at M p(θ), along the radius
 
 
-def test_erratum_7_tangent_of_the_normal_and_of_the_point():
+def test_erratum_6_eq17_holds_at_the_eccentric_parameter():
+    # θ′ = atan((b/a) tan θ) read as an eccentric parameter: the ellipse's normal at
+    # (a cos θ′, b sin θ′) has the circle's angle θ, as the paper says beside (17).
+    x, y = sp.symbols("x y", real=True)
+    gradient = sp.Matrix([(x**2 / a_s**2 + y**2 / b_s**2).diff(v) for v in (x, y)])
+    theta_prime = sp.atan(b_s * sp.sin(t_s) / (a_s * sp.cos(t_s)))
+    at_eccentric = gradient.subs({x: a_s * sp.cos(theta_prime), y: b_s * sp.sin(theta_prime)})
+    assert sp.simplify(at_eccentric[1] / at_eccentric[0] - sp.tan(t_s)) == 0
+
+
+def test_erratum_6_eq18_places_the_child_where_theta_prime_is_the_radius():
+    # (18) puts the child at the scaled point M p(θ), whose direction is θ′; the normal there
+    # has tan ψ = (a/b) tan θ: equal to θ′'s (b/a) tan θ only for a = b or sin θ cos θ = 0.
     point = sp.Matrix([a_s * sp.cos(t_s), b_s * sp.sin(t_s)])
     x, y = sp.symbols("x y", real=True)
     gradient = sp.Matrix([(x**2 / a_s**2 + y**2 / b_s**2).diff(v) for v in (x, y)])
     normal = gradient.subs({x: point[0], y: point[1]})
-    # tan(normal angle) = (a/b) tan θ and tan θ' = (b/a) tan θ: the claim needs them equal to
-    # tan θ, which holds only for a = b or where sin θ cos θ = 0.
     assert sp.simplify(normal[1] / normal[0] - a_s / b_s * sp.tan(t_s)) == 0
     assert sp.simplify(point[1] / point[0] - b_s / a_s * sp.tan(t_s)) == 0
     gap = sp.factor(sp.simplify(a_s / b_s * sp.tan(t_s) - sp.tan(t_s)))
     assert sp.solve(gap.subs(a_s, 2 * b_s), t_s) == [0]
+    # wristlib's "paper" ellipse joint (eq. (18) as printed, corrected translation) turns its
+    # child by θ′ at M p(θ): along the radius, where cos θ > 0.
+    paper = EllipseJoint(0.11, 0.0773, orientation="paper")
+    q = np.linspace(-1.2, 1.2, 25)[:, None]
+    radius = paper.position(q) / np.linalg.norm(paper.position(q), axis=-1, keepdims=True)
+    np.testing.assert_allclose(paper.child_axis(q), radius, atol=1e-12)
 
 
-def test_erratum_7_counterexample_at_45_degrees():
+def test_erratum_6_counterexample_at_45_degrees():
     a, b, theta = 2.0, 1.0, np.pi / 4
     theta_prime = float(scaled_point_angle(theta, a, b))
     normal = float(ellipse_normal_angle(theta, a, b))
@@ -288,7 +337,7 @@ def test_erratum_7_counterexample_at_45_degrees():
 
 
 @given(lengths, lengths, st.floats(0.05, np.pi / 2 - 0.05, **finite))
-def test_erratum_7_the_radial_axis_strays_from_the_normal(a, b, q):
+def test_erratum_6_the_radial_axis_strays_from_the_normal(a, b, q):
     radial = EllipseJoint(a, b, orientation="radial")
     normal = EllipseJoint(a, b, orientation="normal")
     assert float(normal.normal_deviation(q)) == pytest.approx(0.0, abs=1e-12)
@@ -298,7 +347,7 @@ def test_erratum_7_the_radial_axis_strays_from_the_normal(a, b, q):
     assert float(radial.normal_deviation(q)) == pytest.approx(expected, abs=1e-12)
 
 
-def test_erratum_7_largest_stray_for_the_papers_xy_section():
+def test_erratum_6_largest_stray_for_the_papers_xy_section():
     q = np.linspace(-np.pi / 2, np.pi / 2, 181)[:, None]  # contains ±π/4, where it peaks
     radial = EllipseJoint(PAPER_RADII[0], PAPER_RADII[1], orientation="radial")
     k = PAPER_RADII[0] / PAPER_RADII[1]
@@ -308,10 +357,10 @@ def test_erratum_7_largest_stray_for_the_papers_xy_section():
 
 
 # --------------------------------------------------------------------------------------------
-# Erratum 8, eqs. (17), (18), (23): atan loses the quadrant
+# Erratum 7, eqs. (17), (18), (23): atan loses the quadrant
 
 
-def test_erratum_8_atan_points_the_child_into_the_ellipse():
+def test_erratum_7_atan_points_the_child_into_the_ellipse():
     theta = 3 * np.pi / 4
     printed = scaled_point_angle_as_printed(theta, 1.0, 1.0)
     assert printed == pytest.approx(-np.pi / 4)  # a circle, and still not θ
@@ -323,17 +372,17 @@ def test_erratum_8_atan_points_the_child_into_the_ellipse():
 
 
 @given(st.floats(-np.pi / 2 + 1e-6, np.pi / 2 - 1e-6, **finite))
-def test_erratum_8_atan_is_right_on_the_wrists_range(theta):
+def test_erratum_7_atan_is_right_on_the_wrists_range(theta):
     # |θ| < 90°, the half where cos θ > 0: atan and atan2 agree, so the paper's results stand.
     assert scaled_point_angle_as_printed(theta, 0.11, 0.0773) == pytest.approx(
         scaled_point_angle(theta, 0.11, 0.0773), abs=1e-15)
 
 
 # --------------------------------------------------------------------------------------------
-# Erratum 9, eq. (18): sine and cosine swapped against (14), θ and q mixed
+# Erratum 8, eq. (18): sine and cosine swapped against (14), θ and q mixed
 
 
-def test_erratum_9_eq18_as_printed_is_not_the_circle_joint_at_a_equal_b():
+def test_erratum_8_eq18_as_printed_is_not_the_circle_joint_at_a_equal_b():
     q = sp.symbols("q", real=True)
     r = sp.symbols("r", positive=True)
     rotation = slie.rodrigues(sp.Matrix([0, 0, 1]), q)  # e^{ω̂ atan(b sin q / a cos q)}, a = b
@@ -344,17 +393,18 @@ def test_erratum_9_eq18_as_printed_is_not_the_circle_joint_at_a_equal_b():
 
 
 @given(angles, lengths)
-def test_erratum_9_corrected_ellipse_joint_reduces_to_the_circle_joint(q, r):
+def test_erratum_8_corrected_ellipse_joint_reduces_to_the_circle_joint(q, r):
     for orientation in ("normal", "radial"):
         np.testing.assert_allclose(EllipseJoint(r, r, orientation=orientation).G(q),
                                    CircleJoint(r).G(q), atol=1e-15)
 
 
 # --------------------------------------------------------------------------------------------
-# Erratum 10, text beside (18): "長径 ar, 短径 br" are semi-axes, and only if a ≥ b
+# Note (not an erratum), text beside (18): 長径 ar, 短径 br are the semi-axes; ar is the
+# longer only if a ≥ b
 
 
-def test_erratum_10_ar_and_br_are_semi_axes():
+def test_note_semi_axes_ar_and_br_are_semi_axes():
     joint = EllipseJoint(0.03, 0.05)  # a < b: "ar" is then the short one
     q = np.linspace(-np.pi, np.pi, 3601)[:, None]
     p = joint.position(q)
@@ -364,7 +414,7 @@ def test_erratum_10_ar_and_br_are_semi_axes():
 
 
 # --------------------------------------------------------------------------------------------
-# Erratum 11, eqs. (20) and (22): the rotation and p^sphere use different polar conventions
+# Erratum 9, eqs. (20) and (22): the rotation and p^sphere use different polar conventions
 
 th_s, ph_s = sp.symbols("theta phi", real=True)
 
@@ -378,7 +428,7 @@ def polar_22():
     return sp.Matrix([sp.sin(th_s) * sp.cos(ph_s), sp.sin(th_s) * sp.sin(ph_s), sp.cos(th_s)])
 
 
-def test_erratum_11_no_body_axis_of_eq20_follows_p_sphere():
+def test_erratum_9_no_body_axis_of_eq20_follows_p_sphere():
     R, u = rotation_20(), polar_22()
     w = sp.Matrix(sp.symbols("w1:4", real=True))
     # At θ = 0 the axis must be e_z for every φ ...
@@ -391,13 +441,13 @@ def test_erratum_11_no_body_axis_of_eq20_follows_p_sphere():
     assert (R * sp.Matrix([0, 1, 0])).subs({th_s: 0, ph_s: 0}) != u.subs({th_s: 0, ph_s: 0})
 
 
-def test_erratum_11_consistent_rotation_has_p_sphere_as_its_z_axis():
+def test_erratum_9_consistent_rotation_has_p_sphere_as_its_z_axis():
     R = slie.rodrigues(sp.Matrix([0, 0, 1]), ph_s) * slie.rodrigues(sp.Matrix([0, 1, 0]), th_s)
     assert (R[:, 2] - polar_22()).applyfunc(sp.simplify) == sp.zeros(3, 1)
 
 
 @given(angles, st.floats(0.2, np.pi - 0.2, **finite), lengths)
-def test_erratum_11_wristlib_sphere_joints(phi, theta, r):
+def test_erratum_9_wristlib_sphere_joints(phi, theta, r):
     q = np.array([theta, phi])
     consistent = SphereJoint(r)
     np.testing.assert_allclose(consistent.child_axis(q), consistent.position(q) / r, atol=1e-14)
@@ -406,17 +456,17 @@ def test_erratum_11_wristlib_sphere_joints(phi, theta, r):
     np.testing.assert_allclose(printed.position(q), consistent.position(q), atol=1e-15)
 
 
-def test_erratum_11_printed_sphere_axis_is_off_its_radius():
+def test_erratum_9_printed_sphere_axis_is_off_its_radius():
     printed = SphereJoint(0.05, orientation="paper")
     q = np.array([np.pi / 2, 0.3])
     assert printed.normal_deviation(q) > np.radians(45)
 
 
 # --------------------------------------------------------------------------------------------
-# Erratum 12, eq. (23): the same (a, b) in both factors, c in none, no G0
+# Erratum 10, eq. (23): the same (a, b) in both factors, c in none, no G0
 
 
-def test_erratum_12_printed_rotation_ignores_c():
+def test_erratum_10_printed_rotation_ignores_c():
     a, b, c = sp.symbols("a b c", positive=True)
     factor_1 = sp.atan(b * sp.sin(th_s) / (a * sp.cos(th_s)))
     factor_2 = sp.atan(b * sp.sin(ph_s) / (a * sp.cos(ph_s)))
@@ -426,9 +476,17 @@ def test_erratum_12_printed_rotation_ignores_c():
     normal = M.inv() * polar_22()  # the outward normal of the ellipsoid at M p^sphere
     assert c not in R.free_symbols
     assert c in normal.free_symbols
+    # θ is measured from z (semi-axis c) in a plane that turns with φ: the polar angle of the
+    # scaled point M u depends on c and on φ, the printed first factor on neither.
+    scaled = M * polar_22()
+    tan_polar = sp.sqrt(scaled[0] ** 2 + scaled[1] ** 2) / scaled[2]
+    assert {c, ph_s} <= tan_polar.free_symbols
+    assert not {c, ph_s} & factor_1.free_symbols
+    expected = sp.sqrt(a**2 * sp.cos(ph_s) ** 2 + b**2 * sp.sin(ph_s) ** 2) * sp.tan(th_s) / c
+    assert sp.simplify(tan_polar**2 - expected**2) == 0
 
 
-def test_erratum_12_printed_rotation_is_far_from_the_normal_at_the_wrists_rest():
+def test_erratum_10_printed_rotation_is_far_from_the_normal_at_the_wrists_rest():
     q = np.array([np.pi / 2 - 0.2, 0.4])  # near the wrist's rest on the x semi-axis
     paper = EllipsoidJoint(PAPER_RADII, orientation="paper")
     normal = EllipsoidJoint(PAPER_RADII, orientation="normal")
@@ -438,7 +496,7 @@ def test_erratum_12_printed_rotation_is_far_from_the_normal_at_the_wrists_rest()
 
 
 @given(st.floats(0.2, np.pi - 0.2, **finite), angles)
-def test_erratum_12_corrected_normal_convention_on_the_ellipsoid(theta, phi):
+def test_erratum_10_corrected_normal_convention_on_the_ellipsoid(theta, phi):
     q = np.array([theta, phi])
     joint = EllipsoidJoint(PAPER_RADII, orientation="normal")
     p = joint.position(q)
@@ -447,11 +505,84 @@ def test_erratum_12_corrected_normal_convention_on_the_ellipsoid(theta, phi):
     np.testing.assert_allclose(joint.child_axis(q), n, atol=1e-12)
 
 
+# The headline numbers that the errata and the ellipsoid-joint chapter print, over the wrist's
+# range of motion of the errata chapter: flexion φ from −70° to +60°, deviation within ±25°.
+
+
+def wrist_range() -> np.ndarray:
+    theta = np.pi / 2 + np.radians(np.linspace(-25, 25, 51))
+    theta = theta[np.abs(theta - np.pi / 2) > 1e-9]  # atan's jump (erratum 7) is not a pose
+    phi = np.radians(np.linspace(-70, 60, 131))
+    return np.stack(np.meshgrid(theta, phi, indexing="ij"), axis=-1)
+
+
+def best_signed_axis_degrees(joint, q) -> float:
+    return float(np.degrees(joint.axis_deviations(q).reshape(-1, 6).max(axis=0).min()))
+
+
+def test_headline_numbers_of_the_errata():
+    q = wrist_range()
+    worst = {o: float(np.degrees(EllipsoidJoint(PAPER_RADII, orientation=o)
+                                 .normal_deviation(q).max()))
+             for o in ("sphere", "radial", "normal")}
+    assert round(worst["sphere"], 1) == 14.9  # OpenSim's convention
+    assert round(worst["radial"], 1) == 26.2  # 26.15: nearly twice the sphere's
+    assert worst["normal"] < 1e-9
+    printed = EllipsoidJoint(PAPER_RADII, orientation="paper")
+    printed_ellipsoid = best_signed_axis_degrees(printed, q)
+    assert round(printed_ellipsoid, 1) == 83.4
+    assert printed_ellipsoid > 80  # "no axis of the child stays within 80° of the normal"
+    printed_sphere = best_signed_axis_degrees(SphereJoint(0.05, orientation="paper"), q)
+    assert round(printed_sphere, 1) == 113.1  # "more than 100°"
+    assert best_signed_axis_degrees(SphereJoint(0.05), q) < 1e-4
+
+
+def test_headline_numbers_of_the_ellipsoid_joint_chapter():
+    # The chapter's grid spans the capture's ranges: flexion −70° to +60°, deviation −25° to 15°.
+    truth = json.loads((REPO / "data" / "wrist_capture_truth.json").read_text(encoding="utf-8"))
+    radii = np.array(truth["radii"])
+    flex, dev = np.meshgrid(np.linspace(*truth["flexion_range_rad"], 53),
+                            np.linspace(*truth["deviation_range_rad"], 29))
+    q = wrist_q(flex, dev)
+    worst = {o: float(np.degrees(EllipsoidJoint(radii, orientation=o).normal_deviation(q).max()))
+             for o in ("sphere", "radial")}
+    assert (round(worst["sphere"], 1), round(worst["radial"], 1)) == (14.9, 26.1)
+    best = best_signed_axis_degrees(EllipsoidJoint(radii, orientation="paper"), q)
+    assert round(best, 1) == 83.4  # "even the best of its six signed axes strays up to 83°"
+
+
+def angle_between(u, v):
+    return np.arctan2(np.linalg.norm(np.cross(u, v), axis=-1), np.sum(u * v, axis=-1))
+
+
+@given(st.lists(st.floats(0.01, 0.3, **finite), min_size=3, max_size=3),
+       st.lists(st.floats(-1.0, 1.0, **finite), min_size=3, max_size=3))
+def test_u_is_never_farther_from_the_normal_than_M_u(radii, direction):
+    # Power-mean inequality: with w_i = u_i², (Σ w_i / m_i)⁻¹ ≤ (Σ w_i m_i²)^(1/2), which is
+    # cos∠(u, M⁻¹u) ≥ cos∠(Mu, M⁻¹u); both angles are below 90°.
+    u = np.asarray(direction)
+    if np.linalg.norm(u) < 1e-3:
+        return
+    u = u / np.linalg.norm(u)
+    m = np.asarray(radii)
+    normal = u / m
+    assert angle_between(u, normal) <= angle_between(m * u, normal) + 1e-12
+    w = u**2
+    assert 1 / np.sum(w / m) <= np.sqrt(np.sum(w * m**2)) * (1 + 1e-12)
+
+
+def test_u_between_radius_and_normal_symbolically_in_the_plane():
+    # In the plane the three tangents obey tan ψ · tan θ′ = tan² θ: θ lies between them.
+    a, b = sp.symbols("a b", positive=True)
+    x = sp.symbols("x", positive=True)
+    assert sp.simplify((a / b * sp.tan(x)) * (b / a * sp.tan(x)) - sp.tan(x) ** 2) == 0
+
+
 # --------------------------------------------------------------------------------------------
-# Erratum 13, eq. (24): T⁻¹ T̂ for T⁻¹ Ṫ
+# Erratum 11, eq. (24): T⁻¹ T̂ for T⁻¹ Ṫ
 
 
-def test_erratum_13_body_twist_is_T_inverse_T_dot():
+def test_erratum_11_body_twist_is_T_inverse_T_dot():
     t = sp.symbols("t", real=True)
     alpha = sp.Function("alpha")(t)
     position = sp.Matrix([sp.Function(n)(t) for n in ("x", "y", "z")])
@@ -499,12 +630,12 @@ def test_eq25_and_eq26_numerically_for_a_two_link_chain(values):
 
 
 # --------------------------------------------------------------------------------------------
-# Erratum 14, eqs. (28)–(29): θ̇ for q̇, and a transpose that makes S n × 6
+# Erratum 12, eqs. (28)–(29): θ̇ for q̇, and a transpose that makes S n × 6
 
 
 @given(st.floats(0.3, np.pi - 0.3, **finite), angles, st.floats(-2, 2, **finite),
        st.floats(-2, 2, **finite))
-def test_erratum_14_S_is_6_by_dof_and_u_is_S_q_dot(theta, phi, rate_theta, rate_phi):
+def test_erratum_12_S_is_6_by_dof_and_u_is_S_q_dot(theta, phi, rate_theta, rate_phi):
     joint = EllipsoidJoint(PAPER_RADII)
     q = np.array([theta, phi])
     q_dot = np.array([rate_theta, rate_phi])

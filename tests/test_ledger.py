@@ -21,11 +21,21 @@ LEDGER = BOOK / "equations.md"
 ROW = re.compile(r"^\|\s*\{eq\}`eq-(\d+)`\s*\|")
 
 
-def ledger_rows() -> dict[int, list[str]]:
+HOW_HEADING = "## How each equation is checked"
+SYMPY_BACKED = ("derived with SymPy", "SymPy identity")
+HOW_KINDS = SYMPY_BACKED + ("numeric only",)
+
+
+def ledger_rows(section: int = 0) -> dict[int, list[str]]:
+    """The rows of the first table (``section=0``) or of the "how checked" table (1)."""
+    text = LEDGER.read_text(encoding="utf-8").split(HOW_HEADING)[section]
+    if section == 1:
+        text = text.split("\n## ")[0]
     rows = {}
-    for line in LEDGER.read_text(encoding="utf-8").splitlines():
+    for line in text.splitlines():
         match = ROW.match(line)
         if match:
+            assert int(match[1]) not in rows, f"eq. ({match[1]}) has two rows in one table"
             rows[int(match[1])] = [cell.strip() for cell in line.strip().strip("|").split("|")]
     return rows
 
@@ -112,3 +122,82 @@ def test_row_points_at_real_things(number):
     assert re.match(r"(reproduced|corrected)", status), f"eq. ({number}): status {status!r}"
     if status.startswith("corrected"):
         assert "erratum" in status, f"eq. ({number}) is corrected but names no erratum"
+
+
+# --------------------------------------------------------------------------------------------
+# How each equation is checked, and the claim of the introduction and the README
+
+HOW = ledger_rows(1)
+#: The sentence of the introduction and the README that the "how" table must bear out.
+CLAIM = re.compile(r"every\s+equation\s+\(1\)–\(29\)[^.;]*?deriving\s+or\s+checking\s+each\s+"
+                   r"with\s+SymPy", re.I)
+
+
+def test_every_equation_says_how_it_is_checked():
+    assert sorted(HOW) == list(range(1, 30)), f"how-rows for {sorted(HOW)}"
+    for number, (_, how, _what, test) in HOW.items():
+        assert how in HOW_KINDS, f"eq. ({number}): how {how!r} is not one of {HOW_KINDS}"
+        assert re.fullmatch(r"`tests/[a-z_/]+\.py::[A-Za-z0-9_]+`", test), (
+            f"eq. ({number}): name one test, not {test!r}")
+
+
+def sympy_names(tree: ast.Module) -> set[str]:
+    """The names a test module binds to SymPy or to wristlib's symbolic twins."""
+    names = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names |= {a.asname or a.name for a in node.names if a.name.startswith("sympy")}
+        elif isinstance(node, ast.ImportFrom) and node.module and (
+                node.module.startswith(("sympy", "wristlib.symbolic"))
+                or (node.module == "wristlib" and any(a.name == "symbolic" for a in node.names))):
+            names |= {a.asname or a.name for a in node.names}
+    return names
+
+
+def uses_sympy(file: str, name: str) -> bool:
+    """Whether test ``name`` of ``file`` calls SymPy, directly or through a helper of its module."""
+    tree = ast.parse((REPO / file).read_text(encoding="utf-8"))
+    functions = {n.name: n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef)}
+    symbolic = sympy_names(tree)
+    seen, todo = set(), [name]
+    while todo:
+        current = todo.pop()
+        if current in seen or current not in functions:
+            continue
+        seen.add(current)
+        used = {n.id for n in ast.walk(functions[current]) if isinstance(n, ast.Name)}
+        if used & symbolic:
+            return True
+        todo += sorted(used & set(functions))
+    # Module-level SymPy objects (symbols, matrices) used by the test count too.
+    assigned = {t.id for n in tree.body if isinstance(n, ast.Assign) for t in n.targets
+                if isinstance(t, ast.Name) and {m.id for m in ast.walk(n.value)
+                                                if isinstance(m, ast.Name)} & symbolic}
+    used = {n.id for f in seen for n in ast.walk(functions[f]) if isinstance(n, ast.Name)}
+    return bool(used & assigned)
+
+
+@pytest.mark.parametrize("number", sorted(HOW))
+def test_sympy_backed_rows_name_a_test_that_uses_sympy(number):
+    _, how, _what, test = HOW[number]
+    file, name = re.fullmatch(r"`(tests/[a-z_/]+\.py)::([A-Za-z0-9_]+)`", test).groups()
+    tree = ast.parse((REPO / file).read_text(encoding="utf-8"))
+    assert name in {n.name for n in ast.walk(tree) if isinstance(n, ast.FunctionDef)}, (
+        f"eq. ({number}): {file} has no {name}")
+    if how in SYMPY_BACKED:
+        assert uses_sympy(file, name), f"eq. ({number}) is {how!r} but {name} uses no SymPy"
+
+
+@pytest.mark.parametrize("path", ["book/intro.md", "README.md"])
+def test_the_claim_of_every_equation_with_sympy_holds(path):
+    text = " ".join((REPO / path).read_text(encoding="utf-8").replace("*", "").split())
+    numeric = [n for n, row in HOW.items() if row[1] not in SYMPY_BACKED]
+    if CLAIM.search(text):
+        assert not numeric, f"{path} claims every equation is SymPy-backed; not {numeric}"
+    else:
+        assert numeric, f"{path} no longer makes the claim the ledger bears out; restore it"
+
+
+def test_uses_sympy_tells_a_numeric_test_from_a_symbolic_one():
+    assert uses_sympy("tests/test_symbolic_lie.py", "test_hat_times_v_is_the_cross_product")
+    assert not uses_sympy("tests/test_lie.py", "test_exp_so3_matches_the_matrix_exponential")

@@ -133,3 +133,20 @@ def test_lambdify_jacobian_params_must_be_symbols():
 def test_body_twist_needs_a_time_symbol():
     with pytest.raises(SymbolicError, match="t must be the SymPy symbol of time"):
         body_twist(sj.hinge(t), 1)
+
+
+def test_eq_27_is_the_chain_rule_and_gives_eq_28():
+    # Any G(q1(t), q2(t)): its time derivative is the sum of the partials times the rates.
+    q1, q2 = sp.symbols("q1 q2", real=True)
+    Q1, Q2 = sp.Function("Q1")(t), sp.Function("Q2")(t)
+    entries = [sp.Function(f"g{i}{j}")(q1, q2) for i in range(4) for j in range(4)]
+    G = sp.Matrix(4, 4, entries)
+    along = {q1: Q1, q2: Q2}
+    chain_rule = G.diff(q1).subs(along) * Q1.diff(t) + G.diff(q2).subs(along) * Q2.diff(t)
+    assert (G.subs(along).diff(t) - chain_rule).applyfunc(sp.simplify) == sp.zeros(4, 4)
+    # For the sphere joint, G⁻¹ Ġ of the moving joint is S(q) q̇ (eq. (28) with q̇, eq. (29)).
+    G_sphere = sj.sphere(th, ph, r)
+    moving = G_sphere.subs({th: Q1, ph: Q2})
+    S = joint_jacobian(G_sphere, [th, ph]).subs({th: Q1, ph: Q2})
+    rates = sp.Matrix([Q1.diff(t), Q2.diff(t)])
+    assert (body_twist(moving, t) - S * rates).applyfunc(sp.simplify) == sp.zeros(6, 1)

@@ -157,3 +157,44 @@ def test_the_normal_and_radial_frames_need_a_symbolic_theta():
     with pytest.raises(SymbolicError, match="theta must be a SymPy symbol"):
         sj.ellipsoid(0.3, ph, [a, b, c], "normal")
     assert sj.ellipsoid(0.3, ph, [a, b, c], "sphere").shape == (4, 4)
+
+
+def test_eq_19_moves_the_joint_rigidly_and_leaves_S_unchanged():
+    beta = sp.symbols("beta", real=True)
+    p0 = sp.Matrix(sp.symbols("x0 y0 z0", real=True))
+    G0 = sp.Matrix.vstack(sp.Matrix.hstack(sj.rotation_about(2, beta), p0),
+                          sp.Matrix([[0, 0, 0, 1]]))
+    x = sp.symbols("x", positive=True)
+    local = sj.ellipse(x, a, b, "normal")
+    placed = G0 * local
+    # The child's point and axes move by the one rigid motion G0 ...
+    moved = G0[:3, :3] * local[:3, 3] + p0
+    assert (placed[:3, 3] - moved).applyfunc(sp.simplify) == sp.zeros(3, 1)
+    assert (placed[:3, :3] - G0[:3, :3] * local[:3, :3]).applyfunc(sp.simplify) == sp.zeros(3, 3)
+    # ... the initial pose is G0 times the ellipse joint's rest, the child at (a, 0, 0) ...
+    rest = placed.subs(x, 0)
+    at_rest = G0[:3, :3] * sp.Matrix([a, 0, 0]) + p0
+    assert (rest[:3, 3] - at_rest).applyfunc(sp.simplify) == sp.zeros(3, 1)
+    # ... and the twist in the child's frame, S = (G⁻¹ ∂G/∂q)^∨, does not see G0.
+    S_placed = sj.joint_jacobian(placed, [x], simplify="simplify")
+    S_local = sj.joint_jacobian(local, [x], simplify="simplify")
+    assert (S_placed - S_local).applyfunc(sp.simplify) == sp.zeros(6, 1)
+
+
+def test_eq_20_is_a_rotation_and_turns_the_childs_axes():
+    R = sj.sphere_rotation_as_printed(th, ph)
+    assert R == sj.rotation_about(0, th) * sj.rotation_about(2, ph)
+    assert (R.T * R).applyfunc(sp.simplify) == sp.eye(3)
+    assert sp.simplify(R.det()) == 1
+    expected_y = sp.Matrix([-sp.sin(ph), sp.cos(ph) * sp.cos(th), sp.cos(ph) * sp.sin(th)])
+    assert (R[:, 1] - expected_y).applyfunc(sp.simplify) == sp.zeros(3, 1)
+    # Its y axis is a polar parametrisation of the sphere with the pole on x: unit length and
+    # θ the longitude about x (the x component does not depend on θ).
+    assert sp.simplify(expected_y.dot(expected_y)) == 1
+    assert not R[0, 1].has(th)
+    # And its twist is the pair of axes seen from the child: e_x turned back by Rz(φ), then e_z.
+    S = sj.joint_jacobian(sj.sphere(th, ph, 0, "paper"), [th, ph])
+    assert (S[:3, 0] - sj.rotation_about(2, ph).T * sp.Matrix([1, 0, 0])).applyfunc(
+        sp.simplify) == sp.zeros(3, 1)
+    assert S[:3, 1] == sp.Matrix([0, 0, 1])
+    assert S[3:, :] == sp.zeros(3, 2)

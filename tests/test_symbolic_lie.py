@@ -178,3 +178,42 @@ def test_rigid_checks_accept_symbols_and_poses_from_numpy():
     G = lie.exp_se3([0.3, -0.2, 0.9, 0.1, 0.5, -0.4])  # floats: last row Float(0.0), Float(1)
     np.testing.assert_allclose(np.array(slie.inv_se3(sp.Matrix(G)), dtype=float),
                                lie.inv_se3(G), atol=1e-15)
+
+
+def generic_pose(rotation: str, translation: str):
+    """A pose of eq. (9) whose rotation block has nine free entries and translation three."""
+    R = sp.Matrix(3, 3, sp.symbols(f"{rotation}_1:4(1:4)", real=True))
+    p = sp.Matrix(sp.symbols(f"{translation}_1:4", real=True))
+    return R, p, slie.se3(R, p)
+
+
+def test_eq_8_composes_two_eq_9_poses_into_an_eq_9_pose():
+    # T_{i-1} G_i = [[R1 R2, R1 p2 + p1], [0, 1]]: rotate the child's origin, then shift.
+    R1, p1, T1 = generic_pose("r", "p")
+    R2, p2, T2 = generic_pose("s", "u")
+    assert (T1 * T2 - slie.se3(R1 * R2, R1 * p2 + p1)).expand() == sp.zeros(4, 4)
+    # G_i = T_{i-1}^-1 T_i recovers the joint from the two link poses when R1 is a rotation.
+    R1_rot = slie.rodrigues(sp.Matrix([1, 2, 2]) / 3, theta)
+    T1_rot = slie.se3(R1_rot, p1)
+    recovered = (slie.inv_se3(T1_rot) * (T1_rot * T2)).applyfunc(sp.simplify)
+    assert (recovered - T2).applyfunc(sp.simplify) == sp.zeros(4, 4)
+
+
+def test_eq_9_inverse_and_closure():
+    R, p, T = generic_pose("r", "p")
+    undone = (slie.inv_se3(T) * T).expand()
+    # No translation is left, the bottom row is eq. (9)'s, the rotation block is RᵀR: the
+    # inverse formula is the inverse exactly when R is a rotation.
+    assert undone[:3, 3] == sp.zeros(3, 1)
+    assert undone[3, :] == sp.Matrix([[0, 0, 0, 1]])
+    assert undone[:3, :3] == (R.T * R).expand()
+    # Closure: (R1R2)ᵀ(R1R2) = R2ᵀ(R1ᵀR1)R2 and det is multiplicative.
+    R2, _, _ = generic_pose("s", "u")
+    assert ((R * R2).T * (R * R2) - R2.T * (R.T * R) * R2).expand() == sp.zeros(3, 3)
+    assert sp.expand((R * R2).det() - R.det() * R2.det()) == 0
+    # A numeric product of poses is a pose (lie.se3 would refuse a non-rotation).
+    G = lie.exp_se3(np.array([0.3, -0.2, 0.9, 0.05, 0.1, -0.02]))
+    H = lie.exp_se3(np.array([-1.1, 0.4, 0.2, 0.0, -0.3, 0.2]))
+    product = G @ H
+    np.testing.assert_allclose(product[:3, :3].T @ product[:3, :3], np.eye(3), atol=1e-14)
+    np.testing.assert_array_equal(product[3], [0, 0, 0, 1])

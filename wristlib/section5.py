@@ -1,10 +1,15 @@
 """The experiment of Section 5: an ellipsoid joint against a ball joint on one capture.
 
 The paper fits an ellipsoid (eqs. (2)–(7)) and a least-squares sphere to the hand marker in the
-forearm frame (eq. (1)), turns each into a joint, lets inverse kinematics follow the
-flexion–extension frames, and compares the distances that remain (Figure 9). The chapter on
-inverse kinematics and the self-checks of its exercises both run it through :func:`reproduce`,
-so that the two cannot drift apart.
+forearm frame (eq. (1)), lets inverse kinematics with the ellipsoid joint follow the
+flexion–extension frames, and compares the distances that remain with the distances from the
+same frames to the sphere (Figure 9); it runs no inverse kinematics on the ball. The book runs
+it on both joints: at convergence the ball's remaining distance is the distance to the sphere,
+the same number. The chapter on inverse kinematics and the self-checks of its exercises both run
+it through :func:`reproduce`, so that the two cannot drift apart.
+
+On a capture simulated on an ellipsoid (:mod:`wristlib.synth`), the ellipsoid's advantage is
+built into the data: a run there checks the pipeline, not the paper's claim.
 """
 
 from __future__ import annotations
@@ -85,8 +90,9 @@ def reproduce(capture: Capture, truth: CaptureTruth, *, segment: str = "flexion_
     segment : str
         The motion segment whose frames are the targets (Section 5: flexion–extension).
     method : {"ik", "distance"}
-        ``"ik"`` tracks the frames with :func:`wristlib.ik.track` and signs the remaining
-        distance with :func:`wristlib.ik.signed_error`, as the paper does. ``"distance"``
+        ``"ik"`` tracks the frames with :func:`wristlib.ik.track` for both joints and signs the
+        remaining distance with :func:`wristlib.ik.signed_error`, as the paper does for the
+        ellipsoid joint. ``"distance"``
         takes the exact signed distances of :mod:`wristlib.distance` instead: at convergence
         they are the same numbers (the tests check it to 1e-9 m), at a fraction of the time.
 

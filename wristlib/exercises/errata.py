@@ -77,8 +77,8 @@ def check_normal_claim(theta_prime, normal_angle, *, a: float = 2.0, b: float = 
                             f"Hint: {hint_prime}")
     if close(na, theta) and not close(theta, expected_normal):
         raise ExerciseWrong("`normal_angle` equals the circle's normal angle θ: that is the "
-                            "paper's claim, which the exercise asks you to test, not to assume. "
-                            f"Hint: {hint_normal}")
+                            "paper's claim, which the exercise asks you to test at the scaled "
+                            f"point, not to assume. Hint: {hint_normal}")
     if abs(tp) > 4 * np.pi or abs(na) > 4 * np.pi:
         raise ExerciseWrong("the angles should be in radians; these look like degrees. "
                             "Hint: np.arctan2 returns radians.")
@@ -89,7 +89,8 @@ def check_normal_claim(theta_prime, normal_angle, *, a: float = 2.0, b: float = 
         side = "large" if _wrap(na - expected_normal) > 0 else "small"
         raise ExerciseWrong(f"`normal_angle` is too {side}. Hint: {hint_normal}")
     passed("θ′, the circle's normal angle θ and the ellipse's normal angle are three different "
-           "angles here: read at the scaled point, the claim beside eq. (17) fails.")
+           "angles here: at the scaled point, where eq. (18) puts the child, the normal is not the "
+           "circle's. The claim beside eq. (17) holds at the eccentric parameter θ′ instead.")
 
 
 def _body_twist_by_differences(pose_of_t, t: float, h: float = 1e-6) -> np.ndarray:
