@@ -5,8 +5,9 @@ cannot fail. A *check* is an expression whose value says whether something holds
 (``==``, ``<``, ``in``, ``is`` ...), ``and``/``or``/``not`` of checks, ``all``/``any`` and the
 ``.all()``/``.any()`` methods, NumPy's and the standard library's closeness and equality tests
 (``allclose``, ``isclose``, ``array_equal`` ...), SymPy's ``equals`` and ``is_zero`` (and any
-``is_*`` attribute or method), a call of a predicate the chapter defines (a function or lambda
-whose result is a check), and a name the chapter has bound to a check. A check is *shown* when
+``is_*`` attribute or method), a ``True``/``False`` literal, a call of a predicate the chapter
+defines (a function or lambda whose result is a check), and a name the chapter has bound to a
+check. A check is *shown* when
 it reaches the value of a ``print()`` or ``display()`` argument, or the bare expression that
 ends a cell, through tuples, lists, sets, dictionaries, f-strings, ``str``/``repr``/``bool``/
 ``format`` and conditional expressions. A check inside another call (``np.sum(x > 0)``, a count)
