@@ -10,6 +10,7 @@ import warnings
 
 import numpy as np
 import pytest
+from ezc3d_reference import as_ezc3d_reads, assert_reads_as_ezc3d
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -22,6 +23,7 @@ from wristlib.capture import (
     FrameCountWarning,
     RateMismatchWarning,
     TRCFormatWarning,
+    UnitsOverrideWarning,
     read_capture,
     write_capture,
 )
@@ -100,7 +102,8 @@ CSV_HEAD = "# rate_hz: 60\n# units: m\n"
     ("text", "message"),
     [
         ("# units: m\ntime,a_x,a_y,a_z\n0,1,2,3\n", r"no '# rate_hz: \.\.\.' line"),
-        ("# rate_hz: 60\ntime,a_x,a_y,a_z\n0,1,2,3\n", r"no '# units: \.\.\.' line"),
+        ("# rate_hz: 60\ntime,a_x,a_y,a_z\n0,1,2,3\n",
+         r"the '# units:' line is missing.*give it: read_capture\(path, units='mm'\)"),
         ("# rate_hz: 60\n# units: furlong\ntime,a_x,a_y,a_z\n0,1,2,3\n", "unknown length unit"),
         ("# rate_hz: fast\n# units: m\ntime,a_x,a_y,a_z\n0,1,2,3\n", "not a number"),
         (CSV_HEAD + "time,a_x,a_y,a_z\n0,1,2,3\n0.1,1,2\n", r"line 5: 3 field\(s\).*truncated"),
@@ -179,9 +182,8 @@ def test_trc_frame_count_disagreement_warns_or_refuses_never_invents(tmp_path):
     ("text", "message"),
     [
         (_trc(["1\t0.00\t1\t2\t3\t4\t5"]), r"line 7: 7 fields, expected 8.*columns are missing"),
-        (_trc(GOOD_ROWS, units="inch"), "line 3: unknown length unit 'inch'"),
-        (_trc(GOOD_ROWS, count=3), "says 3 markers but line 4 names 2"),
-        (_trc(GOOD_ROWS, markers="a\t\t\t\t\t\t"), "says 2 markers but line 4 names 1"),
+        (_trc(GOOD_ROWS, units="inch"),
+         r"line 3: Units: unknown length unit 'inch'.*--units mm on the command line"),
         (_trc(["1\t0.00\t1\t2\t3\t4\t5\tsix"], frames=1), "'six' is not a number"),
         (_trc(["1\t0.00\t1\t2\t3\t4\t5\t6\t7"], frames=1), "more than the 8"),
         (_trc([]), "no data rows"),
@@ -196,10 +198,56 @@ def test_malformed_trc_is_refused_with_a_clear_message(tmp_path, text, message):
         read_capture(path)
 
 
+def test_a_trc_marker_count_that_disagrees_with_its_names_is_read_from_the_names(tmp_path):
+    # BTK reads such a file from the names on line 4, with a warning; OpenSim 4.6 refuses it.
+    path = tmp_path / "x.trc"
+    path.write_text(_trc(GOOD_ROWS[:1], frames=1, count=4))
+    with pytest.warns(TRCFormatWarning, match="the header says NumMarkers = 4 but lines 4-5 "
+                                              "give 2 markers; read the 2"):
+        capture = read_capture(path)
+    assert capture.names == ["a", "b"]
+    np.testing.assert_allclose(capture.marker("a")[0], [0.001, 0.002, 0.003])
+    with pytest.raises(CaptureFormatError, match="NumMarkers = 4 but lines 4-5 give 2"):
+        read_capture(path, strict=True)
+
+
+@pytest.mark.parametrize(("markers", "names"), [
+    ("a\t\t\t\t\t", ["a", "Unlabeled2"]),
+    ("\t\t\t\t\t", ["Unlabeled1", "Unlabeled2"]),
+    ("\t\t\tUnlabeled1", ["Unlabeled1_2", "Unlabeled1"]),
+])
+def test_trc_markers_without_names_get_generated_names_with_a_warning(tmp_path, markers, names):
+    path = tmp_path / "x.trc"
+    path.write_text(_trc(GOOD_ROWS[:1], frames=1, markers=markers))
+    with pytest.warns(TRCFormatWarning, match=r"line 4: marker\(s\) \[.*\] have no name"):
+        capture = read_capture(path)
+    assert capture.names == names
+    np.testing.assert_allclose(capture.marker(names[1])[0], [0.004, 0.005, 0.006])
+    with pytest.raises(CaptureFormatError, match="have no name"):
+        read_capture(path, strict=True)
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".trc"])
+def test_text_formats_take_units_for_a_file_without_them(tmp_path, suffix):
+    capture = Capture(np.arange(3) / 100, {"a": np.full((3, 3), 0.25)}, 100)
+    path = write_capture(tmp_path / f"c{suffix}", capture, units="mm")
+    text = path.read_text()
+    path.write_text(text.replace("# units: mm\n", "") if suffix == ".csv"
+                    else text.replace("\tmm\t", "\t\t", 1))
+    with pytest.raises(CaptureFormatError, match=r"is missing, so the length unit .*units='mm'"):
+        read_capture(path)
+    back = read_capture(path, units="mm")
+    np.testing.assert_allclose(back.marker("a"), capture.marker("a"), atol=1e-9)
+    assert back.source_units == "mm"
+    with pytest.warns(UnitsOverrideWarning, match="units='cm' was given; read as cm"):
+        read_capture(write_capture(tmp_path / f"d{suffix}", capture, units="mm"), units="cm")
+
+
 def test_trc_header_missing_a_value_is_refused(tmp_path):
     path = tmp_path / "bad.trc"
     path.write_text(_trc(GOOD_ROWS).replace("100\t100\t2\t2\tmm", "100\t100\t2\t2\t"))
-    with pytest.raises(CaptureFormatError, match="no Units value"):
+    with pytest.raises(CaptureFormatError, match=r"line 3: Units is missing, so the length "
+                                                 r"unit .* read_capture\(path, units='mm'\)"):
         read_capture(path)
 
 
@@ -436,8 +484,9 @@ def _record(data: bytes, group: str, name: str) -> int:
         (lambda b: b"\x01" + b[1:], "the parameter section pointer is 1"),
         (lambda b: b"\x7f" + b[1:], "would start at byte 64513, past the end"),
         (lambda b: b[:512 + 3] + b"\x07" + b[516:], r"byte 516 \(processor type\)"),
-        (lambda b: b[:512 + 3] + b"\x56" + b[516:], "big-endian"),
-        (lambda b: b[:512 + 2] + b"\x40" + b[515:], "64 blocks of parameters .* run past the end"),
+        (lambda b: b[:512 + 3] + b"\x56" + b[516:],
+         r"big-endian \(MIPS/SGI\) C3D file, a variant of the format that wristlib does not "
+         "support"),
     ],
 )
 def test_a_c3d_with_a_damaged_header_is_refused_before_ezc3d(tmp_path, damage, message):
@@ -454,7 +503,7 @@ _RECORD_DAMAGE = [
     (2 + len("FRAMES") + 3, 0xFF, "-1 dimensions"),
     (2 + len("FRAMES") + 3, 0x09, "9 dimensions"),
     (2 + len("FRAMES") + 6, 0x90, "description length 144"),
-    (2, 0x01, "not printable text"),
+    (2, 0x01, "holds byte 0x01, which is not printable 7-bit ASCII"),
 ]
 
 # ezc3d can crash the interpreter (SIGSEGV) on such files, so they are read in a child
@@ -552,8 +601,8 @@ def test_a_c3d_longer_than_ezc3d_reads_back_is_said_so_and_not_written(tmp_path)
     c3d.add_parameter("POINT", "UNITS", ["mm"])
     path = tmp_path / "long.c3d"
     c3d.write(str(path))  # ezc3d writes all 70000 frames but reads back 65535
-    with pytest.warns(C3DFrameCountWarning, match="holds at least 69984 frames but only 65535 "
-                                                  "were read"):
+    with pytest.warns(C3DFrameCountWarning, match=r"holds at least 69984 frames of 16 bytes but "
+                                                  r"only 65535 were read \(ezc3d reads at most "):
         assert read_capture(path).n_frames == 65535
     with pytest.raises(CaptureFormatError, match="only 65535 were read"):
         read_capture(path, strict=True)
@@ -569,4 +618,180 @@ def test_a_c3d_rate_that_is_nan_is_refused_naming_point_rate(tmp_path):
     data[at:at + 4] = struct.pack("<f", np.nan)
     path.write_bytes(bytes(data))
     with pytest.raises(CaptureFormatError, match=r"s\.c3d: POINT:RATE is nan; a C3D file needs"):
+        read_capture(path)
+
+
+# --- C3D files the format allows, read as ezc3d reads them -----------------------------------
+
+
+def _c3d(path, *, labels=("A", "B"), frames=6, rate=50.0, units="mm", analog=None, extra=(),
+         seed=0):
+    """Write a C3D file with ezc3d: random markers, optional analog channels and parameters.
+
+    ``analog`` is ``(channels, samples per frame)``; ``extra`` holds (group, name, value).
+    """
+    import ezc3d
+
+    rng = np.random.default_rng(seed)
+    c3d = ezc3d.c3d()
+    c3d["parameters"]["POINT"]["RATE"]["value"] = np.array([rate])
+    c3d["parameters"]["POINT"]["LABELS"]["value"] = tuple(labels)
+    points = np.ones((4, len(labels), frames))
+    points[:3] = rng.uniform(-500, 500, size=(3, len(labels), frames))
+    c3d["data"]["points"] = points
+    if analog:
+        channels, per_frame = analog
+        c3d["parameters"]["ANALOG"]["RATE"]["value"] = np.array([rate * per_frame])
+        c3d["parameters"]["ANALOG"]["LABELS"]["value"] = tuple(f"EMG{i}" for i in range(channels))
+        c3d["data"]["analogs"] = rng.normal(size=(1, channels, frames * per_frame))
+    if units is not None:
+        c3d.add_parameter("POINT", "UNITS", [units])
+    for group, name, value in extra:
+        c3d.add_parameter(group, name, value)
+    c3d.write(str(path))
+    return path
+
+
+def _read_quietly(path, **options):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a complete, valid file gives no warning at all
+        return read_capture(path, **options)
+
+
+def test_c3d_names_with_spaces_are_read_as_ezc3d_reads_them(tmp_path):
+    # Qualisys writes PROCESSING:Uncropped Measurement Length, Vicon SUBJECTS:Marker Diameter;
+    # the format asks for 7-bit ASCII names, and every reader accepts the space.
+    path = _c3d(tmp_path / "spaces.c3d", labels=("Stick 1", "Stick 2", "RFIN"),
+                extra=[("PROCESSING", "Uncropped Measurement Length", [12.5]),
+                       ("SUBJECTS", "Marker Diameter", [14.0])])
+    assert b"Uncropped Measurement Length" in path.read_bytes()
+    capture = _read_quietly(path, strict=True)
+    assert capture.names == ["Stick 1", "Stick 2", "RFIN"]
+    assert capture.resolve("1") == "Stick 1"  # a space separates a suffix too
+    assert_reads_as_ezc3d(capture, path)
+
+
+def _parameter_blocks(path) -> int:
+    data = path.read_bytes()
+    return data[(data[0] - 1) * 512 + 2]
+
+
+@pytest.mark.parametrize("blocks", [0, 1, 200])
+def test_a_parameter_block_count_that_disagrees_with_the_data_start_is_not_trusted(tmp_path,
+                                                                                  blocks):
+    # 300 labels need two blocks of parameters; Peak Performance files store a count shorter
+    # than the gap to the data, others store 0; ezc3d and BTK walk the records instead.
+    labels = tuple(f"M{i:03d}" for i in range(300))
+    path = _c3d(tmp_path / "blocks.c3d", labels=labels, frames=3)
+    data = bytearray(path.read_bytes())
+    start = (data[0] - 1) * 512
+    assert _parameter_blocks(path) >= 2 and struct.unpack("<H", data[16:18])[0] > 3
+    data[start + 2] = blocks
+    path.write_bytes(bytes(data))
+    capture = _read_quietly(path, strict=True)
+    assert capture.names == list(labels)
+    assert_reads_as_ezc3d(capture, path)
+
+
+def test_the_frame_size_comes_from_analog_used_and_the_rate_ratio_not_header_word_3(tmp_path):
+    # The MotionMonitor case: 840 frames of 8 markers and 16 channels at 7 samples per frame,
+    # with header word 3 holding the channel count (16) instead of the 112 values per frame.
+    path = _c3d(tmp_path / "analog.c3d", labels=tuple(f"M{i}" for i in range(8)), frames=840,
+                rate=100.0, analog=(16, 7))
+    data = bytearray(path.read_bytes())
+    data_start = struct.unpack("<H", data[16:18])[0]
+    section = len(data) - (data_start - 1) * 512
+    assert 840 * (8 * 4 + 16 * 7) * 4 == 483840 and 0 <= section - 483840 <= 512
+    assert struct.unpack("<HH", data[2:6]) == (8, 112)
+    data[4:6] = struct.pack("<H", 16)
+    path.write_bytes(bytes(data))
+    assert as_ezc3d_reads(path)["time"].size == 840  # ezc3d sizes frames from the parameters
+    capture = _read_quietly(path, strict=True)
+    assert capture.n_frames == 840 and capture.rate_hz == 100
+    assert_reads_as_ezc3d(capture, path)
+
+
+def test_a_data_section_longer_than_the_header_counts_is_said_so(tmp_path):
+    path = _c3d(tmp_path / "long.c3d", frames=400, analog=(2, 4))
+    data = bytearray(path.read_bytes())
+    data[8:10] = struct.pack("<H", 300)  # header word 5: the last frame
+    value = _record(bytes(data), "POINT", "FRAMES") + 2 + len("FRAMES") + 4
+    assert struct.unpack("<H", data[value:value + 2]) == (400,)
+    data[value:value + 2] = struct.pack("<H", 300)  # ezc3d counts frames from POINT:FRAMES
+    path.write_bytes(bytes(data))
+    assert as_ezc3d_reads(path)["time"].size == 300
+    with pytest.warns(C3DFrameCountWarning, match=r"holds at least 400 frames of 64 bytes but "
+                                                  r"only 300 were read \(the header says frames "
+                                                  r"1 to 300 and POINT:FRAMES = 300; ezc3d reads "
+                                                  "no more"):
+        assert read_capture(path).n_frames == 300
+    with pytest.raises(CaptureFormatError, match=r"check the frame count \(header word 5"):
+        read_capture(path, strict=True)
+
+
+def test_a_c3d_without_units_says_how_to_give_them_and_reads_with_them(tmp_path):
+    path = _c3d(tmp_path / "nounits.c3d", units=None)
+    with pytest.raises(CaptureFormatError, match=r"POINT:UNITS is missing, so the length unit "
+                                                 r"of the markers is unknown; .*"
+                                                 r"read_capture\(path, units='mm'\) in Python, "
+                                                 r"--units mm on the command line"):
+        read_capture(path)
+    capture = _read_quietly(path, units="mm")
+    assert_reads_as_ezc3d(capture, path, units="mm")
+    with pytest.raises(CaptureFormatError, match="units='furlong': unknown length unit"):
+        read_capture(path, units="furlong")
+
+
+def test_units_given_for_a_file_that_states_others_are_used_with_a_warning(tmp_path):
+    path = _c3d(tmp_path / "cm.c3d", units="cm")
+    with pytest.warns(UnitsOverrideWarning, match="POINT:UNITS says 'cm' but units='mm' was "
+                                                  "given; read as mm"):
+        capture = read_capture(path, units="mm")
+    assert_reads_as_ezc3d(capture, path, units="mm")
+    assert capture.source_units == "mm"
+    _read_quietly(path, units="CM")  # the same unit, spelt otherwise: nothing to say
+
+
+def test_an_unknown_c3d_unit_says_how_to_give_it(tmp_path):
+    path = _c3d(tmp_path / "odd.c3d", units="millimetre")
+    with pytest.raises(CaptureFormatError, match=r"POINT:UNITS: unknown length unit "
+                                                 r"'millimetre'.*units='mm'"):
+        read_capture(path)
+    assert_reads_as_ezc3d(_read_quietly(path, units="mm"), path, units="mm")
+
+
+def test_model_outputs_are_left_out_and_repeated_labels_renamed_as_documented(tmp_path):
+    path = _c3d(tmp_path / "pig.c3d", labels=("RFIN", "RFIN", "RWristAngles", "RWRA"),
+                extra=[("POINT", "ANGLES", ["RWristAngles"])])
+    capture = _read_quietly(path)
+    assert capture.names == ["RFIN", "RFIN_2", "RWRA"]
+    assert_reads_as_ezc3d(capture, path)
+
+
+def test_a_c3d_with_analog_channels_only_says_it_holds_no_marker_data(tmp_path):
+    import ezc3d
+
+    c3d = ezc3d.c3d()
+    c3d["parameters"]["POINT"]["RATE"]["value"] = np.array([100.0])
+    c3d["parameters"]["ANALOG"]["RATE"]["value"] = np.array([1000.0])
+    c3d["parameters"]["ANALOG"]["LABELS"]["value"] = ("EMG1",)
+    c3d["data"]["analogs"] = np.zeros((1, 1, 100))
+    c3d["data"]["points"] = np.zeros((4, 0, 10))
+    path = tmp_path / "emg.c3d"
+    c3d.write(str(path))
+    with pytest.raises(CaptureFormatError, match=r"holds no marker data \(POINT:USED = 0, 10 "
+                                                 "frames"):
+        read_capture(path)
+
+
+@pytest.mark.parametrize("byte", [0x00, 0x09, 0x7F, 0xC9])
+def test_a_name_with_a_control_or_non_ascii_byte_is_damage_named_at_its_byte(tmp_path, byte):
+    path = _c3d(tmp_path / "name.c3d")
+    data = bytearray(path.read_bytes())
+    at = _record(bytes(data), "POINT", "FRAMES")
+    data[at + 3] = byte  # the second letter of FRAMES
+    path.write_bytes(bytes(data))
+    with pytest.raises(CaptureFormatError, match=rf"parameter record at byte {at + 1}: its name "
+                                                 rf".* holds byte 0x{byte:02x}, which is not "
+                                                 "printable 7-bit ASCII"):
         read_capture(path)

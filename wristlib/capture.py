@@ -45,6 +45,7 @@ __all__ = [
     "C3DFormatWarning",
     "C3DFrameCountWarning",
     "RateMismatchWarning",
+    "UnitsOverrideWarning",
     "LENGTH_UNITS",
     "metres_per_unit",
     "forearm_frame",
@@ -112,6 +113,10 @@ class C3DFrameCountWarning(C3DFormatWarning):
 
 class RateMismatchWarning(UserWarning):
     """A file's declared rate (hertz) disagrees with the spacing of its time column."""
+
+
+class UnitsOverrideWarning(UserWarning):
+    """``units=`` was given for a file that states another length unit; ``units`` was used."""
 
 
 def metres_per_unit(units: str) -> float:

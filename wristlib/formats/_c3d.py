@@ -12,7 +12,7 @@ What a C3D file gives, read as ezc3d reads it, with these rules of wristlib's:
   A file without it, or with a unit wristlib does not know, is refused with a message that
   says how to give the unit: ``read_capture(path, units="mm")`` (``--units mm`` on the command
   line). ``units=`` given for a file whose ``POINT:UNITS`` says otherwise is used, with a
-  :class:`~wristlib.capture.C3DFormatWarning` that names both.
+  :class:`~wristlib.capture.UnitsOverrideWarning` that names both.
 * **Time.** ``POINT:RATE`` (or, when a file has no such parameter, the header's frame rate)
   must be a positive number of hertz; time is ``(first frame - 1) / rate`` onwards.
 * **Drop-outs.** A missing sample is NaN: where ezc3d gives NaN, where the residual is
@@ -47,7 +47,6 @@ from pathlib import Path
 import numpy as np
 
 from ..capture import (
-    C3DFormatWarning,
     C3DFrameCountWarning,
     Capture,
     CaptureFormatError,
@@ -55,7 +54,7 @@ from ..capture import (
     metres_per_unit,
 )
 from ._c3d_layout import BLOCK, Layout, layout
-from ._common import check_names
+from ._common import check_names, file_units
 
 __all__ = ["read", "write", "READ_OPTIONS", "WRITE_OPTIONS"]
 
@@ -142,9 +141,10 @@ def _check_frame_count(path: Path, layout: Layout, frames: int, c3d, strict: boo
         why = "ezc3d reads at most 65535 frames of a file"
         fix = "split the file or export it as TRC"
     else:
-        why = (f"the header counts frames {layout.first_frame} to {layout.last_frame} and ezc3d "
-               "reads no more")
-        fix = "check the header's last frame (word 5) against the capture software's export"
+        why = (f"the header says frames {layout.first_frame} to {layout.last_frame} and "
+               f"POINT:FRAMES = {layout.integer('POINT', 'FRAMES')}; ezc3d reads no more")
+        fix = ("check the frame count (header word 5, POINT:FRAMES) against the capture "
+               "software's export")
     message = (f"{path}: the data section holds at least {at_least} frames of {per_frame} bytes "
                f"but only {frames} were read ({why})")
     if strict:
@@ -173,38 +173,6 @@ def _unique(labels: list[str]) -> list[str]:
             seen[label] = 1
         out.append(label)
     return out
-
-
-def _how_to_give_units(what: str) -> str:
-    return (f"{what}; if you know the unit of its coordinates, give it: "
-            "read_capture(path, units='mm') in Python, --units mm on the command line (one of "
-            "m, cm, mm, um)")
-
-
-def _units(path: Path, point: dict, units: str | None) -> tuple[float, str]:
-    """Metres per unit of the coordinates and the unit's name, from the file or ``units``."""
-    stated = [str(u).strip() for u in point.get("UNITS", {}).get("value", [])]
-    stated = stated[0] if stated and stated[0] else None
-    if units is not None:
-        try:
-            scale = metres_per_unit(units)
-        except ValueError as err:
-            raise CaptureFormatError(f"{path}: units={units!r}: {err}") from None
-        try:
-            same = stated is not None and metres_per_unit(stated) == scale
-        except ValueError:
-            same = False
-        if stated is not None and not same:
-            warnings.warn(f"{path}: POINT:UNITS says {stated!r} but units={units!r} was given; "
-                          f"read as {units}", C3DFormatWarning, stacklevel=4)
-        return scale, str(units).strip()
-    if stated is None:
-        raise CaptureFormatError(_how_to_give_units(
-            f"{path}: POINT:UNITS is missing, so the length unit of the markers is unknown"))
-    try:
-        return metres_per_unit(stated), stated
-    except ValueError as err:
-        raise CaptureFormatError(_how_to_give_units(f"{path}: POINT:UNITS: {err}")) from None
 
 
 def _rate(path: Path, layout: Layout, point: dict, c3d) -> float:
@@ -293,7 +261,8 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Capture:
         used = _first_value(point, "USED")
         raise CaptureFormatError(f"{path}: the C3D file holds no marker data (POINT:USED = "
                                  f"{used}, {data.shape[-1] if data.ndim == 3 else 0} frames)")
-    scale, unit = _units(path, point, units)
+    stated = [str(u) for u in point.get("UNITS", {}).get("value", [])]
+    scale, unit = file_units(path, stated[0] if stated else None, units, ": POINT:UNITS")
     rate = _rate(path, structure, point, c3d)
     names, excluded = _marker_names(point, data.shape[1])
     xyz, _ = _positions(c3d, scale)

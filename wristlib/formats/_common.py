@@ -10,9 +10,16 @@ from pathlib import Path
 
 import numpy as np
 
-from ..capture import Capture, CaptureFormatError, RateMismatchWarning
+from ..capture import (
+    Capture,
+    CaptureFormatError,
+    RateMismatchWarning,
+    UnitsOverrideWarning,
+    metres_per_unit,
+)
 
-__all__ = ["read_text", "check_rate", "check_decimals", "check_names", "time_decimals"]
+__all__ = ["read_text", "check_rate", "check_decimals", "check_names", "time_decimals",
+           "file_units"]
 
 # The header rate and the time column agree when the time step is within this relative
 # tolerance of 1 / rate: 1 % is far above the rounding of printed times (6 decimals) and far
@@ -94,6 +101,47 @@ def check_names(capture: Capture, format_name: str, forbidden: str) -> None:
         if bad:
             raise CaptureFormatError(f"marker name {name!r} cannot be written to "
                                      f"{format_name}: it contains {bad}")
+
+
+def _how_to_give_units(message: str) -> str:
+    return (f"{message}; if you know the unit of its coordinates, give it: "
+            "read_capture(path, units='mm') in Python, --units mm on the command line (one of "
+            "m, cm, mm, um)")
+
+
+def file_units(path: Path, stated: str | None, given: str | None, where: str,
+               stacklevel: int = 4) -> tuple[float, str]:
+    """Metres per unit of a file's coordinates and the unit's name: ``given``, or ``stated``.
+
+    ``stated`` is what the file says (None when it says nothing), ``given`` the reader's
+    ``units=`` option, ``where`` the place of the unit in the file, written after the path
+    (``": POINT:UNITS"``). A file without a unit, or with one wristlib does not know, is
+    refused with a message that says how to give it; ``given`` is used when it is there, with
+    a :class:`~wristlib.capture.UnitsOverrideWarning` when the file states another unit that
+    wristlib knows.
+    """
+    stated = stated.strip() if isinstance(stated, str) and stated.strip() else None
+    if given is not None:
+        try:
+            scale = metres_per_unit(given)
+        except ValueError as err:
+            raise CaptureFormatError(f"{path}: units={given!r}: {err}") from None
+        try:
+            # A stated unit wristlib does not know is what units= is for: nothing to say.
+            differs = stated is not None and metres_per_unit(stated) != scale
+        except ValueError:
+            differs = False
+        if differs:
+            warnings.warn(f"{path}{where} says {stated!r} but units={given!r} was given; read "
+                          f"as {str(given).strip()}", UnitsOverrideWarning, stacklevel=stacklevel)
+        return scale, str(given).strip()
+    if stated is None:
+        raise CaptureFormatError(_how_to_give_units(
+            f"{path}{where} is missing, so the length unit of the markers is unknown"))
+    try:
+        return metres_per_unit(stated), stated
+    except ValueError as err:
+        raise CaptureFormatError(_how_to_give_units(f"{path}{where}: {err}")) from None
 
 
 def time_decimals(rate_hz: float) -> int:

@@ -12,8 +12,10 @@ starting with ``#`` that hold ``key: value`` pairs, then a header row, then one 
     0.000000,0.0213512,...
 
 * ``rate_hz`` (hertz) and ``units`` (``m``, ``cm``, ``mm`` or ``um``) are required, so that a
-  file in millimetres can never be read as metres; ``frames`` is optional and, when present,
-  must equal the number of rows (a mismatch means the file was cut short). A key given twice
+  file in millimetres can never be read as metres (a file without ``units``, or with one
+  wristlib does not know, is refused unless the reader is given ``units=``); ``frames`` is
+  optional and, when present, must equal the number of rows (a mismatch means the file was
+  cut short). A key given twice
   is refused, whatever its values: which one was meant cannot be known.
 * A ``rate_hz`` that disagrees with the time column gives a
   :class:`~wristlib.capture.RateMismatchWarning` (``strict=True``: refused).
@@ -33,11 +35,18 @@ from pathlib import Path
 import numpy as np
 
 from ..capture import Capture, CaptureFormatError, metres_per_unit
-from ._common import check_decimals, check_names, check_rate, read_text, time_decimals
+from ._common import (
+    check_decimals,
+    check_names,
+    check_rate,
+    file_units,
+    read_text,
+    time_decimals,
+)
 
 __all__ = ["read", "write", "READ_OPTIONS", "WRITE_OPTIONS"]
 
-READ_OPTIONS = ("strict",)
+READ_OPTIONS = ("strict", "units")
 WRITE_OPTIONS = ("units", "decimals")
 
 _AXES = ("x", "y", "z")
@@ -91,7 +100,7 @@ def _marker_names(path: Path, columns: list[str], line: int) -> list[str]:
     return names
 
 
-def read(path, *, strict: bool = False) -> Capture:
+def read(path, *, strict: bool = False, units: str | None = None) -> Capture:
     """Read a capture in the project's CSV format (module docstring); coordinates in metres.
 
     Parameters
@@ -99,6 +108,9 @@ def read(path, *, strict: bool = False) -> Capture:
     path : str or Path
     strict : bool
         Refuse (instead of warning about) a ``rate_hz`` that disagrees with the time column.
+    units : str, optional
+        The length unit of the coordinates, for a file whose ``units`` line is missing,
+        unknown or wrong; by default the file's.
 
     Raises
     ------
@@ -109,18 +121,14 @@ def read(path, *, strict: bool = False) -> Capture:
     text = read_text(path, "CSV")
     lines = text.splitlines()
     meta, header_line = _header(path, lines)
-    for key in ("rate_hz", "units"):
-        if key not in meta:
-            raise CaptureFormatError(f"{path}: the header has no '# {key}: ...' line; add it "
-                                     "(for example '# rate_hz: 60' and '# units: mm')")
+    if "rate_hz" not in meta:
+        raise CaptureFormatError(f"{path}: the header has no '# rate_hz: ...' line; add it "
+                                 "(for example '# rate_hz: 60')")
     try:
         rate = float(meta["rate_hz"])
     except ValueError:
         raise CaptureFormatError(f"{path}: rate_hz {meta['rate_hz']!r} is not a number") from None
-    try:
-        scale = metres_per_unit(meta["units"])
-    except ValueError as err:
-        raise CaptureFormatError(f"{path}: {err}") from None
+    scale, unit = file_units(path, meta.get("units"), units, ": the '# units:' line")
     try:
         rows = list(csv.reader(lines[header_line - 1:]))
     except csv.Error as err:  # e.g. a field over csv's size limit: binary data, not a capture
@@ -158,7 +166,7 @@ def read(path, *, strict: bool = False) -> Capture:
         raise CaptureFormatError(f"{path}: the time column has empty fields")
     markers = {name: values[:, 1 + 3 * i:4 + 3 * i] * scale for i, name in enumerate(names)}
     try:
-        capture = Capture(values[:, 0], markers, rate, source_units=meta["units"],
+        capture = Capture(values[:, 0], markers, rate, source_units=unit,
                           description=meta.get("description", ""))
     except ValueError as err:
         raise CaptureFormatError(f"{path}: {err}") from None

@@ -17,7 +17,16 @@ The reader
 * checks that line 5 holds the coordinate labels ``X1 Y1 Z1 X2 ...`` in that order (a blank
   line 5 is read with a :class:`TRCFormatWarning`); a data row there means the label line is
   missing, and is refused rather than read as labels, which would lose the first frame;
-* converts ``Units`` (``m``, ``cm``, ``mm``) to metres and refuses any other unit;
+* converts ``Units`` (``m``, ``cm``, ``mm``, ``um``) to metres; a missing or unknown unit is
+  refused with a message that says how to give it (``read_capture(path, units="mm")``,
+  ``--units mm``), and ``units=`` overrides a stated unit with a
+  :class:`~wristlib.capture.UnitsOverrideWarning`;
+* takes the marker names from line 4 (every third column from the third) and their number
+  from line 5's coordinate labels, as BTK does: a ``NumMarkers`` that disagrees with them is
+  read with a :class:`TRCFormatWarning` naming both counts (BTK warns the same way; OpenSim
+  4.6 refuses such a file), and a marker whose name is empty but whose columns are labelled
+  is read as ``Unlabeled<i>`` (``i`` its place, as in ``X<i>``) with a warning (BTK skips
+  empty names and OpenSim refuses them); ``strict=True`` refuses both;
 * reads an empty field as a missing marker (NaN, a drop-out) and reports drop-outs with a
   :class:`~wristlib.capture.DropoutWarning`;
 * when ``NumFrames`` disagrees with the rows that follow, reads the rows that are there and
@@ -42,11 +51,18 @@ from ..capture import (
     TRCFormatWarning,
     metres_per_unit,
 )
-from ._common import check_decimals, check_names, check_rate, read_text, time_decimals
+from ._common import (
+    check_decimals,
+    check_names,
+    check_rate,
+    file_units,
+    read_text,
+    time_decimals,
+)
 
 __all__ = ["read", "write", "READ_OPTIONS", "WRITE_OPTIONS"]
 
-READ_OPTIONS = ("strict",)
+READ_OPTIONS = ("strict", "units")
 WRITE_OPTIONS = ("units", "decimals")
 
 _HEADER_KEYS = ("DataRate", "CameraRate", "NumFrames", "NumMarkers", "Units", "OrigDataRate",
@@ -59,15 +75,19 @@ def _trim(fields: list[str]) -> list[str]:
     return fields
 
 
-def read(path, *, strict: bool = False) -> Capture:
+def read(path, *, strict: bool = False, units: str | None = None) -> Capture:
     """Read a TRC file; coordinates in metres.
 
     Parameters
     ----------
     path : str or Path
     strict : bool
-        Refuse (instead of warning about) a frame count that disagrees with the rows, a
-        comma-separated file, a blank line 5, and a DataRate that disagrees with the times.
+        Refuse (instead of warning about) a frame count or marker count that disagrees with
+        the file's rows or names, unnamed markers, a comma-separated file, a blank line 5, and
+        a DataRate that disagrees with the times.
+    units : str, optional
+        The length unit of the coordinates (``m``, ``cm``, ``mm``, ``um``), for a file whose
+        ``Units`` is missing, unknown or wrong; by default the file's.
 
     Raises
     ------
@@ -76,88 +96,23 @@ def read(path, *, strict: bool = False) -> Capture:
     """
     path = Path(path)
     lines = read_text(path, "TRC").splitlines()
-    if len(lines) < 5:
-        raise CaptureFormatError(f"{path}: a TRC file has five header lines; this one has "
-                                 f"{len(lines)} lines in all")
-    if not lines[0].startswith("PathFileType"):
-        raise CaptureFormatError(f"{path}, line 1: a TRC file starts with 'PathFileType', "
-                                 f"got {lines[0][:40]!r}")
-    if "\t" in lines[0]:
-        delimiter = "\t"
-    elif "," in lines[0]:
-        delimiter = ","
-        message = f"{path}: comma-separated, not tab-separated as TRC is"
+    delimiter = _delimiter(path, lines, strict)
+    header = _header(path, lines, delimiter)
+    scale, unit = file_units(path, header.get("Units") or None, units, ", line 3: Units")
+    names = _marker_names(path, lines, delimiter, int(header["NumMarkers"]), strict)
+    table = _rows(path, lines[5:], delimiter, len(names))
+    if len(table) != header["NumFrames"]:
+        message = (f"{path}: the header says NumFrames = {header['NumFrames']} but {len(table)} "
+                   "data rows follow")
         if strict:
             raise CaptureFormatError(message)
-        warnings.warn(message + "; read anyway", TRCFormatWarning, stacklevel=3)
-    else:
-        raise CaptureFormatError(f"{path}, line 1: no tab (or comma) between the fields")
-
-    keys = [k.strip() for k in _trim(lines[1].split(delimiter))]
-    values = [v.strip() for v in lines[2].split(delimiter)][:len(keys)]
-    header = dict(zip(keys, values, strict=False))
-    for key in ("DataRate", "NumFrames", "NumMarkers", "Units"):
-        if not header.get(key):
-            raise CaptureFormatError(f"{path}, lines 2-3: the header has no {key} value")
-    try:
-        rate = float(header["DataRate"])
-        declared_frames = int(float(header["NumFrames"]))
-        declared_markers = int(float(header["NumMarkers"]))
-    except ValueError:
-        raise CaptureFormatError(f"{path}, line 3: DataRate, NumFrames and NumMarkers must be "
-                                 f"numbers, got {values[:4]}") from None
-    try:
-        scale = metres_per_unit(header["Units"])
-    except ValueError as err:
-        raise CaptureFormatError(f"{path}, line 3: {err}") from None
-
-    name_fields = lines[3].split(delimiter)
-    if len(name_fields) < 2 or name_fields[0].strip() != "Frame#":
-        raise CaptureFormatError(f"{path}, line 4: expected 'Frame#', 'Time', marker names")
-    names = [n.strip() for n in _trim(name_fields)[2::3]]
-    if not names or any(not n for n in names):
-        raise CaptureFormatError(f"{path}, line 4: marker names must sit every third column "
-                                 "from the third; some are empty")
-    if len(set(names)) != len(names):
-        raise CaptureFormatError(f"{path}, line 4: some marker names appear twice")
-    if len(names) != declared_markers:
-        raise CaptureFormatError(f"{path}: the header says {declared_markers} markers but line 4 "
-                                 f"names {len(names)}")
-    width = 2 + 3 * len(names)
-    _check_coordinate_labels(path, lines[4], delimiter, names, strict)
-
-    rows = []
-    for number, line in enumerate(lines[5:], start=6):
-        fields = line.split(delimiter)
-        if not "".join(fields).strip():
-            continue  # the blank line after the header, or a trailing one
-        if len(_trim(list(fields))) > width:
-            raise CaptureFormatError(f"{path}, line {number}: {len(_trim(fields))} fields, more "
-                                     f"than the {width} of Frame#, Time and {len(names)} markers")
-        if len(fields) < width:
-            raise CaptureFormatError(f"{path}, line {number}: {len(fields)} fields, expected "
-                                     f"{width} (Frame#, Time and x, y, z of {len(names)} "
-                                     "markers); columns are missing or the row is cut short")
-        try:
-            rows.append([float(v) if v.strip() else np.nan for v in fields[:width]])
-        except ValueError:
-            bad = next(v for v in fields[:width] if v.strip() and not _is_float(v))
-            raise CaptureFormatError(f"{path}, line {number}: {bad!r} is not a number") from None
-    if not rows:
-        raise CaptureFormatError(f"{path}: no data rows after the header")
-    table = np.asarray(rows)
-    if len(rows) != declared_frames:
-        message = (f"{path}: the header says NumFrames = {declared_frames} but {len(rows)} data "
-                   "rows follow")
-        if strict:
-            raise CaptureFormatError(message)
-        warnings.warn(message + f"; read the {len(rows)} rows present, no frames invented",
+        warnings.warn(message + f"; read the {len(table)} rows present, no frames invented",
                       FrameCountWarning, stacklevel=3)
     if np.isnan(table[:, 1]).any():
         raise CaptureFormatError(f"{path}: the Time column has empty fields")
     markers = {name: table[:, 2 + 3 * i:5 + 3 * i] * scale for i, name in enumerate(names)}
     try:
-        capture = Capture(table[:, 1], markers, rate, source_units=header["Units"],
+        capture = Capture(table[:, 1], markers, header["DataRate"], source_units=unit,
                           description=f"TRC file {path.name}")
     except ValueError as err:
         raise CaptureFormatError(f"{path}: {err}") from None
@@ -168,6 +123,125 @@ def read(path, *, strict: bool = False) -> Capture:
         warnings.warn(f"{path}: {total} missing marker-frames kept as NaN in {len(dropouts)} "
                       f"marker(s)", DropoutWarning, stacklevel=3)
     return capture
+
+
+def _delimiter(path: Path, lines: list[str], strict: bool) -> str:
+    """Tab, or a comma with a warning (refused when ``strict``), after the first checks."""
+    if len(lines) < 5:
+        raise CaptureFormatError(f"{path}: a TRC file has five header lines; this one has "
+                                 f"{len(lines)} lines in all")
+    if not lines[0].startswith("PathFileType"):
+        raise CaptureFormatError(f"{path}, line 1: a TRC file starts with 'PathFileType', "
+                                 f"got {lines[0][:40]!r}")
+    if "\t" in lines[0]:
+        return "\t"
+    if "," in lines[0]:
+        message = f"{path}: comma-separated, not tab-separated as TRC is"
+        if strict:
+            raise CaptureFormatError(message)
+        warnings.warn(message + "; read anyway", TRCFormatWarning, stacklevel=4)
+        return ","
+    raise CaptureFormatError(f"{path}, line 1: no tab (or comma) between the fields")
+
+
+def _header(path: Path, lines: list[str], delimiter: str) -> dict:
+    """The keys of line 2 with the values of line 3; the numbers as numbers."""
+    keys = [k.strip() for k in _trim(lines[1].split(delimiter))]
+    values = [v.strip() for v in lines[2].split(delimiter)][:len(keys)]
+    header: dict = dict(zip(keys, values, strict=False))
+    for key in ("DataRate", "NumFrames", "NumMarkers"):
+        if not header.get(key):
+            raise CaptureFormatError(f"{path}, lines 2-3: the header has no {key} value")
+    try:
+        header["DataRate"] = float(header["DataRate"])
+        header["NumFrames"] = int(float(header["NumFrames"]))
+        header["NumMarkers"] = int(float(header["NumMarkers"]))
+    except ValueError:
+        raise CaptureFormatError(f"{path}, line 3: DataRate, NumFrames and NumMarkers must be "
+                                 f"numbers, got {values[:4]}") from None
+    return header
+
+
+def _marker_names(path: Path, lines: list[str], delimiter: str, declared: int,
+                  strict: bool) -> list[str]:
+    """The markers' names: line 4, every third column from the third, as BTK reads them.
+
+    The number of markers is that of line 5's coordinate labels (X1 Y1 Z1 ...) when it has
+    them, else that of the names; an unnamed one gets ``Unlabeled<i>``, and a NumMarkers that
+    disagrees is said so. Each departure warns, or is refused when ``strict``.
+    """
+    name_fields = lines[3].split(delimiter)
+    if len(name_fields) < 2 or name_fields[0].strip() != "Frame#":
+        raise CaptureFormatError(f"{path}, line 4: expected 'Frame#', 'Time', marker names")
+    names = [n.strip() for n in _trim(name_fields)[2::3]]
+    labelled = _coordinate_count(lines[4], delimiter)
+    # More names than labels is left to the label check, which names the marker concerned.
+    count = max(labelled, len(names))
+    names += [""] * (count - len(names))
+    if count == 0:
+        raise CaptureFormatError(f"{path}, line 4: no marker names and, on line 5, no "
+                                 "coordinate labels: the file holds no markers")
+    unnamed = [i for i, name in enumerate(names, start=1) if not name]
+    for i in unnamed:
+        names[i - 1] = _generated_name(i, names)
+    notes = []
+    if unnamed:
+        notes.append(f"line 4: marker(s) {unnamed[:10]} have no name (their columns hold "
+                     f"data); read as {', '.join(names[i - 1] for i in unnamed[:3])}"
+                     + (", ..." if len(unnamed) > 3 else ""))
+    if declared != count:
+        notes.append(f"the header says NumMarkers = {declared} but lines 4-5 give {count} "
+                     f"markers; read the {count} that lines 4-5 name")
+    for note in notes:
+        if strict:
+            raise CaptureFormatError(f"{path}, {note}")
+        warnings.warn(f"{path}, {note}", TRCFormatWarning, stacklevel=4)
+    if len(set(names)) != len(names):
+        raise CaptureFormatError(f"{path}, line 4: some marker names appear twice")
+    _check_coordinate_labels(path, lines[4], delimiter, names, strict)
+    return names
+
+
+def _generated_name(index: int, names: list[str]) -> str:
+    """``Unlabeled<index>``, or with a suffix when the file already uses that name."""
+    name, extra = f"Unlabeled{index}", 1
+    while name in names:
+        extra += 1
+        name = f"Unlabeled{index}_{extra}"
+    return name
+
+
+def _coordinate_count(line: str, delimiter: str) -> int:
+    """Markers labelled on line 5 (``X1 Y1 Z1 ... Zn`` -> n), 0 for a line without labels."""
+    fields = [f.strip() for f in _trim(line.split(delimiter))][2:]
+    if not fields or any(_is_float(f) for f in fields[:3] if f):
+        return 0
+    return -(-len(fields) // 3)
+
+
+def _rows(path: Path, lines: list[str], delimiter: str, markers: int) -> np.ndarray:
+    """The data rows from line 6 as a (frames, 2 + 3 markers) array, empty fields NaN."""
+    width = 2 + 3 * markers
+    rows = []
+    for number, line in enumerate(lines, start=6):
+        fields = line.split(delimiter)
+        if not "".join(fields).strip():
+            continue  # the blank line after the header, or a trailing one
+        if len(_trim(list(fields))) > width:
+            raise CaptureFormatError(f"{path}, line {number}: {len(_trim(fields))} fields, more "
+                                     f"than the {width} of Frame#, Time and {markers} markers")
+        if len(fields) < width:
+            raise CaptureFormatError(f"{path}, line {number}: {len(fields)} fields, expected "
+                                     f"{width} (Frame#, Time and x, y, z of {markers} "
+                                     "markers); columns are missing or the row is cut short")
+        try:
+            rows.append([float(v) if v.strip() else np.nan for v in fields[:width]])
+        except ValueError:
+            bad = next(v for v in fields[:width] if v.strip() and not _is_float(v))
+            raise CaptureFormatError(f"{path}, line {number}: {bad!r} is not a number") from None
+    if not rows:
+        raise CaptureFormatError(f"{path}: no data rows after the header")
+    return np.asarray(rows)
 
 
 def _check_coordinate_labels(path: Path, line: str, delimiter: str, names: list[str],
