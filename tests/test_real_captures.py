@@ -12,6 +12,7 @@ import warnings
 
 import numpy as np
 import pytest
+from ezc3d_reference import assert_reads_as_ezc3d
 
 from wristlib.capture import (
     C3DFrameCountWarning,
@@ -185,3 +186,39 @@ def test_a_corrupted_c3d_parameter_section_is_refused_not_a_crash(real_captures,
     assert result.returncode == 0, f"the reader crashed (status {result.returncode})"
     assert "CaptureFormatError:" in result.stdout
     assert "not a readable C3D file: parameter FRAMES (byte 590)" in result.stdout
+
+
+REAL_FILES = ["qualisys_walk.c3d", "biomechzoo_hockey_ti003.c3d", "kinematics_tennis_serve.c3d",
+              "kinematics_racing_full.c3d", "pyomeca_markers.trc"]
+
+
+@pytest.mark.parametrize("name", REAL_FILES)
+def test_every_real_capture_loads(real_captures, name):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DropoutWarning)
+        warnings.simplefilter("ignore", TRCFormatWarning)  # the TRC's faults, tested above
+        capture = read_capture(real_captures / name)
+    assert capture.n_frames > 90 and len(capture.names) > 30
+
+
+@pytest.mark.parametrize("name", [n for n in REAL_FILES if n.endswith(".c3d")])
+def test_real_c3d_files_read_exactly_as_ezc3d_reads_them(real_captures, name):
+    path = real_captures / name
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DropoutWarning)
+        capture = read_capture(path, strict=True)
+    assert_reads_as_ezc3d(capture, path)
+
+
+def test_the_qualisys_file_with_spaces_in_its_parameter_names_reads_completely(real_captures):
+    path = real_captures / "qualisys_walk.c3d"
+    assert b"Uncropped Measurement Length" in path.read_bytes()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # complete: no drop-out, no frame-count warning
+        capture = read_capture(path, strict=True)
+    assert capture.n_frames == 340 and len(capture.names) == 55 and capture.rate_hz == 200
+    assert capture.source_units == "mm"
+    # Its first frame is frame 705 of the recording: time starts at 704 / 200 Hz.
+    assert capture.time[0] == pytest.approx(3.52) and capture.time[-1] == pytest.approx(5.215)
+    for name in ("R_RSP", "R_UHE", "R_HM2", "R_WAND3", "R_WAND4", "L_RSP"):
+        assert name in capture.names
