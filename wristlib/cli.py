@@ -6,8 +6,10 @@
     ``--truth PATH``, which must not be ``OUT`` itself). Both paths are checked before anything
     is written. Options take the units in their names (mm, degrees, seconds, hertz); the
     library is SI.
-``wristlib info FILE``
-    Print the markers, rate, units, frames and drop-outs of any supported capture file.
+``wristlib info FILE [--units UNIT]``
+    Print the markers, rate, units, frames and drop-outs of any supported capture file, and the
+    named marker sets (:mod:`wristlib.markersets`) whose markers it has. ``--units`` gives the
+    length unit of a file that has none (or one wristlib does not know).
 ``wristlib fit ...``
     Fit the wrist ellipsoid to a capture; provided by :mod:`wristlib.fit_command`, imported only
     when this subcommand is used.
@@ -76,16 +78,22 @@ def _simulate(args) -> int:
 
 def _info(args) -> int:
     from .capture import read_capture
+    from .markersets import matching_sets
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        capture = read_capture(args.file)
+        capture = read_capture(args.file, **({"units": args.units} if args.units else {}))
     for warning in caught:
         print(f"wristlib: warning: {warning.message}", file=sys.stderr)
     print(f"file: {args.file}")
     if capture.description:
         print(f"description: {capture.description}")
     print(capture.summary())
+    sets = matching_sets(capture)
+    print("marker sets: " + ("none of the known ones (plugingait, isb); name the markers with "
+                             "wristlib fit --forearm A,B,C --hand P" if not sets else ""))
+    for description in sets:
+        print(f"  {description}")
     return 0
 
 
@@ -130,6 +138,9 @@ def build_parser(with_fit: bool = False) -> argparse.ArgumentParser:
                                description="Print markers, rate, units, frames and drop-outs "
                                            "of a CSV, TRC or C3D capture.")
     info.add_argument("file", metavar="FILE")
+    info.add_argument("--units", default=None, metavar="UNIT",
+                      help="length unit of the file's coordinates (m, cm, mm, um), for a file "
+                           "without a known unit")
     info.set_defaults(handler=_info)
 
     fit = commands.add_parser("fit", help="fit the wrist ellipsoid to a capture",

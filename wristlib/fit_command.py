@@ -1,10 +1,14 @@
 """``wristlib fit CAPTURE``: the ellipsoid and sphere fits of Section 3 for any capture.
 
-Reads a CSV, TRC or C3D capture, expresses the hand marker in the forearm frame of eq. (1),
-skips the frames where a marker dropped out (and says how many), fits the Li–Griffiths
-ellipsoid of eqs. (2)–(7), refines it by orthogonal distances, fits the least-squares sphere
-of Section 5, prints the results (or JSON with ``--json``) and writes Figure 3 for the
-capture. :mod:`wristlib.cli` calls :func:`add_arguments` and :func:`run`.
+Reads a CSV, TRC or C3D capture (``--units`` for a file without a known unit), takes the
+markers by name or from a named marker set (``--markerset plugingait --side R``, see
+:mod:`wristlib.markersets`, which mirrors a left side and warns when the forearm markers are not
+rigid), expresses the hand marker in the forearm frame of eq. (1), skips the frames where a
+marker dropped out (and says how many), fits the Li–Griffiths ellipsoid of eqs. (2)–(7),
+refines it by orthogonal distances (and, when that fails, says why in numbers:
+:func:`wristlib.identifiability.diagnose`), fits the least-squares sphere of Section 5, prints
+the results (or JSON with ``--json``) and writes Figure 3 for the capture. :mod:`wristlib.cli`
+calls :func:`add_arguments` and :func:`run`.
 """
 
 from __future__ import annotations
@@ -44,11 +48,20 @@ def _k(text: str):
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``wristlib fit`` to its sub-parser."""
     parser.add_argument("capture", metavar="CAPTURE", help="capture file: .csv, .trc or .c3d")
-    parser.add_argument("--forearm", type=_names, default=("q1", "q2", "q3"), metavar="A,B,C",
+    parser.add_argument("--forearm", type=_names, default=None, metavar="A,B,C",
                         help="the three forearm markers playing q1, q2, q3 of eq. (1) "
                              "(default q1,q2,q3)")
-    parser.add_argument("--hand", default="p", metavar="P",
+    parser.add_argument("--hand", default=None, metavar="P",
                         help="the hand marker playing p (default p)")
+    parser.add_argument("--markerset", choices=("plugingait", "isb"), default=None,
+                        help="take the markers from a named marker set instead of --forearm "
+                             "and --hand (needs --side)")
+    parser.add_argument("--side", choices=("R", "L"), default=None,
+                        help="the arm for --markerset; L is mirrored so that the axes mean the "
+                             "same as on a right arm")
+    parser.add_argument("--units", default=None, metavar="UNIT",
+                        help="length unit of the file's coordinates (m, cm, mm, um), for a "
+                             "file without a known unit")
     parser.add_argument("--k", type=_k, default=4.0, metavar="K",
                         help="k of the constraint kJ - I^2 = 1: 4 (default, the paper) or "
                              "'search' (Li-Griffiths' search for flatter ellipsoids)")
@@ -61,42 +74,68 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="also export the refined joint surface as .glb or .stl")
 
 
-def fit_capture(path, forearm=("q1", "q2", "q3"), hand: str = "p", k=4.0) -> dict:
+def _choose_markers(capture, forearm, hand, markerset, side):
+    from .markersets import MarkerSetError, explicit, resolve
+
+    if markerset is not None:
+        if forearm is not None or hand is not None:
+            raise MarkerSetError("give either a marker set (--markerset) or the markers "
+                                 "(--forearm, --hand), not both")
+        if side is None:
+            raise MarkerSetError(f"--markerset {markerset} needs --side R or --side L")
+        return resolve(capture, markerset, side)
+    return explicit(capture, forearm or ("q1", "q2", "q3"), hand or "p", side or "")
+
+
+def fit_capture(path, forearm=None, hand=None, k=4.0, *, markerset=None, side=None,
+                units=None) -> dict:
     """Read a capture and fit it: the computation behind ``wristlib fit``.
+
+    The markers are ``forearm`` (q1, q2, q3) and ``hand`` (p), by default ``q1, q2, q3`` and
+    ``p``, or those of a named ``markerset`` for ``side`` ``"R"`` or ``"L"``
+    (:mod:`wristlib.markersets`); ``side="L"`` mirrors the hand's ``y'``. ``units`` is passed
+    to the reader.
 
     Returns
     -------
     dict
+        ``markers`` (:class:`~wristlib.markersets.WristMarkers`, the full names used);
         ``points`` (n, 3) hand marker in the forearm frame (m) with NaN rows where a frame is
         not valid; ``valid`` mask; ``dropouts`` per marker; ``warnings`` (messages of the
-        reader); ``algebraic`` and ``refined`` :class:`~wristlib.fit.Ellipsoid` (``refined``
-        None with ``refine_error`` when the refinement fails); ``sphere``.
+        reader and of the forearm-rigidity check, made before any fit); ``algebraic`` and
+        ``refined`` :class:`~wristlib.fit.Ellipsoid` (``refined`` None with ``refine_error``
+        and ``diagnosis``, an :class:`~wristlib.identifiability.Identifiability`, when the
+        refinement fails); ``sphere``.
     """
-    from .capture import hand_in_forearm, read_capture
+    from .capture import read_capture
     from .fit import FitError, fit_ellipsoid, fit_sphere, refine_ellipsoid
+    from .identifiability import diagnose
+    from .markersets import hand_points
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        capture = read_capture(path)
-        points, valid = hand_in_forearm(capture, forearm=forearm, hand=hand)
+        capture = read_capture(path, **({"units": units} if units is not None else {}))
+        markers = _choose_markers(capture, forearm, hand, markerset, side)
+        points, valid = hand_points(capture, markers)
     messages = [str(w.message) for w in caught]
-    names = [capture.resolve(name) for name in (*forearm, hand)]
-    if hand in forearm or names[3] in names[:3]:
-        raise FitError(f"the hand marker {hand!r} is one of the forearm markers; it does not "
-                       f"move relative to the forearm")
+    names = [*markers.forearm, markers.hand]
+    if names[3] in names[:3]:
+        raise FitError(f"the hand marker {markers.hand!r} is one of the forearm markers; it does "
+                       f"not move relative to the forearm")
     dropouts = {name: int(np.count_nonzero(capture.missing(name))) for name in names}
     if not np.any(valid):
         raise FitError("no frame has the four markers and a defined forearm frame"
                        + (": " + "; ".join(messages) if messages else ""))
     messages += _plausibility(capture, names, points[valid])
     algebraic = fit_ellipsoid(points, k=k, nan_policy="omit")
-    result = {"capture": capture, "points": points, "valid": valid, "dropouts": dropouts,
-              "warnings": messages, "algebraic": algebraic, "refined": None,
-              "refine_error": None}
+    result = {"capture": capture, "markers": markers, "points": points, "valid": valid,
+              "dropouts": dropouts, "warnings": messages, "algebraic": algebraic,
+              "refined": None, "refine_error": None, "diagnosis": None}
     try:
         result["refined"] = refine_ellipsoid(points, algebraic, nan_policy="omit")
     except FitError as err:
         result["refine_error"] = str(err)
+        result["diagnosis"] = diagnose(points)
     result["sphere"] = fit_sphere(points, nan_policy="omit")
     return result
 
@@ -140,12 +179,24 @@ def _describe(name: str, shape) -> list[str]:
     return lines
 
 
+def _diagnosis_dict(report) -> dict | None:
+    """The identifiability report as JSON (lengths in metres, angles in degrees)."""
+    if report is None:
+        return None
+    return {"coverage": report.coverage, "spans_deg": report.spans_deg.tolist(),
+            "condition": report.condition, "singular_values": report.singular_values.tolist(),
+            "curvature_z": report.curvature_z.tolist(), "unidentified": report.unidentified,
+            "sphere_radius": report.sphere.radius, "noise": report.noise_m}
+
+
 def run(args) -> int:
     """Run ``wristlib fit`` with parsed ``args``; returns the exit status."""
     from .figures.fitting import figure3
     from .mesh import export_surface
 
-    result = fit_capture(args.capture, forearm=args.forearm, hand=args.hand, k=args.k)
+    result = fit_capture(args.capture, forearm=args.forearm, hand=args.hand, k=args.k,
+                         markerset=args.markerset, side=args.side, units=args.units)
+    markers = result["markers"]
     for message in result["warnings"]:
         print(f"wristlib: warning: {message}", file=sys.stderr)
     algebraic, refined, sphere = result["algebraic"], result["refined"], result["sphere"]
@@ -166,8 +217,11 @@ def run(args) -> int:
     if args.json:
         print(json.dumps({
             "capture": str(args.capture),
-            "forearm": list(args.forearm),
-            "hand": args.hand,
+            "forearm": list(markers.forearm),
+            "hand": markers.hand,
+            "markerset": markers.markerset,
+            "side": markers.side,
+            "mirrored": markers.mirrored,
             "frames": n_frames,
             "frames_used": n_used,
             "frames_skipped": n_frames - n_used,
@@ -176,6 +230,7 @@ def run(args) -> int:
             "algebraic": algebraic.as_dict(),
             "refined": refined.as_dict() if refined is not None else None,
             "refine_error": result["refine_error"],
+            "diagnosis": _diagnosis_dict(result["diagnosis"]),
             "sphere": sphere.as_dict(),
             "sphere_center_offset_m": centre_offset,
             "figure": str(figure_path) if figure_path else None,
@@ -183,7 +238,7 @@ def run(args) -> int:
         }, indent=2))
         return 0
     print(f"capture: {args.capture}")
-    print(f"forearm: {', '.join(args.forearm)}; hand: {args.hand}")
+    print(f"markers: {markers.describe()}")
     print(f"frames: {n_frames}, used {n_used}, skipped {n_frames - n_used} (a marker missing "
           f"or the forearm frame undefined)")
     missing = {name: count for name, count in result["dropouts"].items() if count}
@@ -194,6 +249,8 @@ def run(args) -> int:
         lines += _describe("ellipsoid, refined", refined)
     else:
         lines.append(f"ellipsoid, refined: failed ({result['refine_error']})")
+        lines.append("why the data do not determine a refined ellipsoid:")
+        lines += ["  " + line for line in result["diagnosis"].summary().splitlines()]
     lines += _describe("sphere", sphere)
     which = "refined" if refined is not None else "algebraic"
     lines.append(f"sphere centre is {centre_offset * 100:.3f} cm from the {which} ellipsoid's "
