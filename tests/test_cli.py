@@ -171,3 +171,26 @@ def test_running_out_of_memory_is_an_error_message_not_a_traceback(monkeypatch, 
     _fake_fit(monkeypatch, run)
     assert main(["fit", "c.csv"]) == 1
     assert "not enough memory for this request (Unable to allocate" in capsys.readouterr().err
+
+
+def test_info_names_the_marker_sets_a_file_matches(real_captures, capsys):
+    from wristlib.cli import main
+
+    assert main(["info", str(real_captures / "qualisys_walk.c3d")]) == 0
+    out = capsys.readouterr().out
+    assert "isb --side R: forearm R_WAND4 (q1), R_RSP (q2), R_UHE (q3); hand R_HM2 (p)" in out
+    assert "isb --side L:" in out and "plugingait" not in out.split("marker sets:")[1]
+
+
+def test_info_takes_units_for_a_file_without_them(tmp_path, capsys):
+    from wristlib.capture import Capture, write_capture
+    from wristlib.cli import main
+
+    path = write_capture(tmp_path / "c.csv", Capture([0.0, 0.1], {"a": [[1, 2, 3], [1, 2, 4]]}, 10),
+                         units="mm")
+    path.write_text(path.read_text().replace("# units: mm\n", ""))
+    assert main(["info", str(path)]) == 1
+    assert "--units mm on the command line" in capsys.readouterr().err
+    assert main(["info", str(path), "--units", "mm"]) == 0
+    out = capsys.readouterr().out
+    assert "units: mm in the file" in out and "marker sets: none of the known ones" in out

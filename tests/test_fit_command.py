@@ -139,3 +139,44 @@ def test_forearm_and_hand_markers_must_be_different(repo, in_tmp, capsys):
     assert "three different markers" in capsys.readouterr().err
     assert main(["fit", data, "--hand", "q1", "--no-figure"]) != 0
     assert "one of the forearm markers" in capsys.readouterr().err
+
+
+def test_fit_with_a_marker_set_needs_a_side_and_not_explicit_names(repo, in_tmp, capsys):
+    csv = str(repo / "data" / "wrist_capture.csv")
+    assert main(["fit", csv, "--markerset", "plugingait", "--no-figure"]) == 1
+    assert "needs --side R or --side L" in capsys.readouterr().err
+    assert main(["fit", csv, "--markerset", "plugingait", "--side", "R", "--hand", "p",
+                 "--no-figure"]) == 1
+    assert "not both" in capsys.readouterr().err
+    assert main(["fit", csv, "--markerset", "plugingait", "--side", "R", "--no-figure"]) == 1
+    assert "no marker 'RWRA' (q2)" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("name", "side"), [("biomechzoo_hockey_ti003.c3d", "R"),
+                                            ("biomechzoo_hockey_ti003.c3d", "L"),
+                                            ("kinematics_tennis_serve.c3d", "R")])
+def test_real_arm_captures_fit_by_marker_set_with_a_refined_fit_or_the_reason(
+        real_captures, in_tmp, capsys, name, side):
+    status = main(["fit", "--markerset", "plugingait", "--side", side, "--no-figure",
+                   str(real_captures / name)])
+    captured = capsys.readouterr()
+    assert status == 0, captured.err
+    out = captured.out
+    assert "ellipsoid, algebraic (li-griffiths k=4)" in out
+    assert f"markers: plugingait --side {side}: forearm " in out and f"{side}FIN (p)" in out
+    assert ("ellipsoid, refined (orthogonal distance)" in out
+            or ("why the data do not determine a refined ellipsoid" in out
+                and "condition number" in out and "not identified" in out))
+    if name.startswith("kinematics_tennis"):
+        assert "Derrick:RFRM changes its distance" in captured.err  # before the fit's output
+
+
+def test_json_names_the_markers_and_gives_the_diagnosis(real_captures, in_tmp, capsys):
+    status = main(["fit", "--markerset", "plugingait", "--side", "L", "--no-figure", "--json",
+                   str(real_captures / "biomechzoo_hockey_ti003.c3d")])
+    assert status == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["forearm"] == ["LFRM", "LWRA", "LWRB"] and result["hand"] == "LFIN"
+    assert result["mirrored"] is True and result["markerset"] == "plugingait"
+    assert result["refined"] is None and "normal" in result["diagnosis"]["unidentified"]
+    assert 0 < result["diagnosis"]["coverage"] < 0.1

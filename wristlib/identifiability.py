@@ -17,7 +17,8 @@ place, little more than its two curvatures. :func:`diagnose` measures
   condition number;
 * for each direction of the patch's frame (two tangents and the **normal**, the mean direction
   of the data from the centre), the curvature ``e^T A e = 1/r^2`` divided by its linearised
-  standard error (from the residual scatter about the sphere): below 2, the data cannot tell
+  standard error (from the residual scatter about the sphere, which on a surface far from a
+  sphere is mostly misfit and makes the test conservative): below 2, the data cannot tell
   that radius from an infinite one, i.e. it is **not identified**.
 
 **Instead.** :func:`fit_radius_held` refines the ellipsoid with the radius along the normal
