@@ -84,7 +84,7 @@ def check_rigidity_spread(spread_mm, *, amplitude_m, seed) -> None:
         passed(f"q1 and q2 change their distance by {expected:.1f} mm, more than the 10 mm "
                "two skin markers would: wristlib warns before any fit.")
         return
-    if np.isclose(value / 1000, expected, rtol=1e-6):
+    if np.isclose(value * 1000, expected, rtol=1e-6):
         raise ExerciseWrong("`spread_mm` is off by a factor of 1000: give it in millimetres.")
     distance = np.linalg.norm(capture.marker("q1") - capture.marker("q2"), axis=1)
     if np.isclose(value, 1000 * np.ptp(distance[np.isfinite(distance)]), rtol=1e-6):
