@@ -180,3 +180,13 @@ def test_json_names_the_markers_and_gives_the_diagnosis(real_captures, in_tmp, c
     assert result["mirrored"] is True and result["markerset"] == "plugingait"
     assert result["refined"] is None and "normal" in result["diagnosis"]["unidentified"]
     assert 0 < result["diagnosis"]["coverage"] < 0.1
+
+
+def test_fit_takes_units_for_a_file_without_them(repo, in_tmp, capsys):
+    text = (repo / "data" / "wrist_capture.csv").read_text()
+    path = in_tmp / "nounits.csv"
+    path.write_text(text.replace("# units: m\n", ""))
+    assert main(["fit", str(path), "--no-figure"]) == 1
+    assert "--units mm on the command line" in capsys.readouterr().err
+    assert main(["fit", str(path), "--no-figure", "--units", "m"]) == 0
+    assert "ellipsoid, refined (orthogonal distance)" in capsys.readouterr().out

@@ -795,3 +795,13 @@ def test_a_name_with_a_control_or_non_ascii_byte_is_damage_named_at_its_byte(tmp
                                                  rf".* holds byte 0x{byte:02x}, which is not "
                                                  "printable 7-bit ASCII"):
         read_capture(path)
+
+
+@given(name=st.text(alphabet=st.characters(min_codepoint=0x21, max_codepoint=0x7E),
+                    min_size=1, max_size=12).map(lambda s: f"{s} {s[::-1]}"))
+@settings(max_examples=20)
+def test_any_printable_ascii_parameter_name_is_accepted(tmp_path_factory, name):
+    # The format asks for 7-bit ASCII names; whatever a writer puts there, ezc3d reads it,
+    # and so must the structure check.
+    path = _c3d(tmp_path_factory.mktemp("names") / "n.c3d", extra=[("PROCESSING", name, [1.0])])
+    assert_reads_as_ezc3d(_read_quietly(path, strict=True), path)

@@ -6,6 +6,9 @@ import warnings
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
 
 from wristlib.capture import Capture, hand_in_forearm, read_capture
 from wristlib.markersets import (
@@ -162,3 +165,20 @@ def test_real_qualisys_isb_forearm_wand_is_q1(real_captures):
         assert markers.forearm == (f"{side}_WAND4", f"{side}_RSP", f"{side}_UHE")
         assert max(markers.spreads.values()) < 0.008
     assert len(matching_sets(capture)) == 2
+
+
+@given(normal=arrays(float, 3, elements=st.floats(-1, 1)).filter(lambda v: np.linalg.norm(v) > 0.1),
+       offset=st.floats(-2, 2))
+@settings(max_examples=30)
+def test_any_mirror_image_of_a_right_arm_reads_as_that_arm_after_the_mirror(simulated, normal,
+                                                                            offset):
+    # Property: whatever plane a right arm is reflected through, the left side's mirror gives
+    # back the right arm's hand path exactly.
+    n = normal / np.linalg.norm(normal)
+    reflect = np.eye(3) - 2 * np.outer(n, n)
+    right = _renamed(simulated)
+    left = Capture(right.time, {name.replace("R", "L", 1): xyz @ reflect + offset * n
+                                for name, xyz in right.markers.items()}, right.rate_hz)
+    expected = hand_points(right, resolve(right, "plugingait", "R"))[0]
+    got = hand_points(left, resolve(left, "plugingait", "L"))[0]
+    np.testing.assert_allclose(got, expected, atol=1e-9)

@@ -608,8 +608,12 @@ def read_capture(path, **options) -> Capture:
     **options
         Passed to the format's reader. Every reader accepts ``strict``: ``strict=True`` refuses
         what it otherwise reads with a warning (CSV and TRC: a header rate that disagrees with
-        the time column; TRC: a frame count that disagrees with the rows, a comma-separated
-        file, a blank line 5; C3D: a file cut short of the frames its header promises).
+        the time column; TRC: a frame or marker count that disagrees with the rows or names,
+        unnamed markers, a comma-separated file, a blank line 5; C3D: a file whose frames
+        disagree with its header). Every reader accepts ``units`` (``"m"``, ``"cm"``, ``"mm"``,
+        ``"um"``): the length unit of a file that states none, or one wristlib does not know;
+        given for a file that states another unit, it is used with a
+        :class:`UnitsOverrideWarning`.
         Drop-outs are data, not a fault of the file: they are kept as NaN and counted, strict
         or not.
 
