@@ -1,6 +1,7 @@
 """Capture file formats, chosen by extension: CSV (the project's own), TRC and C3D.
 
-Each private module holds one format: :mod:`._csv`, :mod:`._trc`, :mod:`._c3d`. Readers return
+Each private module holds one format: :mod:`._csv`, :mod:`._trc`, :mod:`._c3d` (its structure
+check in :mod:`._c3d_layout`). Readers take ``strict`` and ``units``; they return
 a :class:`wristlib.capture.Capture` in metres; writers take one.
 """
 
