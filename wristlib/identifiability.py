@@ -19,7 +19,10 @@ place, little more than its two curvatures. :func:`diagnose` measures
   of the data from the centre), the curvature ``e^T A e = 1/r^2`` divided by its linearised
   standard error (from the residual scatter about the sphere, which on a surface far from a
   sphere is mostly misfit and makes the test conservative): below 2, the data cannot tell
-  that radius from an infinite one, i.e. it is **not identified**.
+  that radius from an infinite one, i.e. it is **not identified**. The standard errors treat
+  the frames as independent; consecutive frames of a capture are not, so a z above 2 is a
+  necessary condition for a determined radius, not a guarantee (a z below 2 is all the more
+  telling).
 
 **Instead.** :func:`fit_radius_held` refines the ellipsoid with the radius along the normal
 held at a value the researcher chooses (by default the best sphere's); :func:`fit_with_prior`
