@@ -8,14 +8,20 @@ STAMP_BOOK := $(VENV)/.stamp-book
 STAMP_TEST := $(VENV)/.stamp-test
 HTML := _build/html
 NOTEBOOKS := $(wildcard book/*.ipynb)
+PDF := _build/pdf/wrist-ellipsoid-joint.pdf
+# JupyterLab refuses to start as root unless told; course containers often run as root.
+ALLOW_ROOT := $(if $(filter 0,$(shell id -u)),--allow-root)
 
 .PHONY: book test lint unit notebooks book-strict rendered chromium lab student bench clean help
+.PHONY: assignments pdf poppler classroom
 
 help:
 	@echo "make book     build the HTML book into $(HTML) (sets up $(VENV))"
 	@echo "make test     lint, tests, notebooks (nbval), strict book build, rendered-page check"
 	@echo "make lab      open the chapters in JupyterLab"
 	@echo "make student  write the student edition into _build/student"
+	@echo "make assignments  write the nbgrader course into _build/assignments"
+	@echo "make pdf      print the whole book to $(PDF)"
 	@echo "make bench    run the benchmarks, write bench/results.json"
 	@echo "make clean    remove what the build made"
 
@@ -57,15 +63,33 @@ chromium:
 rendered: $(STAMP_TEST) chromium
 	$(BIN)/python -m pytest tests/rendered -q
 
-test: lint unit notebooks book-strict rendered
+poppler:
+	@command -v pdftotext >/dev/null 2>&1 || { \
+	  echo "Installing Debian's poppler-utils for the PDF check"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq poppler-utils >/dev/null; }
+
+# JupyterLab in a browser, nbgrader's round trip and the PDF: the tests marked `classroom`.
+classroom: $(STAMP_TEST) chromium poppler pdf
+	$(BIN)/python -m pytest tests/book -q -m classroom
+
+test: lint unit notebooks book-strict rendered classroom
 
 lab: $(STAMP_TEST)
-	$(BIN)/python -m pip install --quiet -e '.[lab]'
-	$(BIN)/jupyter lab book
+	$(BIN)/jupyter lab book $(ALLOW_ROOT)
 
 student: $(STAMP_TEST)
 	$(BIN)/python -m wristlib.student book _build/student
 	@echo "Student edition written to _build/student"
+
+assignments: $(STAMP_TEST)
+	rm -rf _build/assignments/source
+	PYTHONPATH=book $(BIN)/python -m _support.assignments book _build/assignments
+	@echo "nbgrader course written to _build/assignments (run nbgrader there, with $(BIN) on the PATH)"
+
+# A single-page HTML build (its chapters executed as `make book` does) printed by Chromium.
+pdf: $(STAMP_TEST) chromium
+	$(BIN)/jupyter-book build . --builder singlehtml
+	PYTHONPATH=book $(BIN)/python -m _support.pdf _build/singlehtml $(PDF) --page book/intro.html
 
 bench: $(STAMP_TEST)
 	$(BIN)/python -m bench

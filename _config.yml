@@ -4,7 +4,7 @@ author: "The wristlib authors"
 copyright: "2026"
 logo: ""
 only_build_toc_files: true
-exclude_patterns: [".venv/*", "_build/*", ".pytest_cache/*", ".hypothesis/*", "**/.ipynb_checkpoints/*", "wristlib/*", ".ci/*", "tests/*", "bench/*", "data/*", "README.md", "CONTRIBUTING.md"]
+exclude_patterns: [".venv/*", "_build/*", ".pytest_cache/*", ".hypothesis/*", "**/.ipynb_checkpoints/*", "wristlib/*", ".ci/*", "tests/*", "bench/*", "data/*", "book/_support/*", "README.md", "CONTRIBUTING.md"]
 
 execute:
   # Every chapter runs at build time and a failing cell fails the build. The cache keeps a warm

@@ -138,7 +138,15 @@ def student_notebook(notebook: nbformat.NotebookNode, name: str = "") -> nbforma
         raise StudentEditionError(f"{name}: a {{solution-start}} has no {{solution-end}}")
     edition = nbformat.v4.new_notebook(cells=cells, metadata=dict(notebook.metadata))
     edition.nbformat, edition.nbformat_minor = notebook.nbformat, notebook.nbformat_minor
-    return edition
+    return without_cell_ids(edition)
+
+
+def without_cell_ids(notebook: nbformat.NotebookNode) -> nbformat.NotebookNode:
+    """Drop the ids that new cells get if the notebook's format (before 4.5) has none."""
+    if (notebook.nbformat, notebook.nbformat_minor) < (4, 5):
+        for cell in notebook.cells:
+            cell.pop("id", None)
+    return notebook
 
 
 def write_student_edition(book: Path, out: Path, data: Path | None = None) -> list[Path]:

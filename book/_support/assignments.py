@@ -44,6 +44,7 @@ from wristlib.student import (
     SOLUTION_TAG,
     StudentEditionError,
     stub_source,
+    without_cell_ids,
 )
 
 EXERCISE = re.compile(r"^(`{3,}|:{3,})\{exercise\}\s*(?P<title>.*)$")
@@ -52,7 +53,7 @@ SCHEMA_VERSION = 3
 COURSE_ID = "wrist-ellipsoid-joint"
 BEGIN, END = "### BEGIN SOLUTION", "### END SOLUTION"
 
-CONFIG = f'''"""nbgrader configuration of the wrist ellipsoid-joint course (written by make assignments)."""
+CONFIG = f'''"""nbgrader configuration of the course, written by `make assignments`."""
 
 c = get_config()  # noqa: F821 - nbgrader provides it
 c.CourseDirectory.course_id = "{COURSE_ID}"
@@ -79,7 +80,7 @@ class Exercise:
 
 
 def points(position: int, count: int) -> int:
-    """Points of the exercise at ``position`` (0-based) of ``count``: warm-up 1, challenge 3, else 2.
+    """Points of exercise ``position`` (from 0) of ``count``: warm-up 1, challenge 3, others 2.
 
     Every chapter orders its exercises from a warm-up to a challenge (CONTRIBUTING.md).
     """
@@ -222,7 +223,7 @@ def assignment_notebook(notebook: nbformat.NotebookNode, name: str) -> nbformat.
                               "each exercise needs exactly one cell tagged 'check'")
     source = nbformat.v4.new_notebook(cells=builder.cells, metadata=dict(notebook.metadata))
     source.nbformat, source.nbformat_minor = notebook.nbformat, notebook.nbformat_minor
-    return source
+    return without_cell_ids(source)
 
 
 def local_packages(notebook: nbformat.NotebookNode, book: Path) -> list[Path]:

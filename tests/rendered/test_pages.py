@@ -124,3 +124,28 @@ def test_search_works_offline(browser, book_url):
         page.close()
     assert not outside, f"search asked for resources outside the build: {outside[:5]}"
     assert hits > 0, "searching the book for 'ellipsoid' found nothing"
+
+
+# What NumPy 2 prints for its scalars inside containers and f-strings' !r: a reader should see
+# plain values (`2400`, `'closest'`), so a chapter prints them with int(), float() or str().
+NUMPY_REPR = re.compile(
+    r"\bnp\.(?:float|int|uint|complex)\d+\(|\bnp\.(?:str_|bytes_|bool_|void)\(|\bnp\.(?:True|False)_\b")
+
+
+def reader_text(html: str) -> str:
+    """The text of a built page that a reader sees, without the code cells' source."""
+    from bs4 import BeautifulSoup
+
+    soup = BeautifulSoup(html, "html.parser")
+    for element in soup.select(".cell_input, script, style, code.literal"):
+        element.decompose()
+    return soup.get_text(" ")
+
+
+def test_no_numpy_reprs():
+    offending = {}
+    for name in PAGES:
+        found = sorted(set(NUMPY_REPR.findall(reader_text((HTML / name).read_text()))))
+        if found:
+            offending[name] = found
+    assert PAGES and not offending, f"pages show NumPy reprs instead of plain values: {offending}"
