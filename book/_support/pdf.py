@@ -45,7 +45,7 @@ TYPESET = """async () => {
 # On paper a code line cannot scroll sideways: wrap it instead of cutting it off at the margin.
 PRINT_CSS = """@media print {
   pre, .highlight pre, .cell_output pre { white-space: pre-wrap; overflow-wrap: anywhere; }
-  div.cell, div.cell_output, figure, img, table { break-inside: avoid; }
+  figure, img, table, mjx-container { break-inside: avoid; }
 }"""
 
 

@@ -17,10 +17,10 @@ import yaml
 REPO = Path(__file__).resolve().parents[2]
 PDF = REPO / "_build" / "pdf" / "wrist-ellipsoid-joint.pdf"
 SINGLE = REPO / "_build" / "singlehtml" / "book" / "intro.html"
-# 225 pages when measured (A4, 18 mm margins): every chapter executed, solutions folded. A
-# chapter is 15-35 pages, so a missing one falls out of the range below, and unfolded solutions
+# 252 pages when measured (A4, 18 mm margins): every chapter executed, solutions folded. A
+# chapter is 15-40 pages, so a missing one falls out of the range below, and unfolded solutions
 # or a print stylesheet that lost its margins would push the count past it.
-PAGES = range(170, 300)
+PAGES = range(200, 320)
 
 pytestmark = pytest.mark.classroom
 
