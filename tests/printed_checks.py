@@ -7,10 +7,11 @@ cannot fail. A *check* is an expression whose value says whether something holds
 (``allclose``, ``isclose``, ``array_equal`` ...), SymPy's ``equals`` and ``is_zero`` (and any
 ``is_*`` attribute or method), a ``True``/``False`` literal, a call of a predicate the chapter
 defines (a function or lambda whose result is a check), and a name the chapter has bound to a
-check. A check is *shown* when
-it reaches the value of a ``print()`` or ``display()`` argument, or the bare expression that
-ends a cell, through tuples, lists, sets, dictionaries, f-strings, ``str``/``repr``/``bool``/
-``format`` and conditional expressions. A check inside another call (``np.sum(x > 0)``, a count)
+check. A check is *shown* when it reaches the value of a ``print()`` or ``display()`` argument,
+or the bare expression that ends a cell, through tuples, lists, sets, dictionaries,
+comprehensions, f-strings, ``+`` and ``%`` of strings, ``str``/``repr``/``bool``/``format``/
+``join``, IPython's ``Markdown``/``HTML``/``Latex``/``Math``, ``:=`` and conditional
+expressions. A check inside another call (``np.sum(x > 0)``, a count)
 is a number, not a check, and is not reported.
 """
 
@@ -26,8 +27,9 @@ CHECK_CALLS = frozenset({
     "all", "any", "allclose", "isclose", "array_equal", "array_equiv", "equals",
     "issubset", "issuperset", "isdisjoint", "startswith", "endswith", "isinstance", "has",
 })
-#: Calls that pass their argument's truth on to what is shown.
-TRANSPARENT_CALLS = frozenset({"str", "repr", "bool", "format"})
+#: Calls that pass their argument's truth on to what is shown (IPython's display objects too).
+TRANSPARENT_CALLS = frozenset({"str", "repr", "bool", "format", "join",
+                               "Markdown", "HTML", "Latex", "Math"})
 
 
 @dataclass(frozen=True)
@@ -98,6 +100,13 @@ class Checks:
                     self.predicates.update(t.id for t in targets if isinstance(t, ast.Name))
                 elif self.is_check(value):
                     self.names.update(t.id for t in targets if isinstance(t, ast.Name))
+                else:  # ok, err = np.allclose(a, b), 0.1
+                    self.names.update(
+                        t.id for target in targets if isinstance(target, ast.Tuple | ast.List)
+                        and isinstance(value, ast.Tuple | ast.List)
+                        and len(target.elts) == len(value.elts)
+                        for t, v in zip(target.elts, value.elts, strict=True)
+                        if isinstance(t, ast.Name) and self.is_check(v))
         return len(self.predicates) + len(self.names) > before
 
     def shown(self, node: ast.AST) -> list[ast.AST]:
@@ -113,7 +122,13 @@ class Checks:
             parts = [v.value for v in node.values if isinstance(v, ast.FormattedValue)]
         elif isinstance(node, ast.IfExp):
             parts = [node.test, node.body, node.orelse]
-        elif isinstance(node, ast.Starred):
+        elif isinstance(node, ast.Starred | ast.NamedExpr):
+            parts = [node.value]
+        elif isinstance(node, ast.BinOp):  # "ok: " + str(check), "%s" % check
+            parts = [node.left, node.right]
+        elif isinstance(node, ast.ListComp | ast.SetComp | ast.GeneratorExp):
+            parts = [node.elt]
+        elif isinstance(node, ast.DictComp):
             parts = [node.value]
         elif isinstance(node, ast.Call) and call_name(node) in TRANSPARENT_CALLS:
             parts = list(node.args)

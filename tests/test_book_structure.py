@@ -155,6 +155,15 @@ def shown(*sources: str) -> list[str]:
     "display(a == b)",
     "x, np.allclose(a, b)",
     "for k in ks:\n    print(k, np.allclose(f(k), g(k)))",
+    'print("agree: " + str(np.allclose(a, b)))',
+    'print("agree: %s" % np.allclose(a, b))',
+    "print([np.isclose(x, y) for x, y in pairs])",
+    "print(*(a == b for a, b in pairs))",
+    "print({k: np.allclose(v, w) for k, v in d.items()})",
+    'print(", ".join(str(a == b) for a, b in pairs))',
+    'display(Markdown(f"the two agree: {np.allclose(a, b)}"))',
+    'display(HTML(f"<b>{a == b}</b>"))',
+    "print(ok := np.allclose(a, b))",
 ])
 def test_the_rule_catches_every_shown_check(source):
     assert shown(source), f"not caught: {source!r}"
@@ -167,6 +176,8 @@ def test_the_rule_catches_chapter_predicates_and_names_bound_to_checks():
     assert shown("near = lambda a, b: abs(a - b) < 1e-9", "print(near(x, y))")
     assert shown("ok = np.allclose(a, b)", "print('ok:', ok)")
     assert shown("ok = a == b", "ok")
+    assert shown("ok, err = np.allclose(a, b), 0.1", "print(ok, err)")
+    assert not shown("err, n = np.abs(a - b).max(), 3", "print(err, n)")
     assert shown("def worse(a):\n    return agrees(a, 0)",
                  "def agrees(a, b):\n    return a == b", "print(worse(1))")
 
