@@ -91,8 +91,8 @@ def test_instructors_table_gives_every_exercise_in_its_chapter_with_its_equation
     rows = {}
     for line in (BOOK / "instructors.md").read_text(encoding="utf-8").splitlines():
         chapter = re.match(r"\| \[[^]]+\]\(([a-z_]+\.ipynb)\)", line)
-        if chapter:
-            rows[chapter[1]] = line.rsplit("|", 2)[-2]
+        if chapter:  # the first table lists the exercises; later ones (points) are not read
+            rows.setdefault(chapter[1], line.rsplit("|", 2)[-2])
     exercises = exercise_equations()
     assert set(rows) == {chapter for chapter, _ in exercises.values()}
     for label, (chapter, practised) in exercises.items():
