@@ -263,7 +263,7 @@ def test_track_follows_the_trajectory_and_finds_the_closest_points():
     assert np.max(np.abs(np.diff(r.q, axis=0))) < 0.02
 
 
-@pytest.mark.parametrize("chunk", [1, 7, 600])
+@pytest.mark.parametrize("chunk", [None, 1, 7, 600])
 def test_blocked_tracking_equals_the_frame_by_frame_loop(chunk):
     targets, _ = flexion_targets(200)
     sequential = [solve(WRIST, targets[0], q0=grid_guess(WRIST, targets[0]))]
@@ -272,8 +272,46 @@ def test_blocked_tracking_equals_the_frame_by_frame_loop(chunk):
     q_seq = np.array([s.q for s in sequential])
     r = track(WRIST, targets, chunk=chunk)
     np.testing.assert_allclose(r.q, q_seq, atol=1e-8)
-    if chunk >= 200:  # one block: exactly the loop above
+    if chunk is not None and chunk >= 200:  # one block: exactly the loop above
         np.testing.assert_array_equal(r.iterations, [int(s.iterations) for s in sequential])
+
+
+@pytest.mark.parametrize("offset", [3e-10, 1e-9, 4.5e-8, 1e-7, -1e-8, -4.5e-8])
+def test_targets_just_off_the_surface_converge_whatever_the_last_bits(offset):
+    """Between tol (1e-10 m) and ~1e-7 m off the surface the tangential part of the residual
+    that the normal test asks for (1e-10 of the distance) is below the rounding of p(q); the
+    test must allow for that rounding, or whether such a target converges depends on the last
+    bit of its coordinates (it did: perturbing them by 1e-15 flipped most of these)."""
+    q = random_polar_q(100)
+    base = surface_targets(WRIST, q, offset)
+    for scale in (1.0, 1 + 1e-15, 1 - 1e-15, 1 + 3e-15):
+        targets = base * scale
+        r = solve(WRIST, targets, q0=q + 0.01)
+        assert np.all(r.converged), (scale, sorted(set(r.reason[~r.converged])))
+        signed, closest = distance_to_ellipsoid(targets, ELLIPSOID)
+        np.testing.assert_allclose(r.position, closest, atol=CLOSEST_ATOL)
+        np.testing.assert_allclose(r.error, np.abs(signed), atol=CLOSEST_ATOL)
+
+
+def test_every_frame_of_the_book_capture_converges():
+    """Frame 2958 of the capture lies 4.5e-8 m off the refined ellipsoid: on one machine it
+    ended at max_iterations, on another it converged. Now it converges from its warm start
+    with its coordinates perturbed in the last bits, and so does every frame."""
+    from wristlib.capture import hand_in_forearm, read_capture
+    from wristlib.fit import fit_ellipsoid, refine_ellipsoid
+
+    data = Path(__file__).resolve().parents[1] / "data"
+    points, valid = hand_in_forearm(read_capture(data / "wrist_capture.csv"))
+    points = points[valid]
+    E = refine_ellipsoid(points, fit_ellipsoid(points))
+    wrist = EllipsoidJoint(E.radii, G0=lie.se3(E.axes, E.center))
+    r = track(wrist, points)
+    assert np.all(r.converged), np.flatnonzero(~r.converged)
+    frame = points[2958]
+    for scale in (1.0, 1 + 1e-15, 1 - 1e-15, 1 + 3e-15, 1 - 3e-15):
+        s = solve(wrist, frame * scale, q0=r.q[2957])
+        assert bool(s.converged) and str(s.reason) == "closest", (scale, str(s.reason))
+        assert abs(float(s.error) - float(r.error[2958])) < CLOSEST_ATOL
 
 
 def test_warm_starts_take_few_iterations():
@@ -482,3 +520,14 @@ def test_signed_error_has_no_side_for_a_missing_target():
     target = surface_targets(WRIST, np.array([1.3, 0.2]), 0.003)
     result = solve(WRIST, target)
     assert np.isnan(ik.signed_error(WRIST, result, np.full(3, np.nan)))
+
+
+def test_track_does_not_depend_on_how_the_frames_are_batched(monkeypatch):
+    """The vectorised solves see the frames in batches; other batch sizes take other
+    SIMD paths through the joint's arithmetic, and must give the same answers."""
+    targets, _ = flexion_targets(300)
+    whole = track(WRIST, targets)
+    monkeypatch.setattr(ik, "_TRACK_BATCH", 7)
+    batched = track(WRIST, targets)
+    assert np.all(whole.converged) and np.all(batched.converged)
+    np.testing.assert_allclose(batched.q, whole.q, atol=1e-10)

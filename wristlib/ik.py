@@ -95,6 +95,22 @@ _RANK_RATIO = 1e-6
 # is not a minimum: the differences of the Jacobian are good to ~1e-10 relative, so this margin
 # is far above their noise and far below any real negative curvature of a joint surface.
 _SADDLE_MARGIN = 1e-6
+# The residual's rounding floor in the first-order test, in units of ε (‖p‖ + ‖t‖): the
+# cost test's slack uses 8; 16 leaves a factor of two.
+_NORMAL_ROUNDING = 16
+# A point that has moved more than this (rad, any coordinate) from where its second
+# derivatives were taken gets new ones for the Newton matrix; within it the step converges
+# at a rate of about this times the distance over the radius of curvature.
+_STALE = 0.05
+# Frames per vectorised solve in track: bounds the memory of a long capture (the joint's
+# arrays for 1 + 2 dof configurations per frame) without costing speed.
+_TRACK_BATCH = 16384
+# A frame whose start differs from the answer of the frame before it by at most this (rad)
+# counts as started from it: converged answers are determined to ~1e-12 rad.
+_SAME_START = 1e-10
+# A re-solved frame whose answer moved by more than this (rad) has changed branch or minimum:
+# the frames after it are guessed again from it.
+_JUMP = 0.1
 # Trial lengths (rad) of the step along the most negative curvature out of a saddle.
 _ESCAPE_STEPS = (1e-3, 1e-2, 1e-1, 0.3, 1.0)
 # Largest change of any coordinate in one step (rad): far from the target a Newton step can be
@@ -343,52 +359,60 @@ def grid_guess(joint, targets, *, limits=None, samples: int | None = None) -> np
 # the batch solver
 
 
-def _hessian(joint, q, e, JtJ, held=None):
-    """``JᵀJ − Σ_i e_i ∇²p_i`` (m, dof, dof), the Hessian of ½‖e‖² in the coordinates.
+def _derivatives(joint, q: np.ndarray, second: bool):
+    """``J = ∂p/∂q`` (m, 3, dof) and, with ``second``, ``D2 = ∂J/∂q_k`` (m, dof, 3, dof).
 
-    The second term is the curvature of the joint surface seen from the target. ``∇²p`` comes
-    from central differences of the analytic Jacobian, accurate to ~1e-10 relative, plenty for
-    a Newton matrix and for telling a minimum from a saddle. Coordinates ``held`` at a limit
-    drop out.
+    ``D2[:, k, i, l] = ∂²p_i / ∂q_k ∂q_l`` comes from central differences of the analytic
+    Jacobian, accurate to ~1e-10 relative: plenty for a Newton matrix and for telling a minimum
+    from a saddle. ``J`` and its differences come from one call of the joint on the stacked
+    configurations ``q, q ± h e_k``.
     """
-    m, dof = q.shape
-    h = _CURVATURE_STEP
-    shifts = h * np.eye(dof)
-    both = np.concatenate([q[:, None, :] + shifts, q[:, None, :] - shifts], axis=1)
-    Jpm = _jacobian_from_dG(joint, both)  # (m, 2 dof, 3, dof)
-    dJ = (Jpm[:, :dof] - Jpm[:, dof:]) / (2 * h)  # dJ[:, k, :, l] = ∂²p / ∂q_k ∂q_l
-    C = np.einsum("mkil,mi->mkl", dJ, e)
+    if not second:
+        return _jacobian_from_dG(joint, q), None
+    dof = q.shape[-1]
+    shifts = _CURVATURE_STEP * np.eye(dof)
+    stack = np.concatenate([q[:, None, :], q[:, None, :] + shifts, q[:, None, :] - shifts],
+                           axis=1)
+    Js = _jacobian_from_dG(joint, stack)  # (m, 1 + 2 dof, 3, dof)
+    return Js[:, 0], (Js[:, 1:1 + dof] - Js[:, 1 + dof:]) / (2 * _CURVATURE_STEP)
+
+
+def _curvature_term(D2, e, held=None):
+    """``Σ_i e_i ∇²p_i`` (m, dof, dof), symmetrised; coordinates ``held`` at a limit drop out."""
+    C = np.einsum("mkil,mi->mkl", D2, e)
     C = 0.5 * (C + np.swapaxes(C, 1, 2))
     if held is not None:
         C = np.where(held[:, :, None] | held[:, None, :], 0.0, C)
-    return JtJ - C
+    return C
 
 
-def _newton_matrix(joint, q, e, JtJ, scale, held):
-    """The Hessian of :func:`_hessian` where it is safely positive definite, else ``JᵀJ``.
+def _newton_matrix(JtJ, D2, e, scale, held):
+    """The Hessian ``JᵀJ − Σ e_i ∇²p_i`` of ½‖e‖² where safely positive definite, else ``JᵀJ``.
 
     For a target outside a convex surface the curvature term stiffens the Gauss–Newton matrix
     ``JᵀJ``, whose step overshoots at a rate of the distance over the radius of curvature (and
     diverges, undamped, beyond that radius); inside it softens it, whose step creeps at that
     rate. Where the Hessian is not comfortably positive definite (a target near a centre of
-    curvature) ``JᵀJ`` is kept.
+    curvature) ``JᵀJ`` is kept. ``D2`` may be a few steps old (see :data:`_STALE`): only the
+    speed depends on it, never the fixed points.
     """
-    H = _hessian(joint, q, e, JtJ, held)
+    H = JtJ - _curvature_term(D2, e, held)
     safe = np.linalg.eigvalsh(H)[:, 0] > _NEWTON_MARGIN * scale
     return np.where(safe[:, None, None], H, JtJ)
 
 
-def _escape_saddles(joint, targets, q, e, J, cost, lower, upper):
+def _escape_saddles(joint, targets, q, e, J, D2, cost, lower, upper):
     """Second-order test at stationary points, and a way out of those that are not minima.
 
-    Returns ``not_minimum`` (m,), ``escaped`` (m,) and, for the escaped ones, the new ``q``
-    and ``p``: a step along the eigenvector of the most negative curvature, of the first of
-    :data:`_ESCAPE_STEPS` lengths (either sign) that lowers the distance.
+    ``D2`` must be the second derivatives at ``q`` itself. Returns ``not_minimum`` (m,),
+    ``escaped`` (m,) and, for the escaped ones, the new ``q`` and ``p``: a step along the
+    eigenvector of the most negative curvature, of the first of :data:`_ESCAPE_STEPS` lengths
+    (either sign) that lowers the distance.
     """
     m, dof = q.shape
     JtJ = np.einsum("ikj,ikl->ijl", J, J)
     scale = np.trace(JtJ, axis1=1, axis2=2) / dof
-    w, V = np.linalg.eigh(_hessian(joint, q, e, JtJ))
+    w, V = np.linalg.eigh(JtJ - _curvature_term(D2, e))
     not_minimum = w[:, 0] < -_SADDLE_MARGIN * scale
     escaped = np.zeros(m, dtype=bool)
     q_new, p_new = q.copy(), np.zeros((m, 3))
@@ -409,75 +433,162 @@ def _escape_saddles(joint, targets, q, e, J, cost, lower, upper):
     return not_minimum, escaped, q_new, p_new
 
 
+@dataclass
+class _State:
+    """What the solver knows at each point: ``q``, ``p(q)``, ``J(q)`` and ``D2`` (at ``qD2``).
+
+    ``qD2`` is where ``D2`` was taken (NaN where it was not); :func:`track` hands a frame's
+    final state to the next frame as its start, so that a warm start costs no evaluation.
+    """
+
+    q: np.ndarray
+    p: np.ndarray
+    J: np.ndarray
+    D2: np.ndarray
+    qD2: np.ndarray
+
+    @classmethod
+    def at(cls, joint, q: np.ndarray, second: bool) -> _State:
+        q = np.array(q, dtype=float)
+        m, dof = q.shape
+        J, D2 = _derivatives(joint, q, second)
+        if D2 is None:
+            D2, qD2 = np.zeros((m, dof, 3, dof)), np.full((m, dof), np.nan)
+        else:
+            qD2 = q.copy()
+        return cls(q, np.array(joint.position(q), dtype=float), np.array(J), D2, qD2)
+
+    def take(self, index) -> _State:
+        return _State(self.q[index], self.p[index], self.J[index], self.D2[index],
+                      self.qD2[index])
+
+    def put(self, index, other: _State) -> None:
+        for name in ("q", "p", "J", "D2", "qD2"):
+            getattr(self, name)[index] = getattr(other, name)
+
+    def refresh(self, joint, index, second: bool) -> None:
+        """Re-evaluate ``J`` (and ``D2`` with ``second``) at the current ``q`` of ``index``."""
+        if index.size:
+            J, D2 = _derivatives(joint, self.q[index], second)
+            self.J[index] = J
+            if second:
+                self.D2[index], self.qD2[index] = D2, self.q[index]
+
+
+def _stale(state: _State, index) -> np.ndarray:
+    """Rows of ``index`` whose ``D2`` was not taken at their present ``q``."""
+    return ~np.all(state.qD2[index] == state.q[index], axis=-1)
+
+
+def _classify(state, targets, active, cost, lam, lower, upper, tol, normal_tol, bounded):
+    """First-order tests of the active points: gradient, held coordinates, what is finished."""
+    Ja, ea = state.J[active], targets[active] - state.p[active]
+    qa, err = state.q[active], np.sqrt(cost[active])
+    g = np.einsum("ikj,ik->ij", Ja, ea)  # Jᵀe: the descent direction of ½‖e‖²
+    held = None
+    if bounded:
+        # A coordinate at a limit whose descent direction points out of the box is held
+        # there: it drops out of the projected gradient and of the step.
+        held = ((qa <= lower) & (g < 0)) | ((qa >= upper) & (g > 0))
+        g = np.where(held, 0.0, g)
+        Ja = np.where(held[:, None, :], 0.0, Ja)
+    jnorm = np.sqrt(np.einsum("ikj,ikj->i", Ja, Ja))
+    gnorm = np.linalg.norm(g, axis=-1)
+    # The residual e is known only to its rounding, ~ε (‖p‖ + ‖t‖) per component; a
+    # tangential part below that cannot be measured, so a point whose gradient is at that
+    # level is as normal as the arithmetic can tell. Without this floor a target a few
+    # 1e-8 m off the surface (above tol) was certified or not depending on the last bit.
+    floor = _NORMAL_ROUNDING * _EPS * (np.linalg.norm(state.p[active], axis=-1)
+                                       + np.linalg.norm(targets[active], axis=-1))
+    reached = err <= tol
+    stationary = ~reached & ((gnorm <= jnorm * (normal_tol * err + floor))
+                             | (lam[active] > _LAMBDA_MAX))
+    singular = np.zeros_like(stationary)
+    if np.any(stationary):
+        # The rank test uses the whole Jacobian: a coordinate held at a limit is a
+        # constraint, not a singularity.
+        Js = state.J[active[stationary]]
+        ev = np.linalg.eigvalsh(np.einsum("ikj,ikl->ijl", Js, Js))
+        singular[stationary] = ev[:, 0] <= (_RANK_RATIO ** 2) * ev[:, -1] + 1e-300
+    at_limit = np.zeros_like(stationary)
+    if held is not None:
+        at_limit = stationary & ~singular & np.any(held, axis=-1)
+    return Ja, ea, g, held, reached, stationary, singular, at_limit
+
+
+def _second_order(joint, state, targets, active, candidate, cost, lam, iterations, damping,
+                  lower, upper, curvature):
+    """Second-order test of the candidates; moves the escaped ones. Returns (saddle, escaped)."""
+    sub = np.flatnonzero(candidate)
+    ids = active[sub]
+    state.refresh(joint, ids[_stale(state, ids)], True)
+    e = targets[ids] - state.p[ids]
+    not_minimum, escaped, q_new, p_new = _escape_saddles(
+        joint, targets[ids], state.q[ids], e, state.J[ids], state.D2[ids], cost[ids],
+        lower, upper)
+    saddle = np.zeros_like(candidate)
+    saddle[sub[not_minimum & ~escaped]] = True
+    out = ids[escaped]
+    if out.size:
+        state.q[out], state.p[out] = q_new[escaped], p_new[escaped]
+        state.refresh(joint, out, curvature)
+        e_out = targets[out] - state.p[out]
+        cost[out] = np.einsum("ij,ij->i", e_out, e_out)
+        lam[out] = damping
+        iterations[out] += 1
+    moved = np.zeros_like(candidate)
+    moved[sub[escaped]] = True
+    return saddle, moved
+
+
+def _step(state, targets, active, Ja, ea, g, held, lam, lower, upper, curvature):
+    """The damped (Newton) step of the active points, capped and clipped to the limits."""
+    dof = Ja.shape[-1]
+    JtJ = np.einsum("ikj,ikl->ijl", Ja, Ja)
+    scale = np.trace(JtJ, axis1=1, axis2=2) / dof
+    H = _newton_matrix(JtJ, state.D2[active], ea, scale, held) if curvature else JtJ
+    A = H + (lam[active] * scale)[:, None, None] * np.eye(dof)
+    step = np.linalg.solve(A, g[..., None])[..., 0]
+    longest = np.max(np.abs(step), axis=-1)
+    step *= np.minimum(1.0, _MAX_STEP / np.maximum(longest, 1e-300))[:, None]
+    return np.clip(state.q[active] + step, lower, upper)
+
+
 def _levenberg_marquardt(joint, targets, q, lower, upper, damping, tol, normal_tol,
-                         max_iterations, curvature):
+                         max_iterations, curvature, state: _State | None = None):
     """Damped least squares on ``m`` independent targets at once.
 
-    Returns ``q`` (m, dof), ``p`` (m, 3), iterations (m,), reason codes (m,).
+    Each iteration evaluates the joint twice for the points still running: ``p`` at the
+    trial step and ``J`` where it is accepted; ``D2`` is re-taken when a point has moved
+    more than :data:`_STALE` from where it was taken, and at every candidate closest point
+    (the second-order test needs it there). Returns the final :class:`_State`, iterations
+    (m,) and reason codes (m,).
     """
     m, dof = q.shape
-    q = q.copy()
+    if state is None:
+        state = _State.at(joint, q, curvature)
+    else:
+        state = state.take(np.arange(m))  # an own copy: the caller's start stays as it was
     lam = np.full(m, damping)
     iterations = np.zeros(m, dtype=int)
     code = np.full(m, _RUNNING)
-    p = np.array(joint.position(q), dtype=float)
-    J = _jacobian_from_dG(joint, q).copy()
-    e = targets - p
+    e = targets - state.p
     cost = np.einsum("ij,ij->i", e, e)
-    eye = np.eye(dof)
     bounded = bool(np.any(np.isfinite(lower)) or np.any(np.isfinite(upper)))
     active = np.arange(m)
 
     for k in range(max_iterations + 1):
-        Ja, ea, qa = J[active], e[active], q[active]
-        J_full = Ja
-        err = np.sqrt(cost[active])
-        g = np.einsum("ikj,ik->ij", Ja, ea)  # Jᵀe: the descent direction of ½‖e‖²
-        held = None
-        if bounded:
-            # A coordinate at a limit whose descent direction points out of the box is held
-            # there: it drops out of the projected gradient and of the step.
-            held = ((qa <= lower) & (g < 0)) | ((qa >= upper) & (g > 0))
-            g = np.where(held, 0.0, g)
-            Ja = np.where(held[:, None, :], 0.0, Ja)
-        jnorm = np.sqrt(np.einsum("ikj,ikj->i", Ja, Ja))
-        gnorm = np.linalg.norm(g, axis=-1)
-        reached = err <= tol
-        stalled = lam[active] > _LAMBDA_MAX
-        stationary = ~reached & ((gnorm <= normal_tol * jnorm * err) | stalled)
-        singular = np.zeros_like(stationary)
-        if np.any(stationary):
-            # The rank test uses the whole Jacobian: a coordinate held at a limit is a
-            # constraint, not a singularity.
-            Js = J_full[stationary]
-            JtJ = np.einsum("ikj,ikl->ijl", Js, Js)
-            ev = np.linalg.eigvalsh(JtJ)
-            singular[stationary] = ev[:, 0] <= (_RANK_RATIO ** 2) * ev[:, -1] + 1e-300
-        at_limit = np.zeros_like(stationary)
-        if held is not None:
-            at_limit = stationary & ~singular & np.any(held, axis=-1)
+        Ja, ea, g, held, reached, stationary, singular, at_limit = _classify(
+            state, targets, active, cost, lam, lower, upper, tol, normal_tol, bounded)
         saddle = np.zeros_like(stationary)
-        escaped_any = False
+        escaped = np.zeros_like(stationary)
         candidate = stationary & ~singular & ~at_limit
         if np.any(candidate):
             # First order is not enough: from the rest pose a target deep inside along the
             # long axis is stationary at the tip, a saddle of the distance. Step out of it.
-            sub = np.flatnonzero(candidate)
-            not_minimum, escaped, q_new, p_new = _escape_saddles(
-                joint, targets[active[sub]], qa[sub], ea[sub], J_full[sub], cost[active[sub]],
-                lower, upper)
-            saddle[sub[not_minimum & ~escaped]] = True
-            out = active[sub[escaped]]
-            if out.size:
-                escaped_any = True
-                stationary[sub[escaped]] = False
-                q[out] = q_new[escaped]
-                p[out] = p_new[escaped]
-                J[out] = _jacobian_from_dG(joint, q[out])
-                e[out] = targets[out] - p[out]
-                cost[out] = np.einsum("ij,ij->i", e[out], e[out])
-                lam[out] = damping
-                iterations[out] += 1
+            saddle, escaped = _second_order(joint, state, targets, active, candidate, cost,
+                                            lam, iterations, damping, lower, upper, curvature)
+            stationary &= ~escaped
         done = reached | stationary
         code[active[reached]] = _CODES["reached"]
         code[active[stationary & ~singular & ~at_limit & ~saddle]] = _CODES["closest"]
@@ -488,30 +599,16 @@ def _levenberg_marquardt(joint, targets, q, lower, upper, damping, tol, normal_t
             code[active[~done]] = _CODES["max_iterations"]
             break
         keep = ~done
-        active, Ja, ea, qa, g = active[keep], Ja[keep], ea[keep], qa[keep], g[keep]
-        if held is not None:
-            held = held[keep]
+        active, Ja, ea, g = active[keep], Ja[keep], ea[keep], g[keep]
+        held = None if held is None else held[keep]
+        escaped = escaped[keep]
         if active.size == 0:
             break
-        if escaped_any:
+        if np.any(escaped):
             # The escaped points moved: their Jacobian, residual and gradient are new.
-            Ja, ea, qa = J[active], e[active], q[active]
-            g = np.einsum("ikj,ik->ij", Ja, ea)
-            if held is not None:
-                held = ((qa <= lower) & (g < 0)) | ((qa >= upper) & (g > 0))
-                g = np.where(held, 0.0, g)
-                Ja = np.where(held[:, None, :], 0.0, Ja)
-
-        JtJ = np.einsum("ikj,ikl->ijl", Ja, Ja)
-        scale = np.trace(JtJ, axis1=1, axis2=2) / dof
-        H = JtJ
-        if curvature:
-            H = _newton_matrix(joint, qa, ea, JtJ, scale, held)
-        A = H + (lam[active] * scale)[:, None, None] * eye
-        step = np.linalg.solve(A, g[..., None])[..., 0]
-        longest = np.max(np.abs(step), axis=-1)
-        step *= np.minimum(1.0, _MAX_STEP / np.maximum(longest, 1e-300))[:, None]
-        trial = np.clip(qa + step, lower, upper)
+            Ja, ea, g, held, *_ = _classify(state, targets, active, cost, lam, lower, upper,
+                                            tol, normal_tol, bounded)
+        trial = _step(state, targets, active, Ja, ea, g, held, lam, lower, upper, curvature)
         pt = np.asarray(joint.position(trial), dtype=float)
         et = targets[active] - pt
         ct = np.einsum("ij,ij->i", et, et)
@@ -526,12 +623,12 @@ def _levenberg_marquardt(joint, targets, q, lower, upper, damping, tol, normal_t
                                lam[active] * _LAMBDA_UP)
         moved = active[better]
         if moved.size:
-            q[moved] = trial[better]
-            p[moved] = pt[better]
-            J[moved] = _jacobian_from_dG(joint, q[moved])
-            e[moved] = et[better]
-            cost[moved] = ct[better]
-    return q, p, iterations, code
+            state.q[moved], state.p[moved], cost[moved] = trial[better], pt[better], ct[better]
+            far = np.max(np.abs(state.q[moved] - state.qD2[moved]), axis=-1) > _STALE
+            far &= curvature  # NaN compares False: without curvature D2 is taken only when needed
+            state.refresh(joint, moved[~far], False)
+            state.refresh(joint, moved[far], True)
+    return state, iterations, code
 
 
 def _result(q, p, targets, iterations, code) -> IKResult:
@@ -620,12 +717,123 @@ def solve(joint, target, q0=None, *, damping: float = 1e-3, tol: float = 1e-10,
     lead = t.shape[:-1]
     flat = t.reshape(-1, 3)
     q = _start(q0, joint, flat, dof, lower, upper, lead)
-    q, p, it, code = _levenberg_marquardt(joint, flat, q, lower, upper, damping, tol,
-                                          normal_tol, max_iterations, bool(curvature))
-    r = _result(q, p, flat, it, code)
+    state, it, code = _levenberg_marquardt(joint, flat, q, lower, upper, damping, tol,
+                                           normal_tol, max_iterations, bool(curvature))
+    r = _result(state.q, state.p, flat, it, code)
     return IKResult(q=r.q.reshape(lead + (dof,)), position=r.position.reshape(lead + (3,)),
                     error=r.error.reshape(lead), iterations=r.iterations.reshape(lead),
                     converged=r.converged.reshape(lead), reason=r.reason.reshape(lead))
+
+
+class _Tracker:
+    """The frames of one :func:`track` call: their answers, states and where each started."""
+
+    def __init__(self, joint, targets, options, warm_state: bool):
+        # warm_state: a frame starts from the whole final state of its source frame (p, J,
+        # D2), not only its q, which saves evaluating the joint there again.
+        self.joint, self.targets, self.options = joint, targets, options
+        self.warm_state = warm_state
+        n = len(targets)
+        self.state = None
+        self.iterations = np.zeros(n, dtype=int)
+        self.code = np.full(n, _RUNNING)
+        self.source = np.full(n, -2)  # the frame whose answer started each frame (-1: q0)
+        self.start_q = np.full((n, options[-1]), np.nan)  # ... and that answer
+
+    def run(self, index, q_start=None, source=None):
+        """Solve frames ``index``, each from the present answer of frame ``source``."""
+        *opts, curvature, _ = self.options
+        for lo in range(0, len(index), _TRACK_BATCH):  # bounded memory on long captures
+            part = index[lo:lo + _TRACK_BATCH]
+            start_state = None
+            if source is None:
+                q = q_start[lo:lo + _TRACK_BATCH]
+            elif self.warm_state:
+                start_state = self.state.take(source[lo:lo + _TRACK_BATCH])
+                q = start_state.q
+            else:
+                q = self.state.q[source[lo:lo + _TRACK_BATCH]]
+            state, it, code = _levenberg_marquardt(self.joint, self.targets[part], q, *opts,
+                                                   curvature, state=start_state)
+            if self.state is None:
+                n, dof = len(self.targets), q.shape[-1]
+                self.state = _State(np.zeros((n, dof)), np.zeros((n, 3)),
+                                    np.zeros((n, 3, dof)), np.zeros((n, dof, 3, dof)),
+                                    np.full((n, dof), np.nan))
+            self.state.put(part, state)
+            self.iterations[part], self.code[part] = it, code
+            self.start_q[part] = q
+            self.source[part] = -1 if source is None else source[lo:lo + _TRACK_BATCH]
+
+    def seed(self, first: int, stop: int) -> None:
+        """Answers for frames ``first + 1 .. stop - 1`` from frame ``first``'s, by halving.
+
+        Frames at odd multiples of ``s`` past ``first`` start from the frame ``s`` before them,
+        for ``s`` = the largest power of two down to 1: ``log2`` vectorised solves, and half the
+        frames start from the frame right before them.
+        """
+        span = stop - first
+        s = 1 << max(span - 1, 1).bit_length() - 1
+        while s >= 1:
+            index = first + np.arange(s, span, 2 * s)
+            if index.size:
+                self.run(index, source=index - s)
+            s //= 2
+
+    def pending(self) -> np.ndarray:
+        """Frames not (yet) started from the present answer of the frame before them."""
+        q = self.state.q
+        same = (self.source[1:] == np.arange(len(q) - 1)) & np.all(
+            np.abs(self.start_q[1:] - q[:-1]) <= _SAME_START, axis=-1)
+        return np.flatnonzero(~same) + 1
+
+
+def _track_frames(joint, targets, start, options) -> _Tracker:
+    """Every frame warm-started from the answer of the frame before it, all frames at once.
+
+    The frame-by-frame loop, ``q_j = solve(t_j, from q_{j−1})``, is a fixed point: the answers
+    ``a`` are the loop's exactly when every ``a_j`` is what ``solve`` returns from ``a_{j−1}``
+    (by induction from the first frame). So: guess every frame (:meth:`_Tracker.seed`), then
+    re-solve, all at once, the frames whose start was not the present answer of the frame
+    before them, until there are none. Each round makes at least one more frame final (the
+    first pending one starts from a final answer), so this ends; on a smooth trajectory it
+    ends after one or two rounds. A frame whose answer jumps (another branch of the
+    parametrisation, another local minimum) re-seeds the frames after it from there, so that
+    a wrong guess does not take one round per frame to undo.
+    """
+    tracker = _Tracker(joint, targets, options, warm_state=True)
+    n = len(targets)
+    tracker.run(np.array([0]), q_start=start[None, :])
+    tracker.seed(0, n)
+    for _ in range(n):
+        pending = tracker.pending()
+        if pending.size == 0:
+            break
+        before = tracker.state.q[pending].copy()
+        tracker.run(pending, source=pending - 1)
+        jumped = pending[np.max(np.abs(tracker.state.q[pending] - before), axis=-1) > _JUMP]
+        if jumped.size:
+            ends = np.append(jumped[1:], n)
+            for first, stop in zip(jumped, ends, strict=True):
+                tracker.seed(int(first), int(stop))
+    return tracker
+
+
+def _track_blocks(joint, targets, start, options, chunk: int) -> _Tracker:
+    """The blocked scheme of ``track(..., chunk=...)``; ``chunk=n`` is the plain loop."""
+    tracker = _Tracker(joint, targets, options, warm_state=False)
+    n = len(targets)
+    heads = np.arange(0, n, chunk)
+    tracker.run(heads[:1], q_start=start[None, :])
+    for h in heads[1:]:  # the first frame of each block, in order
+        tracker.run(np.array([h]), source=np.array([h - chunk]))
+    for j in range(1, chunk):  # then every block one frame further, together
+        index = heads + j
+        index = index[index < n]
+        if index.size == 0:
+            break
+        tracker.run(index, source=index - 1)
+    return tracker
 
 
 def track(joint, targets, q0=None, *, chunk: int | None = None, nan_policy: str = "raise",
@@ -637,15 +845,20 @@ def track(joint, targets, q0=None, *, chunk: int | None = None, nan_policy: str 
     nearly straight way from its current pose to the next target, as in the paper, and the
     coordinates stay continuous (no jumps between equivalent parametrisations).
 
-    To keep NumPy busy on many frames per call, the trajectory is cut into consecutive blocks of
-    ``chunk`` frames (default ``ceil(√n)``). The first frames of the blocks are tracked in
-    order, each warm-started from the first frame of the block before (the first from ``q0``);
-    then all blocks advance together, frame ``j`` of every block warm-started from frame
-    ``j − 1`` of the same block. That takes about ``2√n`` vectorised solves instead of ``n``.
-    ``chunk=n`` is the plain frame-by-frame loop. The two give the same answers wherever each
-    target has one closest point near the last; where a target has several (deep inside,
-    near a centre of curvature) a block's first frame, started a block away, may settle on
-    another one than the loop would, and ``chunk=n`` is the strict choice.
+    By default the answers are those of that frame-by-frame loop, computed for all frames at
+    once: every frame gets a first answer from a frame a power of two before it, then the
+    frames whose start was not the answer of the frame right before them are solved again
+    from it, together, until none is left (the loop's answers are the fixed point of that
+    rest; see :func:`_track_frames`). That takes a few dozen vectorised solves whatever
+    ``n``. The reported ``iterations`` of a frame are those of its last solve, from the frame
+    before it.
+
+    With ``chunk``, the trajectory is instead cut into consecutive blocks of ``chunk`` frames:
+    the first frames of the blocks are tracked in order, each warm-started from the first frame
+    of the block before (the first from ``q0``); then all blocks advance together, frame ``j``
+    of every block warm-started from frame ``j − 1`` of the same block. ``chunk=n`` is the
+    plain frame-by-frame loop, one frame per solve. A block's first frame, started a block
+    away, may settle on another closest point than the loop where a target has several.
 
     Parameters
     ----------
@@ -655,7 +868,7 @@ def track(joint, targets, q0=None, *, chunk: int | None = None, nan_policy: str 
     q0 : array_like, shape (dof,), optional
         Start of the first frame; default :func:`grid_guess` of the first target.
     chunk : int, optional
-        Block length (frames), see above.
+        Block length (frames) of the blocked scheme, see above; default: all frames at once.
     nan_policy : {"raise", "omit"}
         ``"raise"``: NaN targets raise :class:`IKError`. ``"omit"``: NaN frames are skipped
         (warm starts bridge them) and get NaN ``q``, ``position`` and ``error``,
@@ -691,36 +904,18 @@ def track(joint, targets, q0=None, *, chunk: int | None = None, nan_policy: str 
     if q0 is not None and not n:
         _as_q(q0, dof, (), "q0")
     if n:
-        if chunk is None:
-            chunk = math.isqrt(n - 1) + 1 if n > 1 else 1
-        chunk = int(chunk)
         if q0 is None:
             start = grid_guess(joint, tv[0], limits=np.stack([lower, upper], axis=-1))
         else:
             start = _start(q0, joint, tv[:1], dof, lower, upper, ())[0]
-        q = np.empty((n, dof))
-        p = np.empty((n, 3))
-        it = np.zeros(n, dtype=int)
-        code = np.empty(n, dtype=int)
-
-        def run(index, q_start):
-            qs, ps, its, codes = _levenberg_marquardt(
-                joint, tv[index], q_start, lower, upper, damping, tol, normal_tol,
-                max_iterations, bool(curvature))
-            q[index], p[index], it[index], code[index] = qs, ps, its, codes
-
-        heads = np.arange(0, n, chunk)
-        previous = start
-        for h in heads:  # the first frame of each block, in order
-            run(np.array([h]), previous[None, :])
-            previous = q[h]
-        for j in range(1, chunk):  # then every block one frame further, together
-            index = heads + j
-            index = index[index < n]
-            if index.size == 0:
-                break
-            run(index, q[index - 1])
-        q_out[valid], p_out[valid], it_out[valid], code_out[valid] = q, p, it, code
+        options = (lower, upper, damping, tol, normal_tol, max_iterations, bool(curvature),
+                   dof)
+        if chunk is None:
+            tracker = _track_frames(joint, tv, start, options)
+        else:
+            tracker = _track_blocks(joint, tv, start, options, int(chunk))
+        q_out[valid], p_out[valid] = tracker.state.q, tracker.state.p
+        it_out[valid], code_out[valid] = tracker.iterations, tracker.code
     r_error = np.linalg.norm(p_out - t, axis=-1)
     reason = _NAMES[code_out]
     return IKResult(q=q_out, position=p_out, error=r_error, iterations=it_out,
