@@ -1,7 +1,13 @@
-"""The cold build of the book (every chapter executed) against the warm rebuild (all cached).
+"""The cold build of the book against its floor, and the warm rebuild.
 
-The build runs in a temporary clone of the repository's committed state with this checkout's
-``.venv``, so it measures the book and not the installation of its packages.
+The builds run in a temporary clone of the repository's committed state with this checkout's
+``.venv``, so they measure the book and not the installation of its packages:
+
+- ``book_build``: the warm rebuild (nothing changed, everything cached) against the cold one;
+- ``book_cold_vs_floor``: the cold build (every chapter executed, empty cache) against its
+  floor, the same build with execution off plus every chapter's floor (a fresh kernel and
+  the chapter's imports, from :mod:`bench.bench_chapters` in the same run, or measured here
+  when that did not run). The target is at most 2 x the floor: ``ratio = floor / cold``.
 """
 
 from __future__ import annotations
@@ -24,14 +30,40 @@ def _build(source: Path) -> float:
     return time.perf_counter() - start
 
 
+def _execution_off(clone: Path) -> None:
+    config = clone / "_config.yml"
+    text = config.read_text(encoding="utf-8")
+    config.write_text(text.replace("execute_notebooks: cache", "execute_notebooks: \"off\""),
+                      encoding="utf-8")
+
+
 def run() -> dict:
+    from bench import bench_chapters
+
     with tempfile.TemporaryDirectory(prefix="wristbook-bench-") as tmp:
         clone = Path(tmp) / "book"
         subprocess.run(["git", "clone", "-q", str(REPO), str(clone)], check=True)
         cold = _build(clone)
         warm = _build(clone)
         shutil.rmtree(clone / "_build", ignore_errors=True)
+        _execution_off(clone)
+        no_execution = _build(clone)
+        shutil.rmtree(clone / "_build", ignore_errors=True)
+    chapter_floors = bench_chapters.floors()
+    if not chapter_floors:
+        bench_chapters.run()
+        chapter_floors = bench_chapters.floors()
+    floor = no_execution + sum(chapter_floors.values())
     return {
+        "book_cold_vs_floor": {
+            "ours_s": cold,
+            "peer_s": floor,
+            "ratio": floor / cold,
+            "peer": "floor: the build with execution off + every chapter's floor",
+            "note": f"cold {cold:.1f} s = {cold / floor:.2g} x the floor {floor:.1f} s (build "
+                    f"without execution {no_execution:.1f} s + {len(chapter_floors)} chapter "
+                    f"floors {sum(chapter_floors.values()):.1f} s); target 2 x",
+        },
         "book_build": {
             "ours_s": warm,
             "peer_s": cold,

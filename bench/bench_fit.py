@@ -71,7 +71,12 @@ def run() -> dict:
     scatter = _best(lambda: design_matrix(points).T @ design_matrix(points))
     results["fit_ellipsoid_3600"] = _entry(
         ours, scatter, "forming D^T D (lower bound)",
-        "includes centring/scaling, the 6+4 reduction, eig, and the exact RMS residual")
+        "checks, centring/scaling, the 6+4 reduction, eig, the result; the exact orthogonal "
+        "residuals (rms, max_abs) are computed when first read, see the next entry")
+    with_rms = _best(lambda: fit_ellipsoid(points).rms)
+    results["fit_ellipsoid_with_rms_3600"] = _entry(
+        with_rms, scatter, "forming D^T D (lower bound)",
+        "the fit and then its rms read: the exact distances of all 3600 points (Eberly)")
     core = _best(lambda: reduced_eigensystem(points))
     results["li_griffiths_core_3600"] = _entry(
         core, scatter, "forming D^T D (lower bound)",
@@ -92,7 +97,7 @@ def run() -> dict:
     peer = _best(peer_ellipse)
     results["fit_ellipse_3600"] = _entry(
         ours, peer, "skimage EllipseModel",
-        "ours also computes the exact orthogonal residuals of all points")
+        "both fit only; ours computes its exact orthogonal residuals when rms is read")
 
     queries = PAPER.center + np.random.default_rng(11).normal(scale=0.08, size=(N_DISTANCE, 3))
     mesh = ellipsoid_mesh(PAPER, SUBDIVISIONS)

@@ -16,7 +16,14 @@ import numpy as np
 
 from ._direct import constrained_fit
 from ._points import prepare
-from ._shapes import Ellipse, FitError, coefficient_vector, conic_matrices, ellipse_from_conic
+from ._shapes import (
+    Ellipse,
+    FitError,
+    coefficient_vector,
+    conic_matrices,
+    ellipse_from_conic,
+    pending_residuals,
+)
 
 __all__ = [
     "conic_design_matrix",
@@ -128,23 +135,20 @@ def fit_ellipse(xy, *, nan_policy: str = "raise") -> Ellipse:
     Returns
     -------
     Ellipse
-        With the orthogonal-distance residuals ``rms`` and ``max_abs`` of the points.
+        With the orthogonal-distance residuals ``rms`` and ``max_abs`` of the points
+        (computed when first read).
 
     Raises
     ------
     FitError
         Wrong shape, NaN, fewer than 5 points, collinear points.
     """
-    from .distance import distance_to_ellipse
-
     prepared = prepare(xy, 2, 5, "ellipse", nan_policy)
     unit_coefficients, _ = constrained_fit(
         conic_design_matrix(prepared.unit), 3, ellipse_constraint_matrix()[:3, :3], "ellipse")
     unit = ellipse_from_conic(unit_coefficients)
     ellipse = Ellipse(center=prepared.mean + prepared.scale * unit.center,
-                      semi_axes=prepared.scale * unit.semi_axes, angle=unit.angle)
-    residuals, _ = distance_to_ellipse(prepared.points, ellipse)
-    return Ellipse(center=ellipse.center, semi_axes=ellipse.semi_axes, angle=ellipse.angle,
-                   rms=float(np.sqrt(np.mean(residuals**2))),
-                   max_abs=float(np.max(np.abs(residuals))), n_points=len(prepared.unit),
-                   n_dropped=prepared.n_dropped, method="fitzgibbon direct")
+                      semi_axes=prepared.scale * unit.semi_axes, angle=unit.angle,
+                      n_points=len(prepared.unit), n_dropped=prepared.n_dropped,
+                      method="fitzgibbon direct")
+    return pending_residuals(ellipse, prepared.points)

@@ -78,7 +78,9 @@ def _check_rotation(axes: np.ndarray, dim: int, name: str) -> np.ndarray:
         raise ShapeError(f"{name} contains NaN or infinity")
     # 1e-9 lets through axes computed in float64 from an eigen-decomposition but not a
     # matrix that merely looks like a rotation.
-    if not np.allclose(axes.T @ axes, np.eye(dim), atol=1e-9):
+    # (np.allclose's test with its default rtol, written out: it is on every fit's path)
+    identity = np.eye(dim)
+    if not np.all(np.abs(axes.T @ axes - identity) <= 1e-9 + 1e-5 * identity):
         raise ShapeError(f"the columns of {name} must be orthonormal (a rotation matrix)")
     if np.linalg.det(axes) < 0:
         raise ShapeError(f"{name} must be right-handed (determinant +1); flip one column")
@@ -109,6 +111,54 @@ def _fields_as_dict(shape) -> dict:
                      else value) for f in fields(shape)}
 
 
+class _Pending:
+    """Marks residuals that a fit left to be computed on first access (see ``_Residual``)."""
+
+    def __reduce__(self):  # one marker, also after pickling
+        return "_PENDING"
+
+    def __repr__(self) -> str:
+        return "<pending>"
+
+
+_PENDING = _Pending()
+
+
+class _Residual:
+    """A residual field (``rms``, ``max_abs``) of a fitted shape, computed when first read.
+
+    The exact orthogonal distances of the fitted points take most of a fit's time (far more
+    than the algebraic fit), and many callers never look at them. A fit stores its points
+    with :func:`pending_residuals`; the first read of either field computes both, once, from
+    the shape's own ``_residuals(points)``. A value given to the constructor is kept as given.
+    """
+
+    def __set_name__(self, owner, name):
+        self.name = name
+
+    def __get__(self, obj, objtype=None):
+        if obj is None:
+            return float("nan")  # the dataclass default: "not fitted"
+        value = obj.__dict__[self.name]
+        if value is _PENDING:
+            points = obj.__dict__.pop("_residual_points")
+            distances = obj._residuals(points)
+            obj.__dict__["rms"] = float(np.sqrt(np.mean(distances**2)))
+            obj.__dict__["max_abs"] = float(np.max(np.abs(distances)))
+            value = obj.__dict__[self.name]
+        return value
+
+    def __set__(self, obj, value):
+        obj.__dict__[self.name] = value
+
+
+def pending_residuals(shape, points: np.ndarray):
+    """``shape`` with ``rms`` and ``max_abs`` to be computed from ``points`` when first read."""
+    shape.__dict__["_residual_points"] = points
+    shape.__dict__["rms"] = shape.__dict__["max_abs"] = _PENDING
+    return shape
+
+
 @dataclass(frozen=True, eq=False)
 class Ellipsoid:
     """An ellipsoid ``(x - c)^T R diag(r)^-2 R^T (x - c) = 1``, and how well it fits.
@@ -126,7 +176,7 @@ class Ellipsoid:
         the quadric equals -1 at the centre; derived from the geometry (not an argument).
     rms : float
         Root-mean-square signed orthogonal distance of the fitted points (m); NaN when the
-        ellipsoid was not fitted.
+        ellipsoid was not fitted. A fit computes it (and ``max_abs``) when first read.
     max_abs : float
         Largest absolute orthogonal distance of the fitted points (m); NaN when not fitted.
     n_points : int
@@ -143,8 +193,8 @@ class Ellipsoid:
     radii: np.ndarray
     axes: np.ndarray
     coefficients: np.ndarray = field(init=False, repr=False)
-    rms: float = float("nan")
-    max_abs: float = float("nan")
+    rms: float = _Residual()
+    max_abs: float = _Residual()
     n_points: int = 0
     n_dropped: int = 0
     method: str = "given"
@@ -187,6 +237,11 @@ class Ellipsoid:
         local = (points - self.center) @ self.axes / self.radii
         return np.sum(local**2, axis=-1) - 1.0
 
+    def _residuals(self, points: np.ndarray) -> np.ndarray:
+        from .distance import distance_to_ellipsoid  # distance builds on this module
+
+        return distance_to_ellipsoid(points, self)[0]
+
     def replace(self, **changes) -> Ellipsoid:
         """A copy with some fields changed (the coefficients are recomputed)."""
         values = {name: getattr(self, name) for name in
@@ -215,7 +270,8 @@ class Ellipse:
         ``(a, b, c, d, e, f)`` of ``a x^2 + b xy + c y^2 + d x + e y + f = 0`` (Fitzgibbon's
         order), scaled so that the conic equals -1 at the centre; derived, not an argument.
     rms, max_abs : float
-        Orthogonal-distance residuals of the fitted points; NaN when not fitted.
+        Orthogonal-distance residuals of the fitted points; NaN when not fitted. A fit
+        computes them when first read.
     n_points, n_dropped : int
     method : str
     """
@@ -224,8 +280,8 @@ class Ellipse:
     semi_axes: np.ndarray
     angle: float
     coefficients: np.ndarray = field(init=False, repr=False)
-    rms: float = float("nan")
-    max_abs: float = float("nan")
+    rms: float = _Residual()
+    max_abs: float = _Residual()
     n_points: int = 0
     n_dropped: int = 0
     method: str = "given"
@@ -246,6 +302,11 @@ class Ellipse:
         object.__setattr__(self, "angle", angle)
         object.__setattr__(self, "coefficients",
                            _frozen(_conic_from_geometry(center, semi, angle)))
+
+    def _residuals(self, points: np.ndarray) -> np.ndarray:
+        from .distance import distance_to_ellipse  # distance builds on this module
+
+        return distance_to_ellipse(points, self)[0]
 
     @property
     def axes(self) -> np.ndarray:

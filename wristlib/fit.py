@@ -42,9 +42,10 @@ from ._shapes import (
     coefficient_vector,
     ellipse_from_conic,
     ellipsoid_from_quadric,
+    pending_residuals,
     quadric_matrices,
 )
-from .distance import _closest_in_frame, distance_to_ellipsoid, distance_to_sphere
+from .distance import _closest_in_frame, distance_to_sphere
 
 __all__ = [
     "FitError",
@@ -279,7 +280,8 @@ def fit_ellipsoid(points, k: float | str = 4.0, *, nan_policy: str = "raise",
     Ellipsoid
         Centre, radii (longest first), axes, coefficients, and the orthogonal-distance
         residuals ``rms`` and ``max_abs`` of the points: on data that are not ellipsoidal
-        the fit is still the method's answer, and these say how bad it is.
+        the fit is still the method's answer, and these say how bad it is. They are exact
+        and cost more than the fit, so they are computed when first read.
 
     Raises
     ------
@@ -303,11 +305,10 @@ def fit_ellipsoid(points, k: float | str = 4.0, *, nan_policy: str = "raise",
                           if k_used != 4 else "")) from None
     center = prepared.mean + prepared.scale * unit.center
     radii = prepared.scale * unit.radii
-    ellipsoid = Ellipsoid(center=center, radii=radii, axes=unit.axes)
-    residuals, _ = distance_to_ellipsoid(prepared.points, ellipsoid)
-    return ellipsoid.replace(**_residual_stats(residuals), n_points=len(prepared.points),
-                             n_dropped=prepared.n_dropped, method=f"li-griffiths k={k_used:g}",
-                             k=k_used)
+    ellipsoid = Ellipsoid(center=center, radii=radii, axes=unit.axes,
+                          n_points=len(prepared.points), n_dropped=prepared.n_dropped,
+                          method=f"li-griffiths k={k_used:g}", k=k_used)
+    return pending_residuals(ellipsoid, prepared.points)
 
 
 def _left_jacobian_so3(w: np.ndarray) -> np.ndarray:
@@ -425,11 +426,10 @@ def refine_ellipsoid(points, initial: Ellipsoid | None = None, *, nan_policy: st
     if np.linalg.det(axes) < 0:
         axes[:, 2] = -axes[:, 2]
     ellipsoid = Ellipsoid(center=prepared.mean + prepared.scale * params[:3],
-                          radii=prepared.scale * radii[order], axes=_canonical_axes(axes))
-    residuals, _ = distance_to_ellipsoid(prepared.points, ellipsoid)
-    method = "orthogonal distance"
-    return ellipsoid.replace(**_residual_stats(residuals), n_points=len(prepared.points),
-                             n_dropped=prepared.n_dropped, method=method)
+                          radii=prepared.scale * radii[order], axes=_canonical_axes(axes),
+                          n_points=len(prepared.points), n_dropped=prepared.n_dropped,
+                          method="orthogonal distance")
+    return pending_residuals(ellipsoid, prepared.points)
 
 
 def fit_sphere(points, method: str = "geometric", *, nan_policy: str = "raise") -> Sphere:
