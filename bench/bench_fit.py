@@ -11,7 +11,7 @@
 - ``distance_to_ellipsoid`` on 10^5 points against ``trimesh.proximity.closest_point`` on an
   icosphere mesh of the ellipsoid with 5 subdivisions (20,480 faces, facets within 31 µm of the
   surface for the paper's radii, i.e. ~3e-4 of the radius; ours is exact to rounding). The
-  peer is timed on 10^4 points and scaled by 10: its cost is linear in the number of queries.
+  peer is timed on 2000 points and scaled by 50: its cost is linear in the number of queries.
 
 Ratios are ``peer_s / ours_s`` (above 1: ours is faster; for the lower bound, the fraction of
 our time that the unavoidable part takes).
@@ -37,7 +37,7 @@ from wristlib.mesh import ellipsoid_mesh, mesh_deviation, sample_surface
 
 N_FIT = 3600
 N_DISTANCE = 100_000
-N_PEER = 10_000
+N_PEER = 2_000
 SUBDIVISIONS = 5
 REPEATS = 5
 

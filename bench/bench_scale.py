@@ -18,7 +18,6 @@ each process reports its own time for the work.
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 import tempfile
@@ -26,7 +25,16 @@ from pathlib import Path
 
 SHORT_S, LONG_S, RATE_HZ = 60.0, 600.0, 200.0
 
-_FIT = """
+# The peak resident set of this process image: VmHWM of /proc (getrusage's ru_maxrss would
+# include the memory of the benchmark process that forked it).
+_PEAK = """
+def peak_mb():
+    for line in open("/proc/self/status"):
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1]) / 1024
+"""
+
+_FIT = _PEAK + """
 import json, sys, time
 from wristlib import cli, fit_command, figures  # imports before the clock starts
 start = time.perf_counter()
@@ -35,10 +43,11 @@ with contextlib.redirect_stdout(io.StringIO()) as out:
     code = cli.main(["fit", sys.argv[1], "--json", "--no-figure"])
 elapsed = time.perf_counter() - start
 refined = json.loads(out.getvalue())["refined"]
-print(json.dumps({"seconds": elapsed, "code": code, "refined": refined is not None}))
+print(json.dumps({"seconds": elapsed, "code": code, "refined": refined is not None,
+                  "peak_mb": peak_mb()}))
 """
 
-_TRACK = """
+_TRACK = _PEAK + """
 import json, sys, time
 import numpy as np
 from wristlib import ik, lie
@@ -53,22 +62,15 @@ start = time.perf_counter()
 r = ik.track(wrist, points)
 elapsed = time.perf_counter() - start
 print(json.dumps({"seconds": elapsed, "converged": int(np.count_nonzero(r.converged)),
-                  "frames": len(points)}))
+                  "frames": len(points), "peak_mb": peak_mb()}))
 """
 
 
 def _measure(script: str, path: Path) -> dict:
     """Run ``script`` on ``path`` in a fresh interpreter; its report and its peak RSS (MB)."""
-    process = subprocess.Popen([sys.executable, "-c", script, str(path)],
-                               stdout=subprocess.PIPE, text=True)
-    out = process.stdout.read()
-    _, status, usage = os.wait4(process.pid, 0)
-    process.returncode = os.waitstatus_to_exitcode(status)
-    if process.returncode:
-        raise RuntimeError(f"{script[:40]!r} on {path.name} failed ({process.returncode})")
-    report = json.loads(out.strip().splitlines()[-1])
-    report["peak_mb"] = usage.ru_maxrss / 1024  # Linux reports kilobytes
-    return report
+    done = subprocess.run([sys.executable, "-c", script, str(path)], stdout=subprocess.PIPE,
+                          text=True, check=True)
+    return json.loads(done.stdout.strip().splitlines()[-1])
 
 
 def _entry(short: dict, long: dict, what: str, extra: str) -> dict:

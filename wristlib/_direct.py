@@ -25,6 +25,37 @@ from ._shapes import FitError
 CURVE_TOLERANCE = 1e-10
 
 
+# Rows of the blocks of tall_r_factor: below the size at which OpenBLAS runs LAPACK's QR on
+# several threads.
+_QR_BLOCK = 128
+
+
+def tall_r_factor(a: np.ndarray) -> np.ndarray:
+    """The triangular factor ``R`` of a QR factorisation of a tall matrix, block by block.
+
+    OpenBLAS runs the QR of a matrix of more than a few hundred rows on several threads; on a
+    busy machine those threads wait for each other, and one QR of 3600 x 10 took 0.15 s
+    instead of 0.3 ms. So the rows are factored in blocks of ``_QR_BLOCK`` (one stacked call,
+    each block single-threaded) and the stacked ``R`` factors again, until few rows remain:
+    the tall-skinny QR (TSQR), backward stable like one Householder QR. Rows of ``R`` may
+    differ in sign from LAPACK's, which nothing here depends on.
+
+    Parameters
+    ----------
+    a : ndarray, shape (n, m)
+
+    Returns
+    -------
+    ndarray, shape (min(n, m), m)
+    """
+    m = a.shape[1]
+    while len(a) > 2 * _QR_BLOCK:
+        k = len(a) // _QR_BLOCK
+        r = np.linalg.qr(a[:k * _QR_BLOCK].reshape(k, _QR_BLOCK, m), mode="r")
+        a = np.concatenate([r.reshape(k * m, m), a[k * _QR_BLOCK:]])
+    return np.linalg.qr(a, mode="r")
+
+
 def reduce_linear_block(design: np.ndarray, n_quadratic: int,
                        what: str) -> tuple[np.ndarray, np.ndarray]:
     """Eliminate the linear coefficients: the Schur complement and ``T`` with ``v = -T u``.
@@ -46,7 +77,7 @@ def reduce_linear_block(design: np.ndarray, n_quadratic: int,
     # One QR of the columns reordered (linear, quadratic): R = [[R11, R12], [0, R22]]. Then
     # R22 is the triangular factor of what the linear columns cannot explain, so
     # S11 - S12 S22^-1 S21 = R22^T R22 and S22^-1 S21 = R11^-1 R12, all without forming S.
-    r = np.linalg.qr(np.hstack([design[:, n_quadratic:], design[:, :n_quadratic]]), mode="r")
+    r = tall_r_factor(np.hstack([design[:, n_quadratic:], design[:, :n_quadratic]]))
     r11 = r[:n_linear, :n_linear]
     r12 = r[:n_linear, n_linear:]
     r22 = r[n_linear:, n_linear:]

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._direct import tall_r_factor
 from ._shapes import FitError, _query
 
 NAN_POLICIES = ("raise", "omit")
@@ -109,7 +110,8 @@ def prepare(points, dim: int, min_points: int, what: str, nan_policy: str = "rai
         raise FitError(f"all {n} points coincide: {_article(what)} {what} cannot be fitted to "
                        f"one point")
     unit = centred / scale
-    singular = np.linalg.svd(unit, compute_uv=False)
+    # The singular values of the R factor are those of the points (and cheap; see there).
+    singular = np.linalg.svd(tall_r_factor(unit), compute_uv=False)
     ratio = singular / singular[0]
     if dim >= 2 and ratio[1] < FLAT_TOLERANCE:
         raise FitError(f"the points lie on a line (singular values of the centred points "
