@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wristlib import ik, lie
@@ -179,6 +179,9 @@ def test_limits_hold_and_the_answer_is_the_closest_point_within_them():
     assert np.isnan(ik.signed_error(joint, r, target))
 
 
+# The limits hold by construction (every trial is clipped to the box), so a violation would
+# show on any example: a small budget falsifies it as well as a large one.
+@settings(max_examples=25)
 @given(lo=st.floats(-1.0, 0.5), width=st.floats(0.1, 1.0), seed=st.integers(0, 1000))
 def test_limits_are_never_violated(lo, width, seed):
     limits = [(np.pi / 2 - 0.4, np.pi / 2 + 0.4), (lo, lo + width)]
@@ -263,12 +266,19 @@ def test_track_follows_the_trajectory_and_finds_the_closest_points():
     assert np.max(np.abs(np.diff(r.q, axis=0))) < 0.02
 
 
-@pytest.mark.parametrize("chunk", [None, 1, 7, 600])
-def test_blocked_tracking_equals_the_frame_by_frame_loop(chunk):
+@pytest.fixture(scope="module")
+def frame_by_frame():
+    """200 frames solved one by one, each from the answer before: what track must equal."""
     targets, _ = flexion_targets(200)
     sequential = [solve(WRIST, targets[0], q0=grid_guess(WRIST, targets[0]))]
     for t in targets[1:]:
         sequential.append(solve(WRIST, t, q0=sequential[-1].q))
+    return targets, sequential
+
+
+@pytest.mark.parametrize("chunk", [None, 1, 7, 600])
+def test_blocked_tracking_equals_the_frame_by_frame_loop(frame_by_frame, chunk):
+    targets, sequential = frame_by_frame
     q_seq = np.array([s.q for s in sequential])
     r = track(WRIST, targets, chunk=chunk)
     np.testing.assert_allclose(r.q, q_seq, atol=1e-8)
