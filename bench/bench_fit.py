@@ -11,7 +11,7 @@
 - ``distance_to_ellipsoid`` on 10^5 points against ``trimesh.proximity.closest_point`` on an
   icosphere mesh of the ellipsoid with 5 subdivisions (20,480 faces, facets within 31 µm of the
   surface for the paper's radii, i.e. ~3e-4 of the radius; ours is exact to rounding). The
-  peer is timed on 10^4 points and scaled by 10: its cost is linear in the number of queries.
+  peer is timed on 2000 points and scaled by 50: its cost is linear in the number of queries.
 
 Ratios are ``peer_s / ours_s`` (above 1: ours is faster; for the lower bound, the fraction of
 our time that the unavoidable part takes).
@@ -37,7 +37,7 @@ from wristlib.mesh import ellipsoid_mesh, mesh_deviation, sample_surface
 
 N_FIT = 3600
 N_DISTANCE = 100_000
-N_PEER = 10_000
+N_PEER = 2_000
 SUBDIVISIONS = 5
 REPEATS = 5
 
@@ -71,7 +71,12 @@ def run() -> dict:
     scatter = _best(lambda: design_matrix(points).T @ design_matrix(points))
     results["fit_ellipsoid_3600"] = _entry(
         ours, scatter, "forming D^T D (lower bound)",
-        "includes centring/scaling, the 6+4 reduction, eig, and the exact RMS residual")
+        "checks, centring/scaling, the 6+4 reduction, eig, the result; the exact orthogonal "
+        "residuals (rms, max_abs) are computed when first read, see the next entry")
+    with_rms = _best(lambda: fit_ellipsoid(points).rms)
+    results["fit_ellipsoid_with_rms_3600"] = _entry(
+        with_rms, scatter, "forming D^T D (lower bound)",
+        "the fit and then its rms read: the exact distances of all 3600 points (Eberly)")
     core = _best(lambda: reduced_eigensystem(points))
     results["li_griffiths_core_3600"] = _entry(
         core, scatter, "forming D^T D (lower bound)",
@@ -92,7 +97,7 @@ def run() -> dict:
     peer = _best(peer_ellipse)
     results["fit_ellipse_3600"] = _entry(
         ours, peer, "skimage EllipseModel",
-        "ours also computes the exact orthogonal residuals of all points")
+        "both fit only; ours computes its exact orthogonal residuals when rms is read")
 
     queries = PAPER.center + np.random.default_rng(11).normal(scale=0.08, size=(N_DISTANCE, 3))
     mesh = ellipsoid_mesh(PAPER, SUBDIVISIONS)
