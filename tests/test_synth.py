@@ -244,10 +244,10 @@ def test_truth_survives_json(tmp_path, default):
         load_truth(tmp_path / "none.json")
 
 
-def _documented_command(repo):
+def _documented_command(repo, out="data/wrist_capture.csv"):
     text = (repo / "data" / "README.md").read_text()
-    commands = re.findall(r"^wristlib simulate .*$", text, flags=re.MULTILINE)
-    assert len(commands) == 1, "data/README.md must give exactly one 'wristlib simulate' command"
+    commands = re.findall(rf"^wristlib simulate .* {re.escape(out)}$", text, flags=re.MULTILINE)
+    assert len(commands) == 1, f"data/README.md must give exactly one command that makes {out}"
     return shlex.split(commands[0])[1:]
 
 

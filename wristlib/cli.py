@@ -1,7 +1,8 @@
 """The ``wristlib`` command: ``simulate``, ``info`` and ``fit``.
 
 ``wristlib simulate [options] OUT.csv``
-    Simulate the wrist capture of :func:`wristlib.synth.simulate_capture` and write it (CSV, TRC
+    Simulate the wrist capture of :func:`wristlib.synth.simulate_capture` (``--mechanism
+    ellipsoid``, the default, or ``two-axis``) and write it (CSV, TRC
     or C3D by extension) with its ground truth as JSON beside it (``OUT_truth.json``, or
     ``--truth PATH``, which must not be ``OUT`` itself). Both paths are checked before anything
     is written. Options take the units in their names (mm, degrees, seconds, hertz); the
@@ -66,12 +67,32 @@ def _simulate(args) -> int:
         depression_width_rad=np.deg2rad(args.depression_width_deg),
         forearm_motion=args.forearm_motion,
         seed=args.seed,
+        **_mechanism_options(args),
     )
     write_capture(out, capture)
     save_truth(truth_path, truth)
     print(f"wrote {out} ({capture.n_frames} frames at {capture.rate_hz:g} Hz, markers "
           f"{', '.join(capture.names)}) and its truth {truth_path}")
     return 0
+
+
+def _mechanism_options(args) -> dict:
+    """``simulate_capture``'s mechanism keywords: the two-axis ones only for that mechanism."""
+    mechanism = args.mechanism.replace("-", "_")
+    if mechanism == "ellipsoid":
+        if args.offset_mm is not None or args.skew_deg is not None:
+            raise ValueError("--offset-mm and --skew-deg describe the two-axis wrist; add "
+                             "--mechanism two-axis")
+        return {}
+    if args.depression_depth_mm:
+        raise ValueError("--depression-depth-mm belongs to the ellipsoid; the two-axis wrist "
+                         "has no hollow")
+    options = {"mechanism": mechanism}
+    if args.offset_mm is not None:
+        options["offset_m"] = args.offset_mm * 1e-3
+    if args.skew_deg is not None:
+        options["skew_rad"] = float(np.deg2rad(args.skew_deg))
+    return options
 
 
 def _info(args) -> int:
@@ -124,6 +145,14 @@ def build_parser(with_fit: bool = False) -> argparse.ArgumentParser:
                      help="angular width of the hollow, degrees (default 20)")
     sim.add_argument("--forearm-motion", type=float, default=1.0,
                      help="scale of the forearm's sway in the laboratory (default 1; 0 = still)")
+    sim.add_argument("--mechanism", choices=("ellipsoid", "two-axis", "two_axis"),
+                     default="ellipsoid", help="the hand model: the paper's ellipsoid (default) "
+                     "or two offset revolute axes")
+    sim.add_argument("--offset-mm", type=float, default=None,
+                     help="two-axis only: common perpendicular of the axes, mm (default 6)")
+    sim.add_argument("--skew-deg", type=float, default=None,
+                     help="two-axis only: how far the axes are from perpendicular, degrees "
+                          "(default 5)")
     sim.set_defaults(handler=_simulate)
 
     info = commands.add_parser("info", help="describe a capture file",

@@ -45,6 +45,29 @@ Noise and artefacts
 
 Each has its own random stream spawned from ``seed``, so switching one on leaves the others
 unchanged.
+
+The second mechanism: a two-axis wrist
+--------------------------------------
+``simulate_capture(mechanism="two_axis")`` replaces the ellipsoid by the model most of
+biomechanics uses for the wrist: the hand turns by ``α`` about a flexion–extension axis fixed
+in the forearm and by ``β`` about a radial–ulnar deviation axis carried by it, ::
+
+    p'(α, β) = c1 + R(a1, α) [(c2 - c1) + R(a2, β) (m0 - c2)],
+
+where the line ``(c1, a1)`` is the flexion axis, ``(c2, a2)`` the deviation axis at rest,
+``m0`` the marker at rest and ``R(a, θ)`` a turn by ``θ`` about the unit vector ``a``. The two
+axes do not intersect: their common perpendicular, of length ``offset_m``, runs along the
+forearm (``e1``), the deviation axis distal of the flexion axis when the offset is positive;
+and they are ``axes_angle_rad`` from perpendicular. :data:`TWO_AXIS_OFFSET_M` and
+:data:`TWO_AXIS_SKEW_RAD` lie within what the wrist-kinematics literature reports: a common
+perpendicular "as large as 6 mm in some individuals" (Brumbaugh et al. 1982), axes that are
+not perpendicular (Nichols et al. 2013). The flexion axis passes through
+:data:`DEFAULT_CENTER_M` along ``e3`` of :data:`DEFAULT_AXES`, and the marker at rest sits
+:data:`TWO_AXIS_LEVER_M` along ``e1`` from it, where the ellipsoid truth has its marker at
+rest, so both truths start from the same posture and go through the same protocol, with ``α``
+and ``β`` now the hand's rotations about the two axes. The path lies on the surface swept by
+the deviation circle turning about the flexion axis, which is not an ellipsoid (with no offset
+and perpendicular axes it is a sphere).
 """
 
 from __future__ import annotations
@@ -70,8 +93,14 @@ __all__ = [
     "CROSSTALK_RAD",
     "DEPRESSION_WIDTH_RAD",
     "SEGMENT_NAMES",
+    "MECHANISMS",
+    "TWO_AXIS_OFFSET_M",
+    "TWO_AXIS_SKEW_RAD",
+    "TWO_AXIS_LEVER_M",
     "SimulationError",
     "CaptureTruth",
+    "TwoAxisTruth",
+    "two_axis_point",
     "simulate_capture",
     "ellipsoid_point",
     "hand_surface",
@@ -108,6 +137,16 @@ DEPRESSION_WIDTH_RAD = float(np.deg2rad(20.0))
 #: The motion segments, in order, with their share of the trial and the period of one cycle (s).
 SEGMENT_NAMES = ("flexion_extension", "radial_ulnar_deviation", "circumduction")
 _SEGMENT_SHARE = (1 / 3, 1 / 4, 5 / 12)
+#: The mechanisms :func:`simulate_capture` can simulate.
+MECHANISMS = ("ellipsoid", "two_axis")
+#: Length of the common perpendicular of the two axes, m (deviation axis distal of flexion):
+#: the largest offset Brumbaugh et al. (1982) report between the wrist's two screw axes.
+TWO_AXIS_OFFSET_M = 0.006
+#: How far the two axes are from perpendicular, radians (5°).
+TWO_AXIS_SKEW_RAD = float(np.deg2rad(5.0))
+#: Distance of the hand marker at rest from the flexion axis, m (the ellipsoid truth's
+#: marker at rest is as far from its centre).
+TWO_AXIS_LEVER_M = 0.110
 _SEGMENT_PERIOD_S = (4.0, 3.0, 5.0)
 # Forearm sway in the laboratory: rotation-vector amplitudes (rad) about x', y', z' and
 # translation amplitudes (m), each at its own slow frequency (Hz), incommensurate so the pose
@@ -287,6 +326,120 @@ class CaptureTruth:
         return cls(**values)
 
 
+@dataclass(frozen=True, eq=False)
+class TwoAxisTruth:
+    """The ground truth of a two-axis capture, in the forearm frame of eq. (1).
+
+    Read fields as attributes or by key, like :class:`CaptureTruth`.
+
+    Attributes
+    ----------
+    mechanism : str
+        ``"two_axis"``.
+    flexion_axis_point, flexion_axis : (3,) arrays
+        A point of the flexion–extension axis (m) and its unit direction, fixed in the forearm.
+    deviation_axis_point, deviation_axis : (3,) arrays
+        The same for the radial–ulnar deviation axis at rest (``α = 0``); it turns with ``α``.
+    marker_rest : (3,) array, m
+        The hand marker at ``α = β = 0``.
+    offset_m : float
+        Length of the common perpendicular of the two axes (signed: > 0 when the deviation
+        axis is distal of the flexion axis).
+    axes_angle_rad : float
+        The angle between the two axes (π/2 for perpendicular axes).
+    noise_m, seed, rate_hz, duration_s, n_frames, segments, flexion_rad, deviation_rad,
+    flexion_range_rad, deviation_range_rad, crosstalk_rad, forearm_markers, soft_tissue_m,
+    dropout_fraction, forearm_motion
+        As in :class:`CaptureTruth`; ``flexion_rad`` and ``deviation_rad`` are the hand's
+        rotations about the two axes.
+    parametrisation : str
+    """
+
+    mechanism: str
+    flexion_axis_point: np.ndarray
+    flexion_axis: np.ndarray
+    deviation_axis_point: np.ndarray
+    deviation_axis: np.ndarray
+    marker_rest: np.ndarray
+    offset_m: float
+    axes_angle_rad: float
+    noise_m: float
+    seed: int
+    rate_hz: float
+    duration_s: float
+    n_frames: int
+    segments: tuple
+    flexion_rad: np.ndarray
+    deviation_rad: np.ndarray
+    flexion_range_rad: np.ndarray
+    deviation_range_rad: np.ndarray
+    crosstalk_rad: float
+    forearm_markers: dict
+    soft_tissue_m: float
+    dropout_fraction: float
+    forearm_motion: float
+    parametrisation: str = ("p' = c1 + R(a1, flex) [(c2 - c1) + R(a2, dev) (m0 - c2)] with "
+                            "(c1, a1) the flexion axis, (c2, a2) the deviation axis at rest, "
+                            "m0 the marker at rest")
+
+    __getitem__ = CaptureTruth.__getitem__
+    keys = CaptureTruth.keys
+    __contains__ = CaptureTruth.__contains__
+    to_dict = CaptureTruth.to_dict
+
+    @classmethod
+    def from_dict(cls, data: dict) -> TwoAxisTruth:
+        """Inverse of :meth:`to_dict`, checking every field.
+
+        Raises
+        ------
+        SimulationError
+            A field missing, of the wrong type or shape, or inconsistent with the others.
+        """
+        names = {f.name for f in fields(cls)}
+        missing = sorted(names - set(data) - {"parametrisation"})
+        if missing:
+            raise SimulationError(f"the two-axis truth lacks the field(s) {missing}")
+        vectors = ("flexion_axis_point", "flexion_axis", "deviation_axis_point",
+                   "deviation_axis", "marker_rest")
+        values = {}
+        try:
+            for key in names & set(data):
+                value = data[key]
+                if key in vectors or key.endswith("_range_rad"):
+                    value = _array(f"the truth's {key}", value,
+                                   (2,) if key.endswith("_range_rad") else (3,))
+                elif key in ("flexion_rad", "deviation_rad"):
+                    value = np.asarray(value, dtype=float).reshape(-1)
+                    if not np.all(np.isfinite(value)):
+                        raise SimulationError(f"the truth's {key} contains NaN or infinity")
+                elif key == "forearm_markers":
+                    value = {str(k): np.asarray(v, float).reshape(3) for k, v in value.items()}
+                elif key == "segments":
+                    value = tuple(dict(seg) for seg in value)
+                elif key in ("seed", "n_frames"):
+                    value = int(value)
+                elif key not in ("mechanism", "parametrisation"):
+                    value = float(value)
+                values[key] = value
+        except SimulationError:
+            raise
+        except (TypeError, ValueError, AttributeError) as err:
+            raise SimulationError(f"the two-axis truth is malformed: {err}") from None
+        if values["mechanism"] != "two_axis":
+            raise SimulationError(f"a two-axis truth has mechanism 'two_axis', got "
+                                  f"{values['mechanism']!r}")
+        for key in ("flexion_axis", "deviation_axis"):
+            if abs(np.linalg.norm(values[key]) - 1) > 1e-9:
+                raise SimulationError(f"the truth's {key} must be a unit vector")
+        n = values["n_frames"]
+        for key in ("flexion_rad", "deviation_rad"):
+            if len(values[key]) != n:
+                raise SimulationError(f"the truth has n_frames = {n} but {len(values[key])} "
+                                      f"values of {key}")
+        return cls(**values)
+
+
 def _check_positive(name: str, value, allow_zero: bool = False) -> float:
     try:
         value = float(value)
@@ -360,18 +513,65 @@ def _surface(alpha, beta, center, axes, radii, depth, width, middle):
     return point - bump[..., None] * normal
 
 
-def hand_surface(truth: CaptureTruth, flexion_rad, deviation_rad) -> np.ndarray:
+def _turn(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """(..., 3, 3) rotations by ``angle`` about the unit ``axis`` (Rodrigues, eq. (12))."""
+    angle = np.asarray(angle, float)[..., None, None]
+    K = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * (K @ K)
+
+
+def two_axis_point(flexion_rad, deviation_rad, flexion_axis_point, flexion_axis,
+                   deviation_axis_point, deviation_axis, marker_rest) -> np.ndarray:
+    """The hand marker of the two-axis wrist (module docstring).
+
+    ``c1 + R(a1, α) [(c2 - c1) + R(a2, β) (m0 - c2)]``: the deviation axis ``(c2, a2)`` is
+    carried by the flexion turn about ``(c1, a1)``.
+
+    Parameters
+    ----------
+    flexion_rad, deviation_rad : (...) arrays
+        ``α``, ``β`` in radians (broadcast together).
+    flexion_axis_point, flexion_axis, deviation_axis_point, deviation_axis, marker_rest
+        (3,) arrays: ``c1``, unit ``a1``, ``c2``, unit ``a2``, ``m0`` (m).
+
+    Returns
+    -------
+    (..., 3) array, m
+    """
+    alpha, beta = np.broadcast_arrays(np.asarray(flexion_rad, float),
+                                      np.asarray(deviation_rad, float))
+    c1, a1, c2, a2, m0 = (np.asarray(v, float) for v in (
+        flexion_axis_point, flexion_axis, deviation_axis_point, deviation_axis, marker_rest))
+    inner = (c2 - c1) + (_turn(a2, beta) @ (m0 - c2)[:, None])[..., 0]
+    return c1 + (_turn(a1, alpha) @ inner[..., None])[..., 0]
+
+
+def _two_axis_geometry(center, axes, offset, skew, lever):
+    """``c1, a1, c2, a2, m0`` of the two-axis wrist placed in the ellipsoid truth's frame."""
+    e1, e2, e3 = axes.T
+    # Flexion (α > 0) turns the distal marker towards +e2 (palmar), so it is about +e3; radial
+    # deviation (β > 0) towards +e3, so about -e2. Tilting a2 towards e3 keeps it normal to
+    # e1, so the offset along e1 stays the common perpendicular of the two lines.
+    a2 = -np.cos(skew) * e2 + np.sin(skew) * e3
+    return center, e3, center + offset * e1, a2, center + lever * e1
+
+
+def hand_surface(truth: CaptureTruth | TwoAxisTruth, flexion_rad, deviation_rad) -> np.ndarray:
     """The noise-free hand marker in the forearm frame for given angles, depression included.
 
     Parameters
     ----------
-    truth : CaptureTruth
+    truth : CaptureTruth or TwoAxisTruth
     flexion_rad, deviation_rad : (...) arrays, radians
 
     Returns
     -------
     (..., 3) array, m
     """
+    if isinstance(truth, TwoAxisTruth):
+        return two_axis_point(flexion_rad, deviation_rad, truth.flexion_axis_point,
+                              truth.flexion_axis, truth.deviation_axis_point,
+                              truth.deviation_axis, truth.marker_rest)
     return _surface(flexion_rad, deviation_rad, truth.center, truth.axes, truth.radii,
                     truth.depression_depth_m, truth.depression_width_rad,
                     truth.depression_center_rad)
@@ -499,7 +699,9 @@ def simulate_capture(*, duration_s: float = 60.0, rate_hz: float = 60.0,
                      dropout_fraction: float = 0.0, dropout_mean_run_s: float = 0.2,
                      depression_depth_m: float = 0.0,
                      depression_width_rad: float = DEPRESSION_WIDTH_RAD,
-                     forearm_motion: float = 1.0, seed: int = DEFAULT_SEED):
+                     forearm_motion: float = 1.0, seed: int = DEFAULT_SEED,
+                     mechanism: str = "ellipsoid", offset_m: float = TWO_AXIS_OFFSET_M,
+                     skew_rad: float = TWO_AXIS_SKEW_RAD):
     """Simulate a wrist capture like the paper's (Section 3.1) and return it with its truth.
 
     Parameters
@@ -536,14 +738,22 @@ def simulate_capture(*, duration_s: float = 60.0, rate_hz: float = 60.0,
         Scale of the forearm's sway in the laboratory (1: about ±17° and ±6 cm; 0: still).
     seed : int
         Seed of every random choice (sway phases, noise, soft tissue, drop-outs).
+    mechanism : {"ellipsoid", "two_axis"}
+        The hand model: the ellipsoid (default) or the two offset revolute axes of the module
+        docstring; ``radii_m`` and the depression belong to the ellipsoid only.
+    offset_m : float
+        ``two_axis`` only: common perpendicular of the axes, metres (|offset| < 5 cm).
+    skew_rad : float
+        ``two_axis`` only: how far the axes are from perpendicular, radians (below 30°).
 
     Returns
     -------
     capture : Capture
         Markers ``q1``, ``q2``, ``q3``, ``p`` in laboratory coordinates, metres.
-    truth : CaptureTruth
+    truth : CaptureTruth or TwoAxisTruth
         The model behind it, in the forearm frame of eq. (1).
     """
+    mechanism = _check_mechanism(mechanism, radii_m, depression_depth_m, offset_m, skew_rad)
     duration = _check_positive("duration_s", duration_s)
     rate = _check_positive("rate_hz", rate_hz)
     n = int(round(duration * rate))
@@ -601,7 +811,12 @@ def simulate_capture(*, duration_s: float = 60.0, rate_hz: float = 60.0,
     time = np.arange(n) / rate
     alpha, beta, segments = _angles(time, n / rate, flex_range, dev_range, crosstalk)
     middle = np.array([flex_range.mean(), dev_range.mean()])
-    hand = _surface(alpha, beta, center, axes, radii, depth, width, middle)
+    if mechanism == "two_axis":
+        geometry = _two_axis_geometry(center, axes, float(offset_m), float(skew_rad),
+                                      TWO_AXIS_LEVER_M)
+        hand = two_axis_point(alpha, beta, *geometry)
+    else:
+        hand = _surface(alpha, beta, center, axes, radii, depth, width, middle)
 
     sway_rng, noise_rng, soft_rng, drop_rng = (np.random.default_rng(s) for s in
                                                np.random.SeedSequence(int(seed)).spawn(4))
@@ -618,7 +833,23 @@ def simulate_capture(*, duration_s: float = 60.0, rate_hz: float = 60.0,
             lab[m, _dropouts(n, fraction, mean_run, drop_rng)] = np.nan
 
     capture = Capture(time, dict(zip(names, lab, strict=True)), rate, source_units="m",
-                      description=f"simulated wrist capture (wristlib.synth, seed {seed})")
+                      description=f"simulated {'two-axis ' if mechanism == 'two_axis' else ''}"
+                                  f"wrist capture (wristlib.synth, seed {seed})")
+    common = dict(noise_m=noise, seed=int(seed), rate_hz=rate, duration_s=n / rate, n_frames=n,
+                  segments=segments, flexion_rad=alpha, deviation_rad=beta,
+                  flexion_range_rad=flex_range, deviation_range_rad=dev_range,
+                  crosstalk_rad=crosstalk,
+                  forearm_markers={m: np.asarray(FOREARM_MARKERS_M[m], float)
+                                   for m in names[:3]},
+                  soft_tissue_m=soft, dropout_fraction=fraction, forearm_motion=motion)
+    if mechanism == "two_axis":
+        c1, a1, c2, a2, m0 = geometry
+        truth = TwoAxisTruth(mechanism="two_axis", flexion_axis_point=c1, flexion_axis=a1,
+                             deviation_axis_point=c2, deviation_axis=a2, marker_rest=m0,
+                             offset_m=float(offset_m),
+                             axes_angle_rad=float(np.arccos(np.clip(a1 @ a2, -1, 1))),
+                             **common)
+        return capture, truth
     truth = CaptureTruth(
         center=center, axes=axes, radii=radii, noise_m=noise, seed=int(seed), rate_hz=rate,
         duration_s=n / rate, n_frames=n, segments=segments, flexion_rad=alpha,
@@ -630,9 +861,32 @@ def simulate_capture(*, duration_s: float = 60.0, rate_hz: float = 60.0,
     return capture, truth
 
 
-def save_truth(path, truth: CaptureTruth) -> Path:
+def _check_mechanism(mechanism, radii_m, depression_depth_m, offset_m, skew_rad) -> str:
+    """The mechanism's canonical name; parameters of the other mechanism are refused."""
+    name = str(mechanism).replace("-", "_") if isinstance(mechanism, str) else mechanism
+    if name not in MECHANISMS:
+        raise SimulationError(f"mechanism must be one of {', '.join(MECHANISMS)} (or "
+                              f"two-axis), got {mechanism!r}")
+    if name == "ellipsoid":
+        if offset_m != TWO_AXIS_OFFSET_M or skew_rad != TWO_AXIS_SKEW_RAD:
+            raise SimulationError("offset_m and skew_rad describe the two-axis wrist; pass "
+                                  "mechanism='two_axis' to use them")
+        return name
+    if not np.allclose(np.asarray(radii_m, float), PAPER_RADII_M) or depression_depth_m != 0:
+        raise SimulationError("radii_m and depression_depth_m describe the ellipsoid; the "
+                              "two-axis wrist is set by offset_m and skew_rad")
+    for label, value, bound in (("offset_m", offset_m, 0.05), ("skew_rad", skew_rad, np.pi / 6)):
+        if isinstance(value, bool) or not isinstance(value, int | float | np.floating) \
+                or not np.isfinite(value) or abs(value) >= bound:
+            raise SimulationError(f"{label} must be a finite number of magnitude below "
+                                  f"{bound:.3g} (SI units), got {value!r}; did you give "
+                                  f"millimetres or degrees?")
+    return name
+
+
+def save_truth(path, truth: CaptureTruth | TwoAxisTruth) -> Path:
     """Write the truth as JSON (arrays as lists, SI units); returns the path."""
-    if not isinstance(truth, CaptureTruth):
+    if not isinstance(truth, CaptureTruth | TwoAxisTruth):
         raise SimulationError(f"save_truth needs the CaptureTruth of simulate_capture; got "
                               f"{type(truth).__name__}")
     path = Path(path)
@@ -642,8 +896,12 @@ def save_truth(path, truth: CaptureTruth) -> Path:
     return path
 
 
-def load_truth(path) -> CaptureTruth:
-    """Read a truth written by :func:`save_truth` (e.g. ``data/wrist_capture_truth.json``)."""
+def load_truth(path) -> CaptureTruth | TwoAxisTruth:
+    """Read a truth written by :func:`save_truth` (e.g. ``data/wrist_capture_truth.json``).
+
+    A file with ``"mechanism": "two_axis"`` gives a :class:`TwoAxisTruth`; one without a
+    ``mechanism`` key (the book's first capture) a :class:`CaptureTruth`.
+    """
     path = Path(path)
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
@@ -656,6 +914,8 @@ def load_truth(path) -> CaptureTruth:
     except json.JSONDecodeError as err:
         raise SimulationError(f"{path} is not valid JSON: {err}") from None
     try:
+        if isinstance(data, dict) and data.get("mechanism", "ellipsoid") == "two_axis":
+            return TwoAxisTruth.from_dict(data)
         return CaptureTruth.from_dict(data)
     except SimulationError as err:
         raise SimulationError(f"{path}: {err}") from None

@@ -8,7 +8,8 @@ Every joint is a :class:`Joint`: ``G(q)`` (eq. 19, with its initial pose ``G0``)
   (15)–(18) and the angle of eq. (17);
 - :mod:`.spatial`: :class:`SphereJoint` (20)–(22), :class:`EllipsoidJoint` (23) with its four
   orientation conventions;
-- :mod:`.simbody`: :class:`SimbodyEllipsoidJoint`, the convention of OpenSim and Pinocchio.
+- :mod:`.simbody`: :class:`SimbodyEllipsoidJoint`, the convention of OpenSim and Pinocchio;
+- :mod:`.two_axis`: :class:`TwoAxisJoint`, two offset revolute axes (the biomechanical wrist).
 """
 
 from .base import Joint, JointError
@@ -32,6 +33,7 @@ from .spatial import (
     wrist_angles,
     wrist_q,
 )
+from .two_axis import TwoAxisJoint
 
 __all__ = [
     "Joint",
@@ -42,6 +44,7 @@ __all__ = [
     "SphereJoint",
     "EllipsoidJoint",
     "SimbodyEllipsoidJoint",
+    "TwoAxisJoint",
     "ELLIPSE_ORIENTATIONS",
     "SPHERE_ORIENTATIONS",
     "ELLIPSOID_ORIENTATIONS",
