@@ -1,0 +1,365 @@
+"""A fair test of a wrist model, first part: the two-axis wrist fitted to a marker's path.
+
+:func:`fit_two_axis` fits the two-axis wrist (:class:`~wristlib.joints.TwoAxisJoint`) to the
+hand marker's positions in the forearm frame by nonlinear least squares, each frame's two
+angles eliminated (variable projection): for a given geometry every frame's closest point on
+the surface is found by a small Gauss–Newton solve, and the geometry's Jacobian is projected
+off the directions the angles can absorb. The fit lives here, after :mod:`wristlib.joints`,
+because :mod:`wristlib.fit` must not import the joints.
+
+For a point marker the IK residual at a frame is the distance from the marker to the model's
+surface (Section 5): :func:`two_axis_distance` gives it for the fitted two-axis surface, as
+:func:`wristlib.distance.distance_to_ellipsoid` does for the ellipsoid.
+
+What a marker's path can show: on the paper's protocol the two-axis wrist with the
+literature's offsets sweeps a surface within a few micrometres of an ellipsoid (see
+``data/README.md``), so its axes are barely determined and the fit may not converge; the
+errors and warnings say which.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import least_squares
+from scipy.spatial.transform import Rotation
+
+from ._points import prepare
+from .fit import FitError, fit_ellipsoid, refine_ellipsoid
+from .joints import TwoAxisJoint
+
+__all__ = [
+    "TwoAxisFitError",
+    "TwoAxisUndetermined",
+    "TwoAxisFit",
+    "fit_two_axis",
+    "two_axis_distance",
+]
+
+#: Relative singular value of a fit's Jacobian below which its parameters are not determined.
+IDENTIFIABLE = 1e-6
+
+
+class TwoAxisFitError(FitError):
+    """The two-axis fit did not converge."""
+
+
+class TwoAxisUndetermined(UserWarning):
+    """The two-axis fit converged, but the points do not determine its axes."""
+
+
+# ----------------------------------------------------------------------------------------------
+# the two-axis fit
+
+
+def _frame_from(d: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Rotation with x along ``d`` and z along ``d × t`` (the flexion axis)."""
+    x = d / np.linalg.norm(d)
+    z = np.cross(x, t)
+    z /= np.linalg.norm(z)
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+def _geometry(theta: np.ndarray, origin: np.ndarray, frame: np.ndarray):
+    """``c1, a1, c2, a2, m0`` from the nine parameters (unit coordinates).
+
+    ``theta = (w1x, w1y, t1x, t1y, r, z, nx, nz, rho)``: the flexion axis is turned by the
+    rotation vector (w1x, w1y, 0) and shifted by (t1x, t1y, 0) across itself; the deviation
+    circle has its centre at (r, 0, z) in the turned frame (its turn about the flexion axis is
+    the gauge of α), its normal is −y turned by (nx, 0, nz), and radius ``rho``.
+    """
+    B = frame @ Rotation.from_rotvec([theta[0], theta[1], 0.0]).as_matrix()
+    c1 = origin + frame @ np.array([theta[2], theta[3], 0.0])
+    c2 = c1 + B @ np.array([theta[4], 0.0, theta[5]])
+    a2 = B @ Rotation.from_rotvec([theta[6], 0.0, theta[7]]).as_matrix() @ np.array([0, -1.0, 0])
+    e = B[:, 0] - (B[:, 0] @ a2) * a2
+    m0 = c2 + theta[8] * e / np.linalg.norm(e)
+    return c1, B[:, 2], c2, a2, m0
+
+
+def _turn(axis, angle):
+    K = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    angle = np.asarray(angle, float)[..., None, None]
+    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * (K @ K)
+
+
+def _point_and_tangents(geometry, angles):
+    """``p (n, 3)`` and ``∂p/∂(α, β) (n, 3, 2)`` of :class:`TwoAxisJoint`'s eq."""
+    c1, a1, c2, a2, m0 = geometry
+    R1, R2 = _turn(a1, angles[:, 0]), _turn(a2, angles[:, 1])
+    arm = (R2 @ (m0 - c2))
+    p = c1 + np.einsum("nij,nj->ni", R1, (c2 - c1) + arm)
+    d_alpha = np.cross(a1, p - c1)
+    d_beta = np.einsum("nij,nj->ni", R1, np.cross(a2, arm))
+    return p, np.stack([d_alpha, d_beta], axis=-1)
+
+
+def _signed_angle(axis, start, end):
+    """Angle turning ``start`` to ``end`` about ``axis``, both projected across it."""
+    s = start - np.outer(start @ axis, axis) if start.ndim > 1 else start - (start @ axis) * axis
+    e = end - np.outer(end @ axis, axis)
+    return np.arctan2(np.cross(s, e) @ axis, np.sum(s * e, axis=-1))
+
+
+def _initial_angles(geometry, points):
+    """Angles of the closest points to start from: each axis's turn taken alone."""
+    c1, a1, c2, a2, m0 = geometry
+    alpha = _signed_angle(a1, np.broadcast_to(m0 - c1, points.shape), points - c1)
+    back = np.einsum("nji,nj->ni", _turn(a1, alpha), points - c1) + c1  # turn α back
+    beta = _signed_angle(a2, np.broadcast_to(m0 - c2, points.shape), back - c2)
+    return np.column_stack([alpha, beta])
+
+
+def _closest_angles(geometry, points, angles, iterations: int = 30):
+    """Gauss–Newton on every frame's (α, β) at once: the closest point of the surface."""
+    for _ in range(iterations):
+        p, T = _point_and_tangents(geometry, angles)
+        r = points - p
+        JtJ = np.einsum("nki,nkj->nij", T, T) + 1e-12 * np.eye(2)
+        step = np.linalg.solve(JtJ, np.einsum("nki,nk->ni", T, r)[..., None])[..., 0]
+        angles = angles + step
+        if np.max(np.abs(step)) < 1e-13:
+            break
+    return angles
+
+
+class _Projected:
+    """Residuals ``x - p(θ, angles*(θ))`` and their variable-projection Jacobian."""
+
+    def __init__(self, unit, origin, frame):
+        self.unit, self.origin, self.frame = unit, origin, frame
+        self.angles = None
+        self._key = None
+
+    def evaluate(self, theta):
+        key = theta.tobytes()
+        if key == self._key:
+            return self._value
+        geometry = _geometry(theta, self.origin, self.frame)
+        # Each frame's closest point is found afresh from each axis's turn taken alone, never
+        # warm-started from the last trial: the residuals must be a function of theta, not of
+        # which trial steps the solver happened to try and reject.
+        self.angles = _closest_angles(geometry, self.unit, _initial_angles(geometry, self.unit))
+        p, T = _point_and_tangents(geometry, self.angles)
+        Q, _ = np.linalg.qr(T)  # (n, 3, 2): the angles' directions, orthonormal
+        h = 1e-6
+        dp = np.empty(p.shape + (len(theta),))
+        for k in range(len(theta)):
+            step = np.zeros_like(theta)
+            step[k] = h
+            plus = _point_and_tangents(_geometry(theta + step, self.origin, self.frame),
+                                       self.angles)[0]
+            minus = _point_and_tangents(_geometry(theta - step, self.origin, self.frame),
+                                        self.angles)[0]
+            dp[..., k] = (plus - minus) / (2 * h)
+        dp -= np.einsum("nik,njk,njl->nil", Q, Q, dp)  # what the angles cannot absorb
+        self._key, self._value = key, ((self.unit - p).ravel(), -dp.reshape(-1, len(theta)))
+        return self._value
+
+
+@dataclass(frozen=True)
+class TwoAxisFit:
+    """A fitted two-axis wrist.
+
+    Attributes
+    ----------
+    joint : TwoAxisJoint
+        The fitted joint, in the points' frame (metres).
+    angles : (n, 2) array
+        Each fitted point's (α, β), radians (α = 0 where the fit placed the rest posture).
+    rms, max_abs : float
+        RMS and largest distance of the points to the fitted surface, m.
+    n_points, n_dropped : int
+    singular_values : (9,) array
+        Of the scaled Jacobian at the solution, largest first: how well each direction of the
+        geometry is determined.
+    """
+
+    joint: TwoAxisJoint
+    angles: np.ndarray = field(repr=False)
+    rms: float
+    max_abs: float
+    n_points: int
+    n_dropped: int
+    singular_values: np.ndarray = field(repr=False)
+
+    @property
+    def offset(self) -> float:
+        """Common perpendicular of the fitted axes, m."""
+        return self.joint.offset
+
+    @property
+    def axes_angle(self) -> float:
+        """Angle between the fitted axes, radians."""
+        return self.joint.axes_angle
+
+
+def _start(prepared, initial):
+    """Origin, frame and parameters to start from: the two-axis wrist that osculates an
+    ellipsoid fit at the middle of the path.
+
+    At the point ``P`` of the ellipsoid under the path's mean, with outward normal ``n``, the
+    flexion axis is normal to ``n`` and to the path's longest principal direction ``t`` (the
+    widest arc, flexion's), and each axis sits at the radius of curvature of its own motion:
+    ``1/κ(t)`` below ``P`` for flexion, ``1/κ(n × t)`` for deviation, with the normal curvature
+    ``κ(u) = uᵀAu / |A(P - c)|`` of the ellipsoid ``(x - c)ᵀA(x - c) = 1``.
+    """
+    unit = prepared.unit
+    if initial is None:
+        initial = _ellipsoid_start(unit)
+        scale, mean = 1.0, np.zeros(3)
+    else:
+        scale, mean = prepared.scale, prepared.mean
+    A = (initial.axes / (initial.radii / scale) ** 2) @ initial.axes.T
+    c = (np.asarray(initial.center, float) - mean) / scale
+    m = unit.mean(axis=0) - c
+    P = c + m / np.sqrt(m @ A @ m)
+    gradient = A @ (P - c)
+    n = gradient / np.linalg.norm(gradient)
+    _, _, vt = np.linalg.svd(unit - unit.mean(axis=0), full_matrices=False)
+    t = vt[0] - (vt[0] @ n) * n
+    t /= np.linalg.norm(t)
+    frame = _frame_from(n, t)
+    rho_flexion = np.linalg.norm(gradient) / (t @ A @ t)
+    rho_deviation = np.linalg.norm(gradient) / (frame[:, 2] @ A @ frame[:, 2])
+    origin = P - rho_flexion * n
+    theta = np.array([0, 0, 0, 0, rho_flexion - rho_deviation, 0, 0, 0, rho_deviation])
+    return origin, frame, theta
+
+
+def _ellipsoid_start(unit):
+    """The refined ellipsoid of the points, or the algebraic one when the refinement fails."""
+    algebraic = fit_ellipsoid(unit)
+    try:
+        return refine_ellipsoid(unit, algebraic)
+    except FitError:
+        return algebraic
+
+
+#: Tilts of the deviation axis the fit starts from, radians. Not zero: with the axes
+#: perpendicular and meeting the circle's plane, a tilt of the deviation circle moves the
+#: surface only to second order (flexion absorbs the first), so the fit could not leave it.
+_TILT_STARTS = (0.1, -0.1)
+
+
+def _solve(unit, origin, frame, theta0, max_nfev):
+    """Levenberg–Marquardt over the nine parameters from the osculating start, tilted."""
+    best = None
+    for tilt in _TILT_STARTS:
+        theta = theta0.copy()
+        theta[6] = tilt
+        problem = _Projected(unit, origin, frame)
+        # Tolerances of 1e-10, not machine precision: the geometry's Jacobian is a central
+        # difference, good to about 1e-10, and the closest points are iterated.
+        result = least_squares(lambda t, pr=problem: pr.evaluate(t)[0], theta,
+                               jac=lambda t, pr=problem: pr.evaluate(t)[1], method="lm",
+                               xtol=1e-10, ftol=1e-10, gtol=1e-10, max_nfev=max_nfev)
+        if best is None or result.cost < best[1].cost:
+            best = (problem, result)
+    problem, result = best
+    problem.evaluate(result.x)
+    return problem, result
+
+
+def fit_two_axis(points, initial=None, *, nan_policy: str = "raise",
+                 max_nfev: int = 200) -> TwoAxisFit:
+    """Fit the two-axis wrist to the hand marker's path, by nonlinear least squares.
+
+    Minimises ``sum_i min_(α, β) |x_i - p(α, β)|^2`` over the geometry of
+    :class:`~wristlib.joints.TwoAxisJoint` (nine parameters: the flexion axis, and the
+    deviation circle it carries modulo its turn about that axis). It starts from the two-axis
+    wrist that osculates an ellipsoid fit in the middle of the path (:func:`_start`), the
+    deviation axis tilted by ±0.1 rad (two starts; the better fit is kept).
+
+    What a single marker can determine: the surface the marker moves on, hence the flexion
+    axis and the offset, but not always the tilt of the deviation axis (different tilts can
+    sweep the same surface; ``tests/test_evaluate.py`` shows one). Use :attr:`TwoAxisFit.rms`
+    and the surface, not the fitted deviation axis, to compare with other models.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3), n >= 9
+    initial : Ellipsoid, optional
+        The ellipsoid to osculate (default: the refined ellipsoid of the points, or the
+        algebraic one when the refinement fails).
+    nan_policy : {"raise", "omit"}
+    max_nfev : int
+        Limit on evaluations of the outer problem.
+
+    Returns
+    -------
+    TwoAxisFit
+
+    Raises
+    ------
+    FitError
+        Bad points (as :func:`wristlib.fit.fit_ellipsoid`).
+    TwoAxisFitError
+        No convergence within ``max_nfev`` (on the paper's protocol with the literature's
+        few millimetres of offset the surface is so close to an ellipsoid that the fit creeps
+        along a flat valley; the message says so).
+
+    Warns
+    -----
+    TwoAxisUndetermined
+        Converged, but a singular value of the Jacobian is below 1e-6 of the largest: some
+        change of the axes moves the surface only to second order (e.g. a sphere-like path,
+        or an ellipsoid the two-axis surface cannot follow). The distances are usable, the
+        axes are not.
+    """
+    if isinstance(max_nfev, bool) or not isinstance(max_nfev, int | np.integer) or max_nfev < 1:
+        raise FitError(f"max_nfev must be a positive integer, got {max_nfev!r}")
+    prepared = prepare(points, 3, 9, "two-axis", nan_policy)
+    origin, frame, theta0 = _start(prepared, initial)
+    problem, result = _solve(prepared.unit, origin, frame, theta0, max_nfev)
+    if result.status == 0 or not np.all(np.isfinite(result.x)):
+        rms = prepared.scale * np.sqrt(2 * result.cost / len(prepared.unit))
+        raise TwoAxisFitError(f"the two-axis fit did not converge in {result.nfev} evaluations "
+                              f"(RMS distance {rms:.3g} m): the surface is too close to one "
+                              f"that other axes also sweep (an ellipsoid or a sphere) for the "
+                              f"axes to be pinned down; pass a larger max_nfev to see where "
+                              f"it goes")
+    singular = np.linalg.svd(problem.evaluate(result.x)[1], compute_uv=False)
+    if singular[-1] < IDENTIFIABLE * singular[0]:
+        # The surface is fitted, but some change of the axes moves it only to second order:
+        # the distances are meaningful, the axes' parameters are not.
+        warnings.warn(f"the points do not determine the two axes (relative singular value "
+                      f"{singular[-1] / singular[0]:.2g} of the fit's Jacobian): the fitted "
+                      f"surface is usable, its axes are not", TwoAxisUndetermined, stacklevel=2)
+    return _two_axis_result(result.x, problem, prepared, singular)
+
+
+def _two_axis_result(theta, problem, prepared, singular) -> TwoAxisFit:
+    c1, a1, c2, a2, m0 = _geometry(theta, problem.origin, problem.frame)
+    to_metres = lambda v: prepared.mean + prepared.scale * v  # noqa: E731
+    joint = TwoAxisJoint(to_metres(c1), a1, to_metres(c2), a2, to_metres(m0))
+    distances = prepared.scale * np.linalg.norm(problem.evaluate(theta)[0].reshape(-1, 3),
+                                                axis=1)
+    return TwoAxisFit(joint=joint, angles=problem.angles.copy(),
+                      rms=float(np.sqrt(np.mean(distances**2))),
+                      max_abs=float(np.max(distances)), n_points=len(distances),
+                      n_dropped=prepared.n_dropped, singular_values=singular)
+
+
+def two_axis_distance(points, fit: TwoAxisFit) -> tuple[np.ndarray, np.ndarray]:
+    """Distance of each point to the fitted two-axis surface, and the closest point's angles.
+
+    Parameters
+    ----------
+    points : (n, 3) array, m (finite)
+    fit : TwoAxisFit
+
+    Returns
+    -------
+    distance : (n,) array, m (unsigned)
+    angles : (n, 2) array, radians
+    """
+    j = fit.joint
+    geometry = (j.flexion_axis_point, j.flexion_axis, j.deviation_axis_point,
+                j.deviation_axis, j.marker_rest)
+    points = np.asarray(points, float)
+    angles = _closest_angles(geometry, points, _initial_angles(geometry, points), 50)
+    p, _ = _point_and_tangents(geometry, angles)
+    return np.linalg.norm(points - p, axis=1), angles
