@@ -77,3 +77,129 @@ def test_bad_points_are_refused(points, message):
 def test_bad_max_nfev_is_refused(wide):
     with pytest.raises(FitError, match="max_nfev"):
         fit_two_axis(wide[0], max_nfev=0)
+
+
+# held-out evaluation ---------------------------------------------------------------------------
+
+from wristlib.evaluate import (  # noqa: E402
+    EvaluationError,
+    Fold,
+    block_folds,
+    cross_validate,
+    segment_folds,
+)
+
+QUICK = ("sphere", "ellipsoid_k4", "ellipsoid")
+
+
+@pytest.fixture(scope="module")
+def book():
+    capture, truth = simulate_capture()
+    points, valid = hand_in_forearm(capture)
+    return capture, truth, points
+
+
+def test_blocks_are_contiguous_disjoint_and_cover_every_frame():
+    folds = block_folds(103, 5)
+    assert len(folds) == 5
+    stacked = np.stack([f.test for f in folds])
+    np.testing.assert_array_equal(stacked.sum(axis=0), 1)
+    for fold in folds:
+        idx = np.flatnonzero(fold.test)
+        assert np.all(np.diff(idx) == 1) and 20 <= len(idx) <= 21
+
+
+@pytest.mark.parametrize("k", [1, 0, 104, 2.5, True])
+def test_a_bad_number_of_blocks_is_refused(k):
+    with pytest.raises(EvaluationError, match="folds"):
+        block_folds(103, k)
+
+
+def test_segment_folds_are_the_truths_segments(book):
+    capture, truth, _ = book
+    folds = segment_folds(truth.segments, capture.time)
+    assert [f.name for f in folds] == [s["name"] for s in truth.segments]
+    assert [int(f.test.sum()) for f in folds] == [1200, 900, 1500]
+
+
+def test_segment_folds_without_segments_say_what_to_do():
+    with pytest.raises(EvaluationError, match="contiguous blocks"):
+        segment_folds([], np.arange(10.0))
+
+
+@pytest.mark.parametrize("scheme", ["segments", "blocks"])
+def test_on_the_ellipsoid_capture_the_ellipsoid_beats_the_ball_beyond_the_intervals(book, scheme):
+    """Measured (segments): ellipsoid 0.530 mm [0.459, 0.594], sphere 2.006 mm [1.877, 2.135].
+
+    The two-axis model is left out here: its fit takes minutes on 3600 frames.
+    """
+    capture, truth, points = book
+    folds = (segment_folds(truth.segments, capture.time) if scheme == "segments"
+             else block_folds(len(points), 5))
+    scores = cross_validate(points, folds, QUICK)
+    sphere, ellipsoid = scores["sphere"], scores["ellipsoid"]
+    assert not sphere.unidentified_folds and not ellipsoid.unidentified_folds
+    assert ellipsoid.heldout_rms_ci[1] < sphere.heldout_rms_ci[0]
+    for score in scores.values():
+        low, high = score.heldout_rms_ci
+        assert low < score.heldout_rms < high
+        # held-out frames are never fitted better than the frames a fit saw, on average
+        assert score.heldout_rms >= 0.99 * score.fit_rms
+
+
+def test_on_the_two_axis_capture_the_ball_extrapolates_best(book):
+    """What the two-axis truth shows under segment folds (measured): its nearly spherical
+    surface (0.1 mm from a sphere, 1.6 µm from an ellipsoid) is extrapolated to a left-out
+    movement best by the 4-parameter ball, 0.343 mm, against 0.547 mm for the 9-parameter
+    refined ellipsoid, whose extra freedom bends away where it saw no frame."""
+    capture, truth = simulate_capture(mechanism="two_axis")
+    points, _ = hand_in_forearm(capture)
+    scores = cross_validate(points, segment_folds(truth.segments, capture.time), QUICK)
+    assert scores["sphere"].heldout_rms_ci[1] < scores["ellipsoid"].heldout_rms_ci[0]
+
+
+def test_a_fold_with_too_few_training_frames_is_unidentified_not_averaged(book):
+    points = book[2][:100]
+    first = np.zeros(100, dtype=bool)
+    first[:97] = True
+    folds = [Fold("most", first), Fold("rest", ~first)]
+    with pytest.warns(UserWarning, match="only 1 sub-blocks"):
+        score = cross_validate(points, folds, ("sphere",))["sphere"]
+    assert score.unidentified_folds == ["most"]
+    assert "training frames" in score.folds[0]["reason"]
+    assert score.heldout_rms == pytest.approx(score.folds[1]["heldout_rms"])
+
+
+def test_dropped_frames_are_left_out_of_fits_and_scores():
+    capture, truth = simulate_capture(dropout_fraction=0.1, duration_s=20.0, rate_hz=30.0)
+    points, valid = hand_in_forearm(capture)
+    points = np.where(valid[:, None], points, np.nan)
+    folds = segment_folds(truth.segments, capture.time)
+    with pytest.warns(UserWarning, match="sub-blocks"):  # 20 s give few 1 s blocks per fold
+        score = cross_validate(points, folds, ("sphere",), block_frames=60)["sphere"]
+    assert sum(f["frames"] for f in score.folds) == int(valid.sum())
+    assert np.isfinite(score.heldout_rms)
+
+
+def test_the_interval_is_deterministic(book):
+    points = book[2]
+    folds = block_folds(len(points), 5)
+    a = cross_validate(points, folds, ("sphere",), seed=3)["sphere"]
+    b = cross_validate(points, folds, ("sphere",), seed=3)["sphere"]
+    assert a.heldout_rms_ci == b.heldout_rms_ci
+
+
+@pytest.mark.parametrize(("folds", "kwargs", "message"), [
+    ("one", {}, "at least two folds"),
+    ("overlap", {}, "overlap"),
+    ("short", {}, "masks"),
+    ("blocks", {"models": ("ball",)}, "unknown model"),
+    ("blocks", {"n_resamples": 10}, "n_resamples"),
+])
+def test_bad_cross_validations_are_refused(book, folds, kwargs, message):
+    points = book[2][:300]
+    chosen = {"one": [Fold("all", np.ones(300, bool))],
+              "overlap": [Fold("a", np.ones(300, bool)), Fold("b", np.ones(300, bool))],
+              "short": block_folds(299, 3), "blocks": block_folds(300, 3)}[folds]
+    with pytest.raises(EvaluationError, match=message):
+        cross_validate(points, chosen, **({"models": ("sphere",)} | kwargs))

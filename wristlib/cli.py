@@ -1,4 +1,4 @@
-"""The ``wristlib`` command: ``simulate``, ``info`` and ``fit``.
+"""The ``wristlib`` command: ``simulate``, ``info``, ``compare`` and ``fit``.
 
 ``wristlib simulate [options] OUT.csv``
     Simulate the wrist capture of :func:`wristlib.synth.simulate_capture` (``--mechanism
@@ -9,6 +9,9 @@
     library is SI.
 ``wristlib info FILE``
     Print the markers, rate, units, frames and drop-outs of any supported capture file.
+``wristlib compare CAPTURE [--folds segments|K] [--json]``
+    Score the sphere, ellipsoid and two-axis wrist on held-out frames
+    (:mod:`wristlib.compare_command`).
 ``wristlib fit ...``
     Fit the wrist ellipsoid to a capture; provided by :mod:`wristlib.fit_command`, imported only
     when this subcommand is used.
@@ -175,6 +178,13 @@ def build_parser(with_fit: bool = False) -> argparse.ArgumentParser:
     else:
         fit.add_argument("rest", nargs=argparse.REMAINDER)
         fit.set_defaults(handler=_fit_missing, fit_import_error="not requested")
+    compare = commands.add_parser(
+        "compare", help="score the joint models on held-out frames",
+        description="Blocked cross-validation of the sphere, ellipsoid and two-axis wrist.")
+    from . import compare_command
+
+    compare_command.add_arguments(compare)
+    compare.set_defaults(handler=compare_command.run)
     return parser
 
 

@@ -1,4 +1,4 @@
-"""A fair test of a wrist model, first part: the two-axis wrist fitted to a marker's path.
+"""A fair test of a wrist model: the two-axis fit, and held-out errors with intervals.
 
 :func:`fit_two_axis` fits the two-axis wrist (:class:`~wristlib.joints.TwoAxisJoint`) to the
 hand marker's positions in the forearm frame by nonlinear least squares, each frame's two
@@ -10,6 +10,19 @@ because :mod:`wristlib.fit` must not import the joints.
 For a point marker the IK residual at a frame is the distance from the marker to the model's
 surface (Section 5): :func:`two_axis_distance` gives it for the fitted two-axis surface, as
 :func:`wristlib.distance.distance_to_ellipsoid` does for the ellipsoid.
+
+:func:`cross_validate` scores any of :data:`MODELS` (sphere, ellipsoid ``k = 4`` and refined,
+two-axis) on frames it was **not** fitted to: blocked cross-validation over time, one movement
+segment left out (:func:`segment_folds`, extrapolation) or one of ``k`` contiguous blocks
+(:func:`block_folds`, interpolation) — never random frames, since frames next to each other
+are correlated. Per model: the fitted RMS (all frames), the held-out RMS pooled over the
+folds, and its interval: the held-out frames' squared distances are cut into contiguous
+sub-blocks of :data:`BLOCK_FRAMES` frames (1 s at 60 Hz) within each fold, and the sub-blocks
+are resampled with replacement :data:`N_RESAMPLES` times (percentile interval). The fitted
+surfaces stay fixed, so the interval is the sampling error of the held-out frames, not of the
+fits. A fold in which a model cannot be fitted (a :class:`~wristlib.fit.FitError`, too few
+training frames) is reported as unidentified and left out of the pooled error, never averaged
+in.
 
 What a marker's path can show: on the paper's protocol the two-axis wrist with the
 literature's offsets sweeps a surface within a few micrometres of an ellipsoid (see
@@ -27,15 +40,26 @@ from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
 from ._points import prepare
-from .fit import FitError, fit_ellipsoid, refine_ellipsoid
+from .distance import distance_to_ellipsoid, distance_to_sphere
+from .fit import FitError, fit_ellipsoid, fit_sphere, refine_ellipsoid
 from .joints import TwoAxisJoint
 
 __all__ = [
+    "EvaluationError",
     "TwoAxisFitError",
     "TwoAxisUndetermined",
     "TwoAxisFit",
     "fit_two_axis",
     "two_axis_distance",
+    "Fold",
+    "segment_folds",
+    "block_folds",
+    "Model",
+    "MODELS",
+    "ModelScore",
+    "cross_validate",
+    "BLOCK_FRAMES",
+    "N_RESAMPLES",
 ]
 
 #: Relative singular value of a fit's Jacobian below which its parameters are not determined.
@@ -363,3 +387,294 @@ def two_axis_distance(points, fit: TwoAxisFit) -> tuple[np.ndarray, np.ndarray]:
     angles = _closest_angles(geometry, points, _initial_angles(geometry, points), 50)
     p, _ = _point_and_tangents(geometry, angles)
     return np.linalg.norm(points - p, axis=1), angles
+
+
+# ----------------------------------------------------------------------------------------------
+# held-out evaluation
+
+#: Length of the contiguous sub-blocks the held-out interval resamples, frames (1 s at 60 Hz).
+BLOCK_FRAMES = 60
+#: Bootstrap resamples of the held-out interval.
+N_RESAMPLES = 1000
+#: Fewer sub-blocks than this and a bootstrap interval is not worth its name.
+MIN_BLOCKS = 10
+
+
+class EvaluationError(ValueError):
+    """A cross-validation that cannot be run as asked (folds, frames, models)."""
+
+
+@dataclass(frozen=True)
+class Fold:
+    """One fold of a blocked cross-validation: the frames it leaves out (``test``, a mask)."""
+
+    name: str
+    test: np.ndarray = field(repr=False)
+
+
+def segment_folds(segments, time) -> list[Fold]:
+    """Leave one movement segment out: one fold per segment (extrapolation).
+
+    Parameters
+    ----------
+    segments : sequence of dict
+        ``{"name", "start_s", "stop_s"}``, as in a simulated capture's truth; a frame at ``t``
+        belongs to the segment with ``start_s <= t < stop_s`` (the last includes its stop).
+    time : (n,) array, s
+
+    Raises
+    ------
+    EvaluationError
+        No segments, or a segment with no frame.
+    """
+    time = np.asarray(time, float)
+    if not segments:
+        raise EvaluationError("segment folds need the capture's movement segments; this capture "
+                              "has none: use contiguous blocks (--folds K) instead")
+    folds = []
+    for i, seg in enumerate(segments):
+        last = i == len(segments) - 1
+        upper = time <= seg["stop_s"] if last else time < seg["stop_s"]
+        mask = (time >= seg["start_s"]) & upper
+        if not mask.any():
+            raise EvaluationError(f"the segment {seg['name']!r} ({seg['start_s']}-"
+                                  f"{seg['stop_s']} s) holds no frame of the capture")
+        folds.append(Fold(str(seg["name"]), mask))
+    return folds
+
+
+def block_folds(n_frames: int, k: int) -> list[Fold]:
+    """``k`` contiguous blocks of (nearly) equal length, each left out once (interpolation).
+
+    Raises
+    ------
+    EvaluationError
+        ``k`` below 2 or above the number of frames.
+    """
+    if isinstance(k, bool) or not isinstance(k, int | np.integer) or k < 2:
+        raise EvaluationError(f"the number of folds must be an integer >= 2, got {k!r}")
+    if k > n_frames:
+        raise EvaluationError(f"{k} folds of {n_frames} frames: each fold needs a frame; ask "
+                              f"for at most {n_frames}")
+    edges = np.linspace(0, n_frames, k + 1).round().astype(int)
+    folds = []
+    for i in range(k):
+        mask = np.zeros(n_frames, dtype=bool)
+        mask[edges[i]:edges[i + 1]] = True
+        folds.append(Fold(f"block {i + 1} of {k}", mask))
+    return folds
+
+
+def _fit_sphere(points):
+    return fit_sphere(points)
+
+
+def _sphere_distance(points, sphere):
+    return np.abs(distance_to_sphere(points, sphere)[0])
+
+
+def _fit_k4(points):
+    return fit_ellipsoid(points)
+
+
+def _fit_refined(points):
+    return refine_ellipsoid(points, fit_ellipsoid(points))
+
+
+def _ellipsoid_distance(points, ellipsoid):
+    return np.abs(distance_to_ellipsoid(points, ellipsoid)[0])
+
+
+def _fit_two_axis(points):
+    with warnings.catch_warnings():
+        # undetermined axes still give a usable surface, which is all a distance needs
+        warnings.simplefilter("ignore", TwoAxisUndetermined)
+        return fit_two_axis(points)
+
+
+def _two_axis_distances(points, fit):
+    return two_axis_distance(points, fit)[0]
+
+
+@dataclass(frozen=True)
+class Model:
+    """A joint model as cross-validation sees it: a fit, a distance to its surface, a size."""
+
+    name: str
+    fit: object = field(repr=False)
+    distance: object = field(repr=False)
+    n_parameters: int
+
+
+#: The models of the fair test: the ball, the ellipsoid (algebraic k = 4 and refined), the
+#: two-axis wrist. ``"ellipsoid"`` is the refined fit.
+MODELS = {
+    "sphere": Model("sphere", _fit_sphere, _sphere_distance, 4),
+    "ellipsoid_k4": Model("ellipsoid_k4", _fit_k4, _ellipsoid_distance, 9),
+    "ellipsoid": Model("ellipsoid", _fit_refined, _ellipsoid_distance, 9),
+    "two_axis": Model("two_axis", _fit_two_axis, _two_axis_distances, 9),
+}
+
+
+@dataclass(frozen=True)
+class ModelScore:
+    """One model's fitted and held-out RMS distance, m.
+
+    Attributes
+    ----------
+    name : str
+    n_parameters : int
+    fit_rms : float or None
+        RMS distance of all valid frames to the model fitted to all of them (None: that fit
+        failed, ``fit_error`` says why).
+    heldout_rms : float or None
+        RMS distance of the held-out frames to the surfaces fitted without them, pooled over
+        the identified folds (None when no fold is identified).
+    heldout_rms_ci : (2,) tuple or None
+        Percentile bootstrap interval of ``heldout_rms`` (module docstring).
+    folds : tuple of dict
+        Per fold ``name``, ``frames`` (held out), ``identified``, ``reason`` (why not),
+        ``fit_rms`` (of its training frames) and ``heldout_rms``.
+    fit_error : str or None
+    """
+
+    name: str
+    n_parameters: int
+    fit_rms: float | None
+    heldout_rms: float | None
+    heldout_rms_ci: tuple | None
+    folds: tuple
+    fit_error: str | None = None
+
+    @property
+    def unidentified_folds(self) -> list[str]:
+        """Names of the folds the model could not be fitted or scored on."""
+        return [fold["name"] for fold in self.folds if not fold["identified"]]
+
+
+def _score_fold(model, points, train, test):
+    """One fold: (record, held-out squared distances in time order or None)."""
+    record = {"frames": int(test.sum()), "identified": False, "reason": None,
+              "fit_rms": None, "heldout_rms": None}
+    if train.sum() < 2 * model.n_parameters:
+        record["reason"] = (f"{int(train.sum())} training frames for {model.n_parameters} "
+                            f"parameters")
+        return record, None
+    try:
+        shape = model.fit(points[train])
+    except FitError as err:
+        record["reason"] = f"the fit failed: {err}"
+        return record, None
+    squared = model.distance(points[test], shape) ** 2
+    record.update(identified=True, fit_rms=float(shape.rms),
+                  heldout_rms=float(np.sqrt(np.mean(squared))))
+    return record, squared
+
+
+def _block_sums(squared_by_fold, block):
+    """Sums of squared distances and counts of contiguous sub-blocks of ``block`` frames."""
+    sums, counts = [], []
+    for squared in squared_by_fold:
+        for start in range(0, len(squared), block):
+            chunk = squared[start:start + block]
+            sums.append(chunk.sum())
+            counts.append(len(chunk))
+    return np.array(sums), np.array(counts)
+
+
+def _interval(squared_by_fold, block, n_resamples, level, rng):
+    """Percentile interval of the pooled RMS, resampling sub-blocks with replacement."""
+    sums, counts = _block_sums(squared_by_fold, block)
+    if len(sums) < MIN_BLOCKS:
+        warnings.warn(f"only {len(sums)} sub-blocks of {block} frames to resample: the "
+                      f"interval of the held-out RMS is rough; use shorter blocks", stacklevel=3)
+    pick = rng.integers(0, len(sums), size=(n_resamples, len(sums)))
+    rms = np.sqrt(sums[pick].sum(axis=1) / counts[pick].sum(axis=1))
+    tail = 100 * (1 - level) / 2
+    return tuple(float(v) for v in np.percentile(rms, [tail, 100 - tail]))
+
+
+def cross_validate(points, folds, models=tuple(MODELS), *, block_frames: int = BLOCK_FRAMES,
+                   n_resamples: int = N_RESAMPLES, level: float = 0.95,
+                   seed: int = 0) -> dict[str, ModelScore]:
+    """Blocked cross-validation of joint models on a hand marker's path.
+
+    Parameters
+    ----------
+    points : (n, 3) array, m
+        The hand marker in the forearm frame, in time order; rows with NaN (drop-outs) are
+        left out of every fit and score.
+    folds : list of Fold
+        Disjoint masks of ``n`` frames (:func:`segment_folds`, :func:`block_folds`).
+    models : sequence of str
+        Keys of :data:`MODELS`.
+    block_frames : int
+        Length of the contiguous sub-blocks of held-out frames the interval resamples.
+    n_resamples : int
+        Bootstrap resamples.
+    level : float
+        Coverage of the interval.
+    seed : int
+        Seed of the resampling; every model gets the same stream, so with the same folds
+        identified their intervals resample the same blocks.
+
+    Returns
+    -------
+    dict of str to ModelScore
+
+    Raises
+    ------
+    EvaluationError
+        Points not (n, 3); fewer than two folds, folds of the wrong length or overlapping, a
+        fold without a valid frame; an unknown model; a bad bootstrap setting.
+    """
+    points = np.asarray(points, dtype=float)
+    if points.ndim != 2 or points.shape[1] != 3:
+        raise EvaluationError(f"points must have shape (n, 3), got {points.shape}")
+    valid = np.all(np.isfinite(points), axis=1)
+    _check_folds(folds, valid)
+    unknown = [name for name in models if name not in MODELS]
+    if unknown:
+        raise EvaluationError(f"unknown model(s) {unknown}; the models are {list(MODELS)}")
+    if not (0 < level < 1) or int(n_resamples) < 100 or int(block_frames) < 1:
+        raise EvaluationError(f"level must be in (0, 1), n_resamples >= 100 and block_frames "
+                              f">= 1; got {level}, {n_resamples}, {block_frames}")
+    return {name: _score_model(MODELS[name], points, valid, folds, int(block_frames),
+                               int(n_resamples), level, seed) for name in models}
+
+
+def _check_folds(folds, valid):
+    if len(folds) < 2:
+        raise EvaluationError(f"a cross-validation needs at least two folds, got {len(folds)}")
+    covered = np.zeros(len(valid), dtype=int)
+    for fold in folds:
+        test = np.asarray(fold.test, dtype=bool)
+        if test.shape != valid.shape:
+            raise EvaluationError(f"fold {fold.name!r} masks {test.shape[0]} frames, the "
+                                  f"points have {valid.shape[0]}")
+        if not np.any(test & valid):
+            raise EvaluationError(f"fold {fold.name!r} holds no valid frame to score")
+        covered += test
+    if np.any(covered > 1):
+        raise EvaluationError("the folds overlap: each frame may be held out once at most")
+
+
+def _score_model(model, points, valid, folds, block, n_resamples, level, seed):
+    fit_rms, fit_error = None, None
+    try:
+        fit_rms = float(model.fit(points[valid]).rms)
+    except FitError as err:
+        fit_error = str(err)
+    records, squared = [], []
+    for fold in folds:
+        test = np.asarray(fold.test, dtype=bool)
+        record, values = _score_fold(model, points, valid & ~test, valid & test)
+        records.append({"name": fold.name, **record})
+        if values is not None:
+            squared.append(values)
+    heldout, interval = None, None
+    if squared:
+        heldout = float(np.sqrt(np.mean(np.concatenate(squared))))
+        interval = _interval(squared, block, n_resamples, level, np.random.default_rng(seed))
+    return ModelScore(model.name, model.n_parameters, fit_rms, heldout, interval,
+                      tuple(records), fit_error)

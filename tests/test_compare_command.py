@@ -1,0 +1,80 @@
+"""``wristlib compare``: held-out errors of the joint models from the command line."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from wristlib.cli import main
+
+QUICK = "sphere,ellipsoid_k4,ellipsoid"
+
+
+@pytest.fixture(scope="module")
+def short(tmp_path_factory):
+    """A 20 s capture at 30 Hz with its truth (and so its segments) beside it."""
+    folder = tmp_path_factory.mktemp("compare")
+    out = folder / "short.csv"
+    assert main(["simulate", "--duration-s", "20", "--rate-hz", "30", str(out)]) == 0
+    return out
+
+
+def _json(capsys, argv):
+    status = main(argv)
+    captured = capsys.readouterr()
+    assert status == 0, captured.err
+    return json.loads(captured.out)
+
+
+def test_json_has_the_contracted_schema(tmp_path, capsys):
+    # 10 s at 12 Hz: short enough for the two-axis fit, the slow one, to run in seconds.
+    tiny = tmp_path / "tiny.csv"
+    assert main(["simulate", "--duration-s", "10", "--rate-hz", "12", str(tiny)]) == 0
+    capsys.readouterr()
+    result = _json(capsys, ["compare", str(tiny), "--json"])
+    assert result["frames"] == 120
+    assert [f["name"] for f in result["folds"]] == [
+        "flexion_extension", "radial_ulnar_deviation", "circumduction"]
+    assert sum(f["frames"] for f in result["folds"]) == 120
+    assert set(result["models"]) == {"sphere", "ellipsoid_k4", "ellipsoid", "two_axis"}
+    for name, model in result["models"].items():
+        assert {"fit_rms", "heldout_rms", "heldout_rms_ci", "n_parameters"} <= set(model)
+        assert model["n_parameters"] == (4 if name == "sphere" else 9)
+        if model["heldout_rms"] is not None:
+            low, high = model["heldout_rms_ci"]
+            assert low <= model["heldout_rms"] <= high < 0.01  # metres, not millimetres
+
+
+def test_without_a_truth_file_it_uses_five_blocks(short, tmp_path, capsys):
+    lone = tmp_path / "lone.csv"
+    lone.write_bytes(short.read_bytes())
+    result = _json(capsys, ["compare", str(lone), "--models", "sphere", "--json"])
+    assert [f["name"] for f in result["folds"]] == [f"block {i} of 5" for i in range(1, 6)]
+
+
+def test_blocks_can_be_asked_for(short, capsys):
+    result = _json(capsys, ["compare", str(short), "--folds", "4", "--models", QUICK, "--json"])
+    assert len(result["folds"]) == 4
+
+
+def test_segments_without_a_truth_file_is_an_error_that_says_so(short, tmp_path, capsys):
+    lone = tmp_path / "lone.csv"
+    lone.write_bytes(short.read_bytes())
+    assert main(["compare", str(lone), "--folds", "segments", "--models", "sphere"]) == 1
+    err = capsys.readouterr().err
+    assert "segments" in err and "--folds K" in err
+
+
+@pytest.mark.parametrize("argv", [["--folds", "1"], ["--folds", "many"], ["--models", "ball"]])
+def test_bad_options_are_refused(short, capsys, argv):
+    assert main(["compare", str(short), *argv]) == 2
+    assert "--" in capsys.readouterr().err
+
+
+def test_the_table_names_every_model_and_the_resampling(short, capsys):
+    assert main(["compare", str(short), "--models", QUICK]) == 0
+    out = capsys.readouterr().out
+    for name in QUICK.split(","):
+        assert name in out
+    assert "1000 resamples of 1 s sub-blocks" in out

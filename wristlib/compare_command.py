@@ -1,0 +1,160 @@
+"""``wristlib compare CAPTURE``: the fair test of :mod:`wristlib.evaluate` from the command line.
+
+Reads a capture, expresses the hand marker in the forearm frame of eq. (1), and scores the
+sphere, the ellipsoid (``k = 4`` and refined) and the two-axis wrist on held-out frames:
+``--folds segments`` leaves one movement segment out (it needs the capture's truth file,
+``<stem>_truth.json``, beside it), ``--folds K`` one of K contiguous blocks. Without
+``--folds`` the segments are used when the truth file with segments is there, else 5 blocks.
+Prints a table, or with ``--json`` one object, lengths in metres as in ``wristlib fit --json``.
+:mod:`wristlib.cli` calls :func:`add_arguments` and :func:`run`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["add_arguments", "run", "compare_capture", "DEFAULT_BLOCKS"]
+
+#: Contiguous blocks when the capture carries no segments.
+DEFAULT_BLOCKS = 5
+
+
+def _folds(text: str):
+    if text == "segments":
+        return text
+    try:
+        k = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"--folds must be 'segments' or a number of blocks >= 2, got {text!r}") from None
+    if k < 2:
+        raise argparse.ArgumentTypeError(f"--folds needs at least 2 blocks, got {k}")
+    return k
+
+
+def _models(text: str) -> tuple[str, ...]:
+    from .evaluate import MODELS
+
+    names = tuple(part.strip() for part in text.split(",") if part.strip())
+    unknown = [name for name in names if name not in MODELS]
+    if not names or unknown:
+        raise argparse.ArgumentTypeError(f"--models takes a comma-separated list of "
+                                         f"{', '.join(MODELS)}; got {text!r}")
+    return names
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``wristlib compare`` to its sub-parser."""
+    from .evaluate import MODELS
+    from .fit_command import _names
+
+    parser.add_argument("capture", metavar="CAPTURE", help="capture file: .csv, .trc or .c3d")
+    parser.add_argument("--forearm", type=_names, default=("q1", "q2", "q3"), metavar="A,B,C",
+                        help="the three forearm markers playing q1, q2, q3 of eq. (1)")
+    parser.add_argument("--hand", default="p", metavar="P", help="the hand marker (default p)")
+    parser.add_argument("--folds", type=_folds, default=None, metavar="segments|K",
+                        help="leave one movement segment out, or one of K contiguous blocks "
+                             f"(default: segments when CAPTURE's truth file is beside it, "
+                             f"else {DEFAULT_BLOCKS} blocks)")
+    parser.add_argument("--models", type=_models, default=tuple(MODELS), metavar="M,...",
+                        help=f"models to score (default {','.join(MODELS)})")
+    parser.add_argument("--json", action="store_true", help="print the results as JSON")
+
+
+def _segments_beside(path: Path):
+    """The segments of the truth file beside the capture, or None."""
+    from .cli import truth_path_for
+
+    truth_path = truth_path_for(path)
+    if not truth_path.is_file():
+        return None
+    try:
+        data = json.loads(truth_path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        return None
+    segments = data.get("segments") if isinstance(data, dict) else None
+    return segments or None
+
+
+def compare_capture(path, forearm=("q1", "q2", "q3"), hand: str = "p", folds=None,
+                    models=None) -> dict:
+    """Read a capture and score the models on held-out frames: the JSON of ``compare``."""
+    from .capture import hand_in_forearm, read_capture
+    from .evaluate import (
+        BLOCK_FRAMES,
+        MODELS,
+        N_RESAMPLES,
+        EvaluationError,
+        block_folds,
+        cross_validate,
+        segment_folds,
+    )
+
+    path = Path(path)
+    capture = read_capture(path)
+    points, valid = hand_in_forearm(capture, forearm=forearm, hand=hand)
+    points = np.where(valid[:, None], points, np.nan)
+    segments = _segments_beside(path)
+    if folds == "segments" and segments is None:
+        raise EvaluationError(f"--folds segments needs the movement segments, from a truth file "
+                              f"{path.stem}_truth.json beside {path.name}; there is none (or "
+                              f"it has no segments): use --folds K for K contiguous blocks")
+    if folds is None:
+        folds = "segments" if segments is not None else DEFAULT_BLOCKS
+    chosen = (segment_folds(segments, capture.time) if folds == "segments"
+              else block_folds(capture.n_frames, folds))
+    scores = cross_validate(points, chosen, tuple(models or MODELS))
+    return {
+        "capture": str(path),
+        "frames": int(capture.n_frames),
+        "frames_used": int(np.count_nonzero(valid)),
+        "folds": [{"name": f.name, "frames": int(np.count_nonzero(f.test & valid))}
+                  for f in chosen],
+        "resampling": {"what": "contiguous sub-blocks of held-out frames, with replacement",
+                       "block_frames": BLOCK_FRAMES, "n_resamples": N_RESAMPLES,
+                       "level": 0.95},
+        "models": {name: _model_json(score) for name, score in scores.items()},
+    }
+
+
+def _model_json(score) -> dict:
+    return {"fit_rms": score.fit_rms, "heldout_rms": score.heldout_rms,
+            "heldout_rms_ci": list(score.heldout_rms_ci) if score.heldout_rms_ci else None,
+            "n_parameters": score.n_parameters, "unidentified_folds": score.unidentified_folds,
+            "fit_error": score.fit_error, "folds": list(score.folds)}
+
+
+def _mm(value) -> str:
+    return "   -   " if value is None else f"{value * 1000:7.3f}"
+
+
+def run(args) -> int:
+    """Run ``wristlib compare`` with parsed ``args``; returns the exit status."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = compare_capture(args.capture, args.forearm, args.hand, args.folds, args.models)
+    for warning in caught:
+        print(f"wristlib: warning: {warning.message}", file=sys.stderr)
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    print(f"capture: {args.capture} ({result['frames_used']} of {result['frames']} frames)")
+    print("folds: " + ", ".join(f"{f['name']} ({f['frames']})" for f in result["folds"]))
+    print(f"{'model':<14}{'params':>7}{'fit RMS mm':>12}{'held-out mm':>13}  95 % interval")
+    for name, model in result["models"].items():
+        ci = model["heldout_rms_ci"]
+        interval = f"[{ci[0] * 1000:.3f}, {ci[1] * 1000:.3f}]" if ci else "-"
+        print(f"{name:<14}{model['n_parameters']:>7}{_mm(model['fit_rms']):>12}"
+              f"{_mm(model['heldout_rms']):>13}  {interval}")
+        for fold in model["folds"]:
+            if not fold["identified"]:
+                print(f"    {fold['name']}: unidentified ({fold['reason']})")
+    print("interval: 1000 resamples of 1 s sub-blocks of the held-out frames (the fitted "
+          "surfaces fixed)")
+    return 0
