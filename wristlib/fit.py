@@ -62,6 +62,8 @@ __all__ = [
     "reduced_eigensystem",
     "ReducedEigensystem",
     "refine_ellipsoid",
+    "EllipsoidInterval",
+    "ellipsoid_intervals",
     "fit_sphere",
     "fit_ellipse",
     "fit_conic",
@@ -430,6 +432,149 @@ def refine_ellipsoid(points, initial: Ellipsoid | None = None, *, nan_policy: st
     method = "orthogonal distance"
     return ellipsoid.replace(**_residual_stats(residuals), n_points=len(prepared.points),
                              n_dropped=prepared.n_dropped, method=method)
+
+
+@dataclass(frozen=True)
+class EllipsoidInterval:
+    """Confidence intervals of a refined ellipsoid's radii and centre, metres.
+
+    Attributes
+    ----------
+    ellipsoid : Ellipsoid
+        The refined fit the intervals are about.
+    radii : (3, 2) array
+        ``[low, high]`` per radius, in the order of ``ellipsoid.radii`` (longest first).
+    center : (3, 2) array
+        ``[low, high]`` per coordinate of the centre.
+    level : float
+    method : str
+        ``"jacobian"`` or ``"bootstrap"``.
+    n_resamples : int
+        Refits of the block bootstrap (0 for the Jacobian interval).
+    """
+
+    ellipsoid: Ellipsoid
+    radii: np.ndarray
+    center: np.ndarray
+    level: float
+    method: str
+    n_resamples: int = 0
+
+
+def _perturbed(ellipsoid: Ellipsoid, x: np.ndarray) -> Ellipsoid:
+    """The ellipsoid moved by ``x = (centre (3), radii (3), rotation vector (3))``."""
+    axes = Rotation.from_rotvec(x[6:]).as_matrix() @ ellipsoid.axes
+    return Ellipsoid(center=ellipsoid.center + x[:3], radii=ellipsoid.radii + x[3:6], axes=axes)
+
+
+def _distance_jacobian(points: np.ndarray, ellipsoid: Ellipsoid, step: float) -> np.ndarray:
+    """(n, 9) central differences of the signed distances in (centre, radii, rotation)."""
+    columns = []
+    for k in range(9):
+        dx = np.zeros(9)
+        dx[k] = step if k < 6 else step / np.max(ellipsoid.radii)
+        plus = distance_to_ellipsoid(points, _perturbed(ellipsoid, dx))[0]
+        minus = distance_to_ellipsoid(points, _perturbed(ellipsoid, -dx))[0]
+        columns.append((plus - minus) / (2 * dx[k]))
+    return np.column_stack(columns)
+
+
+def ellipsoid_intervals(points, ellipsoid: Ellipsoid | None = None, *, level: float = 0.95,
+                        method: str = "jacobian", n_resamples: int = 200,
+                        block_frames: int = 60, seed: int = 0) -> EllipsoidInterval:
+    """Confidence intervals of the radii and centre of :func:`refine_ellipsoid`'s fit.
+
+    ``"jacobian"`` (default): the linearised least-squares interval,
+    ``estimate ± z sqrt(diag(s² (JᵀJ)⁻¹))`` with ``J`` the distances' Jacobian in (centre,
+    radii, rotation) by central differences and ``s² = Σd² / (n − 9)``. It is justified when
+    the residuals are independent with a common variance (the measurement noise of the
+    simulated captures) and the fit is well determined; the coverage study of
+    ``docs``/notes measures how close to ``level`` it comes. ``"bootstrap"``: a block bootstrap
+    over time, which also holds for correlated residuals (soft-tissue artefact): the frames are
+    cut into contiguous blocks of ``block_frames``, the blocks resampled with replacement
+    ``n_resamples`` times, and each resample refitted by :func:`refine_ellipsoid` warm-started
+    from the full fit; percentile intervals.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3)
+        The hand marker in the forearm frame, in time order; NaN rows are skipped.
+    ellipsoid : Ellipsoid, optional
+        The refined fit of the points (default: refined from the Li–Griffiths fit).
+    level : float
+        Coverage, in (0, 1).
+    method : {"jacobian", "bootstrap"}
+    n_resamples, block_frames, seed : int
+        Of the bootstrap.
+
+    Returns
+    -------
+    EllipsoidInterval
+
+    Raises
+    ------
+    FitError
+        The refinement fails (no interval for a shape the data do not determine), the
+        Jacobian is singular, too few blocks to resample (fewer than 10), or more than a tenth
+        of the bootstrap refits fail.
+    """
+    if method not in ("jacobian", "bootstrap"):
+        raise FitError(f"method must be 'jacobian' or 'bootstrap', got {method!r}")
+    if not 0 < level < 1:
+        raise FitError(f"level must be in (0, 1), e.g. 0.95; got {level!r}")
+    prepared = prepare(points, 3, 10, "ellipsoid", "omit")
+    if ellipsoid is None:
+        ellipsoid = refine_ellipsoid(prepared.points, fit_ellipsoid(prepared.points))
+    if method == "jacobian":
+        radii, center = _jacobian_interval(prepared, ellipsoid, level)
+        return EllipsoidInterval(ellipsoid, radii, center, float(level), method)
+    radii, center = _bootstrap_interval(prepared.points, ellipsoid, level, int(n_resamples),
+                                        int(block_frames), seed)
+    return EllipsoidInterval(ellipsoid, radii, center, float(level), method, int(n_resamples))
+
+
+def _jacobian_interval(prepared, ellipsoid, level):
+    from scipy.stats import norm
+
+    points = prepared.points
+    J = _distance_jacobian(points, ellipsoid, 1e-6 * prepared.scale)
+    residuals = distance_to_ellipsoid(points, ellipsoid)[0]
+    s2 = residuals @ residuals / (len(points) - 9)
+    scale = np.linalg.norm(J, axis=0)
+    normal = (J / scale).T @ (J / scale)
+    if np.linalg.cond(normal) > 1e12:
+        raise FitError("the distances' Jacobian is singular: the points do not determine "
+                       "the ellipsoid, so it has no interval")
+    covariance = s2 * np.linalg.inv(normal) / np.outer(scale, scale)
+    half = norm.ppf((1 + level) / 2) * np.sqrt(np.diag(covariance))
+    estimate = np.concatenate([ellipsoid.center, ellipsoid.radii])
+    bounds = np.column_stack([estimate - half[:6], estimate + half[:6]])
+    return bounds[3:6], bounds[:3]
+
+
+def _bootstrap_interval(points, ellipsoid, level, n_resamples, block, seed):
+    starts = np.arange(0, len(points), block)
+    if len(starts) < 10:
+        raise FitError(f"{len(starts)} blocks of {block} frames are too few to resample; "
+                       f"use shorter blocks or a longer capture")
+    rng = np.random.default_rng(seed)
+    radii, centers, failed = [], [], 0
+    for _ in range(n_resamples):
+        picked = rng.choice(starts, size=len(starts))
+        idx = np.concatenate([np.arange(s, min(s + block, len(points))) for s in picked])
+        try:
+            refit = refine_ellipsoid(points[idx], ellipsoid)
+        except FitError:
+            failed += 1
+            continue
+        radii.append(refit.radii)
+        centers.append(refit.center)
+    if failed > n_resamples / 10:
+        raise FitError(f"{failed} of {n_resamples} bootstrap refits failed: the points do not "
+                       f"determine the ellipsoid well enough for an interval")
+    tail = 100 * (1 - level) / 2
+    return (np.percentile(radii, [tail, 100 - tail], axis=0).T,
+            np.percentile(centers, [tail, 100 - tail], axis=0).T)
 
 
 def fit_sphere(points, method: str = "geometric", *, nan_policy: str = "raise") -> Sphere:

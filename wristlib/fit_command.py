@@ -41,6 +41,33 @@ def _k(text: str):
             f"--k must be a number > 3 or 'search', got {text!r}") from None
 
 
+def _level(text: str) -> float:
+    try:
+        level = float(text)
+    except ValueError:
+        level = float("nan")
+    if not 0 < level < 1:
+        raise argparse.ArgumentTypeError(f"--ci needs a level between 0 and 1 (e.g. 0.95), "
+                                         f"got {text!r}")
+    return level
+
+
+def _intervals(result: dict, level: float) -> tuple[dict | None, str | None]:
+    """``radii_ci`` and ``center_ci`` of the refined fit, or why there are none."""
+    from .fit import FitError, ellipsoid_intervals
+
+    if result["refined"] is None:
+        return None, (f"no interval: the refinement failed ({result['refine_error']}), so the "
+                      f"data do not determine the ellipsoid")
+    try:
+        ci = ellipsoid_intervals(result["points"][result["valid"]], result["refined"],
+                                 level=level)
+    except FitError as err:
+        return None, f"no interval: {err}"
+    return {"radii_ci": ci.radii.tolist(), "center_ci": ci.center.tolist(),
+            "ci_level": level, "ci_method": ci.method}, None
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``wristlib fit`` to its sub-parser."""
     parser.add_argument("capture", metavar="CAPTURE", help="capture file: .csv, .trc or .c3d")
@@ -59,6 +86,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-figure", action="store_true", help="do not write Figure 3")
     parser.add_argument("--mesh", metavar="PATH",
                         help="also export the refined joint surface as .glb or .stl")
+    parser.add_argument("--ci", type=_level, default=None, metavar="LEVEL",
+                        help="confidence intervals of the refined radii and centre at LEVEL "
+                             "(e.g. 0.95; linearised least squares, wristlib.fit."
+                             "ellipsoid_intervals)")
 
 
 def fit_capture(path, forearm=("q1", "q2", "q3"), hand: str = "p", k=4.0) -> dict:
@@ -163,7 +194,11 @@ def run(args) -> int:
     n_frames = len(result["valid"])
     n_used = int(np.count_nonzero(result["valid"]))
     centre_offset = float(np.linalg.norm(sphere.center - best.center))
+    intervals, ci_error = _intervals(result, args.ci) if args.ci else (None, None)
     if args.json:
+        refined_json = refined.as_dict() if refined is not None else None
+        if refined_json is not None and intervals is not None:
+            refined_json.update(intervals)
         print(json.dumps({
             "capture": str(args.capture),
             "forearm": list(args.forearm),
@@ -174,8 +209,9 @@ def run(args) -> int:
             "dropouts": result["dropouts"],
             "warnings": result["warnings"],
             "algebraic": algebraic.as_dict(),
-            "refined": refined.as_dict() if refined is not None else None,
+            "refined": refined_json,
             "refine_error": result["refine_error"],
+            **({"ci_error": ci_error} if args.ci else {}),
             "sphere": sphere.as_dict(),
             "sphere_center_offset_m": centre_offset,
             "figure": str(figure_path) if figure_path else None,
@@ -194,6 +230,13 @@ def run(args) -> int:
         lines += _describe("ellipsoid, refined", refined)
     else:
         lines.append(f"ellipsoid, refined: failed ({result['refine_error']})")
+    if intervals is not None:
+        lines.append(f"  {100 * args.ci:g} % intervals (cm): radii " + ", ".join(
+            f"[{lo * 100:.3f}, {hi * 100:.3f}]" for lo, hi in intervals["radii_ci"])
+            + "; centre " + ", ".join(f"[{lo * 100:.3f}, {hi * 100:.3f}]"
+                                      for lo, hi in intervals["center_ci"]))
+    elif ci_error:
+        lines.append(f"  {ci_error}")
     lines += _describe("sphere", sphere)
     which = "refined" if refined is not None else "algebraic"
     lines.append(f"sphere centre is {centre_offset * 100:.3f} cm from the {which} ellipsoid's "
