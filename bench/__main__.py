@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-BENCHES = ["bench_lie", "bench_fit", "bench_ik", "bench_build"]
+BENCHES = ["bench_lie", "bench_fit", "bench_ik", "bench_build", "bench_evaluate"]
 RESULTS = Path(__file__).with_name("results.json")
 
 

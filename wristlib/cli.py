@@ -98,6 +98,20 @@ def _mechanism_options(args) -> dict:
     return options
 
 
+def _coverage(args) -> int:
+    from .coverage import coverage_study, write_study
+
+    if not Path(args.out).parent.is_dir():
+        raise ValueError(f"the folder {Path(args.out).parent} does not exist; create it first")
+    study = coverage_study(args.captures, args.first_seed, args.level)
+    write_study(args.out, study)
+    for key, values in study["coverage"].items():
+        print(f"{key}: " + ", ".join(f"{r:.3f} ± {e:.3f}" for r, e in
+                                     zip(values["rate"], values["standard_error"], strict=True)))
+    print(f"wrote {args.out} ({study['n_captures']} captures, {study['n_failed']} failed)")
+    return 0
+
+
 def _info(args) -> int:
     from .capture import read_capture
 
@@ -178,6 +192,16 @@ def build_parser(with_fit: bool = False) -> argparse.ArgumentParser:
     else:
         fit.add_argument("rest", nargs=argparse.REMAINDER)
         fit.set_defaults(handler=_fit_missing, fit_import_error="not requested")
+    cov = commands.add_parser(
+        "coverage", help="how often the fit's intervals hold the truth",
+        description="The coverage study of wristlib.fit.ellipsoid_intervals over simulated "
+                    "captures with known truth (slow: about 2 s a capture).")
+    cov.add_argument("out", metavar="OUT.json")
+    cov.add_argument("--captures", type=int, default=100, help="captures (default 100)")
+    cov.add_argument("--first-seed", type=int, default=10_000, help="first seed (10000)")
+    cov.add_argument("--level", type=float, default=0.95, help="interval level (0.95)")
+    cov.set_defaults(handler=_coverage)
+
     compare = commands.add_parser(
         "compare", help="score the joint models on held-out frames",
         description="Blocked cross-validation of the sphere, ellipsoid and two-axis wrist.")

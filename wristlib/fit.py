@@ -485,15 +485,18 @@ def ellipsoid_intervals(points, ellipsoid: Ellipsoid | None = None, *, level: fl
     """Confidence intervals of the radii and centre of :func:`refine_ellipsoid`'s fit.
 
     ``"jacobian"`` (default): the linearised least-squares interval,
-    ``estimate ± z sqrt(diag(s² (JᵀJ)⁻¹))`` with ``J`` the distances' Jacobian in (centre,
-    radii, rotation) by central differences and ``s² = Σd² / (n − 9)``. It is justified when
-    the residuals are independent with a common variance (the measurement noise of the
-    simulated captures) and the fit is well determined; the coverage study of
-    ``docs``/notes measures how close to ``level`` it comes. ``"bootstrap"``: a block bootstrap
-    over time, which also holds for correlated residuals (soft-tissue artefact): the frames are
-    cut into contiguous blocks of ``block_frames``, the blocks resampled with replacement
-    ``n_resamples`` times, and each resample refitted by :func:`refine_ellipsoid` warm-started
-    from the full fit; percentile intervals.
+    ``estimate ± z sqrt(diag(C))`` with the sandwich covariance
+    ``C = (JᵀJ)⁻¹ Jᵀ diag(d²) J (JᵀJ)⁻¹ n / (n − 9)``, ``J`` the distances' Jacobian in
+    (centre, radii, rotation) by central differences and ``d`` the distances. It is justified
+    when the residuals are independent (the measurement noise of the simulated captures; their
+    spread may vary from frame to frame) and the fit is well determined. Its coverage is
+    measured by :mod:`wristlib.coverage` (``data/coverage_study.json``): the widths are right,
+    but the refined radii come out biased upwards by a fraction of their standard error, so
+    the shortest radius's interval holds the truth less often than ``level``.
+    ``"bootstrap"``: a block bootstrap over time, which also holds for correlated residuals
+    (soft-tissue artefact): the frames are cut into contiguous blocks of ``block_frames``,
+    the blocks resampled with replacement ``n_resamples`` times, and each resample refitted by
+    :func:`refine_ellipsoid` warm-started from the full fit; percentile intervals.
 
     Parameters
     ----------
@@ -539,13 +542,19 @@ def _jacobian_interval(prepared, ellipsoid, level):
     points = prepared.points
     J = _distance_jacobian(points, ellipsoid, 1e-6 * prepared.scale)
     residuals = distance_to_ellipsoid(points, ellipsoid)[0]
-    s2 = residuals @ residuals / (len(points) - 9)
     scale = np.linalg.norm(J, axis=0)
-    normal = (J / scale).T @ (J / scale)
+    Js = J / scale
+    normal = Js.T @ Js
     if np.linalg.cond(normal) > 1e12:
         raise FitError("the distances' Jacobian is singular: the points do not determine "
                        "the ellipsoid, so it has no interval")
-    covariance = s2 * np.linalg.inv(normal) / np.outer(scale, scale)
+    # The sandwich (heteroscedasticity-consistent) covariance, not s² (JᵀJ)⁻¹: in the forearm
+    # frame the hand marker's error is its own noise plus the forearm markers' noise levered
+    # over 0.1-0.2 m, so the residuals' spread varies with the posture. (On the book's
+    # captures both give the same coverage: data/coverage_study.json.)
+    inverse = np.linalg.inv(normal)
+    meat = (Js * residuals[:, None] ** 2).T @ Js * len(points) / (len(points) - 9)
+    covariance = inverse @ meat @ inverse / np.outer(scale, scale)
     half = norm.ppf((1 + level) / 2) * np.sqrt(np.diag(covariance))
     estimate = np.concatenate([ellipsoid.center, ellipsoid.radii])
     bounds = np.column_stack([estimate - half[:6], estimate + half[:6]])

@@ -1,0 +1,62 @@
+"""Benchmarks of the fair test: ``wristlib compare`` and ``wristlib fit --ci``, each against one
+plain refinement of the ellipsoid in the same run.
+
+``run()`` returns, each timed in this one run on the book's 3600-frame capture:
+
+- ``compare_quick``: :func:`wristlib.evaluate.cross_validate` of the sphere and both ellipsoids
+  over 5 contiguous blocks (what ``wristlib compare --models sphere,ellipsoid_k4,ellipsoid
+  --folds 5`` computes);
+- ``compare_two_axis``: the two-axis model alone over the same 5 blocks, once (it dominates a
+  full ``compare``: each fold is a nonlinear fit of 9 parameters with 2 angles per frame
+  eliminated);
+- ``fit_ci_jacobian``: :func:`wristlib.fit.ellipsoid_intervals` with the sandwich interval,
+  given the refined fit;
+- ``fit_ci_bootstrap``: the same with 200 warm-started block-bootstrap refits.
+
+The peer of each is one :func:`wristlib.fit.refine_ellipsoid` from the Li–Griffiths fit, so
+``1 / ratio`` says how many plain refinements the request costs.
+"""
+
+from __future__ import annotations
+
+import time
+
+from wristlib.capture import hand_in_forearm
+from wristlib.evaluate import block_folds, cross_validate
+from wristlib.fit import ellipsoid_intervals, fit_ellipsoid, refine_ellipsoid
+from wristlib.synth import simulate_capture
+
+
+def _time(f, repeats: int = 1) -> float:
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        f()
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def _entry(ours: float, peer: float, note: str) -> dict:
+    return {"ours_s": ours, "peer_s": peer, "ratio": peer / ours,
+            "peer": "one refine_ellipsoid", "note": note}
+
+
+def run() -> dict:
+    capture, _ = simulate_capture()
+    points, _ = hand_in_forearm(capture)
+    refine = _time(lambda: refine_ellipsoid(points, fit_ellipsoid(points)), repeats=3)
+    refined = refine_ellipsoid(points, fit_ellipsoid(points))
+    folds = block_folds(len(points), 5)
+    quick = _time(lambda: cross_validate(points, folds, ("sphere", "ellipsoid_k4",
+                                                         "ellipsoid")))
+    two_axis = _time(lambda: cross_validate(points, folds, ("two_axis",)))
+    jacobian = _time(lambda: ellipsoid_intervals(points, refined), repeats=3)
+    bootstrap = _time(lambda: ellipsoid_intervals(points, refined, method="bootstrap",
+                                                  n_resamples=200))
+    return {
+        "compare_quick": _entry(quick, refine, "sphere and both ellipsoids, 5 blocks"),
+        "compare_two_axis": _entry(two_axis, refine, "the two-axis model, 5 blocks"),
+        "fit_ci_jacobian": _entry(jacobian, refine, "sandwich interval, 18 distance "
+                                                    "evaluations"),
+        "fit_ci_bootstrap": _entry(bootstrap, refine, "200 warm-started refits"),
+    }
