@@ -78,3 +78,10 @@ def test_the_table_names_every_model_and_the_resampling(short, capsys):
     for name in QUICK.split(","):
         assert name in out
     assert "1000 resamples of 1 s sub-blocks" in out
+
+
+def test_the_parsers_model_names_are_the_evaluations():
+    from wristlib.compare_command import MODEL_NAMES
+    from wristlib.evaluate import MODELS
+
+    assert MODEL_NAMES == tuple(MODELS)

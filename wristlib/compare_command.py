@@ -23,6 +23,18 @@ __all__ = ["add_arguments", "run", "compare_capture", "DEFAULT_BLOCKS"]
 
 #: Contiguous blocks when the capture carries no segments.
 DEFAULT_BLOCKS = 5
+#: The models of :data:`wristlib.evaluate.MODELS`, named here so that building the parser
+#: imports no fit (``tests/test_compare_command.py`` checks they agree).
+MODEL_NAMES = ("sphere", "ellipsoid_k4", "ellipsoid", "two_axis")
+
+
+def _forearm(text: str) -> tuple[str, str, str]:
+    names = tuple(part.strip() for part in text.split(","))
+    if len(names) != 3 or not all(names) or len(set(names)) != 3:
+        raise argparse.ArgumentTypeError(
+            f"--forearm needs three different marker names separated by commas (q1,q2,q3), "
+            f"got {text!r}")
+    return names
 
 
 def _folds(text: str):
@@ -39,31 +51,26 @@ def _folds(text: str):
 
 
 def _models(text: str) -> tuple[str, ...]:
-    from .evaluate import MODELS
-
     names = tuple(part.strip() for part in text.split(",") if part.strip())
-    unknown = [name for name in names if name not in MODELS]
+    unknown = [name for name in names if name not in MODEL_NAMES]
     if not names or unknown:
         raise argparse.ArgumentTypeError(f"--models takes a comma-separated list of "
-                                         f"{', '.join(MODELS)}; got {text!r}")
+                                         f"{', '.join(MODEL_NAMES)}; got {text!r}")
     return names
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``wristlib compare`` to its sub-parser."""
-    from .evaluate import MODELS
-    from .fit_command import _names
-
     parser.add_argument("capture", metavar="CAPTURE", help="capture file: .csv, .trc or .c3d")
-    parser.add_argument("--forearm", type=_names, default=("q1", "q2", "q3"), metavar="A,B,C",
+    parser.add_argument("--forearm", type=_forearm, default=("q1", "q2", "q3"), metavar="A,B,C",
                         help="the three forearm markers playing q1, q2, q3 of eq. (1)")
     parser.add_argument("--hand", default="p", metavar="P", help="the hand marker (default p)")
     parser.add_argument("--folds", type=_folds, default=None, metavar="segments|K",
                         help="leave one movement segment out, or one of K contiguous blocks "
                              f"(default: segments when CAPTURE's truth file is beside it, "
                              f"else {DEFAULT_BLOCKS} blocks)")
-    parser.add_argument("--models", type=_models, default=tuple(MODELS), metavar="M,...",
-                        help=f"models to score (default {','.join(MODELS)})")
+    parser.add_argument("--models", type=_models, default=MODEL_NAMES, metavar="M,...",
+                        help=f"models to score (default {','.join(MODEL_NAMES)})")
     parser.add_argument("--json", action="store_true", help="print the results as JSON")
 
 
