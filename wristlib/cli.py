@@ -1,7 +1,8 @@
-"""The ``wristlib`` command: ``simulate``, ``info`` and ``fit``.
+"""The ``wristlib`` command: ``simulate``, ``info``, ``compare`` and ``fit``.
 
 ``wristlib simulate [options] OUT.csv``
-    Simulate the wrist capture of :func:`wristlib.synth.simulate_capture` and write it (CSV, TRC
+    Simulate the wrist capture of :func:`wristlib.synth.simulate_capture` (``--mechanism
+    ellipsoid``, the default, or ``two-axis``) and write it (CSV, TRC
     or C3D by extension) with its ground truth as JSON beside it (``OUT_truth.json``, or
     ``--truth PATH``, which must not be ``OUT`` itself). Both paths are checked before anything
     is written. Options take the units in their names (mm, degrees, seconds, hertz); the
@@ -10,6 +11,9 @@
     Print the markers, rate, units, frames and drop-outs of any supported capture file, and the
     named marker sets (:mod:`wristlib.markersets`) whose markers it has. ``--units`` gives the
     length unit of a file that has none (or one wristlib does not know).
+``wristlib compare CAPTURE [--folds segments|K] [--json]``
+    Score the sphere, ellipsoid and two-axis wrist on held-out frames
+    (:mod:`wristlib.compare_command`).
 ``wristlib fit ...``
     Fit the wrist ellipsoid to a capture; provided by :mod:`wristlib.fit_command`, imported only
     when this subcommand is used.
@@ -68,11 +72,45 @@ def _simulate(args) -> int:
         depression_width_rad=np.deg2rad(args.depression_width_deg),
         forearm_motion=args.forearm_motion,
         seed=args.seed,
+        **_mechanism_options(args),
     )
     write_capture(out, capture)
     save_truth(truth_path, truth)
     print(f"wrote {out} ({capture.n_frames} frames at {capture.rate_hz:g} Hz, markers "
           f"{', '.join(capture.names)}) and its truth {truth_path}")
+    return 0
+
+
+def _mechanism_options(args) -> dict:
+    """``simulate_capture``'s mechanism keywords: the two-axis ones only for that mechanism."""
+    mechanism = args.mechanism.replace("-", "_")
+    if mechanism == "ellipsoid":
+        if args.offset_mm is not None or args.skew_deg is not None:
+            raise ValueError("--offset-mm and --skew-deg describe the two-axis wrist; add "
+                             "--mechanism two-axis")
+        return {}
+    if args.depression_depth_mm:
+        raise ValueError("--depression-depth-mm belongs to the ellipsoid; the two-axis wrist "
+                         "has no hollow")
+    options = {"mechanism": mechanism}
+    if args.offset_mm is not None:
+        options["offset_m"] = args.offset_mm * 1e-3
+    if args.skew_deg is not None:
+        options["skew_rad"] = float(np.deg2rad(args.skew_deg))
+    return options
+
+
+def _coverage(args) -> int:
+    from .coverage import coverage_study, write_study
+
+    if not Path(args.out).parent.is_dir():
+        raise ValueError(f"the folder {Path(args.out).parent} does not exist; create it first")
+    study = coverage_study(args.captures, args.first_seed, args.level)
+    write_study(args.out, study)
+    for key, values in study["coverage"].items():
+        print(f"{key}: " + ", ".join(f"{r:.3f} ± {e:.3f}" for r, e in
+                                     zip(values["rate"], values["standard_error"], strict=True)))
+    print(f"wrote {args.out} ({study['n_captures']} captures, {study['n_failed']} failed)")
     return 0
 
 
@@ -132,6 +170,14 @@ def build_parser(with_fit: bool = False) -> argparse.ArgumentParser:
                      help="angular width of the hollow, degrees (default 20)")
     sim.add_argument("--forearm-motion", type=float, default=1.0,
                      help="scale of the forearm's sway in the laboratory (default 1; 0 = still)")
+    sim.add_argument("--mechanism", choices=("ellipsoid", "two-axis", "two_axis"),
+                     default="ellipsoid", help="the hand model: the paper's ellipsoid (default) "
+                     "or two offset revolute axes")
+    sim.add_argument("--offset-mm", type=float, default=None,
+                     help="two-axis only: common perpendicular of the axes, mm (default 6)")
+    sim.add_argument("--skew-deg", type=float, default=None,
+                     help="two-axis only: how far the axes are from perpendicular, degrees "
+                          "(default 5)")
     sim.set_defaults(handler=_simulate)
 
     info = commands.add_parser("info", help="describe a capture file",
@@ -157,6 +203,23 @@ def build_parser(with_fit: bool = False) -> argparse.ArgumentParser:
     else:
         fit.add_argument("rest", nargs=argparse.REMAINDER)
         fit.set_defaults(handler=_fit_missing, fit_import_error="not requested")
+    cov = commands.add_parser(
+        "coverage", help="how often the fit's intervals hold the truth",
+        description="The coverage study of wristlib.fit.ellipsoid_intervals over simulated "
+                    "captures with known truth (slow: about 2 s a capture).")
+    cov.add_argument("out", metavar="OUT.json")
+    cov.add_argument("--captures", type=int, default=100, help="captures (default 100)")
+    cov.add_argument("--first-seed", type=int, default=10_000, help="first seed (10000)")
+    cov.add_argument("--level", type=float, default=0.95, help="interval level (0.95)")
+    cov.set_defaults(handler=_coverage)
+
+    compare = commands.add_parser(
+        "compare", help="score the joint models on held-out frames",
+        description="Blocked cross-validation of the sphere, ellipsoid and two-axis wrist.")
+    from . import compare_command
+
+    compare_command.add_arguments(compare)
+    compare.set_defaults(handler=compare_command.run)
     return parser
 
 
