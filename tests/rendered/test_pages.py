@@ -90,7 +90,9 @@ def test_page_renders_offline(browser, book_url, screenshots, name):
         page.wait_for_timeout(200)
         stem = Path(name).with_suffix("").as_posix().replace("/", "__")
         screenshot = screenshots / f"{stem}.png"
-        page.screenshot(path=str(screenshot), full_page=True)
+        # A full-page picture of the longest pages (the errata: some 34 000 px) takes longer
+        # than Playwright's 30 s default on a busy machine; it is a picture, not a check.
+        page.screenshot(path=str(screenshot), full_page=True, timeout=120_000)
         text = page.evaluate(VISIBLE_TEXT)
         broken = page.evaluate(BROKEN_IMAGES)
         unfolded = page.evaluate(UNFOLDED_SOLUTIONS)
