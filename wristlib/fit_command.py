@@ -59,6 +59,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-figure", action="store_true", help="do not write Figure 3")
     parser.add_argument("--mesh", metavar="PATH",
                         help="also export the refined joint surface as .glb or .stl")
+    parser.add_argument("--osim", metavar="PATH",
+                        help="also write an OpenSim 4 model (.osim) of the fitted wrist")
+    parser.add_argument("--trc", metavar="PATH",
+                        help="also write the capture as a TRC for OpenSim (mm, tab-separated)")
 
 
 def fit_capture(path, forearm=("q1", "q2", "q3"), hand: str = "p", k=4.0) -> dict:
@@ -160,6 +164,7 @@ def run(args) -> int:
         figure3(result["points"], best, sphere,
                 title=f"Figure 3 for {Path(args.capture).name}").savefig(figure_path, dpi=150)
     mesh_path = export_surface(best, args.mesh) if args.mesh else None
+    osim_path, trc_path = _write_opensim(args, result, best)
     n_frames = len(result["valid"])
     n_used = int(np.count_nonzero(result["valid"]))
     centre_offset = float(np.linalg.norm(sphere.center - best.center))
@@ -180,6 +185,8 @@ def run(args) -> int:
             "sphere_center_offset_m": centre_offset,
             "figure": str(figure_path) if figure_path else None,
             "mesh": str(mesh_path) if mesh_path else None,
+            "osim": str(osim_path) if osim_path else None,
+            "trc": str(trc_path) if trc_path else None,
         }, indent=2))
         return 0
     print(f"capture: {args.capture}")
@@ -203,4 +210,22 @@ def run(args) -> int:
         print(f"wrote Figure 3 to {figure_path}")
     if mesh_path:
         print(f"wrote the joint surface to {mesh_path}")
+    if osim_path:
+        print(f"wrote the OpenSim model to {osim_path} (masses and inertias are placeholders)")
+    if trc_path:
+        print(f"wrote the capture as TRC to {trc_path}")
     return 0
+
+
+def _write_opensim(args, result, best):
+    """``--osim`` and ``--trc``: the OpenSim model of the fit and the capture beside it."""
+    from .osim import wrist_model, write_osim, write_trc
+
+    osim_path = trc_path = None
+    if getattr(args, "osim", None):
+        model = wrist_model(best, result["capture"], result["points"], forearm=args.forearm,
+                            hand=args.hand)
+        osim_path = write_osim(args.osim, model)
+    if getattr(args, "trc", None):
+        trc_path = write_trc(args.trc, result["capture"])
+    return osim_path, trc_path
