@@ -4,7 +4,7 @@ author: "The wristlib authors"
 copyright: "2026"
 logo: ""
 only_build_toc_files: true
-exclude_patterns: [".venv/*", "_build/*", ".pytest_cache/*", ".hypothesis/*", "**/.ipynb_checkpoints/*", "wristlib/*", ".ci/*", "tests/*", "bench/*", "data/*", "README.md", "CONTRIBUTING.md"]
+exclude_patterns: [".venv/*", "_build/*", ".pytest_cache/*", ".hypothesis/*", "**/.ipynb_checkpoints/*", "wristlib/*", ".ci/*", "tests/*", "bench/*", "data/*", "README.md", "CONTRIBUTING.md", "book/_support/*"]
 
 execute:
   # Every chapter runs at build time and a failing cell fails the build. The cache keeps a warm
@@ -56,6 +56,8 @@ sphinx:
   local_extensions:
     paper_equations: book/_ext
     offline_assets: book/_ext
+    # plotly.js from the plotly wheel, served from _static on the pages with a 3-D figure
+    _support.interactive: book
   config:
     # Equations carry the paper's numbers (see book/_ext/paper_equations.py), not Sphinx's.
     math_numfig: false

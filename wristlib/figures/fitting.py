@@ -30,6 +30,7 @@ __all__ = [
     "PAPER_RADII_CM",
     "PAPER_RADII_PRINTED_CM",
     "figure3",
+    "figure3_data",
     "radii_table",
     "residuals_figure",
     "bias_figure",
@@ -50,19 +51,65 @@ def _scale(unit: str) -> float:
     return _UNITS[unit]
 
 
-def _surface(ax, shape, scale, color, alpha, label, subdivisions):
-    mesh = ellipsoid_mesh(shape, subdivisions)
-    triangles = mesh.vertices[mesh.faces] * scale
+def _surface(ax, surface, color, alpha, label):
+    """Draw one triangulated surface of :func:`figure3_data` (already in the figure's unit)."""
+    triangles = surface["vertices"][surface["faces"]]
     # Lambert shading from a light over the viewer's shoulder, so the shape reads as 3D.
     light = np.array([0.4, -0.5, 0.75]) / np.linalg.norm([0.4, -0.5, 0.75])
-    intensity = 0.55 + 0.45 * np.clip(mesh.face_normals @ light, 0.0, 1.0)
+    intensity = 0.55 + 0.45 * np.clip(surface["face_normals"] @ light, 0.0, 1.0)
     colors = np.empty((len(triangles), 4))
     colors[:, :3] = np.asarray(to_rgb(color)) * intensity[:, None]
     colors[:, 3] = alpha
     collection = Poly3DCollection(triangles, facecolors=colors, edgecolors="none", zorder=1,
                                   label=label)
     ax.add_collection3d(collection)
-    return mesh.vertices * scale
+
+
+def _mesh(shape, scale, subdivisions) -> dict:
+    mesh = ellipsoid_mesh(shape, subdivisions)
+    return {"vertices": np.asarray(mesh.vertices) * scale, "faces": np.asarray(mesh.faces),
+            "face_normals": np.asarray(mesh.face_normals)}
+
+
+def figure3_data(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *,
+                 unit: str = "cm", subdivisions: int = 3, max_points: int | None = 1200,
+                 seed: int = 0) -> dict:
+    """What Figure 3 shows, in ``unit``: the data that :func:`figure3` draws.
+
+    An interactive rendering (the book's) draws the same numbers. Arguments as in
+    :func:`figure3`.
+
+    Returns
+    -------
+    dict
+        ``unit``; ``points`` (m, 3) the hand positions shown (a seeded subset);
+        ``ellipsoid`` and ``sphere`` (None without one): triangulated surfaces with
+        ``vertices`` (v, 3), ``faces`` (f, 3) int and ``face_normals`` (f, 3);
+        ``center`` (3,); ``axes``: three ``(name, tip (3,), radius)``, the semi-axes from the
+        centre, in the order of the ellipsoid's radii.
+    """
+    scale = _scale(unit)
+    points = check_points(points, "points", 3, "hand positions in metres")
+    for name, shape in (("ellipsoid", ellipsoid), ("sphere", sphere)):
+        if not (isinstance(shape, Ellipsoid | Sphere) or (shape is None and name == "sphere")):
+            raise FigureError(f"{name} must be an Ellipsoid or a Sphere (a fitted joint "
+                              f"surface); got {type(shape).__name__}")
+    if max_points is not None:
+        max_points = check_count(max_points, "max_points", 0,
+                                 meaning="the most points drawn, or None for all")
+    seed = check_count(seed, "seed", 0, meaning="the seed of the subset drawn")
+    points = points[np.isfinite(points).all(axis=1)]
+    if max_points is not None and len(points) > max_points:
+        keep = np.sort(np.random.default_rng(seed).choice(len(points), max_points,
+                                                          replace=False))
+        points = points[keep]
+    center = ellipsoid.center * scale
+    axes = [(name, center + ellipsoid.axes[:, j] * ellipsoid.radii[j] * scale,
+             float(ellipsoid.radii[j] * scale)) for j, name in enumerate("xyz")]
+    return {"unit": unit, "points": points * scale,
+            "ellipsoid": _mesh(ellipsoid, scale, subdivisions),
+            "sphere": None if sphere is None else _mesh(sphere, scale, subdivisions),
+            "center": center, "axes": axes}
 
 
 def figure3(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *, unit: str = "cm",
@@ -99,43 +146,32 @@ def figure3(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *, unit:
     ------
     FigureError
         For points of the wrong shape, a shape of the wrong kind or a bad option.
+
+    See Also
+    --------
+    figure3_data : the numbers drawn, for an interactive rendering of the same figure.
     """
-    scale = _scale(unit)
-    points = check_points(points, "points", 3, "hand positions in metres")
-    for name, shape in (("ellipsoid", ellipsoid), ("sphere", sphere)):
-        if not (isinstance(shape, Ellipsoid | Sphere) or (shape is None and name == "sphere")):
-            raise FigureError(f"{name} must be an Ellipsoid or a Sphere (a fitted joint "
-                              f"surface); got {type(shape).__name__}")
-    if max_points is not None:
-        max_points = check_count(max_points, "max_points", 0,
-                                 meaning="the most points drawn, or None for all")
-    seed = check_count(seed, "seed", 0, meaning="the seed of the subset drawn")
+    data = figure3_data(points, ellipsoid, sphere, unit=unit, subdivisions=subdivisions,
+                        max_points=max_points, seed=seed)
     elev = check_number(elev, "elev", "the viewing elevation in degrees")
     azim = check_number(azim, "azim", "the viewing azimuth in degrees")
-    points = points[np.isfinite(points).all(axis=1)]
-    if max_points is not None and len(points) > max_points:
-        keep = np.sort(np.random.default_rng(seed).choice(len(points), max_points,
-                                                          replace=False))
-        points = points[keep]
     fig = Figure(figsize=(7.0, 6.0), layout="constrained")
     ax = fig.add_subplot(projection="3d")
     # Draw in the order given (surfaces, then points and axes) rather than by depth: the
     # trajectory lies on the surface and would otherwise vanish behind the facets.
     ax.computed_zorder = False
-    shown = [points * scale]
-    shown.append(_surface(ax, ellipsoid, scale, "tab:orange", 0.30,
-                          "fitted ellipsoid", subdivisions))
-    if sphere is not None:
-        shown.append(_surface(ax, sphere, scale, "tab:gray", 0.12, "least-squares sphere",
-                              subdivisions))
-    ax.scatter(*(points * scale).T, s=2, color="tab:blue", depthshade=False, zorder=3,
-               label=f"hand trajectory ({len(points)} frames shown)")
-    center = ellipsoid.center * scale
-    for j, (name, color) in enumerate(zip("xyz", ("tab:red", "tab:green", "tab:purple"),
-                                          strict=True)):
-        tip = center + ellipsoid.axes[:, j] * ellipsoid.radii[j] * scale
+    _surface(ax, data["ellipsoid"], "tab:orange", 0.30, "fitted ellipsoid")
+    shown = [data["points"], data["ellipsoid"]["vertices"]]
+    if data["sphere"] is not None:
+        _surface(ax, data["sphere"], "tab:gray", 0.12, "least-squares sphere")
+        shown.append(data["sphere"]["vertices"])
+    ax.scatter(*data["points"].T, s=2, color="tab:blue", depthshade=False, zorder=3,
+               label=f"hand trajectory ({len(data['points'])} frames shown)")
+    center = data["center"]
+    for (name, tip, radius), color in zip(data["axes"], ("tab:red", "tab:green", "tab:purple"),
+                                          strict=True):
         ax.plot(*np.column_stack([center, tip]), color=color, linewidth=2, zorder=4,
-                label=f"{name}: r = {ellipsoid.radii[j] * scale:.3g} {unit}")
+                label=f"{name}: r = {radius:.3g} {unit}")
     ax.scatter(*center, color="black", s=20, zorder=4, label="ellipsoid centre")
     everything = np.vstack(shown)
     low, high = everything.min(axis=0), everything.max(axis=0)

@@ -38,6 +38,7 @@ __all__ = [
     "figure6",
     "figure7",
     "figure8",
+    "figure8_data",
     "conventions_figure",
     "circumduction_animation",
 ]
@@ -229,20 +230,17 @@ def figure6(a: float = 2.0, b: float = 1.0, theta: float = np.radians(50.0)) -> 
 # 3-D helpers
 
 
-def _frame(ax, G, length, lw=2.0, alpha=1.0):
-    o = G[:3, 3] * _CM
+def _frame(ax, G, length, lw=2.0, alpha=1.0, scale=_CM):
+    o = G[:3, 3] * scale
     for k in range(3):
         tip = o + length * G[:3, k]
         ax.plot(*np.stack([o, tip]).T, color=_AXIS_COLOURS[k], lw=lw, alpha=alpha)
 
 
 def _wireframe(ax, radii, centre=(0, 0, 0), colour="0.75", n=13):
-    u = np.linspace(0, 2 * np.pi, 2 * n + 1)
-    v = np.linspace(0, np.pi, n)
-    x = radii[0] * np.outer(np.cos(u), np.sin(v)) * _CM + centre[0]
-    y = radii[1] * np.outer(np.sin(u), np.sin(v)) * _CM + centre[1]
-    z = radii[2] * np.outer(np.ones_like(u), np.cos(v)) * _CM + centre[2]
-    ax.plot_wireframe(x, y, z, color=colour, lw=0.5, rstride=1, cstride=1)
+    x, y, z = _wireframe_grid(radii, n)
+    ax.plot_wireframe(x + centre[0], y + centre[1], z + centre[2], color=colour, lw=0.5,
+                      rstride=1, cstride=1)
 
 
 def _box(ax, radii, pad=1.25):
@@ -320,6 +318,41 @@ def figure7(theta: float = np.radians(55.0), phi: float = np.radians(35.0),
 # Figure 8
 
 
+def _wireframe_grid(radii, n=13):
+    """The ellipsoid's meridian/parallel grid, (x, y, z) arrays of shape (2n + 1, n), cm."""
+    u = np.linspace(0, 2 * np.pi, 2 * n + 1)
+    v = np.linspace(0, np.pi, n)
+    return (radii[0] * np.outer(np.cos(u), np.sin(v)) * _CM,
+            radii[1] * np.outer(np.sin(u), np.sin(v)) * _CM,
+            radii[2] * np.outer(np.ones_like(u), np.cos(v)) * _CM)
+
+
+def figure8_data(radii: Sequence[float] = PAPER_RADII, orientation: str = "normal",
+                 n_frames: int = 8) -> dict:
+    """What Figure 8 shows, in centimetres: the data that :func:`figure8` draws.
+
+    Arguments as in :func:`figure8`. An interactive rendering (the book's) draws the same
+    numbers.
+
+    Returns
+    -------
+    dict
+        ``radii`` (3,) cm; ``orientation``; ``wireframe``: (x, y, z) grids (27, 13), cm;
+        ``path`` (120, 3) the child origin round the circumduction, cm; ``q`` (n_frames, 2)
+        and ``frames`` (n_frames, 4, 4) the child frames drawn (translation in cm, columns
+        of the rotation the child's x, y, z axes); ``length`` of the drawn axes, cm.
+    """
+    n_frames = check_count(n_frames, "n_frames", 1, meaning="the child frames drawn")
+    joint = EllipsoidJoint(radii, orientation)
+    q = circumduction_q(n_frames)
+    frames = joint.G(q)
+    frames[..., :3, 3] *= _CM
+    return {"radii": joint.radii * _CM, "orientation": orientation,
+            "wireframe": _wireframe_grid(joint.radii),
+            "path": joint.position(circumduction_q(120)) * _CM, "q": q, "frames": frames,
+            "length": 0.35 * joint.radii.min() * _CM}
+
+
 def figure8(radii: Sequence[float] = PAPER_RADII, orientation: str = "normal",
             n_frames: int = 8) -> Figure:
     """Figure 8: the ellipsoid joint, its centre frame and child frames round a circumduction.
@@ -332,21 +365,23 @@ def figure8(radii: Sequence[float] = PAPER_RADII, orientation: str = "normal",
         The convention of the child frames drawn (see :class:`~wristlib.joints.EllipsoidJoint`).
     n_frames : int
         How many child frames to draw along the path, at least 1.
+
+    See Also
+    --------
+    figure8_data : the numbers drawn, for an interactive rendering of the same figure.
     """
-    n_frames = check_count(n_frames, "n_frames", 1, meaning="the child frames drawn")
-    joint = EllipsoidJoint(radii, orientation)
+    data = figure8_data(radii, orientation, n_frames)
     fig = Figure(figsize=(6.5, 5), layout="constrained")
     ax = fig.add_subplot(projection="3d")
-    _wireframe(ax, joint.radii)
-    path = circumduction_q(120)
-    ax.plot(*(joint.position(path) * _CM).T, color="k", lw=1.2, label="circumduction")
-    length = 0.35 * joint.radii.min() * _CM
-    _frame(ax, np.eye(4), 1.5 * length)
-    for G in joint.G(circumduction_q(n_frames)):
-        _frame(ax, G, length)
-    _box(ax, joint.radii)
+    ax.plot_wireframe(*data["wireframe"], color="0.75", lw=0.5, rstride=1, cstride=1)
+    ax.plot(*data["path"].T, color="k", lw=1.2, label="circumduction")
+    length = data["length"]
+    _frame(ax, np.eye(4), 1.5 * length, scale=1.0)
+    for G in data["frames"]:
+        _frame(ax, G, length, scale=1.0)
+    _box(ax, data["radii"] / _CM)
     ax.view_init(elev=22, azim=-35)
-    r = joint.radii * _CM
+    r = data["radii"]
     ax.set_title(f"radii ({r[0]:.2f}, {r[1]:.2f}, {r[2]:.2f}) cm, child frames "
                  f"\"{orientation}\" (x red, y green, z blue)", fontsize=9)
     fig.suptitle("Figure 8: the ellipsoid joint")
