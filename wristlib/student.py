@@ -157,6 +157,11 @@ def write_student_edition(book: Path, out: Path, data: Path | None = None) -> li
     data = Path(data) if data is not None else book.parent / "data"
     if data.is_dir():
         shutil.copytree(data, out / "data", dirs_exist_ok=True)
+    # the book's own helpers (book/_support), which chapters import as they run in book/
+    support = book / "_support"
+    if support.is_dir():
+        shutil.copytree(support, out / "_support", dirs_exist_ok=True,
+                        ignore=shutil.ignore_patterns("__pycache__"))
     return written
 
 
