@@ -35,6 +35,9 @@ the model's ground is the laboratory, and the free joint places the forearm wher
 
 from __future__ import annotations
 
+import contextlib
+import os
+import sys
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -451,6 +454,21 @@ def read_motion(path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     return time, columns
 
 
+@contextlib.contextmanager
+def _quiet_stdout():
+    """Send what C++ code writes to file descriptor 1 to the null device while inside."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 1)
+        yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
 def opensim_ik(osim_path, trc_path, model: WristModel, start: float, end: float, folder,
                accuracy: float = 1e-12):
     """Run OpenSim's ``InverseKinematicsTool`` with :func:`ik_weights`; needs ``opensim``.
@@ -498,11 +516,13 @@ def opensim_ik(osim_path, trc_path, model: WristModel, start: float, end: float,
     tool.setResultsDir(str(folder / "results"))
     motion = folder / "ik.mot"
     tool.setOutputMotionFileName(str(motion))
-    # OpenSim logs every frame (and opens opensim.log in the working folder) at level Info
+    # OpenSim logs every frame (and opens opensim.log in the working folder) at level Info,
+    # and prints a summary of the model to the process's standard output whatever the level
     level = opensim.Logger.getLevelString()
     opensim.Logger.setLevelString("Warn")
     try:
-        ok = tool.run()
+        with _quiet_stdout():
+            ok = tool.run()
     finally:
         opensim.Logger.setLevelString(level)
     if not ok:

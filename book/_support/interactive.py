@@ -103,7 +103,7 @@ def figure8(data: dict, title: str | None = None):
     length = data["length"]
     for k, name in enumerate("xyz"):
         traces.append(_segment(np.zeros(3), 1.5 * length * np.eye(3)[k], _AXIS_COLOURS[k],
-                               f"joint frame {name}", width=4, legend=k == 0, group="centre",
+                               "joint frame (centre)", width=4, legend=k == 0, group="centre",
                                hover=f"joint frame, {name} axis"))
     for n, (G, q) in enumerate(zip(data["frames"], data["q"], strict=True)):
         theta, phi = np.degrees(q)
