@@ -7,6 +7,7 @@ the data with what Matplotlib drew and with what plotly was given.
 
 from __future__ import annotations
 
+import json
 import sys
 from pathlib import Path
 
@@ -107,5 +108,7 @@ def test_interactive_figure8_draws_every_child_frame(interactive):
 def test_show_writes_no_script_source(interactive):
     html = interactive.show(interactive.figure8(figure8_data()), "test").data
     assert 'id="wrist-test"' in html and "Plotly.newPlot" in html
+    spec = html.split('id="wrist-test-figure">')[1].split("</script>")[0]
+    assert len(json.loads(spec)["data"]) > 0, "the figure's JSON is embedded whole"
     assert "<script src" not in html and "cdn" not in html.lower(), "plotly.js is not inlined"
     assert len(html) < 200_000, "the library itself is served from the build, once"

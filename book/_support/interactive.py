@@ -5,15 +5,17 @@ edition and a printed copy show. In the rendered book the same numbers — the d
 :func:`wristlib.figures.fitting.figure3_data` and :func:`wristlib.figures.joints.figure8_data`
 return — are drawn again here, rotatable and zoomable, with hover values.
 
-Offline: :func:`show` writes the figure's ``<div>`` and the call that draws it, but not
-plotly.js. The Sphinx extension in this module (``setup``, listed under ``local_extensions``
-in ``_config.yml``) copies the ``plotly.min.js`` that ships inside the plotly wheel into the
-build's ``_static`` and adds it to the pages that hold a plotly figure, and only to them, as
-MathJax is served from the build: nothing is requested from outside.
+Offline: :func:`show` writes the figure's ``<div>``, its JSON and the call that draws it
+once the page has loaded, but not plotly.js. The Sphinx extension in this module (``setup``,
+listed under ``local_extensions`` in ``_config.yml``) copies the ``plotly.min.js`` that ships
+inside the plotly wheel into the build's ``_static`` and adds it, deferred, to the pages that
+hold a plotly figure, and only to them, as MathJax is served from the build: nothing is
+requested from outside.
 """
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
@@ -122,14 +124,26 @@ def figure8(data: dict, title: str | None = None):
 
 
 def show(fig, name: str):
-    """The figure as HTML for a notebook cell: its div and drawing call, no plotly.js.
+    """The figure as HTML for a notebook cell: its div, its JSON and a drawing call.
 
-    ``name`` gives the div a fixed id, so every build writes the same page.
+    plotly.js is not included (the build serves it, deferred). The figure is drawn once the
+    page has loaded, so a page with 3-D figures opens, and MathJax typesets it, before the
+    figures take the main thread. ``name`` gives the div a fixed id, so every build writes
+    the same page.
     """
     from IPython.display import HTML
 
-    return HTML(fig.to_html(include_plotlyjs=False, full_html=False, div_id=f"wrist-{name}",
-                            config={"displaylogo": False, "responsive": True}))
+    div = f"wrist-{name}"
+    spec = fig.to_json().replace("</", "<\\/")  # nothing in the JSON may close the script
+    config = json.dumps({"displaylogo": False, "responsive": True})
+    height = fig.layout.height or 600
+    return HTML(
+        f'<div id="{div}" class="{_MARKER}" style="height:{height}px; width:100%;"></div>\n'
+        f'<script type="application/json" id="{div}-figure">{spec}</script>\n'
+        f'<script>window.addEventListener("load", function () {{\n'
+        f'  var figure = JSON.parse(document.getElementById("{div}-figure").textContent);\n'
+        f'  Plotly.newPlot("{div}", figure.data, figure.layout, {config});\n'
+        f'}});</script>')
 
 
 # ---------------------------------------------------------------------------------------------
@@ -151,7 +165,7 @@ def _add_static(app, config) -> None:
 
 def _add_script(app, pagename, templatename, context, doctree) -> None:
     if _MARKER in context.get("body", ""):
-        app.add_js_file(_JS)
+        app.add_js_file(_JS, loading_method="defer")
 
 
 def setup(app) -> dict:

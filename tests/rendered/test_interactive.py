@@ -59,7 +59,11 @@ def test_interactive_figures_draw_and_turn(browser, book_url, screenshots, name)
     page, outside = open_page(browser, f"{book_url}/{name}")
     try:
         sources = page.evaluate(PLOTLY_SOURCE)
-        page.wait_for_function("() => window.Plotly !== undefined", timeout=15000)
+        # plotly.js is deferred and the figures drawn after the page's load event; on a
+        # loaded machine with software WebGL that can take a while
+        page.wait_for_function(
+            "() => window.Plotly !== undefined && Array.from(document.querySelectorAll("
+            "'div.plotly-graph-div')).every(gd => gd._fullLayout)", timeout=120000)
         figures = page.evaluate(FIGURES)
         turned = {}
         for figure in figures:
