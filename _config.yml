@@ -56,6 +56,8 @@ sphinx:
   local_extensions:
     paper_equations: book/_ext
     offline_assets: book/_ext
+    # plotly.js from the plotly wheel, served from _static on the pages with a 3-D figure
+    _support.interactive: book
   config:
     # Equations carry the paper's numbers (see book/_ext/paper_equations.py), not Sphinx's.
     math_numfig: false

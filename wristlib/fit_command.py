@@ -103,6 +103,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="confidence intervals of the refined radii and centre at LEVEL "
                              "(e.g. 0.95; linearised least squares, wristlib.fit."
                              "ellipsoid_intervals)")
+    parser.add_argument("--osim", metavar="PATH",
+                        help="also write an OpenSim 4 model (.osim) of the fitted wrist")
+    parser.add_argument("--trc", metavar="PATH",
+                        help="also write the capture as a TRC for OpenSim (mm, tab-separated)")
 
 
 def _choose_markers(capture, forearm, hand, markerset, side):
@@ -242,6 +246,7 @@ def run(args) -> int:
         figure3(result["points"], best, sphere,
                 title=f"Figure 3 for {Path(args.capture).name}").savefig(figure_path, dpi=150)
     mesh_path = export_surface(best, args.mesh) if args.mesh else None
+    osim_path, trc_path = _write_opensim(args, result, best)
     n_frames = len(result["valid"])
     n_used = int(np.count_nonzero(result["valid"]))
     centre_offset = float(np.linalg.norm(sphere.center - best.center))
@@ -271,6 +276,8 @@ def run(args) -> int:
             "sphere_center_offset_m": centre_offset,
             "figure": str(figure_path) if figure_path else None,
             "mesh": str(mesh_path) if mesh_path else None,
+            "osim": str(osim_path) if osim_path else None,
+            "trc": str(trc_path) if trc_path else None,
         }, indent=2))
         return 0
     print(f"capture: {args.capture}")
@@ -303,4 +310,29 @@ def run(args) -> int:
         print(f"wrote Figure 3 to {figure_path}")
     if mesh_path:
         print(f"wrote the joint surface to {mesh_path}")
+    if osim_path:
+        print(f"wrote the OpenSim model to {osim_path} (masses and inertias are placeholders)")
+    if trc_path:
+        print(f"wrote the capture as TRC to {trc_path}")
     return 0
+
+
+def _write_opensim(args, result, best):
+    """``--osim`` and ``--trc``: the OpenSim model of the fit and the capture beside it."""
+    from .fit import FitError
+    from .osim import wrist_model, write_osim, write_trc
+
+    osim_path = trc_path = None
+    markers = result["markers"]
+    if getattr(args, "osim", None):
+        if markers.mirrored:
+            # The fit of a mirrored left arm lives in a mirror image of the forearm frame, and
+            # OpenSim's bodies cannot be mirrored: the model would not match the markers.
+            raise FitError("--osim needs an unmirrored fit: a left arm is fitted in its mirror "
+                           "image (--side L); fit it with --forearm and --hand instead")
+        model = wrist_model(best, result["capture"], result["points"],
+                            forearm=markers.forearm, hand=markers.hand)
+        osim_path = write_osim(args.osim, model)
+    if getattr(args, "trc", None):
+        trc_path = write_trc(args.trc, result["capture"])
+    return osim_path, trc_path
