@@ -11,25 +11,11 @@ builder would download a browser of its own, which the book's machines cannot fe
 from __future__ import annotations
 
 import argparse
-import functools
-import http.server
 import shutil
 import sys
-import threading
-from contextlib import contextmanager
 from pathlib import Path
-from urllib.parse import urlparse
 
-CHROMIUM_FLAGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
+from .browser import CHROMIUM_FLAGS, find_chromium, refuse_outside, serve
 
 # Resolves once MathJax has typeset the page: the number of formulas and of typeset ones.
 TYPESET = """async () => {
@@ -54,29 +40,10 @@ class PdfError(ValueError):
 
 
 def chromium_path() -> str:
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        found = shutil.which(name)
-        if found:
-            return found
-    raise PdfError("no Chromium on this machine: `make chromium` installs Debian's package")
-
-
-class _QuietHandler(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, format, *args):  # noqa: A002 - the base class's name
-        pass
-
-
-@contextmanager
-def serve(folder: Path):
-    """Serve ``folder`` on a free loopback port; yield its URL."""
-    handler = functools.partial(_QuietHandler, directory=str(folder))
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    thread = threading.Thread(target=server.serve_forever, daemon=True)
-    thread.start()
-    try:
-        yield f"http://127.0.0.1:{server.server_address[1]}"
-    finally:
-        server.shutdown()
+    found = find_chromium()
+    if found is None:
+        raise PdfError("no Chromium on this machine: `make chromium` installs Debian's package")
+    return found
 
 
 def print_pdf(build: Path, out: Path, page_path: str = "index.html") -> dict:
@@ -92,22 +59,11 @@ def print_pdf(build: Path, out: Path, page_path: str = "index.html") -> dict:
     # even when the root chapter sits in a folder (``book/intro.html``): read it from the root.
     single = build / f"{out.stem}.html"
     shutil.copy(build / page_path, single)
-    outside: list[str] = []
     with serve(build) as url, sync_playwright() as playwright:
         browser = playwright.chromium.launch(executable_path=chromium_path(), args=CHROMIUM_FLAGS)
         try:
             page = browser.new_page(viewport={"width": 1100, "height": 1400})
-            host = urlparse(url).netloc
-
-            def route(route, request):
-                target = urlparse(request.url)
-                if target.scheme in {"data", "blob", "about"} or target.netloc == host:
-                    route.continue_()
-                else:
-                    outside.append(request.url)
-                    route.abort()
-
-            page.route("**/*", route)
+            outside = refuse_outside(page, url)
             page.goto(f"{url}/{single.name}", wait_until="networkidle", timeout=300_000)
             page.emulate_media(media="print")
             page.add_style_tag(content=PRINT_CSS)

@@ -23,22 +23,13 @@ from pathlib import Path
 import nbformat
 import pytest
 from _support.assignments import exercises
+from _support.browser import CHROMIUM_FLAGS, find_chromium
 
 from wristlib.student import write_student_edition
 
 REPO = Path(__file__).resolve().parents[2]
 SCREENSHOTS = REPO / "_build" / "screenshots"
 CHAPTER = "rigid_motions"
-CHROMIUM_FLAGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
 # Every cell rendered, not only those in view (JupyterLab 4 renders lazily by default), and no
 # news or update checks, which would go to the network.
 SETTINGS = {
@@ -138,7 +129,7 @@ def lab(tmp_path_factory):
 def browser():
     from playwright.sync_api import sync_playwright
 
-    chromium = shutil.which("chromium") or pytest.fail(
+    chromium = find_chromium() or pytest.fail(
         "no Chromium on this machine: `make chromium` installs Debian's package")
     with sync_playwright() as playwright:
         browser = playwright.chromium.launch(executable_path=chromium, args=CHROMIUM_FLAGS)

@@ -2,11 +2,8 @@
 
 from __future__ import annotations
 
-import functools
-import http.server
 import os
-import shutil
-import threading
+import sys
 from pathlib import Path
 
 import pytest
@@ -14,41 +11,24 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 HTML = Path(os.environ.get("WRISTBOOK_HTML", REPO / "_build" / "html"))
 SCREENSHOTS = REPO / "_build" / "screenshots"
-CHROMIUM_FLAGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
+# The book's own machinery (book/_support) is importable here as it is from the chapters.
+if str(REPO / "book") not in sys.path:
+    sys.path.insert(0, str(REPO / "book"))
+
+from _support.browser import CHROMIUM_FLAGS, find_chromium, serve  # noqa: E402
 
 
 def chromium_path() -> str:
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        found = shutil.which(name)
-        if found:
-            return found
-    pytest.fail("no Chromium on this machine: `make chromium` installs Debian's package")
-
-
-class _QuietHandler(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, format, *args):  # noqa: A002 - the base class's name
-        pass
+    return find_chromium() or pytest.fail(
+        "no Chromium on this machine: `make chromium` installs Debian's package")
 
 
 @pytest.fixture(scope="session")
 def book_url():
     if not (HTML / "index.html").is_file():
         pytest.fail(f"the book is not built ({HTML}); run `make book` first")
-    handler = functools.partial(_QuietHandler, directory=str(HTML))
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    thread = threading.Thread(target=server.serve_forever, daemon=True)
-    thread.start()
-    yield f"http://127.0.0.1:{server.server_address[1]}"
-    server.shutdown()
+    with serve(HTML) as url:
+        yield url
 
 
 @pytest.fixture(scope="session")

@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from urllib.parse import urlparse
 
 import pytest
+from _support.browser import refuse_outside
 
 from .conftest import HTML
 
@@ -62,18 +62,7 @@ OVERFLOWING_TABLES = """() => Array.from(document.querySelectorAll('article tabl
 def open_page(browser, url: str):
     """A new page whose requests are watched: anything not on the loopback server is refused."""
     page = browser.new_page(viewport={"width": 1280, "height": 900})
-    outside: list[str] = []
-    host = urlparse(url).netloc
-
-    def route(route, request):
-        target = urlparse(request.url)
-        if target.scheme in {"data", "blob", "about"} or target.netloc == host:
-            route.continue_()
-        else:
-            outside.append(request.url)
-            route.abort()
-
-    page.route("**/*", route)
+    outside = refuse_outside(page, url)
     page.goto(url, wait_until="networkidle")
     return page, outside
 
