@@ -40,7 +40,7 @@ from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
 from .distance import distance_to_ellipsoid
-from .fit import Ellipsoid, FitError, Sphere, fit_sphere
+from .fit import Ellipsoid, FitError, Sphere, _left_jacobian_so3, fit_sphere
 
 __all__ = ["Identifiability", "diagnose", "fit_radius_held", "fit_with_prior", "Z_IDENTIFIED"]
 
@@ -194,15 +194,6 @@ def diagnose(points) -> Identifiability:
                            singular, np.array(z), len(points))
 
 
-def _left_jacobian(w: np.ndarray) -> np.ndarray:
-    theta = float(np.linalg.norm(w))
-    W = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
-    if theta < 1e-8:
-        return np.eye(3) + W / 2
-    return (np.eye(3) + (1 - np.cos(theta)) / theta**2 * W
-            + (theta - np.sin(theta)) / theta**3 * W @ W)
-
-
 class _Problem:
     """Orthogonal distances to the ellipsoid (centre, log radii, rotation about ``axes0``),
     with the radius of axis 3 held or under a prior; residuals in units of ``noise``."""
@@ -232,7 +223,7 @@ class _Problem:
         jac_c = -normal @ axes.T
         jac_r = -normal * closest
         moment = np.cross(closest @ axes.T, normal @ axes.T)
-        jac_w = -moment @ _left_jacobian(rotvec)
+        jac_w = -moment @ _left_jacobian_so3(rotvec)
         if self.held is not None:
             jac_r = jac_r[:, :2]
         return signed, np.hstack([jac_c, jac_r, jac_w])
