@@ -383,18 +383,10 @@ def write_osim(path, model: WristModel, name: str = "wrist") -> Path:
     return path
 
 
-# Lines before the first frame of a TRC file written by wristlib.capture.write_capture.
-_TRC_HEADER_LINES = 6
-
 
 def write_trc(path, capture: Capture) -> Path:
-    """Write the capture as OpenSim reads a TRC: tab-separated, mm, a drop-out ``NaN``.
-
-    wristlib's TRC writer leaves a missing marker's fields empty, which OpenSim reads as NaN
-    except at the end of a line: its reader drops trailing empty fields and then refuses the
-    row for having too few columns. Here every missing coordinate is written ``NaN``, which
-    OpenSim (and wristlib's reader) read as a missing marker wherever it is.
-    """
+    """Write the capture as OpenSim reads a TRC: tab-separated, mm, a drop-out ``NaN``,
+    under marker names OpenSim accepts."""
     path = Path(path)
     if path.suffix.lower() != ".trc":
         raise OsimError(f"a TRC file ends in .trc; got {path.name!r}")
@@ -403,12 +395,6 @@ def write_trc(path, capture: Capture) -> Path:
     for name in capture.names:
         _check_name(name)
     write_capture(path, capture, units="mm")
-    lines = path.read_text(encoding="utf-8").splitlines()
-    for i in range(_TRC_HEADER_LINES, len(lines)):
-        fields = lines[i].split("\t")
-        fields[2:] = [field or "NaN" for field in fields[2:]]
-        lines[i] = "\t".join(fields)
-    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
 
 

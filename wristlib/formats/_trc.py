@@ -287,7 +287,7 @@ def _is_float(text: str) -> bool:
 def write(path, capture: Capture, *, units: str = "mm", decimals: int | None = None) -> None:
     """Write a tab-separated TRC file (``units`` mm by default, as OpenSim expects).
 
-    Coordinates get ``decimals`` places (by default 0.1 µm); a missing marker is an empty field.
+    Coordinates get ``decimals`` places (by default 0.1 µm); a missing marker is ``NaN``.
     """
     path = Path(path)
     scale = metres_per_unit(units)
@@ -307,6 +307,8 @@ def write(path, capture: Capture, *, units: str = "mm", decimals: int | None = N
     number = f"{{:.{decimals}f}}"
     clock = f"{{:.{time_decimals(capture.rate_hz)}f}}"
     for frame, (t, row) in enumerate(zip(capture.time, table, strict=True), start=1):
-        cells = ["" if np.isnan(v) else number.format(v) for v in row]
+        # A drop-out is written NaN, not left empty: OpenSim's reader drops trailing empty
+        # fields and then refuses a row whose last marker is missing.
+        cells = ["NaN" if np.isnan(v) else number.format(v) for v in row]
         lines.append("\t".join([str(frame), clock.format(t)] + cells))
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
