@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 
 import pytest
 
@@ -85,3 +86,76 @@ def test_the_parsers_model_names_are_the_evaluations():
     from wristlib.evaluate import MODELS
 
     assert MODEL_NAMES == tuple(MODELS)
+
+
+def _finite_or_unidentified(model):
+    """A model's numbers are finite, or it says which folds it could not fit, and why."""
+    for key in ("fit_rms", "heldout_rms"):
+        assert model[key] is None or math.isfinite(model[key]), (key, model)
+    if model["heldout_rms"] is None:
+        assert model["unidentified_folds"] == [f["name"] for f in model["folds"]]
+        assert model["heldout_rms_ci"] is None
+    else:
+        low, high = model["heldout_rms_ci"]
+        assert 0 < low <= model["heldout_rms"] <= high < 0.05  # metres, a wrist's scale
+    for fold in model["folds"]:
+        assert fold["identified"] or fold["reason"], fold
+    if model["fit_rms"] is None:
+        assert model["fit_error"]
+
+
+def test_a_marker_set_on_the_hockey_shot(real_captures, capsys):
+    # The two-axis fit is left out: on 702 frames it takes about a minute per side.
+    hockey = real_captures / "biomechzoo_hockey_ti003.c3d"
+    result = _json(capsys, ["compare", str(hockey), "--markerset", "plugingait", "--side", "R",
+                            "--folds", "5", "--models", QUICK, "--json"])
+    assert result["forearm"] == ["RFRM", "RWRA", "RWRB"] and result["hand"] == "RFIN"
+    assert result["markerset"] == "plugingait" and result["mirrored"] is False
+    assert "RFIN (p)" in result["markers"]
+    assert [f["name"] for f in result["folds"]] == [f"block {i} of 5" for i in range(1, 6)]
+    assert sum(f["frames"] for f in result["folds"]) == result["frames_used"] <= result["frames"]
+    assert set(result["models"]) == set(QUICK.split(","))
+    for model in result["models"].values():
+        _finite_or_unidentified(model)
+    # The sphere is always determined by a patch this size: it must be scored on every block.
+    assert result["models"]["sphere"]["unidentified_folds"] == []
+
+
+def test_a_left_side_is_mirrored_and_said_so(real_captures, capsys):
+    hockey = real_captures / "biomechzoo_hockey_ti003.c3d"
+    result = _json(capsys, ["compare", str(hockey), "--markerset", "plugingait", "--side", "L",
+                            "--folds", "3", "--models", "sphere,ellipsoid_k4", "--json"])
+    assert result["forearm"] == ["LFRM", "LWRA", "LWRB"] and result["mirrored"] is True
+    for model in result["models"].values():
+        _finite_or_unidentified(model)
+
+
+def test_the_table_names_the_markers(real_captures, capsys):
+    hockey = real_captures / "biomechzoo_hockey_ti003.c3d"
+    assert main(["compare", str(hockey), "--markerset", "plugingait", "--side", "R",
+                 "--folds", "3", "--models", "sphere"]) == 0
+    out = capsys.readouterr().out
+    assert "markers: plugingait --side R: forearm RFRM (q1)" in out and "RFIN (p)" in out
+
+
+def test_a_marker_set_needs_a_side_and_excludes_explicit_markers(short, capsys):
+    assert main(["compare", str(short), "--markerset", "plugingait", "--models", "sphere"]) == 1
+    assert "--side" in capsys.readouterr().err
+    assert main(["compare", str(short), "--markerset", "plugingait", "--side", "R", "--hand",
+                 "p", "--models", "sphere"]) == 1
+    assert "not both" in capsys.readouterr().err
+
+
+def test_a_marker_set_the_capture_lacks_is_named(short, capsys):
+    assert main(["compare", str(short), "--markerset", "plugingait", "--side", "R",
+                 "--models", "sphere"]) == 1
+    err = capsys.readouterr().err
+    assert "marker set plugingait --side R: no marker" in err
+
+
+def test_units_are_passed_to_the_reader(short, capsys):
+    metres = _json(capsys, ["compare", str(short), "--folds", "3", "--models", "sphere",
+                            "--json"])
+    assert metres["models"]["sphere"]["heldout_rms"] is not None
+    assert main(["compare", str(short), "--units", "furlong", "--models", "sphere"]) == 1
+    assert "furlong" in capsys.readouterr().err

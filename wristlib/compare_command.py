@@ -1,6 +1,9 @@
 """``wristlib compare CAPTURE``: the fair test of :mod:`wristlib.evaluate` from the command line.
 
-Reads a capture, expresses the hand marker in the forearm frame of eq. (1), and scores the
+Reads a capture, takes the markers by name or from a named marker set (``--markerset
+plugingait --side R``, ``--units`` for a file without a known unit: the options and the reading
+of ``wristlib fit``, :func:`wristlib.fit_command.read_wrist`), expresses the hand marker in the
+forearm frame of eq. (1) (a left side mirrored), and scores the
 sphere, the ellipsoid (``k = 4`` and refined) and the two-axis wrist on held-out frames:
 ``--folds segments`` leaves one movement segment out (it needs the capture's truth file,
 ``<stem>_truth.json``, beside it), ``--folds K`` one of K contiguous blocks. Without
@@ -28,15 +31,6 @@ DEFAULT_BLOCKS = 5
 MODEL_NAMES = ("sphere", "ellipsoid_k4", "ellipsoid", "two_axis")
 
 
-def _forearm(text: str) -> tuple[str, str, str]:
-    names = tuple(part.strip() for part in text.split(","))
-    if len(names) != 3 or not all(names) or len(set(names)) != 3:
-        raise argparse.ArgumentTypeError(
-            f"--forearm needs three different marker names separated by commas (q1,q2,q3), "
-            f"got {text!r}")
-    return names
-
-
 def _folds(text: str):
     if text == "segments":
         return text
@@ -61,10 +55,9 @@ def _models(text: str) -> tuple[str, ...]:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``wristlib compare`` to its sub-parser."""
-    parser.add_argument("capture", metavar="CAPTURE", help="capture file: .csv, .trc or .c3d")
-    parser.add_argument("--forearm", type=_forearm, default=("q1", "q2", "q3"), metavar="A,B,C",
-                        help="the three forearm markers playing q1, q2, q3 of eq. (1)")
-    parser.add_argument("--hand", default="p", metavar="P", help="the hand marker (default p)")
+    from .fit_command import add_marker_arguments
+
+    add_marker_arguments(parser)
     parser.add_argument("--folds", type=_folds, default=None, metavar="segments|K",
                         help="leave one movement segment out, or one of K contiguous blocks "
                              f"(default: segments when CAPTURE's truth file is beside it, "
@@ -89,10 +82,15 @@ def _segments_beside(path: Path):
     return segments or None
 
 
-def compare_capture(path, forearm=("q1", "q2", "q3"), hand: str = "p", folds=None,
-                    models=None) -> dict:
-    """Read a capture and score the models on held-out frames: the JSON of ``compare``."""
-    from .capture import hand_in_forearm, read_capture
+def compare_capture(path, forearm=None, hand=None, folds=None, models=None, *, markerset=None,
+                    side=None, units=None) -> dict:
+    """Read a capture and score the models on held-out frames: the JSON of ``compare``.
+
+    The markers are chosen as in :func:`wristlib.fit_command.fit_capture` (``forearm`` and
+    ``hand``, by default ``q1, q2, q3`` and ``p``, or a ``markerset`` for ``side``); ``units``
+    is passed to the reader. The reader's and the rigidity check's warnings are in
+    ``"warnings"``.
+    """
     from .evaluate import (
         BLOCK_FRAMES,
         MODELS,
@@ -102,11 +100,13 @@ def compare_capture(path, forearm=("q1", "q2", "q3"), hand: str = "p", folds=Non
         cross_validate,
         segment_folds,
     )
+    from .fit_command import read_wrist
 
     path = Path(path)
-    capture = read_capture(path)
-    points, valid = hand_in_forearm(capture, forearm=forearm, hand=hand)
-    points = np.where(valid[:, None], points, np.nan)
+    capture, markers, points, valid, messages = read_wrist(path, forearm, hand, markerset, side,
+                                                           units)
+    if not np.any(valid):
+        raise EvaluationError("no frame has the four markers and a defined forearm frame")
     segments = _segments_beside(path)
     if folds == "segments" and segments is None:
         raise EvaluationError(f"--folds segments needs the movement segments, from a truth file "
@@ -119,6 +119,13 @@ def compare_capture(path, forearm=("q1", "q2", "q3"), hand: str = "p", folds=Non
     scores = cross_validate(points, chosen, tuple(models or MODELS))
     return {
         "capture": str(path),
+        "forearm": list(markers.forearm),
+        "hand": markers.hand,
+        "markerset": markers.markerset,
+        "side": markers.side,
+        "mirrored": markers.mirrored,
+        "markers": markers.describe(),
+        "warnings": messages,
         "frames": int(capture.n_frames),
         "frames_used": int(np.count_nonzero(valid)),
         "folds": [{"name": f.name, "frames": int(np.count_nonzero(f.test & valid))}
@@ -145,13 +152,15 @@ def run(args) -> int:
     """Run ``wristlib compare`` with parsed ``args``; returns the exit status."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        result = compare_capture(args.capture, args.forearm, args.hand, args.folds, args.models)
-    for warning in caught:
-        print(f"wristlib: warning: {warning.message}", file=sys.stderr)
+        result = compare_capture(args.capture, args.forearm, args.hand, args.folds, args.models,
+                                 markerset=args.markerset, side=args.side, units=args.units)
+    for message in [*result["warnings"], *(str(w.message) for w in caught)]:
+        print(f"wristlib: warning: {message}", file=sys.stderr)
     if args.json:
         print(json.dumps(result, indent=2))
         return 0
     print(f"capture: {args.capture} ({result['frames_used']} of {result['frames']} frames)")
+    print(f"markers: {result['markers']}")
     print("folds: " + ", ".join(f"{f['name']} ({f['frames']})" for f in result["folds"]))
     print(f"{'model':<14}{'params':>7}{'fit RMS mm':>12}{'held-out mm':>13}  95 % interval")
     for name, model in result["models"].items():

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["add_arguments", "run", "fit_capture"]
+__all__ = ["add_arguments", "add_marker_arguments", "run", "fit_capture", "read_wrist"]
 
 
 def _names(text: str) -> tuple[str, str, str]:
@@ -72,8 +72,8 @@ def _intervals(result: dict, level: float) -> tuple[dict | None, str | None]:
             "ci_level": level, "ci_method": ci.method}, None
 
 
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add the options of ``wristlib fit`` to its sub-parser."""
+def add_marker_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add CAPTURE and the options that pick its markers (shared with ``wristlib compare``)."""
     parser.add_argument("capture", metavar="CAPTURE", help="capture file: .csv, .trc or .c3d")
     parser.add_argument("--forearm", type=_names, default=None, metavar="A,B,C",
                         help="the three forearm markers playing q1, q2, q3 of eq. (1) "
@@ -89,6 +89,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--units", default=None, metavar="UNIT",
                         help="length unit of the file's coordinates (m, cm, mm, um), for a "
                              "file without a known unit")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``wristlib fit`` to its sub-parser."""
+    add_marker_arguments(parser)
     parser.add_argument("--k", type=_k, default=4.0, metavar="K",
                         help="k of the constraint kJ - I^2 = 1: 4 (default, the paper) or "
                              "'search' (Li-Griffiths' search for flatter ellipsoids)")
@@ -118,6 +123,31 @@ def _choose_markers(capture, forearm, hand, markerset, side):
     return explicit(capture, forearm or ("q1", "q2", "q3"), hand or "p", side or "")
 
 
+def read_wrist(path, forearm=None, hand=None, markerset=None, side=None, units=None):
+    """Read a capture and its wrist markers (shared with ``wristlib compare``).
+
+    Returns
+    -------
+    capture : Capture
+    markers : WristMarkers
+    points : (n, 3) array
+        The hand marker in the forearm frame of eq. (1), m, mirrored for a left side, NaN
+        where a frame is not valid.
+    valid : (n,) bool array
+    messages : list of str
+        The warnings of the reader and of the forearm-rigidity check.
+    """
+    from .capture import read_capture
+    from .markersets import hand_points
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        capture = read_capture(path, **({"units": units} if units is not None else {}))
+        markers = _choose_markers(capture, forearm, hand, markerset, side)
+        points, valid = hand_points(capture, markers)
+    return capture, markers, points, valid, [str(w.message) for w in caught]
+
+
 def fit_capture(path, forearm=None, hand=None, k=4.0, *, markerset=None, side=None,
                 units=None) -> dict:
     """Read a capture and fit it: the computation behind ``wristlib fit``.
@@ -138,17 +168,11 @@ def fit_capture(path, forearm=None, hand=None, k=4.0, *, markerset=None, side=No
         and ``diagnosis``, an :class:`~wristlib.identifiability.Identifiability`, when the
         refinement fails); ``sphere``.
     """
-    from .capture import read_capture
     from .fit import FitError, fit_ellipsoid, fit_sphere, refine_ellipsoid
     from .identifiability import diagnose
-    from .markersets import hand_points
 
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        capture = read_capture(path, **({"units": units} if units is not None else {}))
-        markers = _choose_markers(capture, forearm, hand, markerset, side)
-        points, valid = hand_points(capture, markers)
-    messages = [str(w.message) for w in caught]
+    capture, markers, points, valid, messages = read_wrist(path, forearm, hand, markerset,
+                                                           side, units)
     names = [*markers.forearm, markers.hand]
     if names[3] in names[:3]:
         raise FitError(f"the hand marker {markers.hand!r} is one of the forearm markers; it does "
