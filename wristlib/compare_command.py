@@ -22,13 +22,24 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["add_arguments", "run", "compare_capture", "DEFAULT_BLOCKS"]
+__all__ = ["add_arguments", "add_marker_arguments", "run", "compare_capture", "DEFAULT_BLOCKS"]
 
 #: Contiguous blocks when the capture carries no segments.
 DEFAULT_BLOCKS = 5
 #: The models of :data:`wristlib.evaluate.MODELS`, named here so that building the parser
 #: imports no fit (``tests/test_compare_command.py`` checks they agree).
 MODEL_NAMES = ("sphere", "ellipsoid_k4", "ellipsoid", "two_axis")
+
+
+def _names(text: str) -> tuple[str, str, str]:
+    names = tuple(part.strip() for part in text.split(","))
+    if len(names) != 3 or not all(names):
+        raise argparse.ArgumentTypeError(
+            f"--forearm needs three marker names separated by commas (q1,q2,q3), got {text!r}")
+    if len(set(names)) != 3:
+        raise argparse.ArgumentTypeError(
+            f"--forearm needs three different markers (a plane needs three points), got {text!r}")
+    return names
 
 
 def _folds(text: str):
@@ -53,10 +64,27 @@ def _models(text: str) -> tuple[str, ...]:
     return names
 
 
+def add_marker_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add CAPTURE and the options that pick its markers (also those of ``wristlib fit``)."""
+    parser.add_argument("capture", metavar="CAPTURE", help="capture file: .csv, .trc or .c3d")
+    parser.add_argument("--forearm", type=_names, default=None, metavar="A,B,C",
+                        help="the three forearm markers playing q1, q2, q3 of eq. (1) "
+                             "(default q1,q2,q3)")
+    parser.add_argument("--hand", default=None, metavar="P",
+                        help="the hand marker playing p (default p)")
+    parser.add_argument("--markerset", choices=("plugingait", "isb"), default=None,
+                        help="take the markers from a named marker set instead of --forearm "
+                             "and --hand (needs --side)")
+    parser.add_argument("--side", choices=("R", "L"), default=None,
+                        help="the arm for --markerset; L is mirrored so that the axes mean the "
+                             "same as on a right arm")
+    parser.add_argument("--units", default=None, metavar="UNIT",
+                        help="length unit of the file's coordinates (m, cm, mm, um), for a "
+                             "file without a known unit")
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``wristlib compare`` to its sub-parser."""
-    from .fit_command import add_marker_arguments
-
     add_marker_arguments(parser)
     parser.add_argument("--folds", type=_folds, default=None, metavar="segments|K",
                         help="leave one movement segment out, or one of K contiguous blocks "

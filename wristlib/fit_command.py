@@ -21,18 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["add_arguments", "add_marker_arguments", "run", "fit_capture", "read_wrist"]
-
-
-def _names(text: str) -> tuple[str, str, str]:
-    names = tuple(part.strip() for part in text.split(","))
-    if len(names) != 3 or not all(names):
-        raise argparse.ArgumentTypeError(
-            f"--forearm needs three marker names separated by commas (q1,q2,q3), got {text!r}")
-    if len(set(names)) != 3:
-        raise argparse.ArgumentTypeError(
-            f"--forearm needs three different markers (a plane needs three points), got {text!r}")
-    return names
+__all__ = ["add_arguments", "run", "fit_capture", "read_wrist"]
 
 
 def _k(text: str):
@@ -72,27 +61,10 @@ def _intervals(result: dict, level: float) -> tuple[dict | None, str | None]:
             "ci_level": level, "ci_method": ci.method}, None
 
 
-def add_marker_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add CAPTURE and the options that pick its markers (shared with ``wristlib compare``)."""
-    parser.add_argument("capture", metavar="CAPTURE", help="capture file: .csv, .trc or .c3d")
-    parser.add_argument("--forearm", type=_names, default=None, metavar="A,B,C",
-                        help="the three forearm markers playing q1, q2, q3 of eq. (1) "
-                             "(default q1,q2,q3)")
-    parser.add_argument("--hand", default=None, metavar="P",
-                        help="the hand marker playing p (default p)")
-    parser.add_argument("--markerset", choices=("plugingait", "isb"), default=None,
-                        help="take the markers from a named marker set instead of --forearm "
-                             "and --hand (needs --side)")
-    parser.add_argument("--side", choices=("R", "L"), default=None,
-                        help="the arm for --markerset; L is mirrored so that the axes mean the "
-                             "same as on a right arm")
-    parser.add_argument("--units", default=None, metavar="UNIT",
-                        help="length unit of the file's coordinates (m, cm, mm, um), for a "
-                             "file without a known unit")
-
-
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``wristlib fit`` to its sub-parser."""
+    from .compare_command import add_marker_arguments
+
     add_marker_arguments(parser)
     parser.add_argument("--k", type=_k, default=4.0, metavar="K",
                         help="k of the constraint kJ - I^2 = 1: 4 (default, the paper) or "
