@@ -21,18 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["add_arguments", "run", "fit_capture"]
-
-
-def _names(text: str) -> tuple[str, str, str]:
-    names = tuple(part.strip() for part in text.split(","))
-    if len(names) != 3 or not all(names):
-        raise argparse.ArgumentTypeError(
-            f"--forearm needs three marker names separated by commas (q1,q2,q3), got {text!r}")
-    if len(set(names)) != 3:
-        raise argparse.ArgumentTypeError(
-            f"--forearm needs three different markers (a plane needs three points), got {text!r}")
-    return names
+__all__ = ["add_arguments", "run", "fit_capture", "read_wrist"]
 
 
 def _k(text: str):
@@ -74,21 +63,9 @@ def _intervals(result: dict, level: float) -> tuple[dict | None, str | None]:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``wristlib fit`` to its sub-parser."""
-    parser.add_argument("capture", metavar="CAPTURE", help="capture file: .csv, .trc or .c3d")
-    parser.add_argument("--forearm", type=_names, default=None, metavar="A,B,C",
-                        help="the three forearm markers playing q1, q2, q3 of eq. (1) "
-                             "(default q1,q2,q3)")
-    parser.add_argument("--hand", default=None, metavar="P",
-                        help="the hand marker playing p (default p)")
-    parser.add_argument("--markerset", choices=("plugingait", "isb"), default=None,
-                        help="take the markers from a named marker set instead of --forearm "
-                             "and --hand (needs --side)")
-    parser.add_argument("--side", choices=("R", "L"), default=None,
-                        help="the arm for --markerset; L is mirrored so that the axes mean the "
-                             "same as on a right arm")
-    parser.add_argument("--units", default=None, metavar="UNIT",
-                        help="length unit of the file's coordinates (m, cm, mm, um), for a "
-                             "file without a known unit")
+    from .compare_command import add_marker_arguments
+
+    add_marker_arguments(parser)
     parser.add_argument("--k", type=_k, default=4.0, metavar="K",
                         help="k of the constraint kJ - I^2 = 1: 4 (default, the paper) or "
                              "'search' (Li-Griffiths' search for flatter ellipsoids)")
@@ -122,6 +99,31 @@ def _choose_markers(capture, forearm, hand, markerset, side):
     return explicit(capture, forearm or ("q1", "q2", "q3"), hand or "p", side or "")
 
 
+def read_wrist(path, forearm=None, hand=None, markerset=None, side=None, units=None):
+    """Read a capture and its wrist markers (shared with ``wristlib compare``).
+
+    Returns
+    -------
+    capture : Capture
+    markers : WristMarkers
+    points : (n, 3) array
+        The hand marker in the forearm frame of eq. (1), m, mirrored for a left side, NaN
+        where a frame is not valid.
+    valid : (n,) bool array
+    messages : list of str
+        The warnings of the reader and of the forearm-rigidity check.
+    """
+    from .capture import read_capture
+    from .markersets import hand_points
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        capture = read_capture(path, **({"units": units} if units is not None else {}))
+        markers = _choose_markers(capture, forearm, hand, markerset, side)
+        points, valid = hand_points(capture, markers)
+    return capture, markers, points, valid, [str(w.message) for w in caught]
+
+
 def fit_capture(path, forearm=None, hand=None, k=4.0, *, markerset=None, side=None,
                 units=None) -> dict:
     """Read a capture and fit it: the computation behind ``wristlib fit``.
@@ -142,17 +144,11 @@ def fit_capture(path, forearm=None, hand=None, k=4.0, *, markerset=None, side=No
         and ``diagnosis``, an :class:`~wristlib.identifiability.Identifiability`, when the
         refinement fails); ``sphere``.
     """
-    from .capture import read_capture
     from .fit import FitError, fit_ellipsoid, fit_sphere, refine_ellipsoid
     from .identifiability import diagnose
-    from .markersets import hand_points
 
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        capture = read_capture(path, **({"units": units} if units is not None else {}))
-        markers = _choose_markers(capture, forearm, hand, markerset, side)
-        points, valid = hand_points(capture, markers)
-    messages = [str(w.message) for w in caught]
+    capture, markers, points, valid, messages = read_wrist(path, forearm, hand, markerset,
+                                                           side, units)
     names = [*markers.forearm, markers.hand]
     if names[3] in names[:3]:
         raise FitError(f"the hand marker {markers.hand!r} is one of the forearm markers; it does "
