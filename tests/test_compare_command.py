@@ -114,6 +114,8 @@ def test_a_marker_set_on_the_hockey_shot(real_captures, capsys):
     assert "RFIN (p)" in result["markers"]
     assert [f["name"] for f in result["folds"]] == [f"block {i} of 5" for i in range(1, 6)]
     assert sum(f["frames"] for f in result["folds"]) == result["frames_used"] <= result["frames"]
+    # The interval resamples one-second sub-blocks at the capture's own 240 Hz.
+    assert result["resampling"]["block_frames"] == 240
     assert set(result["models"]) == set(QUICK.split(","))
     for model in result["models"].values():
         _finite_or_unidentified(model)

@@ -120,7 +120,6 @@ def compare_capture(path, forearm=None, hand=None, folds=None, models=None, *, m
     ``"warnings"``.
     """
     from .evaluate import (
-        BLOCK_FRAMES,
         MODELS,
         N_RESAMPLES,
         EvaluationError,
@@ -144,7 +143,9 @@ def compare_capture(path, forearm=None, hand=None, folds=None, models=None, *, m
         folds = "segments" if segments is not None else DEFAULT_BLOCKS
     chosen = (segment_folds(segments, capture.time) if folds == "segments"
               else block_folds(capture.n_frames, folds))
-    scores = cross_validate(points, chosen, tuple(models or MODELS))
+    # Sub-blocks of one second whatever the rate: frames closer than that move together.
+    block_frames = max(1, int(round(capture.rate_hz)))
+    scores = cross_validate(points, chosen, tuple(models or MODELS), block_frames=block_frames)
     return {
         "capture": str(path),
         "forearm": list(markers.forearm),
@@ -159,7 +160,7 @@ def compare_capture(path, forearm=None, hand=None, folds=None, models=None, *, m
         "folds": [{"name": f.name, "frames": int(np.count_nonzero(f.test & valid))}
                   for f in chosen],
         "resampling": {"what": "contiguous sub-blocks of held-out frames, with replacement",
-                       "block_frames": BLOCK_FRAMES, "n_resamples": N_RESAMPLES,
+                       "block_frames": block_frames, "n_resamples": N_RESAMPLES,
                        "level": 0.95},
         "models": {name: _model_json(score) for name, score in scores.items()},
     }
@@ -199,6 +200,8 @@ def run(args) -> int:
         for fold in model["folds"]:
             if not fold["identified"]:
                 print(f"    {fold['name']}: unidentified ({fold['reason']})")
-    print("interval: 1000 resamples of 1 s sub-blocks of the held-out frames (the fitted "
-          "surfaces fixed)")
+    resampling = result["resampling"]
+    print(f"interval: {resampling['n_resamples']} resamples of 1 s sub-blocks "
+          f"({resampling['block_frames']} frames) of the held-out frames (the fitted surfaces "
+          "fixed)")
     return 0
