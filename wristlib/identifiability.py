@@ -17,12 +17,16 @@ place, little more than its two curvatures. :func:`diagnose` measures
   condition number;
 * for each direction of the patch's frame (two tangents and the **normal**, the mean direction
   of the data from the centre), the curvature ``e^T A e = 1/r^2`` divided by its linearised
-  standard error (from the residual scatter about the sphere, which on a surface far from a
-  sphere is mostly misfit and makes the test conservative): below 2, the data cannot tell
-  that radius from an infinite one, i.e. it is **not identified**. The standard errors treat
-  the frames as independent; consecutive frames of a capture are not, so a z above 2 is a
-  necessary condition for a determined radius, not a guarantee (a z below 2 is all the more
-  telling).
+  standard error (from the residual scatter about the sphere): below 2, the data cannot tell
+  that radius from an infinite one, i.e. it is **not identified**. Two approximations pull
+  the z-scores in opposite directions. On a surface far from a sphere the scatter is partly
+  misfit, which makes the standard errors too large and the z-scores too small (on the real
+  captures the best ellipsoid with one radius held scatters 6-24 % less than the sphere, so
+  the z-scores would rise by 7-31 %). And the standard errors treat the frames as
+  independent; consecutive frames of a capture are not, which makes the z-scores too large,
+  by the square root of the residuals' correlation time in frames (about 2 to 4 on the real
+  captures). So a z above 2 is a necessary condition for a determined radius, not a
+  guarantee, and a z well below 2 (as on most real captures) is telling.
 
 **Instead.** :func:`fit_radius_held` refines the ellipsoid with the radius along the normal
 held at a value the researcher chooses (by default the best sphere's); :func:`fit_with_prior`
