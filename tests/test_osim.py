@@ -12,14 +12,18 @@ model and TRC; eq. (1) + ``ik.track``) rests on two facts:
    decimals: ~1e-8 m, hence the slack ``_PRINTED``).
 2. With weights falling by ``ρ = IK_LEVEL_RATIO`` from q1 to q2 to q3 to the hand
    (``osim.ik_weights``), the weighted least-squares forearm pose tends to the eq. (1)
-   frame. To first order each marker pulls the pose off by ``ρ`` times its residual over
-   the lever of the marker before it: the origin by ``ρ r₂``, the x' direction by
-   ``ρ r₃ / L₂``, the rotation about x' by ``ρ r_p L_p / L₃²``, with residuals r of ≲ 1 mm
-   (0.2 mm noise, a hand within 1 mm of its ellipsoid), q2 at L₂ = 10 cm, q3 at L₃ = 4 cm
-   from the x' axis and the hand at L_p ≈ 25 cm from q1. The hand target then moves by at
-   most ``ρ (r₂ + r₃ L_p/L₂ + r_p L_p²/L₃²) ≈ 1e-2 · (1 + 2.5 + 40) mm ≈ 0.4 mm``, so that
-   is the tolerance ``_TOLERANCE_M`` on ``|e_OpenSim − e_wristlib|``; what is measured is
-   printed (and recorded in the book's inverse-kinematics chapter), far below it.
+   frame. The eq. (1) frame leaves q1 no residual, q2 one along x' only (r₂) and q3 one in
+   the x'z' plane only (r₃); the hand's is along the ellipsoid's normal (r_p). To first order
+   each of these pulls the pose against the weight of the marker before it: r₂ moves the
+   origin by ``ρ r₂``; r₃ (lever |q₃| about q1) turns x' by ``ρ r₃ |q₃| / L₂²`` against q2
+   at L₂; r_p (lever h_p, the hand's distance from the x' axis) turns the frame about x' by
+   ``ρ r_p h_p / L₃²`` against q3 at L₃ from that axis. The hand target, at L_p from q1 and
+   h_p from x', then moves by at most ``ρ (r₂ + r₃ |q₃| L_p / L₂² + r_p h_p² / L₃²)``. On the
+   book's capture L₂ = 100 mm, q₃ = (50, 0, -40) mm (|q₃| = 64 mm, L₃ = 40 mm), L_p ≤ 245 mm,
+   h_p ≤ 77 mm, and the residuals stay below 1.3 mm (q2, q3 about their mean places; the
+   hand within 1 mm of its ellipsoid): ``1e-2 · 1.3 mm · (1 + 1.6 + 3.7) ≈ 0.08 mm``, so
+   ``_TOLERANCE_M`` is 0.1 mm on the target's movement and on ``|e_OpenSim − e_wristlib|``;
+   what is measured is printed (and recorded in the book's inverse-kinematics chapter).
 """
 
 from __future__ import annotations
@@ -33,11 +37,11 @@ from wristlib import ik
 from wristlib import osim as wo
 from wristlib.capture import read_capture
 from wristlib.cli import main
-from wristlib.fit_command import fit_capture
+from wristlib.fit_command import _MIRROR, _unmirrored, fit_capture
 from wristlib.joints import SimbodyEllipsoidJoint
 
 _PRINTED = 1e-7
-_TOLERANCE_M = 4e-4
+_TOLERANCE_M = 1e-4
 # 120 frames (2 s) of flexion: OpenSim's IK at accuracy 1e-12 takes about 0.1 s a frame.
 _FRAMES = slice(1200, 1320)
 
@@ -252,12 +256,33 @@ def test_real_capture_with_dropouts(peer, real_captures, tmp_path, monkeypatch):
         assert np.array_equal(again.missing(name), capture.missing(name))
 
 
-def test_a_mirrored_left_arm_is_refused_with_a_reason(real_captures, tmp_path, capsys):
-    # The fit of --side L lives in the mirror image of the forearm frame; no OpenSim body can
-    # carry it, so the model is refused rather than written wrong.
-    status = main(["fit", str(real_captures / "biomechzoo_hockey_ti003.c3d"), "--no-figure",
-                   "--markerset", "plugingait", "--side", "L",
-                   "--osim", str(tmp_path / "left.osim")])
-    assert status == 1
-    assert "mirror" in capsys.readouterr().err
-    assert not (tmp_path / "left.osim").exists()
+def test_a_left_arm_model_is_its_unmirrored_fit(real_captures, tmp_path, capsys):
+    # --side L fits the left arm in its mirror image (y' -> -y'); the model must be the left
+    # arm in its own forearm frame of eq. (1): the same surface as the unmirrored fit's.
+    capture = real_captures / "biomechzoo_hockey_ti003.c3d"
+    left = tmp_path / "left.osim"
+    status = main(["fit", str(capture), "--no-figure", "--markerset", "plugingait",
+                   "--side", "L", "--osim", str(left)])
+    assert status == 0
+    assert "unmirrored" in capsys.readouterr().out
+    mirrored = fit_capture(capture, markerset="plugingait", side="L")
+    markers = mirrored["markers"]
+    plain = fit_capture(capture, forearm=markers.forearm, hand=markers.hand)
+    assert mirrored["refined"] is None and plain["refined"] is None  # both runaway: algebraic
+    ours = wo.wrist_model(_unmirrored(mirrored["algebraic"]), mirrored["capture"],
+                          mirrored["points"] * _MIRROR, markers.forearm, markers.hand)
+    theirs = wo.wrist_model(plain["algebraic"], plain["capture"], plain["points"],
+                            markers.forearm, markers.hand)
+
+    def shape(model):
+        axes = model.joint_frame[:3, :3]
+        return (axes / model.radii**2) @ axes.T
+
+    assert np.allclose(ours.joint_frame[:3, 3], theirs.joint_frame[:3, 3], atol=1e-12)
+    assert np.allclose(ours.radii, theirs.radii, atol=1e-12, rtol=0)
+    assert np.allclose(shape(ours), shape(theirs), rtol=1e-9, atol=0)
+    assert np.allclose(ours.joint_frame[:3, 2], theirs.joint_frame[:3, 2], atol=1e-12)
+    # the mirrored fit written unchanged would put the centre on the other side of x'z'
+    assert abs(ours.joint_frame[1, 3]) > 1e-3
+    written = left.read_text(encoding="utf-8")
+    assert wo.osim_xml(ours).split("<radii_x_y_z>")[1][:60] in written

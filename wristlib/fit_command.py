@@ -311,26 +311,41 @@ def run(args) -> int:
     if mesh_path:
         print(f"wrote the joint surface to {mesh_path}")
     if osim_path:
-        print(f"wrote the OpenSim model to {osim_path} (masses and inertias are placeholders)")
+        where = " in the left arm's own forearm frame, unmirrored" if markers.mirrored else ""
+        print(f"wrote the OpenSim model to {osim_path}{where} (masses and inertias are "
+              "placeholders)")
     if trc_path:
         print(f"wrote the capture as TRC to {trc_path}")
     return 0
 
 
+# A left arm is fitted mirrored, y' -> -y' (wristlib.markersets).
+_MIRROR = np.array([1.0, -1.0, 1.0])
+
+
+def _unmirrored(ellipsoid):
+    """A left arm's fit, reflected back into the arm's own forearm frame of eq. (1).
+
+    OpenSim's bodies are right-handed frames, so the model lives in the unmirrored frame. The
+    reflection maps the fitted surface onto itself there (the fits are equivariant under it);
+    an axis changes sign so that the axes stay a rotation, which leaves the ellipsoid the same.
+    """
+    axes = _MIRROR[:, None] * ellipsoid.axes
+    axes[:, 2] = -axes[:, 2]
+    return ellipsoid.replace(center=ellipsoid.center * _MIRROR, axes=axes)
+
+
 def _write_opensim(args, result, best):
     """``--osim`` and ``--trc``: the OpenSim model of the fit and the capture beside it."""
-    from .fit import FitError
     from .osim import wrist_model, write_osim, write_trc
 
     osim_path = trc_path = None
     markers = result["markers"]
     if getattr(args, "osim", None):
+        points = result["points"]
         if markers.mirrored:
-            # The fit of a mirrored left arm lives in a mirror image of the forearm frame, and
-            # OpenSim's bodies cannot be mirrored: the model would not match the markers.
-            raise FitError("--osim needs an unmirrored fit: a left arm is fitted in its mirror "
-                           "image (--side L); fit it with --forearm and --hand instead")
-        model = wrist_model(best, result["capture"], result["points"],
+            best, points = _unmirrored(best), points * _MIRROR
+        model = wrist_model(best, result["capture"], points,
                             forearm=markers.forearm, hand=markers.hand)
         osim_path = write_osim(args.osim, model)
     if getattr(args, "trc", None):
