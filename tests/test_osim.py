@@ -286,3 +286,14 @@ def test_a_left_arm_model_is_its_unmirrored_fit(real_captures, tmp_path, capsys)
     assert abs(ours.joint_frame[1, 3]) > 1e-3
     written = left.read_text(encoding="utf-8")
     assert wo.osim_xml(ours).split("<radii_x_y_z>")[1][:60] in written
+
+
+def test_the_trc_beside_a_real_model_holds_the_models_markers(real_captures, tmp_path):
+    # The hockey shot has a marker "Stick 1", a name OpenSim refuses; the TRC carries only the
+    # four markers of the model, so both files are written.
+    status = main(["fit", str(real_captures / "biomechzoo_hockey_ti003.c3d"), "--no-figure",
+                   "--markerset", "plugingait", "--side", "R",
+                   "--osim", str(tmp_path / "hockey.osim"), "--trc", str(tmp_path / "hockey.trc")])
+    assert status == 0
+    assert (tmp_path / "hockey.osim").is_file()
+    assert list(read_capture(tmp_path / "hockey.trc").names) == ["RFRM", "RWRA", "RWRB", "RFIN"]

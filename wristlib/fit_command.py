@@ -345,5 +345,8 @@ def _write_opensim(args, result, best):
                             forearm=markers.forearm, hand=markers.hand)
         osim_path = write_osim(args.osim, model)
     if getattr(args, "trc", None):
-        trc_path = write_trc(args.trc, result["capture"])
+        # The markers the model carries, not the whole capture: a capture's other markers
+        # (a stick, a puck) may have names that OpenSim refuses.
+        used = result["capture"].select([*markers.forearm, markers.hand])
+        trc_path = write_trc(args.trc, used)
     return osim_path, trc_path
