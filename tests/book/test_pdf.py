@@ -73,9 +73,16 @@ def test_every_paper_equation_is_numbered(text):
     assert not missing, f"equations without their paper number in the PDF: {missing}"
 
 
+def _plain(text: str) -> str:
+    """Runs of white space as one space; Sphinx's typographic quotes as the typed ones."""
+    text = text.translate(str.maketrans({"\u2018": "'", "\u2019": "'", "\u201c": '"',
+                                         "\u201d": '"'}))
+    return re.sub(r"\s+", " ", text)
+
+
 def test_every_chapter_title_is_there(text):
-    flat = re.sub(r"\s+", " ", text)
-    missing = [title for title in _titles() if re.sub(r"\s+", " ", title) not in flat]
+    flat = _plain(text)
+    missing = [title for title in _titles() if _plain(title) not in flat]
     assert not missing, f"chapters missing from the PDF: {missing}"
 
 
