@@ -19,21 +19,11 @@ The peer of each is one :func:`wristlib.fit.refine_ellipsoid` from the Li–Grif
 
 from __future__ import annotations
 
-import time
-
+from bench import best_time
 from wristlib.capture import hand_in_forearm
 from wristlib.evaluate import block_folds, cross_validate
 from wristlib.fit import ellipsoid_intervals, fit_ellipsoid, refine_ellipsoid
 from wristlib.synth import simulate_capture
-
-
-def _time(f, repeats: int = 1) -> float:
-    best = float("inf")
-    for _ in range(repeats):
-        start = time.perf_counter()
-        f()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def _entry(ours: float, peer: float, note: str) -> dict:
@@ -44,14 +34,14 @@ def _entry(ours: float, peer: float, note: str) -> dict:
 def run() -> dict:
     capture, _ = simulate_capture()
     points, _ = hand_in_forearm(capture)
-    refine = _time(lambda: refine_ellipsoid(points, fit_ellipsoid(points)), repeats=3)
+    refine = best_time(lambda: refine_ellipsoid(points, fit_ellipsoid(points)), repeats=3)
     refined = refine_ellipsoid(points, fit_ellipsoid(points))
     folds = block_folds(len(points), 5)
-    quick = _time(lambda: cross_validate(points, folds, ("sphere", "ellipsoid_k4",
-                                                         "ellipsoid")))
-    two_axis = _time(lambda: cross_validate(points, folds, ("two_axis",)))
-    jacobian = _time(lambda: ellipsoid_intervals(points, refined), repeats=3)
-    bootstrap = _time(lambda: ellipsoid_intervals(points, refined, method="bootstrap",
+    quick = best_time(lambda: cross_validate(points, folds, ("sphere", "ellipsoid_k4",
+                                                         "ellipsoid")), repeats=1)
+    two_axis = best_time(lambda: cross_validate(points, folds, ("two_axis",)), repeats=1)
+    jacobian = best_time(lambda: ellipsoid_intervals(points, refined), repeats=3)
+    bootstrap = best_time(lambda: ellipsoid_intervals(points, refined, method="bootstrap",
                                                   n_resamples=200))
     return {
         "compare_quick": _entry(quick, refine, "sphere and both ellipsoids, 5 blocks"),

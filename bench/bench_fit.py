@@ -19,11 +19,10 @@ our time that the unavoidable part takes).
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from bench import best_time
 from wristlib.distance import distance_to_ellipsoid
 from wristlib.fit import (
     Ellipse,
@@ -45,15 +44,6 @@ PAPER = Ellipsoid(center=[0.135, 0.018, 0.004], radii=[0.110, 0.0773, 0.0614],
                   axes=Rotation.from_rotvec([0.05, 0.04, 0.15]).as_matrix())
 
 
-def _best(f, repeats: int = REPEATS) -> float:
-    best = float("inf")
-    for _ in range(repeats):
-        start = time.perf_counter()
-        f()
-        best = min(best, time.perf_counter() - start)
-    return best
-
-
 def _entry(ours: float, peer: float, name: str, note: str) -> dict:
     return {"ours_s": ours, "peer_s": peer, "ratio": peer / ours, "peer": name, "note": note}
 
@@ -67,17 +57,17 @@ def run() -> dict:
                             seed=20090801)
     results = {}
 
-    ours = _best(lambda: fit_ellipsoid(points))
-    scatter = _best(lambda: design_matrix(points).T @ design_matrix(points))
+    ours = best_time(lambda: fit_ellipsoid(points), REPEATS)
+    scatter = best_time(lambda: design_matrix(points).T @ design_matrix(points), REPEATS)
     results["fit_ellipsoid_3600"] = _entry(
         ours, scatter, "forming D^T D (lower bound)",
         "checks, centring/scaling, the 6+4 reduction, eig, the result; the exact orthogonal "
         "residuals (rms, max_abs) are computed when first read, see the next entry")
-    with_rms = _best(lambda: fit_ellipsoid(points).rms)
+    with_rms = best_time(lambda: fit_ellipsoid(points).rms, REPEATS)
     results["fit_ellipsoid_with_rms_3600"] = _entry(
         with_rms, scatter, "forming D^T D (lower bound)",
         "the fit and then its rms read: the exact distances of all 3600 points (Eberly)")
-    core = _best(lambda: reduced_eigensystem(points))
+    core = best_time(lambda: reduced_eigensystem(points), REPEATS)
     results["li_griffiths_core_3600"] = _entry(
         core, scatter, "forming D^T D (lower bound)",
         "the algebraic part alone (reduced_eigensystem): checks, QR, 6x6 eig; no residuals")
@@ -93,8 +83,8 @@ def run() -> dict:
     else:  # older scikit-image
         def peer_ellipse():
             return EllipseModel().estimate(xy)
-    ours = _best(lambda: fit_ellipse(xy))
-    peer = _best(peer_ellipse)
+    ours = best_time(lambda: fit_ellipse(xy), REPEATS)
+    peer = best_time(peer_ellipse, REPEATS)
     results["fit_ellipse_3600"] = _entry(
         ours, peer, "skimage EllipseModel",
         "both fit only; ours computes its exact orthogonal residuals when rms is read")
@@ -107,8 +97,9 @@ def run() -> dict:
     # The two must agree to the mesh's accuracy, or the timing compares different things.
     bound = mesh_deviation(PAPER, SUBDIVISIONS)
     assert np.max(np.abs(mesh_distance - np.abs(signed))) <= bound + 1e-12
-    ours = _best(lambda: distance_to_ellipsoid(queries, PAPER), repeats=3)
-    peer = _best(lambda: closest_point(mesh, queries[:N_PEER]), repeats=1) * (N_DISTANCE / N_PEER)
+    ours = best_time(lambda: distance_to_ellipsoid(queries, PAPER), repeats=3)
+    peer = (best_time(lambda: closest_point(mesh, queries[:N_PEER]), repeats=1)
+            * (N_DISTANCE / N_PEER))
     results["distance_to_ellipsoid_1e5"] = _entry(
         ours, peer, f"trimesh.proximity.closest_point ({len(mesh.faces)} faces)",
         f"mesh within {bound * 1e6:.0f} um of the surface; peer timed on {N_PEER} points x "

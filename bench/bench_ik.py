@@ -20,11 +20,11 @@ the best of a few repeats with ``time.perf_counter``.
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numpy as np
 
+from bench import best_time
 from wristlib import ik, lie
 from wristlib.capture import hand_in_forearm, read_capture
 from wristlib.fit import fit_ellipsoid, fit_sphere, refine_ellipsoid
@@ -35,15 +35,6 @@ REPEATS = 3
 N_SCIPY = 300  # frames of the scipy loop that are timed
 N_MR = 300  # frames of the modern_robotics loop that are timed
 N_SYMPY = 360  # configurations of the lambdified loop that are timed
-
-
-def _best(f, repeats: int = REPEATS) -> float:
-    best = float("inf")
-    for _ in range(repeats):
-        start = time.perf_counter()
-        f()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def _joints():
@@ -101,9 +92,9 @@ def run() -> dict:
     results = {}
 
     # ellipsoid joint: track vs a scipy least_squares loop --------------------------------------
-    ours = _best(lambda: ik.track(wrist, points))
+    ours = best_time(lambda: ik.track(wrist, points), REPEATS)
     r = ik.track(wrist, points)
-    peer = _best(lambda: _scipy_loop(wrist, points[:N_SCIPY], r.q[0]), 1) * (n / N_SCIPY)
+    peer = best_time(lambda: _scipy_loop(wrist, points[:N_SCIPY], r.q[0]), 1) * (n / N_SCIPY)
     agree = float(np.max(np.abs(wrist.position(_scipy_loop(wrist, points[:N_SCIPY], r.q[0]))
                                 - r.position[:N_SCIPY])))
     results["track_3600"] = {
@@ -119,10 +110,10 @@ def run() -> dict:
     c = sphere.center
     on_ball = c + sphere.radius * (points - c) / np.linalg.norm(points - c, axis=1)[:, None]
     rb = ik.track(ball, on_ball)
-    ours_b = _best(lambda: ik.track(ball, on_ball))
+    ours_b = best_time(lambda: ik.track(ball, on_ball), REPEATS)
     B, M = _ball_screws(ball)
     poses = ball.G(rb.q[:N_MR])
-    peer_b = _best(lambda: _mr_loop(mr, B, M, poses, rb.q[0]), 1) * (n / N_MR)
+    peer_b = best_time(lambda: _mr_loop(mr, B, M, poses, rb.q[0]), 1) * (n / N_MR)
     q_mr, ok = _mr_loop(mr, B, M, poses, rb.q[0])
     agree_b = float(np.max(np.abs(ball.position(q_mr) - rb.position[:N_MR])))
     results["track_ball_3600"] = {
@@ -139,8 +130,8 @@ def run() -> dict:
     G_sym = sj.ellipsoid(th, ph, tuple(float(x) for x in wrist.radii), "normal")
     f = lambdify_jacobian(G_sym, [th, ph], simplify="none")
     q = r.q
-    ours_s = _best(lambda: wrist.S(q))
-    peer_s = _best(lambda: [f(*qi) for qi in q[:N_SYMPY]], 1) * (len(q) / N_SYMPY)
+    ours_s = best_time(lambda: wrist.S(q), REPEATS)
+    peer_s = best_time(lambda: [f(*qi) for qi in q[:N_SYMPY]], 1) * (len(q) / N_SYMPY)
     agree_s = float(np.max(np.abs(np.stack([np.asarray(f(*qi), dtype=float) for qi in q[:200]])
                                   - wrist.S(q[:200]))))
     results["S_batch_3600"] = {

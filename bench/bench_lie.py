@@ -7,24 +7,14 @@ call per twist), which the result says. Each time is the best of a few repeats.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
+from bench import best_time
 from wristlib.lie import exp_se3
 
 N = 100_000
 N_PEER = 10_000
 REPEATS = 3
-
-
-def _best(f, repeats: int = REPEATS) -> float:
-    best = float("inf")
-    for _ in range(repeats):
-        start = time.perf_counter()
-        f()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def run() -> dict:
@@ -34,9 +24,10 @@ def run() -> dict:
     rng = np.random.default_rng(20090801)
     xi = np.concatenate([rng.uniform(-np.pi, np.pi, (N, 3)), rng.normal(0, 0.05, (N, 3))],
                         axis=1)
-    ours = _best(lambda: exp_se3(xi))
+    ours = best_time(lambda: exp_se3(xi), REPEATS)
     subset = xi[:N_PEER]
-    peer = _best(lambda: [mr.MatrixExp6(mr.VecTose3(x)) for x in subset]) * (N / N_PEER)
+    peer = (best_time(lambda: [mr.MatrixExp6(mr.VecTose3(x)) for x in subset], REPEATS)
+            * (N / N_PEER))
     # the two must agree, or the timing compares different things
     agree = float(np.max(np.abs(exp_se3(subset[:100])
                                 - np.stack([mr.MatrixExp6(mr.VecTose3(x))
