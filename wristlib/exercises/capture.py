@@ -10,7 +10,7 @@ import numpy as np
 
 from ..capture import hand_in_forearm, to_forearm
 from ..synth import hand_path, simulate_capture
-from .feedback import ExerciseWrong, passed, require_answer, require_array
+from .feedback import ExerciseWrong, passed, require_answer, require_array, require_number
 
 __all__ = [
     "EXERCISE_MARKERS",
@@ -112,11 +112,7 @@ def check_noise_error(rms_error_m, *, noise_m, seed, duration_s) -> None:
     """Exercise 3: RMS distance (m) between ``p'`` and the true path for the given noise."""
     hint = ("simulate with these noise_m, seed and duration_s, take hand_in_forearm, subtract "
             "hand_path(truth), and take the root of the mean squared DISTANCE (metres).")
-    value = require_answer(rms_error_m, "rms_error_m", hint)
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ExerciseWrong(f"`rms_error_m` should be one number in metres. Hint: {hint}") from None
+    value = require_number(rms_error_m, "rms_error_m", hint, "metres")
     expected = _rms_error(noise_m, seed, duration_s)
     if np.isclose(value, expected, rtol=1e-6, atol=0):
         passed(f"with {1000 * noise_m:g} mm of marker noise, p' is off by "

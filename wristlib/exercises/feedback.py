@@ -13,6 +13,7 @@ __all__ = [
     "ExerciseWrong",
     "require_answer",
     "require_array",
+    "require_number",
     "require_close",
     "passed",
 ]
@@ -32,6 +33,16 @@ def require_answer(value, name: str, hint: str):
         raise ExerciseNotDone(f"`{name}` is not answered yet: replace `...` with your answer. "
                               f"Hint: {hint}")
     return value
+
+
+def require_number(value, name: str, hint: str, unit: str = "") -> float:
+    """The answer as one float (``unit`` named in the message), or :class:`ExerciseWrong`."""
+    require_answer(value, name, hint)
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        in_unit = f" in {unit}" if unit else ""
+        raise ExerciseWrong(f"`{name}` should be one number{in_unit}. Hint: {hint}") from None
 
 
 def require_array(value, name: str, shape: tuple[int, ...], hint: str) -> np.ndarray:

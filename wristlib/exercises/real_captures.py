@@ -18,7 +18,7 @@ from ..identifiability import diagnose
 from ..markersets import ForearmRigidityWarning, forearm_rigidity
 from ..synth import simulate_capture
 from .capture import EXERCISE_MARKERS
-from .feedback import ExerciseWrong, passed, require_answer, require_array
+from .feedback import ExerciseWrong, passed, require_array, require_number
 
 __all__ = [
     "left_arm_markers",
@@ -70,11 +70,7 @@ def check_rigidity_spread(spread_mm, *, amplitude_m, seed) -> None:
     """Exercise 2: the 5-95 % range of the distance q1-q2, in millimetres."""
     hint = ("take the distance |q1 - q2| in every frame, then the 95th minus the 5th "
             "percentile (np.percentile), and give it in millimetres.")
-    value = require_answer(spread_mm, "spread_mm", hint)
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ExerciseWrong(f"`spread_mm` should be one number in mm. Hint: {hint}") from None
+    value = require_number(spread_mm, "spread_mm", hint, "mm")
     capture = swaying_capture(amplitude_m, seed)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ForearmRigidityWarning)
@@ -106,11 +102,7 @@ def check_normal_z(z_normal, *, flexion_deg, deviation_deg, seed) -> None:
     """Exercise 3: the curvature z-score along the patch normal for the narrowed motion."""
     hint = ("simulate with the given flexion and deviation ranges (radians, centred on 0), take "
             "hand_in_forearm's valid points, and read diagnose(points).curvature_z[2].")
-    value = require_answer(z_normal, "z_normal", hint)
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ExerciseWrong(f"`z_normal` should be one number. Hint: {hint}") from None
+    value = require_number(z_normal, "z_normal", hint)
     report = diagnose(_patch_points(flexion_deg, deviation_deg, seed))
     expected = float(report.curvature_z[2])
     if np.isclose(value, expected, rtol=1e-6):
