@@ -43,6 +43,7 @@ book: $(STAMP_BOOK)
 
 lint: $(STAMP_TEST)
 	$(BIN)/ruff check .
+	$(BIN)/ruff format --check --line-length 79 book/*.ipynb
 
 unit: $(STAMP_TEST)
 	$(BIN)/python -m pytest tests -q --ignore=tests/rendered
@@ -78,7 +79,7 @@ lab: $(STAMP_TEST)
 	$(BIN)/jupyter lab book $(ALLOW_ROOT)
 
 student: $(STAMP_TEST)
-	$(BIN)/python -m wristlib.student book _build/student
+	PYTHONPATH=book $(BIN)/python -m _support.student book _build/student
 	@echo "Student edition written to _build/student"
 
 assignments: $(STAMP_TEST)

@@ -19,9 +19,9 @@ In each source notebook
   :func:`points` points, passed exactly when the self-check passes;
 - every other cell is read-only, so a student cannot edit the chapter around the answers.
 
-The self-checks come with ``wristlib`` (``wristlib.exercises``), which the students install as for
-the student edition; a chapter that imports a package kept in ``book/`` gets a copy of it beside
-the notebook, since nbgrader runs the notebook from the assignment's folder.
+The self-checks live in the book's ``_support`` package (``_support.exercises``); a chapter
+that imports a package kept in ``book/`` gets a copy of it beside the notebook, since nbgrader
+runs the notebook from the assignment's folder.
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ from pathlib import Path
 
 import nbformat
 
-from wristlib.student import (
+from _support.student import (
     CHECK_TAG,
     DATA_PATH,
     SOLUTION_END,

@@ -24,8 +24,7 @@ import nbformat
 import pytest
 from _support.assignments import exercises
 from _support.browser import CHROMIUM_FLAGS, find_chromium
-
-from wristlib.student import write_student_edition
+from _support.student import write_student_edition
 
 REPO = Path(__file__).resolve().parents[2]
 SCREENSHOTS = REPO / "_build" / "screenshots"

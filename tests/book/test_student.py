@@ -11,17 +11,16 @@ from pathlib import Path
 
 import nbformat
 import pytest
-from nbclient import NotebookClient
-
-from wristlib.student import (
+from _support.student import (
     StudentEditionError,
     assigned_names,
     stub_source,
     student_notebook,
     write_student_edition,
 )
+from nbclient import NotebookClient
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 CHAPTERS = sorted((REPO / "book").glob("*.ipynb"))
 
 

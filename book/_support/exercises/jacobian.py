@@ -8,8 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import chain, lie
-from ..joints import NEUTRAL_Q, CircleJoint, EllipsoidJoint, SphereJoint
+from wristlib import chain, lie
+from wristlib.joints import NEUTRAL_Q, CircleJoint, EllipsoidJoint, SphereJoint
+
 from .feedback import ExerciseWrong, passed, require_answer, require_array
 
 __all__ = [

@@ -5,10 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from answer_leaks import leaks
-
-from wristlib import chain, lie
-from wristlib.exercises import (
+from _support.exercises import (
     ExerciseNotDone,
     ExerciseWrong,
     check_circle_jacobian,
@@ -16,7 +13,10 @@ from wristlib.exercises import (
     check_hand_twist,
     check_singular_thetas,
 )
-from wristlib.exercises.jacobian import CIRCLE_Q, CIRCLE_RADIUS, PAPER_RADII
+from _support.exercises.jacobian import CIRCLE_Q, CIRCLE_RADIUS, PAPER_RADII
+from answer_leaks import leaks
+
+from wristlib import chain, lie
 from wristlib.joints import NEUTRAL_Q, CircleJoint, EllipsoidJoint, SphereJoint, wrist_q
 
 # exercise 1 -----------------------------------------------------------------------------------

@@ -1,6 +1,6 @@
 """Write the student edition of the book: solutions removed, self-checks kept.
 
-``python -m wristlib.student book _build/student`` reads every chapter notebook and writes a
+``python -m _support.student book _build/student`` reads every chapter notebook and writes a
 copy in which
 
 - the markdown of every solution (from ``{solution-start}`` to ``{solution-end}``) is removed,

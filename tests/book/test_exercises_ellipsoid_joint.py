@@ -5,15 +5,15 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from answer_leaks import leaks
-
-from wristlib.exercises import (
+from _support.exercises import (
     ExerciseNotDone,
     ExerciseWrong,
     check_max_deviation,
     check_opensim_coordinates,
     check_sphere_point,
 )
+from answer_leaks import leaks
+
 from wristlib.joints import EllipsoidJoint, SphereJoint, wrist_q
 
 RADII = (0.110, 0.0773, 0.0614)

@@ -5,11 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from answer_leaks import leaks
-
-from wristlib import ik, lie
-from wristlib.capture import hand_in_forearm
-from wristlib.exercises import (
+from _support.exercises import (
     ExerciseNotDone,
     ExerciseWrong,
     check_closest_point,
@@ -17,7 +13,11 @@ from wristlib.exercises import (
     check_hollow_depth,
     check_noise_study,
 )
-from wristlib.exercises.inverse_kinematics import HOLLOW_DEPTHS, HOLLOW_WIDTH, _central_inside
+from _support.exercises.inverse_kinematics import HOLLOW_DEPTHS, HOLLOW_WIDTH, _central_inside
+from answer_leaks import leaks
+
+from wristlib import ik, lie
+from wristlib.capture import hand_in_forearm
 from wristlib.fit import Ellipsoid, fit_ellipsoid, fit_sphere, refine_ellipsoid
 from wristlib.joints import NEUTRAL_Q, EllipsoidJoint, SphereJoint, wrist_q
 from wristlib.synth import segment_mask, simulate_capture

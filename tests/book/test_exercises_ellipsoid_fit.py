@@ -5,10 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from answer_leaks import leaks
-
-from wristlib import fit
-from wristlib.exercises import (
+from _support.exercises import (
     ExerciseNotDone,
     ExerciseWrong,
     check_cap_fits,
@@ -16,6 +13,9 @@ from wristlib.exercises import (
     check_k4_value,
     exercise_cap,
 )
+from answer_leaks import leaks
+
+from wristlib import fit
 from wristlib.mesh import sample_surface
 
 RADII_CM = np.array([11.0, 7.73, 6.14])

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import fit
+from wristlib import fit
+
 from .feedback import ExerciseWrong, passed, require_answer, require_array, require_close
 
 __all__ = [

@@ -1,7 +1,7 @@
 """Self-check functions for the book's exercises, one submodule per chapter.
 
 Every public name of every submodule (its ``__all__``) is re-exported here, so a chapter writes
-``from wristlib.exercises import check_rodrigues``.
+``from _support.exercises import check_rodrigues``.
 """
 
 from __future__ import annotations

@@ -8,8 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import lie
-from ..joints import CircleJoint, EllipseJoint
+from wristlib import lie
+from wristlib.joints import CircleJoint, EllipseJoint
+
 from .feedback import ExerciseWrong, passed, require_answer, require_array
 
 __all__ = [

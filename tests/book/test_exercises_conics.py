@@ -5,10 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from answer_leaks import leaks
-
-from wristlib import fit
-from wristlib.exercises import (
+from _support.exercises import (
     ExerciseNotDone,
     ExerciseWrong,
     check_arc_fit,
@@ -16,7 +13,10 @@ from wristlib.exercises import (
     check_noise_sweep,
     exercise_arc,
 )
-from wristlib.exercises.conics import EXERCISE_CONIC
+from _support.exercises.conics import EXERCISE_CONIC
+from answer_leaks import leaks
+
+from wristlib import fit
 
 A = np.array(EXERCISE_CONIC)
 CONSTRAINT = float(A @ fit.ellipse_constraint_matrix() @ A)

@@ -8,8 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..capture import hand_in_forearm, to_forearm
-from ..synth import hand_path, simulate_capture
+from wristlib.capture import hand_in_forearm, to_forearm
+from wristlib.synth import hand_path, simulate_capture
+
 from .feedback import ExerciseWrong, passed, require_answer, require_array, require_number
 
 __all__ = [

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import lie
+from wristlib import lie
+
 from .feedback import ExerciseWrong, passed, require_answer, require_array
 
 __all__ = [

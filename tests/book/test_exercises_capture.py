@@ -4,16 +4,16 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from wristlib.capture import forearm_frame, hand_in_forearm, to_forearm
-from wristlib.exercises import ExerciseNotDone, ExerciseWrong
-from wristlib.exercises.capture import (
+from _support.exercises import ExerciseNotDone, ExerciseWrong
+from _support.exercises.capture import (
     EXERCISE_MARKERS,
     check_dropout_frames,
     check_flipped_normal,
     check_forearm_point,
     check_noise_error,
 )
+
+from wristlib.capture import forearm_frame, hand_in_forearm, to_forearm
 from wristlib.synth import hand_path, simulate_capture
 
 P, Q1, Q2, Q3 = (np.array(EXERCISE_MARKERS[m]) for m in ("p", "q1", "q2", "q3"))

@@ -5,10 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from answer_leaks import leaks
-
-from wristlib import lie
-from wristlib.exercises import (
+from _support.exercises import (
     ExerciseNotDone,
     ExerciseWrong,
     check_half_turn_axis,
@@ -16,7 +13,10 @@ from wristlib.exercises import (
     check_rodrigues,
     check_series_terms,
 )
-from wristlib.exercises.rigid_motions import RODRIGUES_OMEGA
+from _support.exercises.rigid_motions import RODRIGUES_OMEGA
+from answer_leaks import leaks
+
+from wristlib import lie
 
 # --------------------------------------------------------------------------------------------
 # exercise 1

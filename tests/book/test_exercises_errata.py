@@ -8,9 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from wristlib import lie
-from wristlib.exercises import (
+from _support.exercises import (
     ExerciseNotDone,
     ExerciseWrong,
     check_cap_spheres,
@@ -18,6 +16,8 @@ from wristlib.exercises import (
     check_stray_angles,
     check_two_link_velocity,
 )
+
+from wristlib import lie
 from wristlib.fit import fit_sphere
 from wristlib.joints import EllipseJoint
 

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..joints import EllipsoidJoint, SimbodyEllipsoidJoint, SphereJoint, wrist_q
+from wristlib.joints import EllipsoidJoint, SimbodyEllipsoidJoint, SphereJoint, wrist_q
+
 from .feedback import ExerciseWrong, passed, require_array
 
 __all__ = [

@@ -10,8 +10,9 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from .. import fit
-from ..mesh import sample_surface
+from wristlib import fit
+from wristlib.mesh import sample_surface
+
 from .feedback import ExerciseWrong, passed, require_answer, require_array, require_close
 
 __all__ = [

@@ -11,9 +11,10 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..distance import distance_to_ellipsoid
-from ..section5 import reproduce
-from ..synth import simulate_capture
+from wristlib.distance import distance_to_ellipsoid
+from wristlib.section5 import reproduce
+from wristlib.synth import simulate_capture
+
 from .feedback import ExerciseWrong, passed, require_answer, require_array
 
 __all__ = [

@@ -5,16 +5,16 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from answer_leaks import leaks
-
-from wristlib import lie
-from wristlib.exercises import (
+from _support.exercises import (
     ExerciseNotDone,
     ExerciseWrong,
     check_circle_pose,
     check_ellipse_twist,
     check_largest_gap,
 )
+from answer_leaks import leaks
+
+from wristlib import lie
 from wristlib.joints import CircleJoint, EllipseJoint
 
 R, Q = 0.05, 2.0

@@ -13,10 +13,11 @@ import warnings
 
 import numpy as np
 
-from ..capture import Capture, hand_in_forearm, to_forearm
-from ..identifiability import diagnose
-from ..markersets import ForearmRigidityWarning, forearm_rigidity
-from ..synth import simulate_capture
+from wristlib.capture import Capture, hand_in_forearm, to_forearm
+from wristlib.identifiability import diagnose
+from wristlib.markersets import ForearmRigidityWarning, forearm_rigidity
+from wristlib.synth import simulate_capture
+
 from .capture import EXERCISE_MARKERS
 from .feedback import ExerciseWrong, passed, require_array, require_number
 

@@ -4,16 +4,16 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from wristlib.capture import hand_in_forearm, to_forearm
-from wristlib.exercises import ExerciseNotDone, ExerciseWrong
-from wristlib.exercises.real_captures import (
+from _support.exercises import ExerciseNotDone, ExerciseWrong
+from _support.exercises.real_captures import (
     check_mirrored_point,
     check_normal_z,
     check_rigidity_spread,
     left_arm_markers,
     swaying_capture,
 )
+
+from wristlib.capture import hand_in_forearm, to_forearm
 from wristlib.identifiability import diagnose
 from wristlib.synth import simulate_capture
 
