@@ -14,6 +14,8 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
+from .errors import FitError
+
 __all__ = [
     "FitError",
     "ShapeError",
@@ -25,10 +27,6 @@ __all__ = [
     "ellipsoid_from_quadric",
     "ellipse_from_conic",
 ]
-
-
-class FitError(ValueError):
-    """A fit cannot be made from these points; the message says why and what to do."""
 
 
 class ShapeError(ValueError):

@@ -1,0 +1,215 @@
+"""The argument checks of wristlib: one function per kind of argument.
+
+A public function calls these once, on entry, and then works on what they return through
+unchecked private kernels. Each raises :class:`~wristlib.errors.WristlibError` with a message
+that names the argument (``name``), says what it holds (``what``, e.g. ``"positions in
+metres"``) and what was given, so that the caller's message needs no more than that.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from .errors import WristlibError
+
+__all__ = [
+    "real_array",
+    "points",
+    "shaped",
+    "number",
+    "positive",
+    "is_count",
+    "count",
+    "choice",
+    "rotation",
+    "mapping",
+    "joint",
+]
+
+
+def real_array(x, name: str, what: str) -> np.ndarray:
+    """``x`` as a float array (any shape), or a WristlibError naming ``name`` and ``what``.
+
+    Complex input is refused before the cast: NumPy would drop the imaginary part with only a
+    ``ComplexWarning``, turning a wrong input into a wrong answer.
+    """
+    if type(x) is np.ndarray and x.dtype == np.float64:  # the common case, kept cheap
+        return x
+    try:
+        a = np.asarray(x)
+        real = a.dtype.kind != "c"
+        if real:
+            a = np.asarray(x if a.dtype.kind in "USO" else a, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise WristlibError(f"{name} must be an array of numbers ({what}); got "
+                            f"{type(x).__name__}: {err}") from None
+    if not real:
+        raise WristlibError(f"{name} must be real ({what}); got complex numbers. Pass the real "
+                            f"part explicitly if the imaginary one is only rounding.")
+    return a
+
+
+def _finite(a: np.ndarray, name: str, what: str, nan: bool) -> np.ndarray:
+    """``a`` if its entries are finite (NaN allowed with ``nan``: a missing value)."""
+    if nan:
+        if np.isinf(a).any():
+            raise WristlibError(f"{name} contains infinite values ({what}); use NaN for a "
+                                f"missing one")
+    elif not np.isfinite(a).all():
+        bad = int(np.count_nonzero(~np.isfinite(a)))
+        raise WristlibError(f"{name} contains NaN or infinity ({bad} of {a.size} values; "
+                            f"{what}); drop or fill the missing values first")
+    return a
+
+
+def points(x, name: str, what: str = "positions in metres", *, dim: int = 3,
+           nan: bool = False) -> np.ndarray:
+    """``x`` as a float array of points, shape ``(..., dim)``, all finite.
+
+    Parameters
+    ----------
+    x : array_like, shape (..., dim)
+    name, what : str
+        The argument's name and what it holds, for the message.
+    dim : int
+        Coordinates per point (3 in space, 2 in a plane).
+    nan : bool
+        Allow NaN (a missing marker); infinity is refused either way.
+    """
+    a = real_array(x, name, what)
+    if a.ndim == 0 or a.shape[-1] != dim:
+        axes = ("x, y, z" if dim == 3 else "x, y") if dim in (2, 3) else f"{dim} coordinates"
+        raise WristlibError(f"{name} must have shape (..., {dim}) ({axes}: {what}); got shape "
+                            f"{a.shape}")
+    return _finite(a, name, what, nan)
+
+
+def shaped(x, trailing: tuple[int, ...], name: str, what: str, *, leading: int | None = None,
+           nan: bool = False) -> np.ndarray:
+    """``x`` as a finite float array whose last axes are ``trailing``.
+
+    Parameters
+    ----------
+    trailing : tuple of int
+        The shape of the last axes, e.g. ``(4, 4)`` for poses; ``()`` for scalars.
+    leading : int, optional
+        How many axes may come before them: ``0`` for exactly ``trailing``; any by default.
+    nan : bool
+        Allow NaN (infinity is refused either way).
+    """
+    a = real_array(x, name, what)
+    k = len(trailing)
+    ok = a.ndim >= k and a.shape[a.ndim - k:] == tuple(trailing)
+    if ok and leading is not None:
+        ok = a.ndim == k + leading
+    if not ok:
+        dims = (["..."] if leading is None else ["n"] * leading) + [str(t) for t in trailing]
+        want = "(" + ", ".join(dims) + ("," if len(dims) == 1 else "") + ")"
+        raise WristlibError(f"{name} must have shape {want} ({what}); got shape {a.shape}")
+    return _finite(a, name, what, nan)
+
+
+def number(value, name: str, what: str) -> float:
+    """``value`` as one finite float; bools, strings, None and arrays are refused."""
+    result = None
+    if not isinstance(value, str | bytes | bool | np.bool_ | complex) and value is not None \
+            and np.ndim(value) == 0:
+        try:
+            result = float(value)
+        except (TypeError, ValueError):
+            result = None
+    if result is None or not np.isfinite(result):
+        raise WristlibError(f"{name} must be a finite number ({what}); got "
+                            f"{type(value).__name__} {value!r}")
+    return result
+
+
+def positive(value, name: str, what: str, *, zero: bool = False) -> float:
+    """``value`` as one finite float ``> 0`` (``>= 0`` with ``zero``)."""
+    result = None
+    try:
+        result = number(value, name, what)
+    except WristlibError:
+        pass
+    if result is None or result < 0 or (result == 0 and not zero):
+        bound = ">= 0" if zero else "> 0"
+        raise WristlibError(f"{name} must be a finite number {bound} ({what}); got "
+                            f"{type(value).__name__} {value!r}")
+    return result
+
+
+def is_count(value) -> bool:
+    """Whether ``value`` is a Python or NumPy integer but not a bool (True would pass as 1)."""
+    return isinstance(value, int | np.integer) and not isinstance(value, bool | np.bool_)
+
+
+def count(value, name: str, what: str = "a count", *, minimum: int = 0,
+          maximum: int | None = None) -> int:
+    """``value`` as an int in ``[minimum, maximum]``; floats and bools are refused."""
+    if not is_count(value) or value < minimum or (maximum is not None and value > maximum):
+        bounds = f">= {minimum}" if maximum is None else f"from {minimum} to {maximum}"
+        raise WristlibError(f"{name} must be an integer {bounds} ({what}); got "
+                            f"{type(value).__name__} {value!r}")
+    return int(value)
+
+
+def choice(value, name: str, options):
+    """``value`` if it is one of ``options``, else a WristlibError listing them."""
+    try:
+        known = value in options
+    except TypeError:  # an unhashable value asked of a set or mapping
+        known = False
+    if not known:
+        listed = ", ".join(repr(o) for o in options)
+        raise WristlibError(f"{name} must be one of {listed}; got {value!r}")
+    return value
+
+
+def rotation(x, name: str, what: str = "a rotation matrix", *,
+             atol: float = 1e-9) -> np.ndarray:
+    """``x`` as rotation matrices, shape ``(..., 3, 3)``: orthonormal, determinant +1.
+
+    ``atol`` (with NumPy's default relative 1e-5 on the diagonal) lets through a rotation
+    computed in float64, e.g. from an eigen-decomposition, but not a matrix that merely looks
+    like one.
+    """
+    R = shaped(x, (3, 3), name, what)
+    gram = np.swapaxes(R, -1, -2) @ R
+    identity = np.eye(3)
+    if not np.all(np.abs(gram - identity) <= atol + 1e-5 * identity):
+        raise WristlibError(f"the columns of {name} must be orthonormal ({what}: a rotation "
+                            f"matrix)")
+    if np.any(np.linalg.det(R) < 0):
+        raise WristlibError(f"{name} must be right-handed (determinant +1; {what}); flip one "
+                            f"column")
+    return R
+
+
+def mapping(value, name: str, what: str) -> Mapping:
+    """``value`` if it is a mapping of labels to ``what``, else a WristlibError."""
+    if not isinstance(value, Mapping):
+        raise WristlibError(f"{name} must be a mapping of label to {what}, e.g. "
+                            f"{{'ellipsoid': ...}}; got {type(value).__name__}")
+    return value
+
+
+def joint(value, name: str, needs: tuple[str, ...]) -> int:
+    """The ``dof`` of a joint object (any object with the attributes ``needs``, ``dof`` first).
+
+    For the modules that take the joints of :mod:`wristlib.joints` by duck typing.
+    """
+    if isinstance(value, type):
+        raise WristlibError(f"{name} must be a joint object, e.g. {value.__name__}(...) with "
+                            f"its parameters; got the class {value.__name__} itself")
+    missing = [attr for attr in needs if not hasattr(value, attr)]
+    if missing:
+        raise WristlibError(f"{name} must be a joint of wristlib.joints (with "
+                            f"{', '.join(needs)}); got {type(value).__name__}, which has no "
+                            f"{', '.join(missing)}")
+    dof = value.dof
+    if not is_count(dof) or dof < 1:
+        raise WristlibError(f"{name}.dof must be a positive integer (the number of joint "
+                            f"variables); got {dof!r}")
+    return int(dof)
