@@ -13,11 +13,6 @@ from scipy.spatial.transform import Rotation
 
 from wristlib.capture import (
     Capture,
-    CaptureError,
-    CaptureFormatError,
-    DegenerateFrameError,
-    DegenerateFrameWarning,
-    MarkerNotFoundError,
     forearm_frame,
     hand_in_forearm,
     metres_per_unit,
@@ -25,6 +20,13 @@ from wristlib.capture import (
     read_capture,
     to_forearm,
     write_capture,
+)
+from wristlib.errors import (
+    DegenerateFrameError,
+    DropoutWarning,
+    FileFormatError,
+    MarkerNotFoundError,
+    WristlibError,
 )
 
 # Marker coordinates within a 2 m capture volume; finite, so the strategies stay physical.
@@ -123,7 +125,7 @@ def test_collinear_frames_become_nan_with_a_warning_naming_them():
     q1, q2, q3 = _frames()
     q3[2] = [0.05, 0.0, 0.0]  # on the line q1 q2
     q3[4] = [0.2, 0.0, 1e-9]  # collinear to within rounding
-    with pytest.warns(DegenerateFrameWarning, match=r"2 frame\(s\) \[2, 4\]"):
+    with pytest.warns(DropoutWarning, match=r"2 frame\(s\) \[2, 4\]"):
         R, _ = forearm_frame(q1, q2, q3)
     bad = np.isnan(R).any(axis=(1, 2))
     np.testing.assert_array_equal(bad, [False, False, True, False, True, False])
@@ -163,25 +165,25 @@ def test_nan_frames_stay_nan_without_a_warning_and_are_counted():
 @pytest.mark.parametrize("shape", [(5, 2), (3,) * 0, (5, 4)])
 def test_wrong_shapes_are_refused(shape):
     q1, q2, q3 = _frames(5)
-    with pytest.raises(CaptureError, match=r"shape \(\.\.\., 3\)"):
+    with pytest.raises(WristlibError, match=r"shape \(\.\.\., 3\)"):
         to_forearm(np.zeros(shape), q1, q2, q3)
 
 
 def test_unbroadcastable_markers_are_refused():
-    with pytest.raises(CaptureError, match="broadcast"):
+    with pytest.raises(WristlibError, match="broadcast"):
         forearm_frame(np.zeros((4, 3)), np.ones((5, 3)), np.ones((4, 3)))
-    with pytest.raises(CaptureError, match="broadcast"):
+    with pytest.raises(WristlibError, match="broadcast"):
         to_forearm(np.zeros((6, 3)), *_frames(4))
 
 
 def test_infinite_coordinates_and_bad_options_are_refused():
     q1, q2, q3 = _frames(3)
     q2[0, 0] = np.inf
-    with pytest.raises(CaptureError, match="infinite"):
+    with pytest.raises(WristlibError, match="infinite"):
         forearm_frame(q1, q2, q3)
-    with pytest.raises(CaptureError, match="on_degenerate"):
+    with pytest.raises(WristlibError, match="on_degenerate"):
         forearm_frame(*_frames(3), on_degenerate="ignore")
-    with pytest.raises(CaptureError, match="numbers"):
+    with pytest.raises(WristlibError, match="numbers"):
         forearm_frame("a", "b", "c")
 
 
@@ -198,15 +200,15 @@ def test_capture_validates_and_freezes_its_arrays():
         capture.marker("LFIN")[0, 0] = 1.0
     with pytest.raises(TypeError):
         capture.markers["new"] = np.zeros((5, 3))
-    with pytest.raises(CaptureError, match=r"shape \(5, 3\)"):
+    with pytest.raises(WristlibError, match=r"shape \(5, 3\)"):
         Capture(np.arange(5), {"a": np.zeros((4, 3))}, 1)
-    with pytest.raises(CaptureError, match="strictly increasing"):
+    with pytest.raises(WristlibError, match="strictly increasing"):
         Capture([0, 1, 1], {"a": np.zeros((3, 3))}, 1)
-    with pytest.raises(CaptureError, match="rate_hz"):
+    with pytest.raises(WristlibError, match="rate_hz"):
         Capture([0, 1], {"a": np.zeros((2, 3))}, 0)
-    with pytest.raises(CaptureError, match="unknown length unit"):
+    with pytest.raises(WristlibError, match="unknown length unit"):
         Capture([0, 1], {"a": np.zeros((2, 3))}, 1, source_units="inch")
-    with pytest.raises(CaptureError, match="non-empty"):
+    with pytest.raises(WristlibError, match="non-empty"):
         Capture([0, 1], {}, 1)
 
 
@@ -229,15 +231,15 @@ def test_ambiguous_suffix_is_refused():
 
 
 def test_hand_in_forearm_checks_its_arguments():
-    with pytest.raises(CaptureError, match="Capture"):
+    with pytest.raises(WristlibError, match="Capture"):
         hand_in_forearm({"q1": 0})
-    with pytest.raises(CaptureError, match="three markers"):
+    with pytest.raises(WristlibError, match="three markers"):
         hand_in_forearm(_capture(), ("RWRA", "RWRB"), "RFIN")
 
 
 def test_units_and_runs():
     assert metres_per_unit("mm") == 1e-3 and metres_per_unit(" M ") == 1.0
-    with pytest.raises(CaptureError, match="furlong"):
+    with pytest.raises(WristlibError, match="furlong"):
         metres_per_unit("furlong")
     assert nan_runs(np.array([0, 1, 1, 0, 0, 1], bool)) == [(1, 3), (5, 6)]
     assert nan_runs(np.zeros(4, bool)) == []
@@ -255,14 +257,14 @@ def test_summary_reports_dropouts():
 
 
 def test_read_and_write_refuse_unknown_extensions_and_missing_files(tmp_path):
-    with pytest.raises(CaptureFormatError, match="unknown capture format '.xlsx'"):
+    with pytest.raises(FileFormatError, match="unknown capture format '.xlsx'"):
         write_capture(tmp_path / "a.xlsx", _capture())
     (tmp_path / "a.xlsx").write_text("x")
-    with pytest.raises(CaptureFormatError, match="supported: .csv, .trc, .c3d"):
+    with pytest.raises(FileFormatError, match="supported: .csv, .trc, .c3d"):
         read_capture(tmp_path / "a.xlsx")
-    with pytest.raises(CaptureFormatError, match="no capture file"):
+    with pytest.raises(FileFormatError, match="no capture file"):
         read_capture(tmp_path / "missing.csv")
-    with pytest.raises(CaptureError, match="Capture"):
+    with pytest.raises(WristlibError, match="Capture"):
         write_capture(tmp_path / "a.csv", {"q1": np.zeros((2, 3))})
 
 
@@ -278,18 +280,19 @@ def test_select_keeps_and_renames_markers():
 
 
 def test_an_empty_capture_is_refused():
-    with pytest.raises(CaptureError, match="at least one frame; time is empty"):
+    with pytest.raises(WristlibError, match="at least one frame; time is empty"):
         Capture(np.empty(0), {"a": np.empty((0, 3))}, 60)
 
 
 @pytest.mark.parametrize("rate", [None, [60, 70], "abc", "60", True, np.nan, -1])
 def test_a_rate_that_is_not_one_positive_number_is_refused_by_name(rate):
-    with pytest.raises(CaptureError, match="rate_hz must be a positive number of hertz"):
+    with pytest.raises(WristlibError, match=r"rate_hz must be a finite number > 0 \(the "
+                                            r"sampling rate in hertz\)"):
         Capture([0, 1], {"a": np.zeros((2, 3))}, rate)
 
 
 def test_times_that_are_not_numbers_are_refused():
-    with pytest.raises(CaptureError, match="time must be numbers"):
+    with pytest.raises(WristlibError, match="time must be numbers"):
         Capture(["a", "b"], {"a": np.zeros((2, 3))}, 1)
 
 
@@ -297,45 +300,45 @@ def test_times_that_are_not_numbers_are_refused():
 def test_marker_names_must_be_strings(name):
     capture = _capture()
     for lookup in (capture.resolve, capture.marker, capture.missing):
-        with pytest.raises(CaptureError, match="must be a string"):
+        with pytest.raises(WristlibError, match="must be a string"):
             lookup(name)
-    with pytest.raises(CaptureError, match="hand must be a string"):
+    with pytest.raises(WristlibError, match="hand must be a string"):
         hand_in_forearm(capture, ("RWRA", "RWRB", "RFRM"), name)
-    with pytest.raises(CaptureError, match="each forearm marker must be a string"):
+    with pytest.raises(WristlibError, match="each forearm marker must be a string"):
         hand_in_forearm(capture, ("RWRA", "RWRB", name), "RFIN")
 
 
 def test_forearm_must_be_three_names_and_may_be_any_iterable():
     capture = _capture()
-    with pytest.raises(CaptureError, match="three markers"):
+    with pytest.raises(WristlibError, match="three markers"):
         hand_in_forearm(capture, None, "RFIN")
-    with pytest.raises(CaptureError, match="three markers"):
+    with pytest.raises(WristlibError, match="three markers"):
         hand_in_forearm(capture, 3, "RFIN")
     points, _ = hand_in_forearm(capture, (n for n in ("RWRA", "RWRB", "RFRM")), "RFIN")
     np.testing.assert_array_equal(points, hand_in_forearm(capture, ("RWRA", "RWRB", "RFRM"),
                                                           "RFIN")[0])
-    with pytest.raises(CaptureError, match="unknown option.*bogus"):
+    with pytest.raises(WristlibError, match="unknown option.*bogus"):
         hand_in_forearm(capture, ("RWRA", "RWRB", "RFRM"), "RFIN", bogus=1)
 
 
 def test_select_refuses_two_markers_under_one_name_and_unused_renames():
     capture = _capture()
-    with pytest.raises(CaptureError, match=r"'RWRB' would appear twice .*'Derrick:RWRA'"):
+    with pytest.raises(WristlibError, match=r"'RWRB' would appear twice .*'Derrick:RWRA'"):
         capture.select(["RWRA", "RWRB"], rename={"RWRA": "RWRB", "RWRB": "RWRB"})
-    with pytest.raises(CaptureError, match="would appear twice"):
+    with pytest.raises(WristlibError, match="would appear twice"):
         capture.select(["RWRA", "Derrick:RWRA"])
-    with pytest.raises(CaptureError, match=r"rename names marker\(s\) \['RFIN'\] that are not"):
+    with pytest.raises(WristlibError, match=r"rename names marker\(s\) \['RFIN'\] that are not"):
         capture.select(["RWRA"], rename={"RFIN": "p"})
     # A rename may be keyed by the full name as well as by the name given.
     assert capture.select(["RWRA"], rename={"Derrick:RWRA": "q1"}).names == ["q1"]
-    with pytest.raises(CaptureError, match="new name of 'RWRA' must be a string"):
+    with pytest.raises(WristlibError, match="new name of 'RWRA' must be a string"):
         capture.select(["RWRA"], rename={"RWRA": 1})
 
 
 @pytest.mark.parametrize("mask", [np.array([0.0, 1.0, 0.5]), "abc", np.zeros((2, 3), bool),
                                   [0, 1, 1], np.True_])
 def test_nan_runs_needs_a_1d_boolean_mask(mask):
-    with pytest.raises(CaptureError, match="nan_runs needs a 1-D boolean mask"):
+    with pytest.raises(WristlibError, match="nan_runs needs a 1-D boolean mask"):
         nan_runs(mask)
 
 
@@ -345,19 +348,19 @@ def test_nan_runs_needs_a_1d_boolean_mask(mask):
         ({"min_sine": -1}, "min_sine must be finite with 0 < min_sine < 1"),
         ({"min_sine": 0}, "0 < min_sine < 1"),
         ({"min_sine": 2}, "0 < min_sine < 1"),
-        ({"min_sine": np.nan}, "min_sine must be finite"),
-        ({"min_separation_m": "a"}, "min_separation_m must be a number"),
+        ({"min_sine": np.nan}, "min_sine must be a finite number"),
+        ({"min_separation_m": "a"}, "min_separation_m must be a finite number"),
         ({"min_separation_m": -1e-3}, "0 <= min_separation_m"),
-        ({"min_separation_m": [1, 2]}, "min_separation_m must be one number"),
+        ({"min_separation_m": [1, 2]}, "min_separation_m must be a finite number"),
     ],
 )
 def test_frame_thresholds_are_checked(options, message):
     q1, q2, q3 = _frames(3)
     q3[1] = q2[1] * 2  # collinear: a bad threshold would let it through half NaN, unwarned
-    with pytest.raises(CaptureError, match=message):
+    with pytest.raises(WristlibError, match=message):
         forearm_frame(q1, q2, q3, **options)
 
 
 def test_to_forearm_refuses_an_unknown_option():
-    with pytest.raises(CaptureError, match=r"to_forearm got unknown option\(s\) \['bogus'\]"):
+    with pytest.raises(WristlibError, match=r"to_forearm got unknown option\(s\) \['bogus'\]"):
         to_forearm(np.zeros(3), *_frames(1), bogus=1)

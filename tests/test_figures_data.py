@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wristlib.figures import FigureError
+from wristlib.errors import WristlibError
 from wristlib.figures.fitting import figure3, figure3_data
 from wristlib.figures.joints import PAPER_RADII, circumduction_q, figure8, figure8_data
 from wristlib.fit import Ellipsoid, Sphere
@@ -59,9 +59,9 @@ def test_figure3_data_is_what_figure3_draws():
 
 
 def test_figure3_data_checks_like_figure3():
-    with pytest.raises(FigureError, match="unit"):
+    with pytest.raises(WristlibError, match="unit"):
         figure3_data(_points(), E, unit="inch")
-    with pytest.raises(FigureError, match="Ellipsoid"):
+    with pytest.raises(WristlibError, match="Ellipsoid"):
         figure3_data(_points(), {"center": 0})
 
 
@@ -76,7 +76,7 @@ def test_figure8_data_is_the_joint():
     x, y, z = data["wireframe"]
     assert np.allclose((x / 11.0) ** 2 + (y / 7.73) ** 2 + (z / 6.14) ** 2, 1.0)
     assert len(figure8(PAPER_RADII, n_frames=6).axes) == 1
-    with pytest.raises(FigureError, match="n_frames"):
+    with pytest.raises(WristlibError, match="n_frames"):
         figure8_data(PAPER_RADII, n_frames=0)
 
 

@@ -7,7 +7,7 @@ import pytest
 from matplotlib.figure import Figure
 
 # The figures are made without pyplot, so no backend is chosen or needed.
-from wristlib.figures import FigureError
+from wristlib.errors import WristlibError
 from wristlib.figures.fitting import (
     PAPER_RADII_CM,
     bias_figure,
@@ -80,12 +80,12 @@ def test_the_other_plots_return_figures():
     (np.zeros((1, 3)), np.zeros((2, 3))),
 ])
 def test_bias_figure_needs_one_row_per_noise_and_one_column_per_cap(errors_mm, refined_mm):
-    with pytest.raises(FigureError, match=r"must (have|have the) shape"):
+    with pytest.raises(WristlibError, match=r"must (have|have the) shape"):
         bias_figure([1, 2, 3], [0.1], errors_mm, refined_mm=refined_mm)
 
 
 def test_bias_figure_with_too_few_rows_is_a_figure_error_not_an_index_error():
-    with pytest.raises(FigureError, match=r"errors_mm must have shape \(3, 3\)"):
+    with pytest.raises(WristlibError, match=r"errors_mm must have shape \(3, 3\)"):
         bias_figure([1, 2, 3], [0.1, 0.2, 0.3], np.zeros((2, 3)))
 
 
@@ -98,39 +98,39 @@ def test_bias_figure_with_too_few_rows_is_a_figure_error_not_an_index_error():
     ({"sphere": "s"}, "sphere must be an Ellipsoid or a Sphere"),
 ])
 def test_figure3_checks_its_options(options, match):
-    with pytest.raises(FigureError, match=match):
+    with pytest.raises(WristlibError, match=match):
         figure3(np.zeros((10, 3)), E, **options)
 
 
 def test_figure3_refuses_what_is_not_an_ellipsoid_or_points():
-    with pytest.raises(FigureError, match="ellipsoid must be an Ellipsoid or a Sphere"):
+    with pytest.raises(WristlibError, match="ellipsoid must be an Ellipsoid or a Sphere"):
         figure3(np.zeros((10, 3)), {"center": 0})
-    with pytest.raises(FigureError, match="points must be an array of numbers"):
+    with pytest.raises(WristlibError, match="points must be an array of numbers"):
         figure3("abc", E)
 
 
 def test_radii_table_needs_a_mapping_and_sane_digits():
-    with pytest.raises(FigureError, match="columns must be a mapping"):
+    with pytest.raises(WristlibError, match="columns must be a mapping"):
         radii_table([E])  # a list of shapes: was a TypeError from str.join
-    with pytest.raises(FigureError, match="digits must be an integer from 0 to 15"):
+    with pytest.raises(WristlibError, match="digits must be an integer from 0 to 15"):
         radii_table({"a": E}, digits=-1)
-    with pytest.raises(FigureError, match=r"columns\['a'\] must be an array of numbers"):
+    with pytest.raises(WristlibError, match=r"columns\['a'\] must be an array of numbers"):
         radii_table({"a": "abc"})
 
 
 def test_residuals_and_conic_figures_check_their_input():
-    with pytest.raises(FigureError, match="residuals is empty"):
+    with pytest.raises(WristlibError, match="residuals is empty"):
         residuals_figure({})
-    with pytest.raises(FigureError, match="bins must be an integer >= 1"):
+    with pytest.raises(WristlibError, match="bins must be an integer >= 1"):
         residuals_figure({"a": [1.0, 2.0]}, bins=0)
-    with pytest.raises(FigureError, match="residuals must be a mapping"):
+    with pytest.raises(WristlibError, match="residuals must be a mapping"):
         residuals_figure([1.0, 2.0])
     xy = np.random.default_rng(0).normal(size=(5, 2))
-    with pytest.raises(FigureError, match=r"xy must have shape \(n, 2\)"):
+    with pytest.raises(WristlibError, match=r"xy must have shape \(n, 2\)"):
         conic_figure(np.zeros((5, 3)))
-    with pytest.raises(FigureError, match="no points"):
+    with pytest.raises(WristlibError, match="no points"):
         conic_figure(np.empty((0, 2)))
-    with pytest.raises(FigureError, match="six finite coefficients"):
+    with pytest.raises(WristlibError, match="six finite coefficients"):
         conic_figure(xy, conic=[1, 2, 3])
 
 

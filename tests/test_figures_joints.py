@@ -9,14 +9,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wristlib.figures import FigureError
+from wristlib.errors import WristlibError
 from wristlib.figures import joints as figures
 from wristlib.joints import HingeJoint, SimbodyEllipsoidJoint
 
 
 @pytest.mark.parametrize("n", [2.5, -1, 0, None, "36", True])
 def test_circumduction_q_needs_a_positive_integer_count(n):
-    with pytest.raises(FigureError, match="n must be an integer >= 1"):
+    with pytest.raises(WristlibError, match="n must be an integer >= 1"):
         figures.circumduction_q(n)
 
 
@@ -27,45 +27,45 @@ def test_circumduction_q_needs_a_positive_integer_count(n):
     (None, "a pair"),
 ])
 def test_circumduction_q_needs_ranges_in_radians(flexion_range, match):
-    with pytest.raises(FigureError, match=match):
+    with pytest.raises(WristlibError, match=match):
         figures.circumduction_q(4, flexion_range)
 
 
 @pytest.mark.parametrize("n_frames", [2.9, None, "a", 1, 41])
 def test_animation_frame_count_is_an_integer_from_2_to_40(n_frames):
     """2.9 was drawn as 2 frames and None gave a TypeError."""
-    with pytest.raises(FigureError, match="n_frames must be an integer from 2 to 40"):
+    with pytest.raises(WristlibError, match="n_frames must be an integer from 2 to 40"):
         figures.circumduction_animation(n_frames=n_frames)
 
 
 def test_animation_needs_a_two_variable_ellipsoid_joint_and_a_positive_interval():
-    with pytest.raises(FigureError, match="got HingeJoint"):
+    with pytest.raises(WristlibError, match="got HingeJoint"):
         figures.circumduction_animation(HingeJoint())
-    with pytest.raises(FigureError, match="got SimbodyEllipsoidJoint"):
+    with pytest.raises(WristlibError, match="got SimbodyEllipsoidJoint"):
         figures.circumduction_animation(SimbodyEllipsoidJoint(figures.PAPER_RADII))
-    with pytest.raises(FigureError, match="interval_ms"):
+    with pytest.raises(WristlibError, match="interval_ms"):
         figures.circumduction_animation(interval_ms=-5)
 
 
 @pytest.mark.parametrize("b", [0, -1.0, np.nan, "1"])
 def test_figure6_needs_positive_scale_factors(b):
     """b = 0 ended in a ZeroDivisionError in the title."""
-    with pytest.raises(FigureError, match="b must be a finite number > 0"):
+    with pytest.raises(WristlibError, match="b must be a finite number > 0"):
         figures.figure6(b=b)
 
 
 def test_the_other_figures_check_their_arguments():
-    with pytest.raises(FigureError, match="a must be a finite number > 0"):
+    with pytest.raises(WristlibError, match="a must be a finite number > 0"):
         figures.figure5(a=-1)
-    with pytest.raises(FigureError, match="n must be an integer >= 1"):
+    with pytest.raises(WristlibError, match="n must be an integer >= 1"):
         figures.figure5(n=-3)
-    with pytest.raises(FigureError, match="theta must be a finite number"):
+    with pytest.raises(WristlibError, match="theta must be a finite number"):
         figures.figure6(theta="a")
-    with pytest.raises(FigureError, match="theta must be a finite number"):
+    with pytest.raises(WristlibError, match="theta must be a finite number"):
         figures.figure7(theta="a")
-    with pytest.raises(FigureError, match="radius must be a finite number > 0"):
+    with pytest.raises(WristlibError, match="radius must be a finite number > 0"):
         figures.figure7(radius=0)
-    with pytest.raises(FigureError, match="n_frames must be an integer >= 1"):
+    with pytest.raises(WristlibError, match="n_frames must be an integer >= 1"):
         figures.figure8(n_frames=-2)
-    with pytest.raises(FigureError, match="n must be an integer >= 2"):
+    with pytest.raises(WristlibError, match="n must be an integer >= 2"):
         figures.conventions_figure(n=1)

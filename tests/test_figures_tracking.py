@@ -11,7 +11,7 @@ import time
 import numpy as np
 import pytest
 
-from wristlib.figures import FigureError
+from wristlib.errors import WristlibError
 from wristlib.figures.tracking import convergence_figure, figure9, straight_path_figure
 
 FLEXION = np.linspace(-1.0, 1.0, 50)
@@ -39,14 +39,14 @@ def test_convergence_figure_draws_every_series():
 @pytest.mark.parametrize("bin_deg", [0.0, -5.0, np.nan, np.inf, "5", None])
 def test_figure9_bin_width_must_be_a_positive_number(bin_deg):
     """0 gave 'arange: cannot compute length', -5 drew no median line at all."""
-    with pytest.raises(FigureError, match="bin_deg must be a finite number > 0"):
+    with pytest.raises(WristlibError, match="bin_deg must be a finite number > 0"):
         figure9(FLEXION, {"a": np.zeros(50)}, bin_deg=bin_deg)
 
 
 def test_figure9_refuses_a_bin_width_that_would_take_hours_and_does_so_at_once():
     """bin_deg=1e-7 looped over ~1e9 bins in Python."""
     start = time.perf_counter()
-    with pytest.raises(FigureError, match="more than 10000"):
+    with pytest.raises(WristlibError, match="more than 10000"):
         figure9(FLEXION, {"a": np.zeros(50)}, bin_deg=1e-7)
     assert time.perf_counter() - start < 1.0
     # the finest width allowed for this span still draws, and quickly
@@ -66,13 +66,13 @@ def test_figure9_median_line_is_the_median_of_each_bin():
 
 
 def test_figure9_refuses_degrees_and_says_when_a_series_has_no_finite_frame():
-    with pytest.raises(FigureError, match="degrees"):
+    with pytest.raises(WristlibError, match="degrees"):
         figure9(np.degrees(FLEXION), {"a": np.zeros(50)})
     fig = figure9(FLEXION, {"a": np.full(50, np.nan), "b": np.zeros(50)})
     assert _legend(fig)[0] == "a (no finite frames)"
-    with pytest.raises(FigureError, match="errors must be a mapping"):
+    with pytest.raises(WristlibError, match="errors must be a mapping"):
         figure9(FLEXION, [np.zeros(50)])
-    with pytest.raises(FigureError, match=r"flexion_rad must have shape \(n,\)"):
+    with pytest.raises(WristlibError, match=r"flexion_rad must have shape \(n,\)"):
         figure9(np.zeros((5, 2)), {"a": np.zeros((5, 2))})
 
 
@@ -85,16 +85,16 @@ def test_figure9_refuses_degrees_and_says_when_a_series_has_no_finite_frame():
     (0, "plane must be a pair"),
 ])
 def test_straight_path_plane_must_be_two_coordinates(plane, match):
-    with pytest.raises(FigureError, match=match):
+    with pytest.raises(WristlibError, match=match):
         straight_path_figure(np.zeros((5, 3)), np.zeros((5, 3)), plane=plane)
 
 
 def test_straight_path_needs_matching_3d_paths():
-    with pytest.raises(FigureError, match=r"targets must have shape \(n, 3\)"):
+    with pytest.raises(WristlibError, match=r"targets must have shape \(n, 3\)"):
         straight_path_figure(np.zeros((5, 2)), np.zeros((5, 2)), plane=(0, 1))
-    with pytest.raises(FigureError, match=r"reached must have shape \(5, 3\)"):
+    with pytest.raises(WristlibError, match=r"reached must have shape \(5, 3\)"):
         straight_path_figure(np.zeros((5, 3)), np.zeros((4, 3)))
-    with pytest.raises(FigureError, match=r"start must have shape \(3,\)"):
+    with pytest.raises(WristlibError, match=r"start must have shape \(3,\)"):
         straight_path_figure(np.zeros((5, 3)), np.zeros((5, 3)), start=[0, 0])
     fig = straight_path_figure(np.zeros((5, 3)), np.zeros((5, 3)), plane=(2, 0))
     assert fig.axes[0].get_xlabel() == "z (cm)"

@@ -16,17 +16,11 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from wristlib.capture import (
-    C3DFrameCountWarning,
     Capture,
-    CaptureFormatError,
-    DropoutWarning,
-    FrameCountWarning,
-    RateMismatchWarning,
-    TRCFormatWarning,
-    UnitsOverrideWarning,
     read_capture,
     write_capture,
 )
+from wristlib.errors import DropoutWarning, FileFormatError, FileFormatWarning, WristlibError
 
 
 def _capture(n=12, rate=60.0, gaps=True):
@@ -120,7 +114,7 @@ CSV_HEAD = "# rate_hz: 60\n# units: m\n"
 def test_malformed_csv_is_refused_with_a_clear_message(tmp_path, text, message):
     path = tmp_path / "bad.csv"
     path.write_text(text)
-    with pytest.raises(CaptureFormatError, match=message):
+    with pytest.raises(FileFormatError, match=message):
         read_capture(path)
 
 
@@ -128,7 +122,7 @@ def test_a_csv_cut_in_the_middle_of_a_row_is_refused(tmp_path):
     path = write_capture(tmp_path / "c.csv", _capture(gaps=False))
     text = path.read_text()
     path.write_text(text[: len(text) - 40])
-    with pytest.raises(CaptureFormatError, match="truncated"):
+    with pytest.raises(FileFormatError, match="truncated"):
         read_capture(path)
 
 
@@ -151,7 +145,7 @@ GOOD_ROWS = ["1\t0.00\t1\t2\t3\t4\t5\t6", "2\t0.01\t1.5\t2\t3\t\t\t"]
 def test_trc_reads_names_rate_units_and_empty_fields_as_dropouts(tmp_path):
     path = tmp_path / "x.trc"
     path.write_text(_trc(GOOD_ROWS))
-    with pytest.warns(DropoutWarning, match="3 missing marker-frames|1 missing"):
+    with pytest.warns(DropoutWarning, match="1 of 4 marker-frames missing"):
         capture = read_capture(path)
     assert capture.names == ["a", "b"] and capture.rate_hz == 100
     np.testing.assert_allclose(capture.marker("a"), [[0.001, 0.002, 0.003], [0.0015, 0.002, 0.003]])
@@ -161,20 +155,20 @@ def test_trc_reads_names_rate_units_and_empty_fields_as_dropouts(tmp_path):
 def test_comma_separated_trc_is_tolerated_with_a_warning(tmp_path):
     path = tmp_path / "x.trc"
     path.write_text(_trc([r.replace("\t", ",") for r in GOOD_ROWS[:1]], frames=1, sep=","))
-    with pytest.warns(TRCFormatWarning, match="comma-separated"):
+    with pytest.warns(FileFormatWarning, match="comma-separated"):
         capture = read_capture(path)
     assert capture.n_frames == 1
-    with pytest.raises(CaptureFormatError, match="comma-separated"):
+    with pytest.raises(FileFormatError, match="comma-separated"):
         read_capture(path, strict=True)
 
 
 def test_trc_frame_count_disagreement_warns_or_refuses_never_invents(tmp_path):
     path = tmp_path / "x.trc"
     path.write_text(_trc(GOOD_ROWS[:1], frames=5))
-    with pytest.warns(FrameCountWarning, match="NumFrames = 5 but 1 data rows"):
+    with pytest.warns(FileFormatWarning, match="NumFrames = 5 but 1 data rows"):
         capture = read_capture(path)
     assert capture.n_frames == 1
-    with pytest.raises(CaptureFormatError, match="NumFrames = 5 but 1"):
+    with pytest.raises(FileFormatError, match="NumFrames = 5 but 1"):
         read_capture(path, strict=True)
 
 
@@ -194,7 +188,7 @@ def test_trc_frame_count_disagreement_warns_or_refuses_never_invents(tmp_path):
 def test_malformed_trc_is_refused_with_a_clear_message(tmp_path, text, message):
     path = tmp_path / "bad.trc"
     path.write_text(text)
-    with pytest.raises(CaptureFormatError, match=message):
+    with pytest.raises(FileFormatError, match=message):
         read_capture(path)
 
 
@@ -202,12 +196,12 @@ def test_a_trc_marker_count_that_disagrees_with_its_names_is_read_from_the_names
     # BTK reads such a file from the names on line 4, with a warning; OpenSim 4.6 refuses it.
     path = tmp_path / "x.trc"
     path.write_text(_trc(GOOD_ROWS[:1], frames=1, count=4))
-    with pytest.warns(TRCFormatWarning, match="the header says NumMarkers = 4 but lines 4-5 "
+    with pytest.warns(FileFormatWarning, match="the header says NumMarkers = 4 but lines 4-5 "
                                               "give 2 markers; read the 2"):
         capture = read_capture(path)
     assert capture.names == ["a", "b"]
     np.testing.assert_allclose(capture.marker("a")[0], [0.001, 0.002, 0.003])
-    with pytest.raises(CaptureFormatError, match="NumMarkers = 4 but lines 4-5 give 2"):
+    with pytest.raises(FileFormatError, match="NumMarkers = 4 but lines 4-5 give 2"):
         read_capture(path, strict=True)
 
 
@@ -219,11 +213,11 @@ def test_a_trc_marker_count_that_disagrees_with_its_names_is_read_from_the_names
 def test_trc_markers_without_names_get_generated_names_with_a_warning(tmp_path, markers, names):
     path = tmp_path / "x.trc"
     path.write_text(_trc(GOOD_ROWS[:1], frames=1, markers=markers))
-    with pytest.warns(TRCFormatWarning, match=r"line 4: marker\(s\) \[.*\] have no name"):
+    with pytest.warns(FileFormatWarning, match=r"line 4: marker\(s\) \[.*\] have no name"):
         capture = read_capture(path)
     assert capture.names == names
     np.testing.assert_allclose(capture.marker(names[1])[0], [0.004, 0.005, 0.006])
-    with pytest.raises(CaptureFormatError, match="have no name"):
+    with pytest.raises(FileFormatError, match="have no name"):
         read_capture(path, strict=True)
 
 
@@ -234,19 +228,19 @@ def test_text_formats_take_units_for_a_file_without_them(tmp_path, suffix):
     text = path.read_text()
     path.write_text(text.replace("# units: mm\n", "") if suffix == ".csv"
                     else text.replace("\tmm\t", "\t\t", 1))
-    with pytest.raises(CaptureFormatError, match=r"is missing, so the length unit .*units='mm'"):
+    with pytest.raises(FileFormatError, match=r"is missing, so the length unit .*units='mm'"):
         read_capture(path)
     back = read_capture(path, units="mm")
     np.testing.assert_allclose(back.marker("a"), capture.marker("a"), atol=1e-9)
     assert back.source_units == "mm"
-    with pytest.warns(UnitsOverrideWarning, match="units='cm' was given; read as cm"):
+    with pytest.warns(FileFormatWarning, match="units='cm' was given; read as cm"):
         read_capture(write_capture(tmp_path / f"d{suffix}", capture, units="mm"), units="cm")
 
 
 def test_trc_header_missing_a_value_is_refused(tmp_path):
     path = tmp_path / "bad.trc"
     path.write_text(_trc(GOOD_ROWS).replace("100\t100\t2\t2\tmm", "100\t100\t2\t2\t"))
-    with pytest.raises(CaptureFormatError, match=r"line 3: Units is missing, so the length "
+    with pytest.raises(FileFormatError, match=r"line 3: Units is missing, so the length "
                                                  r"unit .* read_capture\(path, units='mm'\)"):
         read_capture(path)
 
@@ -254,7 +248,7 @@ def test_trc_header_missing_a_value_is_refused(tmp_path):
 def test_a_damaged_c3d_is_refused(tmp_path):
     path = tmp_path / "bad.c3d"
     path.write_bytes(b"\x02P" + bytes(100))
-    with pytest.raises(CaptureFormatError, match="C3D"):
+    with pytest.raises(FileFormatError, match="C3D"):
         read_capture(path)
 
 
@@ -292,9 +286,9 @@ def _c3d_with_units(tmp_path, units):
 
 
 def test_c3d_with_unknown_or_missing_units_is_refused(tmp_path):
-    with pytest.raises(CaptureFormatError, match="POINT:UNITS: unknown length unit 'furlong'"):
+    with pytest.raises(FileFormatError, match="POINT:UNITS: unknown length unit 'furlong'"):
         read_capture(_c3d_with_units(tmp_path, "furlong"))
-    with pytest.raises(CaptureFormatError, match="POINT:UNITS is missing"):
+    with pytest.raises(FileFormatError, match="POINT:UNITS is missing"):
         read_capture(_c3d_with_units(tmp_path, None))
 
 
@@ -315,7 +309,7 @@ def test_c3d_with_unknown_or_missing_units_is_refused(tmp_path):
 def test_a_csv_header_key_given_twice_is_refused_naming_both_values(tmp_path, text, message):
     path = tmp_path / "twice.csv"
     path.write_text(text)
-    with pytest.raises(CaptureFormatError, match=message):
+    with pytest.raises(FileFormatError, match=message):
         read_capture(path)
 
 
@@ -325,7 +319,7 @@ def test_trc_without_its_coordinate_label_line_is_refused_not_short_of_a_frame(t
     # Line 5 (X1 Y1 Z1 ...) and the blank line gone: the first data row is now line 5.
     path.write_text("\n".join(lines[:4] + lines[6:]) + "\n")
     for strict in (False, True):
-        with pytest.raises(CaptureFormatError, match="line 5: expected the X1/Y1/Z1 coordinate "
+        with pytest.raises(FileFormatError, match="line 5: expected the X1/Y1/Z1 coordinate "
                                                      "labels, got a data row"):
             read_capture(path, strict=strict)
 
@@ -333,20 +327,20 @@ def test_trc_without_its_coordinate_label_line_is_refused_not_short_of_a_frame(t
 def test_trc_coordinate_labels_out_of_order_are_refused_naming_the_marker(tmp_path):
     path = tmp_path / "x.trc"
     path.write_text(_trc(GOOD_ROWS).replace("X2\tY2\tZ2", "Y2\tX2\tZ2"))
-    with pytest.raises(CaptureFormatError, match=r"marker 2 \('b'\) are \['Y2', 'X2', 'Z2'\]"):
+    with pytest.raises(FileFormatError, match=r"marker 2 \('b'\) are \['Y2', 'X2', 'Z2'\]"):
         read_capture(path)
     path.write_text(_trc(GOOD_ROWS).replace("\tX2\tY2\tZ2", ""))
-    with pytest.raises(CaptureFormatError, match=r"marker 2 \('b'\) are \[\]"):
+    with pytest.raises(FileFormatError, match=r"marker 2 \('b'\) are \[\]"):
         read_capture(path)
 
 
 def test_trc_with_a_blank_line_5_is_read_with_a_warning(tmp_path):
     path = tmp_path / "x.trc"
     path.write_text(_trc(GOOD_ROWS[:1], frames=1).replace("\t\tX1\tY1\tZ1\tX2\tY2\tZ2", ""))
-    with pytest.warns(TRCFormatWarning, match="line 5: blank"):
+    with pytest.warns(FileFormatWarning, match="line 5: blank"):
         capture = read_capture(path)
     assert capture.n_frames == 1 and capture.time[0] == 0
-    with pytest.raises(CaptureFormatError, match="line 5: blank"):
+    with pytest.raises(FileFormatError, match="line 5: blank"):
         read_capture(path, strict=True)
 
 
@@ -360,7 +354,7 @@ def test_text_that_is_not_utf8_is_refused_naming_file_line_and_byte(tmp_path, su
     path = tmp_path / f"latin1{suffix}"
     path.write_bytes(b"\n".join(lines))
     line = 2 if suffix == ".csv" else 4
-    with pytest.raises(CaptureFormatError, match=rf"latin1\{suffix}, line {line}: byte 0xe9 .* "
+    with pytest.raises(FileFormatError, match=rf"latin1\{suffix}, line {line}: byte 0xe9 .* "
                                                  "is not UTF-8 text"):
         read_capture(path)
 
@@ -382,11 +376,11 @@ def test_a_header_rate_that_disagrees_with_the_times_warns_or_is_refused(tmp_pat
     text = (text.replace("# rate_hz: 60", "# rate_hz: 120") if suffix == ".csv"
             else text.replace("\n60\t60\t", "\n120\t60\t"))
     path.write_text(text)
-    with pytest.warns(RateMismatchWarning, match=rf"{key} = 120 Hz but the time column advances "
+    with pytest.warns(FileFormatWarning, match=rf"{key} = 120 Hz but the time column advances "
                                                  r"by 0.0166\d* s per frame, i.e. 60 Hz"):
         back = read_capture(path)
     assert back.rate_hz == 120 and back.time[1] == pytest.approx(1 / 60, abs=1e-6)
-    with pytest.raises(CaptureFormatError, match=f"{key} = 120 Hz"):
+    with pytest.raises(FileFormatError, match=f"{key} = 120 Hz"):
         read_capture(path, strict=True)
 
 
@@ -396,7 +390,7 @@ def test_times_printed_coarsely_or_with_a_gap_are_no_rate_mismatch(tmp_path):
     rows = "".join(f"{t:.3f},1,2,3\n" for t in np.delete(times, 200))  # and one row dropped
     path.write_text("# rate_hz: 240\n# units: mm\ntime,a_x,a_y,a_z\n" + rows)
     with warnings.catch_warnings():
-        warnings.simplefilter("error", RateMismatchWarning)
+        warnings.simplefilter("error", FileFormatWarning)
         assert read_capture(path).n_frames == 499
 
 
@@ -407,40 +401,40 @@ def test_times_printed_coarsely_or_with_a_gap_are_no_rate_mismatch(tmp_path):
                                                   (".c3d", "strict")])
 def test_an_unknown_reader_option_is_refused_naming_those_accepted(tmp_path, suffix, accepted):
     path = write_capture(tmp_path / f"c{suffix}", _capture(gaps=False))
-    with pytest.raises(CaptureFormatError, match=rf"the \{suffix} reader does not understand "
+    with pytest.raises(FileFormatError, match=rf"the \{suffix} reader does not understand "
                                                  rf"option\(s\) bogus .*it accepts {accepted}"):
         read_capture(path, bogus=1)
 
 
 def test_an_unknown_writer_option_is_refused_naming_those_accepted(tmp_path):
-    with pytest.raises(CaptureFormatError, match=r"\.c3d writer does not understand option\(s\) "
+    with pytest.raises(FileFormatError, match=r"\.c3d writer does not understand option\(s\) "
                                                  "decimals .*it accepts units"):
         write_capture(tmp_path / "c.c3d", _capture(), decimals=3)
     assert not (tmp_path / "c.c3d").exists()
 
 
 def test_read_and_write_need_a_path_and_an_existing_folder(tmp_path):
-    with pytest.raises(CaptureFormatError, match="must be a file path .* got NoneType None"):
+    with pytest.raises(FileFormatError, match="must be a file path .* got NoneType None"):
         read_capture(None)
-    with pytest.raises(CaptureFormatError, match="must be a file path"):
+    with pytest.raises(FileFormatError, match="must be a file path"):
         write_capture(None, _capture())
-    with pytest.raises(CaptureFormatError, match=r"the folder .*nodir does not exist; create it"):
+    with pytest.raises(FileFormatError, match=r"the folder .*nodir does not exist; create it"):
         write_capture(tmp_path / "nodir" / "x.csv", _capture())
-    with pytest.raises(CaptureFormatError, match="is a folder, not a capture file"):
+    with pytest.raises(FileFormatError, match="is a folder, not a capture file"):
         read_capture(tmp_path)
 
 
 @pytest.mark.parametrize("decimals", [-1, 1.5, "a", 18, True])
 @pytest.mark.parametrize("suffix", [".csv", ".trc"])
 def test_writers_refuse_decimals_that_are_not_a_number_of_places(tmp_path, suffix, decimals):
-    with pytest.raises(CaptureFormatError, match="decimals must be"):
+    with pytest.raises(WristlibError, match="decimals must be an integer from 0 to 17"):
         write_capture(tmp_path / f"c{suffix}", _capture(), decimals=decimals)
 
 
 @pytest.mark.parametrize("suffix", [".csv", ".trc", ".c3d"])
 def test_writers_refuse_names_their_reader_would_change(tmp_path, suffix):
     capture = Capture(np.arange(3) / 60, {"a ": np.zeros((3, 3)), "a": np.ones((3, 3))}, 60)
-    with pytest.raises(CaptureFormatError, match="'a ' has blanks around it"):
+    with pytest.raises(FileFormatError, match="'a ' has blanks around it"):
         write_capture(tmp_path / f"c{suffix}", capture)
 
 
@@ -492,7 +486,7 @@ def _record(data: bytes, group: str, name: str) -> int:
 def test_a_c3d_with_a_damaged_header_is_refused_before_ezc3d(tmp_path, damage, message):
     path = _small_c3d(tmp_path)
     path.write_bytes(damage(path.read_bytes()))
-    with pytest.raises(CaptureFormatError, match=message):
+    with pytest.raises(FileFormatError, match=message):
         read_capture(path)
 
 
@@ -510,13 +504,14 @@ _RECORD_DAMAGE = [
 # process: a crash there fails this test instead of killing the test run.
 _READ_EACH = """
 import sys
-from wristlib.capture import CaptureFormatError, read_capture
+from wristlib.capture import read_capture
+from wristlib.errors import FileFormatError
 for path in sys.argv[1:]:
     try:
         read_capture(path)
         print("read", flush=True)
-    except CaptureFormatError as err:
-        print("CaptureFormatError:", err, flush=True)
+    except FileFormatError as err:
+        print("FileFormatError:", err, flush=True)
 """
 
 
@@ -535,7 +530,7 @@ def test_a_c3d_with_a_damaged_parameter_record_is_refused_before_ezc3d(tmp_path)
     assert result.returncode == 0, (f"the reader crashed (status {result.returncode}) on case "
                                     f"{len(lines)}: {_RECORD_DAMAGE[len(lines)]}")
     for line, (_, _, message) in zip(lines, _RECORD_DAMAGE, strict=True):
-        assert re.search("CaptureFormatError: .*not a readable C3D file: .*" + message, line), line
+        assert re.search("FileFormatError: .*not a readable C3D file: .*" + message, line), line
 
 
 def test_a_c3d_parameter_ezc3d_reads_blindly_must_hold_a_value(tmp_path):
@@ -546,7 +541,7 @@ def test_a_c3d_parameter_ezc3d_reads_blindly_must_hold_a_value(tmp_path):
     assert data[at:at + 2] == b"\x02\x00"
     data[at + 1:at + 4] = b"\x01\x00\x00"
     path.write_bytes(bytes(data))
-    with pytest.raises(CaptureFormatError, match="POINT:FRAMES: it must hold a number"):
+    with pytest.raises(FileFormatError, match="POINT:FRAMES: it must hold a number"):
         read_capture(path)
 
 
@@ -561,7 +556,7 @@ def test_a_c3d_rate_that_is_not_positive_is_refused_naming_point_rate(tmp_path, 
     path.write_bytes(bytes(data))
     with warnings.catch_warnings():
         warnings.simplefilter("error", RuntimeWarning)  # no division by zero on the way
-        with pytest.raises(CaptureFormatError, match=rf"s\.c3d: POINT:RATE is {rate:g}; a C3D "
+        with pytest.raises(FileFormatError, match=rf"s\.c3d: POINT:RATE is {rate:g}; a C3D "
                                                      "file needs a positive frame rate"):
             read_capture(path)
 
@@ -585,7 +580,7 @@ def test_c3d_keeps_the_start_of_the_time_axis(tmp_path):
 )
 def test_c3d_writer_refuses_a_time_axis_it_cannot_hold(tmp_path, time, message):
     capture = Capture(time, {"a": np.ones((20, 3))}, 60)
-    with pytest.raises(CaptureFormatError, match="C3D stores the time axis as a first frame "
+    with pytest.raises(FileFormatError, match="C3D stores the time axis as a first frame "
                                                  ".*" + message):
         write_capture(tmp_path / "t.c3d", capture)
     assert not (tmp_path / "t.c3d").exists()
@@ -601,13 +596,13 @@ def test_a_c3d_longer_than_ezc3d_reads_back_is_said_so_and_not_written(tmp_path)
     c3d.add_parameter("POINT", "UNITS", ["mm"])
     path = tmp_path / "long.c3d"
     c3d.write(str(path))  # ezc3d writes all 70000 frames but reads back 65535
-    with pytest.warns(C3DFrameCountWarning, match=r"holds at least 69984 frames of 16 bytes but "
+    with pytest.warns(FileFormatWarning, match=r"holds at least 69984 frames of 16 bytes but "
                                                   r"only 65535 were read \(ezc3d reads at most "):
         assert read_capture(path).n_frames == 65535
-    with pytest.raises(CaptureFormatError, match="only 65535 were read"):
+    with pytest.raises(FileFormatError, match="only 65535 were read"):
         read_capture(path, strict=True)
     long = Capture(np.arange(65536) / 100, {"a": np.ones((65536, 3))}, 100)
-    with pytest.raises(CaptureFormatError, match="65536 frames, more than the 65535"):
+    with pytest.raises(FileFormatError, match="65536 frames, more than the 65535"):
         write_capture(tmp_path / "again.c3d", long)
 
 
@@ -617,7 +612,7 @@ def test_a_c3d_rate_that_is_nan_is_refused_naming_point_rate(tmp_path):
     at = _record(bytes(data), "POINT", "RATE") + 2 + len("RATE") + 4
     data[at:at + 4] = struct.pack("<f", np.nan)
     path.write_bytes(bytes(data))
-    with pytest.raises(CaptureFormatError, match=r"s\.c3d: POINT:RATE is nan; a C3D file needs"):
+    with pytest.raises(FileFormatError, match=r"s\.c3d: POINT:RATE is nan; a C3D file needs"):
         read_capture(path)
 
 
@@ -720,31 +715,31 @@ def test_a_data_section_longer_than_the_header_counts_is_said_so(tmp_path):
     data[value:value + 2] = struct.pack("<H", 300)  # ezc3d counts frames from POINT:FRAMES
     path.write_bytes(bytes(data))
     assert as_ezc3d_reads(path)["time"].size == 300
-    with pytest.warns(C3DFrameCountWarning, match=r"holds at least 400 frames of 64 bytes but "
+    with pytest.warns(FileFormatWarning, match=r"holds at least 400 frames of 64 bytes but "
                                                   r"only 300 were read \(the header says frames "
                                                   r"1 to 300 and POINT:FRAMES = 300; ezc3d reads "
                                                   "no more"):
         assert read_capture(path).n_frames == 300
-    with pytest.raises(CaptureFormatError, match=r"check the frame count \(header word 5"):
+    with pytest.raises(FileFormatError, match=r"check the frame count \(header word 5"):
         read_capture(path, strict=True)
 
 
 def test_a_c3d_without_units_says_how_to_give_them_and_reads_with_them(tmp_path):
     path = _c3d(tmp_path / "nounits.c3d", units=None)
-    with pytest.raises(CaptureFormatError, match=r"POINT:UNITS is missing, so the length unit "
+    with pytest.raises(FileFormatError, match=r"POINT:UNITS is missing, so the length unit "
                                                  r"of the markers is unknown; .*"
                                                  r"read_capture\(path, units='mm'\) in Python, "
                                                  r"--units mm on the command line"):
         read_capture(path)
     capture = _read_quietly(path, units="mm")
     assert_reads_as_ezc3d(capture, path, units="mm")
-    with pytest.raises(CaptureFormatError, match="units='furlong': unknown length unit"):
+    with pytest.raises(FileFormatError, match="units='furlong': unknown length unit"):
         read_capture(path, units="furlong")
 
 
 def test_units_given_for_a_file_that_states_others_are_used_with_a_warning(tmp_path):
     path = _c3d(tmp_path / "cm.c3d", units="cm")
-    with pytest.warns(UnitsOverrideWarning, match="POINT:UNITS says 'cm' but units='mm' was "
+    with pytest.warns(FileFormatWarning, match="POINT:UNITS says 'cm' but units='mm' was "
                                                   "given; read as mm"):
         capture = read_capture(path, units="mm")
     assert_reads_as_ezc3d(capture, path, units="mm")
@@ -754,7 +749,7 @@ def test_units_given_for_a_file_that_states_others_are_used_with_a_warning(tmp_p
 
 def test_an_unknown_c3d_unit_says_how_to_give_it(tmp_path):
     path = _c3d(tmp_path / "odd.c3d", units="millimetre")
-    with pytest.raises(CaptureFormatError, match=r"POINT:UNITS: unknown length unit "
+    with pytest.raises(FileFormatError, match=r"POINT:UNITS: unknown length unit "
                                                  r"'millimetre'.*units='mm'"):
         read_capture(path)
     assert_reads_as_ezc3d(_read_quietly(path, units="mm"), path, units="mm")
@@ -779,7 +774,7 @@ def test_a_c3d_with_analog_channels_only_says_it_holds_no_marker_data(tmp_path):
     c3d["data"]["points"] = np.zeros((4, 0, 10))
     path = tmp_path / "emg.c3d"
     c3d.write(str(path))
-    with pytest.raises(CaptureFormatError, match=r"holds no marker data \(POINT:USED = 0, 10 "
+    with pytest.raises(FileFormatError, match=r"holds no marker data \(POINT:USED = 0, 10 "
                                                  "frames"):
         read_capture(path)
 
@@ -791,7 +786,7 @@ def test_a_name_with_a_control_or_non_ascii_byte_is_damage_named_at_its_byte(tmp
     at = _record(bytes(data), "POINT", "FRAMES")
     data[at + 3] = byte  # the second letter of FRAMES
     path.write_bytes(bytes(data))
-    with pytest.raises(CaptureFormatError, match=rf"parameter record at byte {at + 1}: its name "
+    with pytest.raises(FileFormatError, match=rf"parameter record at byte {at + 1}: its name "
                                                  rf".* holds byte 0x{byte:02x}, which is not "
                                                  "printable 7-bit ASCII"):
         read_capture(path)

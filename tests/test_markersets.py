@@ -11,9 +11,8 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from wristlib.capture import Capture, hand_in_forearm, read_capture
+from wristlib.errors import MarkerNotFoundError, WristlibWarning
 from wristlib.markersets import (
-    ForearmRigidityWarning,
-    MarkerSetError,
     explicit,
     hand_points,
     matching_sets,
@@ -42,7 +41,7 @@ def _renamed(capture, side="R", prefix="", mirror=False):
 def test_plugingait_gives_the_roles_with_or_without_a_subject_prefix(simulated, prefix):
     capture = _renamed(simulated, prefix=prefix)
     with warnings.catch_warnings():
-        warnings.simplefilter("error", ForearmRigidityWarning)  # a rigid simulated forearm
+        warnings.simplefilter("error", WristlibWarning)  # a rigid simulated forearm
         markers = resolve(capture, "plugingait", "R")
     assert markers.forearm == (f"{prefix}RFRM", f"{prefix}RWRA", f"{prefix}RWRB")
     assert markers.hand == f"{prefix}RFIN" and not markers.mirrored
@@ -71,10 +70,10 @@ def test_a_forearm_marker_that_moves_against_the_others_is_named_with_its_spread
     sway = 0.02 * np.sin(2 * np.pi * 0.5 * capture.time)[:, None] * np.array([1.0, 0, 0])
     markers["RFRM"] = markers["RFRM"] + sway  # as if it sat on the humerus
     moved = Capture(capture.time, markers, capture.rate_hz)
-    with pytest.warns(ForearmRigidityWarning, match=r"RFRM changes its distance to RWRA by "
+    with pytest.warns(WristlibWarning, match=r"RFRM changes its distance to RWRA by "
                                                     r"\d+\.\d mm, to RWRB by \d+\.\d mm"):
         resolve(moved, "plugingait", "R")
-    with pytest.warns(ForearmRigidityWarning, match="RFRM changes its distance"):
+    with pytest.warns(WristlibWarning, match="RFRM changes its distance"):
         explicit(moved, ("RFRM", "RWRA", "RWRB"), "RFIN")
 
 
@@ -91,7 +90,7 @@ def _isb(simulated, wand4_moves=False):
 def test_isb_takes_the_third_marker_that_is_rigid_with_rsp_and_uhe(simulated):
     markers = resolve(_isb(simulated), "isb", "R")
     assert markers.forearm == ("R_WAND4", "R_RSP", "R_UHE") and markers.hand == "R_HM2"
-    with pytest.raises(MarkerSetError, match=r"no third marker keeps its distances to R_RSP "
+    with pytest.raises(MarkerNotFoundError, match=r"no third marker keeps its distances to R_RSP "
                                              r"and R_UHE within 10 mm .*R_WAND4 \d+\.\d mm, "
                                              r"R_WAND3 \d+\.\d mm"):
         resolve(_isb(simulated, wand4_moves=True), "isb", "R")
@@ -99,12 +98,12 @@ def test_isb_takes_the_third_marker_that_is_rigid_with_rsp_and_uhe(simulated):
 
 def test_a_set_the_capture_does_not_have_names_the_missing_marker_and_what_it_matches(simulated):
     capture = _renamed(simulated)
-    with pytest.raises(MarkerSetError, match=r"no marker 'R_RSP' \(q2\).*matches: plugingait "
+    with pytest.raises(MarkerNotFoundError, match=r"no marker 'R_RSP' \(q2\).*matches: plugingait "
                                              r"--side R: forearm RFRM"):
         resolve(capture, "isb", "R")
-    with pytest.raises(MarkerSetError, match="unknown marker set 'vicon'"):
+    with pytest.raises(MarkerNotFoundError, match="unknown marker set 'vicon'"):
         resolve(capture, "vicon", "R")
-    with pytest.raises(MarkerSetError, match="side must be 'R' or 'L'"):
+    with pytest.raises(MarkerNotFoundError, match="side must be 'R' or 'L'"):
         resolve(capture, "plugingait", "right")
     assert matching_sets(capture) == [resolve(capture, "plugingait", "R").describe()]
 
@@ -135,7 +134,7 @@ def test_real_plugingait_signs_match_the_docstring_on_both_arms(real_captures):
         capture = _quiet(real_captures / name)
         for side in "RL":
             with warnings.catch_warnings():
-                warnings.simplefilter("ignore", ForearmRigidityWarning)
+                warnings.simplefilter("ignore", WristlibWarning)
                 markers = resolve(capture, "plugingait", side)
             raw, _ = hand_in_forearm(capture, markers.forearm, markers.hand)
             assert np.sign(np.nanmedian(raw[:, 1])) == (-1 if side == "R" else 1)
@@ -148,11 +147,11 @@ def test_real_plugingait_signs_match_the_docstring_on_both_arms(real_captures):
 def test_real_rigidity_hockey_rigid_tennis_forearm_marker_named(real_captures):
     hockey = _quiet(real_captures / "biomechzoo_hockey_ti003.c3d")
     with warnings.catch_warnings():
-        warnings.simplefilter("error", ForearmRigidityWarning)
+        warnings.simplefilter("error", WristlibWarning)
         for side in "RL":
             resolve(hockey, "plugingait", side)
     tennis = _quiet(real_captures / "kinematics_tennis_serve.c3d")
-    with pytest.warns(ForearmRigidityWarning, match=r"Derrick:RFRM changes its distance to "
+    with pytest.warns(WristlibWarning, match=r"Derrick:RFRM changes its distance to "
                                                     r"Derrick:RWRA by 14\.0 mm, to Derrick:RWRB "
                                                     r"by 15\.9 mm"):
         resolve(tennis, "plugingait", "R")

@@ -15,17 +15,12 @@ import pytest
 from ezc3d_reference import assert_reads_as_ezc3d
 
 from wristlib.capture import (
-    C3DFrameCountWarning,
-    CaptureFormatError,
-    DropoutWarning,
-    FrameCountWarning,
-    MarkerNotFoundError,
-    TRCFormatWarning,
     forearm_frame,
     hand_in_forearm,
     read_capture,
     to_forearm,
 )
+from wristlib.errors import DropoutWarning, FileFormatError, FileFormatWarning, MarkerNotFoundError
 
 
 def _read(path):
@@ -112,24 +107,24 @@ def test_tennis_missing_marker_lists_what_is_there(tennis):
 
 def test_malformed_trc_is_read_as_far_as_it_goes_and_said_so(real_captures):
     path = real_captures / "pyomeca_markers.trc"
-    with pytest.warns(TRCFormatWarning) as record:
+    with pytest.warns(FileFormatWarning) as record:
         capture = read_capture(path)
     messages = [str(w.message) for w in record]
     assert any("comma-separated" in m for m in messages)
-    assert any(issubclass(w.category, FrameCountWarning) and "NumFrames = 652 but 93" in
+    assert any(issubclass(w.category, FileFormatWarning) and "NumFrames = 652 but 93" in
                str(w.message) for w in record)
     assert capture.n_frames == 93 and len(capture.names) == 51 and capture.rate_hz == 100
     assert capture.source_units == "mm"
     # Millimetres became metres: the first value of ASISl is 733.7041 mm.
     assert capture.marker("ASISl")[0, 0] == pytest.approx(0.7337041, abs=1e-12)
     np.testing.assert_allclose(capture.time[[0, -1]], [0.0, 0.92])
-    with pytest.raises(CaptureFormatError, match="comma-separated"):
+    with pytest.raises(FileFormatError, match="comma-separated"):
         read_capture(path, strict=True)
 
 
 def test_malformed_trc_forearm_and_hand(real_captures):
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", TRCFormatWarning)
+        warnings.simplefilter("ignore", FileFormatWarning)
         capture = read_capture(real_captures / "pyomeca_markers.trc")
     # Forearm markers of this set: the styloids and the lateral epicondyle; hand: INDEX.
     points, valid = hand_in_forearm(capture, ("STYLr", "STYLu", "EPICl"), "INDEX")
@@ -146,11 +141,11 @@ def test_a_truncated_c3d_is_read_with_a_warning_or_refused_never_silently_short(
     path.write_bytes(data[:keep])
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DropoutWarning)
-        with pytest.warns(C3DFrameCountWarning, match=rf"frames 1 to 1092 \(1092 frames\) but the "
+        with pytest.warns(FileFormatWarning, match=rf"frames 1 to 1092 \(1092 frames\) but the "
                                                       rf"file holds only {frames}: it was cut"):
             capture = read_capture(path)
         assert capture.n_frames == frames
-        with pytest.raises(CaptureFormatError, match=f"holds only {frames}"):
+        with pytest.raises(FileFormatError, match=f"holds only {frames}"):
             read_capture(path, strict=True)
 
 
@@ -158,7 +153,7 @@ def test_complete_real_c3d_files_give_no_frame_count_warning(real_captures):
     for name in ("kinematics_tennis_serve.c3d", "kinematics_racing_full.c3d"):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", DropoutWarning)
-            warnings.simplefilter("error", C3DFrameCountWarning)
+            warnings.simplefilter("error", FileFormatWarning)
             read_capture(real_captures / name, strict=True)
 
 
@@ -166,11 +161,12 @@ def test_complete_real_c3d_files_give_no_frame_count_warning(real_captures):
 # a crash there fails the test instead of killing the test run.
 _READ_IN_CHILD = """
 import sys
-from wristlib.capture import CaptureFormatError, read_capture
+from wristlib.capture import read_capture
+from wristlib.errors import FileFormatError
 try:
     read_capture(sys.argv[1])
-except CaptureFormatError as err:
-    print("CaptureFormatError:", err)
+except FileFormatError as err:
+    print("FileFormatError:", err)
 """
 
 
@@ -184,7 +180,7 @@ def test_a_corrupted_c3d_parameter_section_is_refused_not_a_crash(real_captures,
     result = subprocess.run([sys.executable, "-c", _READ_IN_CHILD, str(path)],
                             capture_output=True, text=True, timeout=120, check=False)
     assert result.returncode == 0, f"the reader crashed (status {result.returncode})"
-    assert "CaptureFormatError:" in result.stdout
+    assert "FileFormatError:" in result.stdout
     assert "not a readable C3D file: parameter FRAMES (byte 590)" in result.stdout
 
 
@@ -196,7 +192,7 @@ REAL_FILES = ["qualisys_walk.c3d", "biomechzoo_hockey_ti003.c3d", "kinematics_te
 def test_every_real_capture_loads(real_captures, name):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DropoutWarning)
-        warnings.simplefilter("ignore", TRCFormatWarning)  # the TRC's faults, tested above
+        warnings.simplefilter("ignore", FileFormatWarning)  # the TRC's faults, tested above
         capture = read_capture(real_captures / name)
     assert capture.n_frames > 90 and len(capture.names) > 30
 

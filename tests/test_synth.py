@@ -13,12 +13,12 @@ from hypothesis import strategies as st
 
 from wristlib.capture import forearm_frame, hand_in_forearm, read_capture
 from wristlib.cli import main
+from wristlib.errors import WristlibError
 from wristlib.synth import (
     DEFAULT_SEED,
     PAPER_RADII_M,
     SEGMENT_NAMES,
     CaptureTruth,
-    SimulationError,
     hand_path,
     hand_surface,
     load_truth,
@@ -127,7 +127,7 @@ def test_motion_reaches_the_papers_ranges_in_its_segments(default):
     # The deviation segment is deviation, and circumduction combines both.
     assert np.abs(alpha[masks[1]]).max() <= 3 + 1e-9 and np.ptp(beta[masks[1]]) > 35
     assert np.ptp(alpha[masks[2]]) > 125 and np.ptp(beta[masks[2]]) > 35
-    with pytest.raises(SimulationError, match="no segment 'rest'"):
+    with pytest.raises(WristlibError, match="no segment 'rest'"):
         segment_mask(truth, "rest")
 
 
@@ -217,9 +217,9 @@ def test_central_depression_pushes_the_middle_of_the_range_inwards():
     ],
 )
 def test_out_of_range_parameters_are_refused(options, message):
-    with pytest.raises(SimulationError, match=message):
+    with pytest.raises(WristlibError, match=message):
         simulate_capture(**options)
-    assert issubclass(SimulationError, ValueError)
+    assert issubclass(WristlibError, ValueError)
 
 
 def test_truth_survives_json(tmp_path, default):
@@ -235,12 +235,12 @@ def test_truth_survives_json(tmp_path, default):
         else:
             assert back[key] == truth[key], key
     (tmp_path / "bad.json").write_text("{")
-    with pytest.raises(SimulationError, match="not valid JSON"):
+    with pytest.raises(WristlibError, match="not valid JSON"):
         load_truth(tmp_path / "bad.json")
     (tmp_path / "short.json").write_text('{"center": [0, 0, 0]}')
-    with pytest.raises(SimulationError, match="lacks the field"):
+    with pytest.raises(WristlibError, match="lacks the field"):
         load_truth(tmp_path / "short.json")
-    with pytest.raises(SimulationError, match="no truth file"):
+    with pytest.raises(WristlibError, match="no truth file"):
         load_truth(tmp_path / "none.json")
 
 
@@ -302,7 +302,7 @@ def test_shipped_data_hold_the_contracted_capture(repo):
     ({"dropout_fraction": 0.9999}, "rounds to all of them"),
 ])
 def test_parameters_in_the_wrong_unit_are_caught(options, message):
-    with pytest.raises(SimulationError, match=message):
+    with pytest.raises(WristlibError, match=message):
         simulate_capture(**options)
 
 
@@ -328,5 +328,5 @@ def test_a_malformed_truth_file_is_refused_with_its_field(tmp_path, edit, messag
     _, truth = simulate_capture(noise_m=0.0)
     path = tmp_path / "truth.json"
     path.write_text(json.dumps(edit(truth.to_dict())), encoding="utf-8")
-    with pytest.raises(SimulationError, match=message):
+    with pytest.raises(WristlibError, match=message):
         load_truth(path)

@@ -11,6 +11,7 @@ import pytest
 
 from wristlib.capture import hand_in_forearm, read_capture
 from wristlib.cli import main
+from wristlib.errors import WristlibError
 from wristlib.fit import fit_sphere, refine_ellipsoid
 from wristlib.synth import (
     SEGMENT_NAMES,
@@ -18,7 +19,6 @@ from wristlib.synth import (
     TWO_AXIS_OFFSET_M,
     TWO_AXIS_SKEW_RAD,
     CaptureTruth,
-    SimulationError,
     TwoAxisTruth,
     hand_path,
     load_truth,
@@ -118,7 +118,7 @@ def test_soft_tissue_and_dropouts_work_for_both_mechanisms():
     ({"mechanism": "two_axis", "offset_m": float("nan")}, "finite"),
 ])
 def test_bad_mechanism_parameters_are_refused(kwargs, message):
-    with pytest.raises(SimulationError, match=message):
+    with pytest.raises(WristlibError, match=message):
         simulate_capture(duration_s=1.0, **kwargs)
 
 
@@ -141,11 +141,11 @@ def test_a_malformed_two_axis_truth_is_refused(two_axis, tmp_path):
     data = two_axis[1].to_dict()
     del data["flexion_axis"]
     (tmp_path / "a.json").write_text(json.dumps(data))
-    with pytest.raises(SimulationError, match="lacks the field"):
+    with pytest.raises(WristlibError, match="lacks the field"):
         load_truth(tmp_path / "a.json")
     data = two_axis[1].to_dict() | {"flexion_axis": [0.0, 0.0, 2.0]}
     (tmp_path / "b.json").write_text(json.dumps(data))
-    with pytest.raises(SimulationError, match="unit vector"):
+    with pytest.raises(WristlibError, match="unit vector"):
         load_truth(tmp_path / "b.json")
 
 

@@ -14,7 +14,7 @@ the forearm markers:
 * ``p' = R (p - q1)`` where the rows of ``R`` are ``x'``, ``y'``, ``z'``: eq. (1).
 
 Degenerate forearm markers (coincident, or collinear so that the plane has no normal) give
-**NaN in exactly those frames and a** :class:`DegenerateFrameWarning` **naming them** by
+**NaN in exactly those frames and a** :class:`DropoutWarning` **naming them** by
 default, or a :class:`DegenerateFrameError` with ``on_degenerate="raise"``. A frame in which a
 marker is missing (NaN, a drop-out) stays NaN; it is counted, never filled in.
 
@@ -32,20 +32,25 @@ from types import MappingProxyType
 
 import numpy as np
 
+from . import _checks
+from .errors import (
+    DegenerateFrameError,
+    DropoutWarning,
+    FileFormatError,
+    MarkerNotFoundError,
+    WristlibError,
+)
+from .formats import (
+    LENGTH_UNITS,
+    metres_per_unit,
+    read_options,
+    reader_for,
+    write_options,
+    writer_for,
+)
+
 __all__ = [
     "Capture",
-    "CaptureError",
-    "CaptureFormatError",
-    "MarkerNotFoundError",
-    "DegenerateFrameError",
-    "DegenerateFrameWarning",
-    "DropoutWarning",
-    "TRCFormatWarning",
-    "FrameCountWarning",
-    "C3DFormatWarning",
-    "C3DFrameCountWarning",
-    "RateMismatchWarning",
-    "UnitsOverrideWarning",
     "LENGTH_UNITS",
     "metres_per_unit",
     "forearm_frame",
@@ -56,89 +61,11 @@ __all__ = [
     "write_capture",
 ]
 
-# Factors to metres for the length units that capture files use.
-LENGTH_UNITS: Mapping[str, float] = MappingProxyType(
-    {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "um": 1e-6, "µm": 1e-6}
-)
-
 # A forearm frame is refused when sin(angle q2-q1-q3) is below this: the normal of eq. (1)
 # would then be dominated by rounding, not by where the markers are.
 DEFAULT_MIN_SINE = 1e-6
 # Markers closer than this (m) are taken as coincident: 1 µm is far below any marker size.
 DEFAULT_MIN_SEPARATION_M = 1e-6
-
-
-class CaptureError(ValueError):
-    """Something is wrong with a capture or with markers given to the forearm frame."""
-
-
-class CaptureFormatError(CaptureError):
-    """A capture file cannot be read (or written) as its format requires."""
-
-
-class MarkerNotFoundError(CaptureError):
-    """A marker asked for by name is not in the capture; the message lists those that are."""
-
-
-class DegenerateFrameError(CaptureError):
-    """The forearm markers are coincident or collinear in some frames (named in the message)."""
-
-
-class DegenerateFrameWarning(UserWarning):
-    """Some frames had degenerate forearm markers and were set to NaN (named in the message)."""
-
-
-class DropoutWarning(UserWarning):
-    """Frames of a marker are missing; reported, kept as NaN, never filled in."""
-
-
-class TRCFormatWarning(UserWarning):
-    """A TRC file departs from the format in a way the reader could still make sense of."""
-
-
-class FrameCountWarning(TRCFormatWarning):
-    """A TRC header's NumFrames disagrees with the number of data rows (no frame is invented)."""
-
-
-class C3DFormatWarning(UserWarning):
-    """A C3D file departs from its format in a way the reader could still make sense of."""
-
-
-class C3DFrameCountWarning(C3DFormatWarning):
-    """A C3D header promises more frames than the file holds: it was cut short.
-
-    The frames present are read (none is invented); ``strict=True`` refuses such a file.
-    """
-
-
-class RateMismatchWarning(UserWarning):
-    """A file's declared rate (hertz) disagrees with the spacing of its time column."""
-
-
-class UnitsOverrideWarning(UserWarning):
-    """``units=`` was given for a file that states another length unit; ``units`` was used."""
-
-
-def metres_per_unit(units: str) -> float:
-    """The factor that turns a length in ``units`` into metres.
-
-    Parameters
-    ----------
-    units : str
-        One of ``m``, ``cm``, ``mm``, ``um`` (case-insensitive, surrounding blanks ignored).
-
-    Raises
-    ------
-    CaptureError
-        For any other unit, listing the ones understood.
-    """
-    key = str(units).strip()
-    key = key if key in LENGTH_UNITS else key.lower()
-    if key not in LENGTH_UNITS:
-        raise CaptureError(
-            f"unknown length unit {units!r}; expected one of {', '.join(LENGTH_UNITS)}"
-        )
-    return LENGTH_UNITS[key]
 
 
 def _frames_text(frames: np.ndarray, limit: int = 10) -> str:
@@ -157,13 +84,13 @@ def nan_runs(missing: np.ndarray) -> list[tuple[int, int]]:
 
     Raises
     ------
-    CaptureError
+    WristlibError
         When ``missing`` is not a 1-D boolean array: a float column (``marker[:, 0]``) or a
         2-D array would otherwise be read as a mask and give runs that mean nothing.
     """
     array = np.asarray(missing)
     if array.dtype != bool or array.ndim != 1:
-        raise CaptureError(
+        raise WristlibError(
             f"nan_runs needs a 1-D boolean mask (True = missing frame), got "
             f"{type(missing).__name__} of dtype {array.dtype} and shape {array.shape}; pass "
             "for example capture.missing(name) or np.isnan(xyz).any(axis=1)")
@@ -175,40 +102,11 @@ def nan_runs(missing: np.ndarray) -> list[tuple[int, int]]:
 
 
 def _marker_name(name, what: str = "marker name") -> str:
-    """``name`` if it is a string; a clear CaptureError otherwise (not a TypeError from str)."""
+    """``name`` if it is a string; a clear WristlibError otherwise (not a TypeError from str)."""
     if not isinstance(name, str):
-        raise CaptureError(f"{what} must be a string (a marker name or a unique suffix of one), "
+        raise WristlibError(f"{what} must be a string (a marker name or a unique suffix of one), "
                            f"got {type(name).__name__} {name!r}")
     return name
-
-
-def _rate(value, name: str = "rate_hz") -> float:
-    """A positive finite rate in hertz from ``value``, or a CaptureError naming ``name``."""
-    if isinstance(value, bool | str | bytes) or value is None:
-        raise CaptureError(f"{name} must be a positive number of hertz, got "
-                           f"{type(value).__name__} {value!r}")
-    try:
-        rate = float(value)
-    except (TypeError, ValueError):
-        raise CaptureError(f"{name} must be a positive number of hertz (one number), got "
-                           f"{type(value).__name__} {value!r}") from None
-    if not np.isfinite(rate) or rate <= 0:
-        raise CaptureError(f"{name} must be a positive number of hertz, got {value!r}")
-    return rate
-
-
-def _as_points(value, name: str) -> np.ndarray:
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as err:
-        raise CaptureError(f"{name} must be numbers, got {type(value).__name__} ({err})") from None
-    if array.ndim == 0 or array.shape[-1] != 3:
-        raise CaptureError(
-            f"{name} must have shape (..., 3) (x, y, z in metres), got shape {array.shape}"
-        )
-    if np.isinf(array).any():
-        raise CaptureError(f"{name} contains infinite coordinates; use NaN for a missing marker")
-    return array
 
 
 @dataclass(frozen=True)
@@ -230,7 +128,7 @@ class Capture:
 
     Raises
     ------
-    CaptureError
+    WristlibError
         For an empty capture (no frames), a rate that is not one positive number, times that are
         not finite and strictly increasing, or markers of the wrong shape.
 
@@ -254,31 +152,32 @@ class Capture:
         try:
             time = np.array(self.time, dtype=float)
         except (TypeError, ValueError) as err:
-            raise CaptureError(f"time must be numbers (seconds), got {type(self.time).__name__} "
+            raise WristlibError(f"time must be numbers (seconds), got {type(self.time).__name__} "
                                f"({err})") from None
         if time.ndim != 1:
-            raise CaptureError(f"time must have shape (n,), got {time.shape}")
+            raise WristlibError(f"time must have shape (n,), got {time.shape}")
         if time.size == 0:
             # Every summary, duration and fit needs at least one frame; an empty capture is a
             # reader or slicing mistake upstream, so say so here rather than fail later.
-            raise CaptureError("a capture needs at least one frame; time is empty")
+            raise WristlibError("a capture needs at least one frame; time is empty")
         if not np.all(np.isfinite(time)):
-            raise CaptureError("time contains NaN or infinity; every frame needs a time")
+            raise WristlibError("time contains NaN or infinity; every frame needs a time")
         if time.size > 1 and not np.all(np.diff(time) > 0):
             bad = np.flatnonzero(np.diff(time) <= 0)
-            raise CaptureError(f"time must be strictly increasing; it is not after frame(s) "
+            raise WristlibError(f"time must be strictly increasing; it is not after frame(s) "
                                f"{bad[:10].tolist()}")
-        rate = _rate(self.rate_hz)
+        rate = _checks.positive(self.rate_hz, "rate_hz", "the sampling rate in hertz")
         metres_per_unit(self.source_units)
         if not isinstance(self.markers, Mapping) or not self.markers:
-            raise CaptureError("markers must be a non-empty mapping of name -> (n, 3) array")
+            raise WristlibError("markers must be a non-empty mapping of name -> (n, 3) array")
         frozen = {}
         for name, value in self.markers.items():
             if not isinstance(name, str) or not name.strip():
-                raise CaptureError(f"marker names must be non-empty strings, got {name!r}")
-            array = np.array(_as_points(value, f"marker {name!r}"), dtype=float)
+                raise WristlibError(f"marker names must be non-empty strings, got {name!r}")
+            array = np.array(_checks.points(value, f"marker {name!r}", "x, y, z in metres",
+                                            nan=True))
             if array.shape != (time.size, 3):
-                raise CaptureError(f"marker {name!r} must have shape ({time.size}, 3) to match "
+                raise WristlibError(f"marker {name!r} must have shape ({time.size}, 3) to match "
                                    f"time, got {array.shape}")
             # A marker with one coordinate missing is missing: keep no half-known points.
             array[np.isnan(array).any(axis=1)] = np.nan
@@ -314,7 +213,7 @@ class Capture:
         ------
         MarkerNotFoundError
             When no marker, or more than one, matches; the message lists the names available.
-        CaptureError
+        WristlibError
             When ``name`` is not a string.
         """
         _marker_name(name)
@@ -354,15 +253,15 @@ class Capture:
 
         Raises
         ------
-        CaptureError
+        WristlibError
             When a marker would appear twice under one name (two markers renamed to one name,
             or one marker asked for twice), or when a key of ``rename`` names no selected
             marker: either would silently drop data or ignore the renaming.
         """
         if isinstance(names, str) or not isinstance(names, Iterable):
-            raise CaptureError(f"names must be a list of marker names, got {names!r}")
+            raise WristlibError(f"names must be a list of marker names, got {names!r}")
         if rename is not None and not isinstance(rename, Mapping):
-            raise CaptureError(f"rename must be a mapping of old name -> new name, got "
+            raise WristlibError(f"rename must be a mapping of old name -> new name, got "
                                f"{type(rename).__name__}")
         rename = dict(rename or {})
         chosen: dict[str, np.ndarray] = {}
@@ -376,13 +275,13 @@ class Capture:
                 used_keys.add(key)
                 _marker_name(new, f"the new name of {name!r}")
             if new in chosen:
-                raise CaptureError(f"marker {new!r} would appear twice in the selection (from "
+                raise WristlibError(f"marker {new!r} would appear twice in the selection (from "
                                    f"{source[new]!r} and {full!r}); give each a different name")
             chosen[new] = self.markers[full]
             source[new] = full
         unused = sorted(set(rename) - used_keys, key=str)
         if unused:
-            raise CaptureError(f"rename names marker(s) {unused} that are not selected; "
+            raise WristlibError(f"rename names marker(s) {unused} that are not selected; "
                                f"selected: {list(source.values())}")
         return Capture(self.time, chosen, self.rate_hz, self.source_units, self.description)
 
@@ -419,18 +318,12 @@ def _threshold(value, name: str, upper: float | None = None, positive: bool = Fa
     NaN would silently switch the degeneracy test off, and ``min_sine <= 0`` would pass exactly
     collinear markers as a frame (half of it NaN, no warning).
     """
-    if isinstance(value, bool | str | bytes) or value is None:
-        raise CaptureError(f"{name} must be a number, got {type(value).__name__} {value!r}")
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise CaptureError(f"{name} must be one number, got {type(value).__name__} "
-                           f"{value!r}") from None
+    number = _checks.number(value, name, "a threshold")
     low_ok = number > 0 if positive else number >= 0
-    if not np.isfinite(number) or not low_ok or (upper is not None and number >= upper):
+    if not low_ok or (upper is not None and number >= upper):
         low = f"0 < {name}" if positive else f"0 <= {name}"
         bound = f"{low} < {upper:g}" if upper is not None else low
-        raise CaptureError(f"{name} must be finite with {bound}, got {value!r}")
+        raise WristlibError(f"{name} must be finite with {bound}, got {value!r}")
     return number
 
 
@@ -448,7 +341,7 @@ def forearm_frame(q1, q2, q3, *, on_degenerate: str = "warn",
         Forearm marker positions in metres (broadcast against each other).
     on_degenerate : {"warn", "raise"}
         What to do with frames whose markers are coincident or collinear: ``"warn"`` sets those
-        frames to NaN and issues a :class:`DegenerateFrameWarning` naming them; ``"raise"``
+        frames to NaN and issues a :class:`DropoutWarning` naming them; ``"raise"``
         raises :class:`DegenerateFrameError` naming them.
     min_sine : float
         Frames with ``|sin(angle between q2 - q1 and q3 - q1)|`` below this are collinear;
@@ -469,18 +362,24 @@ def forearm_frame(q1, q2, q3, *, on_degenerate: str = "warn",
     Frames where a marker is NaN give NaN and are neither warned about nor refused: they are
     drop-outs, which :meth:`Capture.dropouts` counts.
     """
-    if on_degenerate not in ("warn", "raise"):
-        raise CaptureError(f"on_degenerate must be 'warn' or 'raise', got {on_degenerate!r}")
-    min_sine = _threshold(min_sine, "min_sine", upper=1.0, positive=True)
-    min_separation_m = _threshold(min_separation_m, "min_separation_m")
-    a = _as_points(q1, "q1")
-    b = _as_points(q2, "q2")
-    c = _as_points(q3, "q3")
+    options = _frame_options({"on_degenerate": on_degenerate, "min_sine": min_sine,
+                              "min_separation_m": min_separation_m}, "forearm_frame")
+    return _frame(*_forearm_points(q1, q2, q3), **options)
+
+
+def _forearm_points(q1, q2, q3) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The three forearm markers as (..., 3) arrays of one broadcast shape (NaN allowed)."""
+    points = [_checks.points(q, name, "x, y, z in metres", nan=True)
+              for q, name in ((q1, "q1"), (q2, "q2"), (q3, "q3"))]
     try:
-        a, b, c = np.broadcast_arrays(a, b, c)
+        return tuple(np.broadcast_arrays(*points))
     except ValueError:
-        raise CaptureError(f"q1, q2, q3 shapes {a.shape}, {b.shape}, {c.shape} do not "
-                           "broadcast together") from None
+        shapes = ", ".join(str(q.shape) for q in points)
+        raise WristlibError(f"q1, q2, q3 shapes {shapes} do not broadcast together") from None
+
+
+def _frame(a, b, c, on_degenerate, min_sine, min_separation_m):
+    """:func:`forearm_frame` of checked markers and options."""
     u = b - a
     v = c - a
     nu = np.linalg.norm(u, axis=-1)
@@ -503,16 +402,26 @@ def forearm_frame(q1, q2, q3, *, on_degenerate: str = "warn",
                    "the plane of q1, q2, q3 has no normal there, so eq. (1) has no frame")
         if on_degenerate == "raise":
             raise DegenerateFrameError(message + "; check the marker labels of those frames")
-        warnings.warn(message + "; those frames are NaN", DegenerateFrameWarning, stacklevel=2)
+        warnings.warn(message + "; those frames are NaN", DropoutWarning, stacklevel=3)
         rotation = np.where(degenerate[..., None, None], np.nan, rotation)
     return rotation, a.copy()
 
 
-def _check_frame_options(options: Mapping, caller: str) -> None:
+def _frame_options(options: Mapping, caller: str) -> dict:
+    """The options of :func:`forearm_frame`, checked, with their defaults filled in."""
     unknown = sorted(set(options) - set(_FRAME_OPTIONS))
     if unknown:
-        raise CaptureError(f"{caller} got unknown option(s) {unknown}; it passes only "
-                           f"{', '.join(_FRAME_OPTIONS)} to forearm_frame")
+        raise WristlibError(f"{caller} got unknown option(s) {unknown}; it passes only "
+                            f"{', '.join(_FRAME_OPTIONS)} to forearm_frame")
+    on_degenerate = options.get("on_degenerate", "warn")
+    if on_degenerate not in ("warn", "raise"):
+        raise WristlibError(f"on_degenerate must be 'warn' or 'raise', got {on_degenerate!r}")
+    return {"on_degenerate": on_degenerate,
+            "min_sine": _threshold(options.get("min_sine", DEFAULT_MIN_SINE), "min_sine",
+                                   upper=1.0, positive=True),
+            "min_separation_m": _threshold(options.get("min_separation_m",
+                                                       DEFAULT_MIN_SEPARATION_M),
+                                           "min_separation_m")}
 
 
 def to_forearm(p, q1, q2, q3, **frame_options) -> np.ndarray:
@@ -533,13 +442,13 @@ def to_forearm(p, q1, q2, q3, **frame_options) -> np.ndarray:
     (..., 3) array
         ``p'`` in metres; NaN in frames with a missing marker or degenerate forearm markers.
     """
-    _check_frame_options(frame_options, "to_forearm")
-    point = _as_points(p, "p")
-    rotation, origin = forearm_frame(q1, q2, q3, **frame_options)
+    options = _frame_options(frame_options, "to_forearm")
+    point = _checks.points(p, "p", "x, y, z in metres", nan=True)
+    rotation, origin = _frame(*_forearm_points(q1, q2, q3), **options)
     try:
         offset = point - origin
     except ValueError:
-        raise CaptureError(f"p shape {point.shape} does not broadcast with the forearm markers "
+        raise WristlibError(f"p shape {point.shape} does not broadcast with the forearm markers "
                            f"{origin.shape}") from None
     return np.einsum("...ij,...j->...i", rotation, offset)
 
@@ -564,28 +473,29 @@ def hand_in_forearm(capture: Capture, forearm: Sequence[str] = ("q1", "q2", "q3"
         Frames where all four markers are present and the forearm frame is defined.
     """
     if not isinstance(capture, Capture):
-        raise CaptureError(f"capture must be a Capture, got {type(capture).__name__}")
+        raise WristlibError(f"capture must be a Capture, got {type(capture).__name__}")
     if isinstance(forearm, str | bytes) or not isinstance(forearm, Iterable):
-        raise CaptureError(f"forearm must name three markers (q1, q2, q3), got {forearm!r}")
+        raise WristlibError(f"forearm must name three markers (q1, q2, q3), got {forearm!r}")
     forearm = tuple(forearm)  # a generator is read once, here
     if len(forearm) != 3:
-        raise CaptureError(f"forearm must name three markers (q1, q2, q3), got {forearm!r}")
+        raise WristlibError(f"forearm must name three markers (q1, q2, q3), got {forearm!r}")
     for name in forearm:
         _marker_name(name, "each forearm marker")
     _marker_name(hand, "hand")
-    _check_frame_options(frame_options, "hand_in_forearm")
+    options = _frame_options(frame_options, "hand_in_forearm")
     q1, q2, q3 = (capture.marker(name) for name in forearm)
-    points = to_forearm(capture.marker(hand), q1, q2, q3, **frame_options)
+    rotation, origin = _frame(q1, q2, q3, **options)  # a Capture's markers are checked
+    points = np.einsum("...ij,...j->...i", rotation, capture.marker(hand) - origin)
     valid = np.isfinite(points).all(axis=1)
     return points, valid
 
 
 def _file_path(path, what: str) -> Path:
-    """``path`` as a Path, or a CaptureFormatError when it is not a path at all (e.g. None)."""
+    """``path`` as a Path, or a FileFormatError when it is not a path at all (e.g. None)."""
     if isinstance(path, bytes):
         path = path.decode(errors="surrogateescape")
     if not isinstance(path, str | PathLike) or not str(path).strip():
-        raise CaptureFormatError(f"{what} must be a file path (str or pathlib.Path), got "
+        raise FileFormatError(f"{what} must be a file path (str or pathlib.Path), got "
                                  f"{type(path).__name__} {path!r}")
     return Path(path)
 
@@ -595,7 +505,7 @@ def _check_options(path: Path, options: Mapping, accepted: Sequence[str], kind: 
     if unknown:
         suffix = path.suffix.lower()
         takes = (f"it accepts {', '.join(accepted)}" if accepted else "it takes no options")
-        raise CaptureFormatError(f"the {suffix} {kind} does not understand option(s) "
+        raise FileFormatError(f"the {suffix} {kind} does not understand option(s) "
                                  f"{', '.join(unknown)} (for {path}); {takes}")
 
 
@@ -613,26 +523,28 @@ def read_capture(path, **options) -> Capture:
         disagree with its header). Every reader accepts ``units`` (``"m"``, ``"cm"``, ``"mm"``,
         ``"um"``): the length unit of a file that states none, or one wristlib does not know;
         given for a file that states another unit, it is used with a
-        :class:`UnitsOverrideWarning`.
+        :class:`~wristlib.errors.FileFormatWarning`.
         Drop-outs are data, not a fault of the file: they are kept as NaN and counted, strict
         or not.
 
     Raises
     ------
-    CaptureFormatError
+    FileFormatError
         Unknown extension, missing file, an option the format does not accept (the message
         lists those it does), or a file that breaks its format (the message says where).
     """
-    from .formats import read_options, reader_for
-
     path = _file_path(path, "the capture path")
     if path.is_dir():
-        raise CaptureFormatError(f"{path} is a folder, not a capture file")
+        raise FileFormatError(f"{path} is a folder, not a capture file")
     if not path.is_file():
-        raise CaptureFormatError(f"no capture file at {path}")
+        raise FileFormatError(f"no capture file at {path}")
     reader = reader_for(path)
     _check_options(path, options, read_options(path), "reader")
-    return reader(path, **options)
+    recording = reader(path, **options)
+    try:
+        return Capture(*recording)
+    except WristlibError as err:
+        raise FileFormatError(f"{path}: {err}") from None
 
 
 def write_capture(path, capture: Capture, **options) -> Path:
@@ -653,22 +565,20 @@ def write_capture(path, capture: Capture, **options) -> Path:
 
     Raises
     ------
-    CaptureFormatError
+    FileFormatError
         Unknown extension, a missing folder, an option the format does not accept, or a
         capture the format cannot hold (the message says why).
     """
-    from .formats import write_options, writer_for
-
     if not isinstance(capture, Capture):
-        raise CaptureError(f"capture must be a Capture, got {type(capture).__name__}")
+        raise WristlibError(f"capture must be a Capture, got {type(capture).__name__}")
     path = _file_path(path, "the output path")
     writer = writer_for(path)
     _check_options(path, options, write_options(path), "writer")
     if path.is_dir():
-        raise CaptureFormatError(f"cannot write {path}: it is a folder")
+        raise FileFormatError(f"cannot write {path}: it is a folder")
     folder = path.parent
     if not folder.is_dir():
-        raise CaptureFormatError(f"cannot write {path}: the folder {folder} does not exist; "
+        raise FileFormatError(f"cannot write {path}: the folder {folder} does not exist; "
                                  "create it first")
     writer(path, capture, **options)
     return path

@@ -1,17 +1,22 @@
 """Capture file formats, chosen by extension: CSV (the project's own), TRC and C3D.
 
 Each private module holds one format: :mod:`._csv`, :mod:`._trc`, :mod:`._c3d` (its structure
-check in :mod:`._c3d_layout`). Readers take ``strict`` and ``units``; they return
-a :class:`wristlib.capture.Capture` in metres; writers take one.
+check in :mod:`._c3d_layout`). Readers take ``strict`` and ``units``; they return a
+:class:`Recording` (time, markers in metres, rate, units, description), of which
+:func:`wristlib.capture.read_capture` makes a :class:`~wristlib.capture.Capture`; writers take
+a capture. This package imports nothing from :mod:`wristlib.capture`: data flow one way, from
+the file to the capture, and the formats raise the errors of :mod:`wristlib.errors`.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from ..capture import CaptureFormatError
+from ..errors import FileFormatError
+from ._common import LENGTH_UNITS, Recording, metres_per_unit
 
-__all__ = ["FORMATS", "reader_for", "writer_for", "read_options", "write_options"]
+__all__ = ["FORMATS", "LENGTH_UNITS", "Recording", "metres_per_unit", "reader_for",
+           "writer_for", "read_options", "write_options"]
 
 FORMATS = {".csv": "_csv", ".trc": "_trc", ".c3d": "_c3d"}
 
@@ -19,7 +24,7 @@ FORMATS = {".csv": "_csv", ".trc": "_trc", ".c3d": "_c3d"}
 def _module(path: Path):
     suffix = Path(path).suffix.lower()
     if suffix not in FORMATS:
-        raise CaptureFormatError(f"unknown capture format {suffix or '(no extension)'!r} for "
+        raise FileFormatError(f"unknown capture format {suffix or '(no extension)'!r} for "
                                  f"{path}; supported: {', '.join(FORMATS)}")
     from importlib import import_module
 
@@ -27,7 +32,7 @@ def _module(path: Path):
 
 
 def reader_for(path):
-    """The ``read(path, **options) -> Capture`` function for the extension of ``path``."""
+    """The ``read(path, **options) -> Recording`` function for the extension of ``path``."""
     return _module(Path(path)).read
 
 

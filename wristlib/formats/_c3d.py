@@ -12,16 +12,16 @@ What a C3D file gives, read as ezc3d reads it, with these rules of wristlib's:
   A file without it, or with a unit wristlib does not know, is refused with a message that
   says how to give the unit: ``read_capture(path, units="mm")`` (``--units mm`` on the command
   line). ``units=`` given for a file whose ``POINT:UNITS`` says otherwise is used, with a
-  :class:`~wristlib.capture.UnitsOverrideWarning` that names both.
+  :class:`~wristlib.errors.FileFormatWarning` that names both.
 * **Time.** ``POINT:RATE`` (or, when a file has no such parameter, the header's frame rate)
   must be a positive number of hertz; time is ``(first frame - 1) / rate`` onwards.
 * **Drop-outs.** A missing sample is NaN: where ezc3d gives NaN, where the residual is
   negative (the C3D convention for an invalid point), and where a point is exactly (0, 0, 0)
   (what many systems write for a gap). Drop-outs are reported with a
-  :class:`~wristlib.capture.DropoutWarning`.
+  :class:`~wristlib.errors.DropoutWarning`.
 * **Frames.** ezc3d reads a file cut short as a shorter capture and rewrites the frame count
   to match; the header's frame range is compared with the frames read, and a shortfall gives
-  a :class:`~wristlib.capture.C3DFrameCountWarning` (``strict=True``: refused). The size of a
+  a :class:`~wristlib.errors.FileFormatWarning` (``strict=True``: refused). The size of a
   frame in the data section is taken from the parameters, as ezc3d and BTK do: 4 values per
   point and ``ANALOG:USED`` times ``ANALOG:RATE / POINT:RATE`` analog values, 4 bytes each
   for float data (``POINT:SCALE < 0``) and 2 for integers. Header word 3 is not used for it:
@@ -46,15 +46,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..capture import (
-    C3DFrameCountWarning,
-    Capture,
-    CaptureFormatError,
-    DropoutWarning,
-    metres_per_unit,
-)
+from ..errors import FileFormatError, FileFormatWarning
 from ._c3d_layout import BLOCK, Layout, layout
-from ._common import check_names, file_units
+from ._common import Recording, check_names, file_units, metres_per_unit, warn_dropouts
 
 __all__ = ["read", "write", "READ_OPTIONS", "WRITE_OPTIONS"]
 
@@ -124,9 +118,9 @@ def _check_frame_count(path: Path, layout: Layout, frames: int, c3d, strict: boo
                    f"{layout.last_frame} ({expected} frames) but the file holds only {frames}: "
                    f"it was cut short, {expected - frames} frame(s) at the end are missing")
         if strict:
-            raise CaptureFormatError(message + "; get a complete copy of the file")
+            raise FileFormatError(message + "; get a complete copy of the file")
         warnings.warn(message + f"; read the {frames} frames present, none invented",
-                      C3DFrameCountWarning, stacklevel=4)
+                      FileFormatWarning, stacklevel=4)
         return
     per_frame = _frame_bytes(c3d["parameters"], c3d["data"]["points"].shape[1])
     if per_frame is None or layout.data_start < 2:
@@ -148,9 +142,9 @@ def _check_frame_count(path: Path, layout: Layout, frames: int, c3d, strict: boo
     message = (f"{path}: the data section holds at least {at_least} frames of {per_frame} bytes "
                f"but only {frames} were read ({why})")
     if strict:
-        raise CaptureFormatError(f"{message}; {fix}")
+        raise FileFormatError(f"{message}; {fix}")
     warnings.warn(message + f"; at least {at_least - frames} frame(s) at the end are left out",
-                  C3DFrameCountWarning, stacklevel=4)
+                  FileFormatWarning, stacklevel=4)
 
 
 def _labels(point: dict) -> list[str]:
@@ -185,7 +179,7 @@ def _rate(path: Path, layout: Layout, point: dict, c3d) -> float:
         rate = float(c3d["header"]["points"]["frame_rate"])
         source = "the header's frame rate (the file has no POINT:RATE)"
     if not np.isfinite(rate) or rate <= 0:
-        raise CaptureFormatError(f"{path}: {source} is {rate:g}; a C3D file needs a positive "
+        raise FileFormatError(f"{path}: {source} is {rate:g}; a C3D file needs a positive "
                                  "frame rate in hertz there, so its time axis is unknown")
     return rate
 
@@ -197,13 +191,13 @@ def _decode(path: Path, layout: Layout):
     raw_rate = layout.float32("POINT", "RATE")
     if raw_rate is not None and not np.isfinite(raw_rate):
         # An IEEE float (Intel files; DEC floats differ): NaN here makes ezc3d fail obscurely.
-        raise CaptureFormatError(f"{path}: POINT:RATE is {raw_rate}; a C3D file needs a "
+        raise FileFormatError(f"{path}: POINT:RATE is {raw_rate}; a C3D file needs a "
                                  "positive frame rate in hertz there, so its time axis is "
                                  "unknown")
     try:
         return ezc3d.c3d(str(path))
     except Exception as err:  # ezc3d raises bare RuntimeError/IOError on what it cannot read
-        raise CaptureFormatError(f"{path}: the C3D decoder (ezc3d) could not read this file: "
+        raise FileFormatError(f"{path}: the C3D decoder (ezc3d) could not read this file: "
                                  f"{err}") from None
 
 
@@ -233,7 +227,7 @@ def _marker_names(point: dict, count: int) -> tuple[list[str], set[str]]:
     return labels, excluded
 
 
-def read(path, *, strict: bool = False, units: str | None = None) -> Capture:
+def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
     """Read the marker positions of a C3D file, in metres, drop-outs as NaN.
 
     Parameters
@@ -247,7 +241,7 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Capture:
 
     Raises
     ------
-    CaptureFormatError
+    FileFormatError
         For a damaged file (the message names the byte or parameter), a variant of the format
         wristlib does not read, missing or unknown units, a rate that is not a positive number
         of hertz, or no marker positions.
@@ -259,7 +253,7 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Capture:
     data = np.asarray(c3d["data"]["points"])
     if data.ndim != 3 or data.shape[1] == 0 or data.shape[2] == 0:
         used = _first_value(point, "USED")
-        raise CaptureFormatError(f"{path}: the C3D file holds no marker data (POINT:USED = "
+        raise FileFormatError(f"{path}: the C3D file holds no marker data (POINT:USED = "
                                  f"{used}, {data.shape[-1] if data.ndim == 3 else 0} frames)")
     stated = [str(u) for u in point.get("UNITS", {}).get("value", [])]
     scale, unit = file_units(path, stated[0] if stated else None, units, ": POINT:UNITS")
@@ -272,25 +266,10 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Capture:
     time = (first + np.arange(frames)) / rate
     markers = {name: xyz[i] for i, name in enumerate(names) if name not in excluded}
     if not markers:
-        raise CaptureFormatError(f"{path}: no marker positions: its {len(names)} points are "
+        raise FileFormatError(f"{path}: no marker positions: its {len(names)} points are "
                                  "all model outputs (angles, forces, moments, powers, scalars)")
-    try:
-        capture = Capture(time, markers, rate, source_units=unit,
-                          description=f"C3D file {path.name}")
-    except ValueError as err:
-        raise CaptureFormatError(f"{path}: {err}") from None
-    _warn_dropouts(path, capture)
-    return capture
-
-
-def _warn_dropouts(path: Path, capture: Capture) -> None:
-    dropouts = {k: v for k, v in capture.dropouts().items() if v}
-    if dropouts:
-        total = sum(dropouts.values())
-        cells = capture.n_frames * len(capture.names)
-        warnings.warn(f"{path}: {total} of {cells} marker-frames missing "
-                      f"({100 * total / cells:.1f} %) in {len(dropouts)} marker(s), kept as NaN",
-                      DropoutWarning, stacklevel=4)
+    warn_dropouts(path, markers)
+    return Recording(time, markers, rate, unit, f"C3D file {path.name}")
 
 
 # A time axis is uniform when every time is within 1 % of a frame (or 1 µs, the printing
@@ -299,27 +278,27 @@ _TIME_TOLERANCE_FRAMES = 0.01
 _TIME_TOLERANCE_S = 1e-6
 
 
-def _first_frame(path: Path, capture: Capture) -> int:
+def _first_frame(path: Path, capture) -> int:
     """The 0-based first frame number whose uniform axis is ``capture.time``; or refuse."""
     rate, time = capture.rate_hz, capture.time
     if time.size > _LAST_FRAME_MAX:
         # ezc3d writes such a file but reads back only its first 65535 frames.
-        raise CaptureFormatError(f"cannot write {path}: {time.size} frames, more than the "
+        raise FileFormatError(f"cannot write {path}: {time.size} frames, more than the "
                                  f"{_LAST_FRAME_MAX} a C3D file can give back through ezc3d; "
                                  "write CSV or TRC, or split the capture")
     stored = float(np.float32(rate))
     if not np.isfinite(stored) or stored <= 0:
-        raise CaptureFormatError(f"cannot write {path}: rate_hz = {rate:g} Hz does not fit the "
+        raise FileFormatError(f"cannot write {path}: rate_hz = {rate:g} Hz does not fit the "
                                  "32-bit float of POINT:RATE")
     prefix = (f"cannot write {path}: C3D stores the time axis as a first frame number and "
               f"POINT:RATE only, so time must be uniform at rate_hz = {rate:g} Hz")
     first = round(float(time[0]) * rate)
     if first < 0:
-        raise CaptureFormatError(f"{prefix}, and frames are numbered from 1 (time 0 s); this "
+        raise FileFormatError(f"{prefix}, and frames are numbered from 1 (time 0 s); this "
                                  f"capture starts at {time[0]:g} s: shift its time to start at "
                                  "0 s or later")
     if first + 1 > _LAST_FRAME_MAX:
-        raise CaptureFormatError(f"{prefix}; this capture starts at {time[0]:g} s, frame "
+        raise FileFormatError(f"{prefix}; this capture starts at {time[0]:g} s, frame "
                                  f"{first + 1}, past the largest first frame number C3D holds "
                                  f"({_LAST_FRAME_MAX}); shift its time to start earlier")
     grid = (first + np.arange(time.size)) / rate
@@ -334,12 +313,12 @@ def _first_frame(path: Path, capture: Capture) -> int:
         else:
             why = (f"its frame {worst} is at {time[worst]:.9g} s, {off[worst]:.3g} s "
                    f"({off[worst] * rate:.3g} frames) off the uniform axis")
-        raise CaptureFormatError(f"{prefix}, and {why}; write CSV or TRC, which keep the "
+        raise FileFormatError(f"{prefix}, and {why}; write CSV or TRC, which keep the "
                                  "times, or resample the capture to a uniform time axis")
     return first
 
 
-def write(path, capture: Capture, *, units: str = "mm") -> None:
+def write(path, capture, *, units: str = "mm") -> None:
     """Write the markers as a C3D file (``units`` mm by default); NaN stays a missing point.
 
     The time axis is written as the first frame number ``round(time[0] * rate_hz) + 1`` and
@@ -347,7 +326,7 @@ def write(path, capture: Capture, *, units: str = "mm") -> None:
 
     Raises
     ------
-    CaptureFormatError
+    FileFormatError
         When the time is not uniform at ``rate_hz`` (to 1 % of a frame), starts before 0 s or
         too late for C3D's 16-bit frame numbers, when there are more than 65535 frames, or
         when a marker name has blanks around it.

@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..capture import CaptureFormatError
+from ..errors import FileFormatError
 
 __all__ = ["BLOCK", "Layout", "layout", "structure_error"]
 
@@ -79,15 +79,15 @@ class Layout:
         return struct.unpack("<f", entry[2][:4])[0]
 
 
-def structure_error(path: Path, where: str, what: str) -> CaptureFormatError:
+def structure_error(path: Path, where: str, what: str) -> FileFormatError:
     """The error for a damaged file: where in the file, and what is wrong there."""
-    return CaptureFormatError(f"{path}: not a readable C3D file: {where}: {what}; the file is "
+    return FileFormatError(f"{path}: not a readable C3D file: {where}: {what}; the file is "
                               "damaged there, or is not C3D (export it again from the capture "
                               "software)")
 
 
 def layout(path: Path) -> Layout:
-    """Check the header and walk the parameter section; a CaptureFormatError if damaged."""
+    """Check the header and walk the parameter section; a FileFormatError if damaged."""
     size = path.stat().st_size
     if size < BLOCK:
         raise structure_error(path, "the header", f"the file has {size} bytes, fewer than the "
@@ -134,7 +134,7 @@ def _section_header(path: Path, head: bytes, start: int) -> tuple[int, int]:
         raise structure_error(path, f"byte {start + 4} (processor type)", f"{processor}, where "
                               "a C3D file has 84 (Intel), 85 (DEC) or 86 (MIPS)")
     if processor == 86:
-        raise CaptureFormatError(f"{path}: a big-endian (MIPS/SGI) C3D file, a variant of the "
+        raise FileFormatError(f"{path}: a big-endian (MIPS/SGI) C3D file, a variant of the "
                                  "format that wristlib does not support (its C3D decoder, ezc3d, "
                                  "cannot read it); convert the file to Intel byte order first, "
                                  "or export it as TRC")

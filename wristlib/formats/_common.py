@@ -1,25 +1,87 @@
-"""Checks shared by the text readers and the writers: encoding, rate against time, options.
+"""What the readers and writers share: length units, what a reader returns, and the checks.
 
-Kept apart from the format modules so that CSV and TRC say the same thing for the same fault.
+Kept apart from the format modules so that CSV, TRC and C3D say the same thing for the same
+fault.
 """
 
 from __future__ import annotations
 
 import warnings
+from collections.abc import Mapping
 from pathlib import Path
+from types import MappingProxyType
+from typing import NamedTuple
 
 import numpy as np
 
-from ..capture import (
-    Capture,
-    CaptureFormatError,
-    RateMismatchWarning,
-    UnitsOverrideWarning,
-    metres_per_unit,
+from .. import _checks
+from ..errors import DropoutWarning, FileFormatError, FileFormatWarning, WristlibError
+
+__all__ = ["LENGTH_UNITS", "metres_per_unit", "Recording", "read_text", "check_rate",
+           "check_decimals", "check_names", "time_decimals", "file_units", "is_number",
+           "warn_dropouts"]
+
+# Factors to metres for the length units that capture files use.
+LENGTH_UNITS: Mapping[str, float] = MappingProxyType(
+    {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "um": 1e-6, "µm": 1e-6}
 )
 
-__all__ = ["read_text", "check_rate", "check_decimals", "check_names", "time_decimals",
-           "file_units"]
+
+def metres_per_unit(units: str) -> float:
+    """The factor that turns a length in ``units`` into metres.
+
+    Parameters
+    ----------
+    units : str
+        One of ``m``, ``cm``, ``mm``, ``um`` (case-insensitive, surrounding blanks ignored).
+
+    Raises
+    ------
+    WristlibError
+        For any other unit, listing the ones understood.
+    """
+    key = str(units).strip()
+    key = key if key in LENGTH_UNITS else key.lower()
+    if key not in LENGTH_UNITS:
+        raise WristlibError(
+            f"unknown length unit {units!r}; expected one of {', '.join(LENGTH_UNITS)}"
+        )
+    return LENGTH_UNITS[key]
+
+
+class Recording(NamedTuple):
+    """What a reader returns: the arguments of :class:`wristlib.capture.Capture`, in metres.
+
+    The formats come before the capture (data flow one way), so a reader hands over the
+    arrays and :func:`wristlib.capture.read_capture` makes the capture of them.
+    """
+
+    time: np.ndarray
+    markers: dict[str, np.ndarray]
+    rate_hz: float
+    source_units: str
+    description: str
+
+
+def is_number(text: str) -> bool:
+    """Whether ``text`` reads as a float (to name the field that does not)."""
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def warn_dropouts(path: Path, markers: Mapping[str, np.ndarray], stacklevel: int = 4) -> None:
+    """A DropoutWarning counting the frames where a marker is missing, if any is."""
+    missing = {name: int(np.isnan(xyz).any(axis=1).sum()) for name, xyz in markers.items()}
+    dropouts = {k: v for k, v in missing.items() if v}
+    if dropouts:
+        total = sum(dropouts.values())
+        cells = sum(len(xyz) for xyz in markers.values())
+        warnings.warn(f"{path}: {total} of {cells} marker-frames missing "
+                      f"({100 * total / cells:.1f} %) in {len(dropouts)} marker(s), kept as NaN",
+                      DropoutWarning, stacklevel=stacklevel)
 
 # The header rate and the time column agree when the time step is within this relative
 # tolerance of 1 / rate: 1 % is far above the rounding of printed times (6 decimals) and far
@@ -32,7 +94,7 @@ def read_text(path: Path, format_name: str) -> str:
 
     Raises
     ------
-    CaptureFormatError
+    FileFormatError
         When the bytes are not UTF-8, naming the file, the line and the byte, with the fix.
     """
     data = path.read_bytes()
@@ -41,7 +103,7 @@ def read_text(path: Path, format_name: str) -> str:
     except UnicodeDecodeError as err:
         line = data.count(b"\n", 0, err.start) + 1
         byte = data[err.start]
-        raise CaptureFormatError(
+        raise FileFormatError(
             f"{path}, line {line}: byte 0x{byte:02x} at offset {err.start} is not UTF-8 text "
             f"({err.reason}); a {format_name} file must be UTF-8: save it again as UTF-8 (it may "
             "be Latin-1 / Windows-1252 text, or not a text file at all)") from None
@@ -55,8 +117,8 @@ def check_rate(path: Path, time: np.ndarray, rate: float, key: str, strict: bool
     to coarsely printed times) must disagree with ``1 / rate`` before this speaks, so that
     neither a dropped row nor times printed with 3 decimals is mistaken for a wrong rate.
     """
-    if time.size < 2 or not np.isfinite(rate) or rate <= 0:
-        return
+    if time.size < 2 or not np.isfinite(rate) or rate <= 0 or not np.all(np.diff(time) > 0):
+        return  # the capture refuses such a time axis or rate, saying why
     steps = np.diff(time)
     median_step = float(np.median(steps))
     mean_step = float(time[-1] - time[0]) / (time.size - 1)
@@ -68,25 +130,20 @@ def check_rate(path: Path, time: np.ndarray, rate: float, key: str, strict: bool
                f"{mean_step:.6g} s per frame, i.e. {1 / mean_step:.4g} Hz; one of them is "
                "wrong: correct the header or the time column")
     if strict:
-        raise CaptureFormatError(message)
+        raise FileFormatError(message)
     warnings.warn(message + f"; read with rate_hz = {rate:g} and the times as written",
-                  RateMismatchWarning, stacklevel=stacklevel)
+                  FileFormatWarning, stacklevel=stacklevel)
 
 
 def check_decimals(decimals, default: int) -> int:
     """``decimals`` as a whole number of places from 0 to 17, ``default`` for None."""
     if decimals is None:
         return default
-    if isinstance(decimals, bool) or not isinstance(decimals, int | np.integer):
-        raise CaptureFormatError(f"decimals must be a whole number of decimal places, got "
-                                 f"{type(decimals).__name__} {decimals!r}")
     # 17 significant decimals already hold every double; more only adds noise digits.
-    if not 0 <= decimals <= 17:
-        raise CaptureFormatError(f"decimals must be from 0 to 17, got {decimals}")
-    return int(decimals)
+    return _checks.count(decimals, "decimals", "a whole number of decimal places", maximum=17)
 
 
-def check_names(capture: Capture, format_name: str, forbidden: str) -> None:
+def check_names(capture, format_name: str, forbidden: str) -> None:
     """Refuse marker names the format cannot carry, or that its reader would read differently.
 
     Every reader strips blanks around a name, so ``" a"`` would come back as ``"a"`` (and
@@ -94,12 +151,12 @@ def check_names(capture: Capture, format_name: str, forbidden: str) -> None:
     """
     for name in capture.names:
         if name != name.strip():
-            raise CaptureFormatError(f"marker name {name!r} has blanks around it, which the "
+            raise FileFormatError(f"marker name {name!r} has blanks around it, which the "
                                      f"{format_name} reader strips; rename it (Capture.select "
                                      "with rename=...)")
         bad = [c for c in forbidden if c in name]
         if bad:
-            raise CaptureFormatError(f"marker name {name!r} cannot be written to "
+            raise FileFormatError(f"marker name {name!r} cannot be written to "
                                      f"{format_name}: it contains {bad}")
 
 
@@ -117,7 +174,7 @@ def file_units(path: Path, stated: str | None, given: str | None, where: str,
     ``units=`` option, ``where`` the place of the unit in the file, written after the path
     (``": POINT:UNITS"``). A file without a unit, or with one wristlib does not know, is
     refused with a message that says how to give it; ``given`` is used when it is there, with
-    a :class:`~wristlib.capture.UnitsOverrideWarning` when the file states another unit that
+    a :class:`~wristlib.errors.FileFormatWarning` when the file states another unit that
     wristlib knows.
     """
     stated = stated.strip() if isinstance(stated, str) and stated.strip() else None
@@ -125,7 +182,7 @@ def file_units(path: Path, stated: str | None, given: str | None, where: str,
         try:
             scale = metres_per_unit(given)
         except ValueError as err:
-            raise CaptureFormatError(f"{path}: units={given!r}: {err}") from None
+            raise FileFormatError(f"{path}: units={given!r}: {err}") from None
         try:
             # A stated unit wristlib does not know is what units= is for: nothing to say.
             differs = stated is not None and metres_per_unit(stated) != scale
@@ -133,15 +190,15 @@ def file_units(path: Path, stated: str | None, given: str | None, where: str,
             differs = False
         if differs:
             warnings.warn(f"{path}{where} says {stated!r} but units={given!r} was given; read "
-                          f"as {str(given).strip()}", UnitsOverrideWarning, stacklevel=stacklevel)
+                          f"as {str(given).strip()}", FileFormatWarning, stacklevel=stacklevel)
         return scale, str(given).strip()
     if stated is None:
-        raise CaptureFormatError(_how_to_give_units(
+        raise FileFormatError(_how_to_give_units(
             f"{path}{where} is missing, so the length unit of the markers is unknown"))
     try:
         return metres_per_unit(stated), stated
     except ValueError as err:
-        raise CaptureFormatError(_how_to_give_units(f"{path}{where}: {err}")) from None
+        raise FileFormatError(_how_to_give_units(f"{path}{where}: {err}")) from None
 
 
 def time_decimals(rate_hz: float) -> int:

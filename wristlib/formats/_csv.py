@@ -18,7 +18,7 @@ starting with ``#`` that hold ``key: value`` pairs, then a header row, then one 
   cut short). A key given twice
   is refused, whatever its values: which one was meant cannot be known.
 * A ``rate_hz`` that disagrees with the time column gives a
-  :class:`~wristlib.capture.RateMismatchWarning` (``strict=True``: refused).
+  :class:`~wristlib.errors.FileFormatWarning` (``strict=True``: refused).
 * ``time`` is in seconds; every marker has three columns ``<name>_x``, ``<name>_y``,
   ``<name>_z`` in that order.
 * A missing marker (a drop-out) is written ``nan`` (an empty field is read as NaN too).
@@ -34,12 +34,15 @@ from pathlib import Path
 
 import numpy as np
 
-from ..capture import Capture, CaptureFormatError, metres_per_unit
+from ..errors import FileFormatError
 from ._common import (
+    Recording,
     check_decimals,
     check_names,
     check_rate,
     file_units,
+    is_number,
+    metres_per_unit,
     read_text,
     time_decimals,
 )
@@ -72,19 +75,19 @@ def _header(path: Path, lines: list[str]):
                 else:
                     fix = (f"{meta[key]!r} on line {where[key]}, then {value!r}; keep the one "
                            "that is right and delete the other")
-                raise CaptureFormatError(f"{path}, line {number}: {key!r} given twice ({fix})")
+                raise FileFormatError(f"{path}, line {number}: {key!r} given twice ({fix})")
             meta[key] = value
             where[key] = number
-    raise CaptureFormatError(f"{path}: no header row (a line starting with 'time,') was found")
+    raise FileFormatError(f"{path}: no header row (a line starting with 'time,') was found")
 
 
 def _marker_names(path: Path, columns: list[str], line: int) -> list[str]:
     if not columns or columns[0].strip().lower() != "time":
-        raise CaptureFormatError(f"{path}, line {line}: the header row must start with 'time', "
+        raise FileFormatError(f"{path}, line {line}: the header row must start with 'time', "
                                  f"got {columns[:1]}")
     rest = [c.strip() for c in columns[1:]]
     if not rest or len(rest) % 3:
-        raise CaptureFormatError(f"{path}, line {line}: after 'time' there must be three columns "
+        raise FileFormatError(f"{path}, line {line}: after 'time' there must be three columns "
                                  f"per marker (<name>_x, <name>_y, <name>_z); got {len(rest)}")
     names = []
     for i in range(0, len(rest), 3):
@@ -92,15 +95,15 @@ def _marker_names(path: Path, columns: list[str], line: int) -> list[str]:
         name = triple[0][:-2]
         if not name or [c[-2:] for c in triple] != ["_x", "_y", "_z"] or any(
                 c[:-2] != name for c in triple):
-            raise CaptureFormatError(f"{path}, line {line}: columns {triple} are not "
+            raise FileFormatError(f"{path}, line {line}: columns {triple} are not "
                                      f"'<name>_x, <name>_y, <name>_z' of one marker")
         if name in names:
-            raise CaptureFormatError(f"{path}, line {line}: marker {name!r} appears twice")
+            raise FileFormatError(f"{path}, line {line}: marker {name!r} appears twice")
         names.append(name)
     return names
 
 
-def read(path, *, strict: bool = False, units: str | None = None) -> Capture:
+def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
     """Read a capture in the project's CSV format (module docstring); coordinates in metres.
 
     Parameters
@@ -114,7 +117,7 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Capture:
 
     Raises
     ------
-    CaptureFormatError
+    FileFormatError
         For a file that is not UTF-8 or breaks the format; the message names the line.
     """
     path = Path(path)
@@ -122,17 +125,17 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Capture:
     lines = text.splitlines()
     meta, header_line = _header(path, lines)
     if "rate_hz" not in meta:
-        raise CaptureFormatError(f"{path}: the header has no '# rate_hz: ...' line; add it "
+        raise FileFormatError(f"{path}: the header has no '# rate_hz: ...' line; add it "
                                  "(for example '# rate_hz: 60')")
     try:
         rate = float(meta["rate_hz"])
     except ValueError:
-        raise CaptureFormatError(f"{path}: rate_hz {meta['rate_hz']!r} is not a number") from None
+        raise FileFormatError(f"{path}: rate_hz {meta['rate_hz']!r} is not a number") from None
     scale, unit = file_units(path, meta.get("units"), units, ": the '# units:' line")
     try:
         rows = list(csv.reader(lines[header_line - 1:]))
     except csv.Error as err:  # e.g. a field over csv's size limit: binary data, not a capture
-        raise CaptureFormatError(f"{path}: not readable as CSV ({err})") from None
+        raise FileFormatError(f"{path}: not readable as CSV ({err})") from None
     names = _marker_names(path, rows[0], header_line)
     width = 1 + 3 * len(names)
     values = np.empty((len(rows) - 1, width))
@@ -142,47 +145,34 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Capture:
         if not row or not "".join(row).strip():
             continue
         if len(row) != width:
-            raise CaptureFormatError(f"{path}, line {number}: {len(row)} field(s), expected "
+            raise FileFormatError(f"{path}, line {number}: {len(row)} field(s), expected "
                                      f"{width}; the file looks truncated or damaged")
         try:
             values[count] = [float(v) if v.strip() else np.nan for v in row]
         except ValueError:
-            bad = next(v for v in row if v.strip() and not _is_float(v))
-            raise CaptureFormatError(f"{path}, line {number}: {bad!r} is not a number") from None
+            bad = next(v for v in row if v.strip() and not is_number(v))
+            raise FileFormatError(f"{path}, line {number}: {bad!r} is not a number") from None
         count += 1
     values = values[:count]
     if "frames" in meta:
         try:
             declared = int(meta["frames"])
         except ValueError:
-            raise CaptureFormatError(
+            raise FileFormatError(
                 f"{path}: frames {meta['frames']!r} is not an integer") from None
         if declared != count:
-            raise CaptureFormatError(f"{path}: the header says {declared} frames but {count} rows "
+            raise FileFormatError(f"{path}: the header says {declared} frames but {count} rows "
                                      "follow; the file looks truncated")
     if count == 0:
-        raise CaptureFormatError(f"{path}: no data rows after the header")
+        raise FileFormatError(f"{path}: no data rows after the header")
     if np.isnan(values[:, 0]).any():
-        raise CaptureFormatError(f"{path}: the time column has empty fields")
+        raise FileFormatError(f"{path}: the time column has empty fields")
     markers = {name: values[:, 1 + 3 * i:4 + 3 * i] * scale for i, name in enumerate(names)}
-    try:
-        capture = Capture(values[:, 0], markers, rate, source_units=unit,
-                          description=meta.get("description", ""))
-    except ValueError as err:
-        raise CaptureFormatError(f"{path}: {err}") from None
-    check_rate(path, capture.time, capture.rate_hz, "rate_hz", strict)
-    return capture
+    check_rate(path, values[:, 0], rate, "rate_hz", strict)
+    return Recording(values[:, 0], markers, rate, unit, meta.get("description", ""))
 
 
-def _is_float(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
-def write(path, capture: Capture, *, units: str = "m", decimals: int | None = None) -> None:
+def write(path, capture, *, units: str = "m", decimals: int | None = None) -> None:
     """Write ``capture`` in the project's CSV format.
 
     Parameters

@@ -13,26 +13,28 @@ Layout (``\\t`` between fields)::
 The reader
 
 * reads UTF-8 text (a leading byte-order mark allowed) and refuses any other encoding;
-* accepts comma-separated files too (with a :class:`TRCFormatWarning`, since that is not TRC);
+* accepts comma-separated files too (with a :class:`~wristlib.errors.FileFormatWarning`,
+  since that is not TRC);
 * checks that line 5 holds the coordinate labels ``X1 Y1 Z1 X2 ...`` in that order (a blank
-  line 5 is read with a :class:`TRCFormatWarning`); a data row there means the label line is
-  missing, and is refused rather than read as labels, which would lose the first frame;
+  line 5 is read with a :class:`~wristlib.errors.FileFormatWarning`); a data row there means
+  the label line is missing, and is refused rather than read as labels, which would lose the
+  first frame;
 * converts ``Units`` (``m``, ``cm``, ``mm``, ``um``) to metres; a missing or unknown unit is
   refused with a message that says how to give it (``read_capture(path, units="mm")``,
   ``--units mm``), and ``units=`` overrides a stated unit with a
-  :class:`~wristlib.capture.UnitsOverrideWarning`;
+  :class:`~wristlib.errors.FileFormatWarning`;
 * takes the marker names from line 4 (every third column from the third) and their number
   from line 5's coordinate labels, as BTK does: a ``NumMarkers`` that disagrees with them is
-  read with a :class:`TRCFormatWarning` naming both counts (BTK warns the same way; OpenSim
-  4.6 refuses such a file), and a marker whose name is empty but whose columns are labelled
-  is read as ``Unlabeled<i>`` (``i`` its place, as in ``X<i>``) with a warning (BTK skips
-  empty names and OpenSim refuses them); ``strict=True`` refuses both;
+  read with a :class:`~wristlib.errors.FileFormatWarning` naming both counts (BTK warns the
+  same way; OpenSim 4.6 refuses such a file), and a marker whose name is empty but whose
+  columns are labelled is read as ``Unlabeled<i>`` (``i`` its place, as in ``X<i>``) with a
+  warning (BTK skips empty names and OpenSim refuses them); ``strict=True`` refuses both;
 * reads an empty field as a missing marker (NaN, a drop-out) and reports drop-outs with a
-  :class:`~wristlib.capture.DropoutWarning`;
+  :class:`~wristlib.errors.DropoutWarning`;
 * when ``NumFrames`` disagrees with the rows that follow, reads the rows that are there and
   warns (``strict=False``, the default) or refuses (``strict=True``); it never invents frames;
 * refuses a data row with fewer fields than ``2 + 3 * markers``, naming the line;
-* warns with a :class:`~wristlib.capture.RateMismatchWarning` when ``DataRate`` disagrees with
+* warns with a :class:`~wristlib.errors.FileFormatWarning` when ``DataRate`` disagrees with
   the Time column (``strict=True``: refuses).
 """
 
@@ -43,21 +45,18 @@ from pathlib import Path
 
 import numpy as np
 
-from ..capture import (
-    Capture,
-    CaptureFormatError,
-    DropoutWarning,
-    FrameCountWarning,
-    TRCFormatWarning,
-    metres_per_unit,
-)
+from ..errors import FileFormatError, FileFormatWarning
 from ._common import (
+    Recording,
     check_decimals,
     check_names,
     check_rate,
     file_units,
+    is_number,
+    metres_per_unit,
     read_text,
     time_decimals,
+    warn_dropouts,
 )
 
 __all__ = ["read", "write", "READ_OPTIONS", "WRITE_OPTIONS"]
@@ -75,7 +74,7 @@ def _trim(fields: list[str]) -> list[str]:
     return fields
 
 
-def read(path, *, strict: bool = False, units: str | None = None) -> Capture:
+def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
     """Read a TRC file; coordinates in metres.
 
     Parameters
@@ -91,7 +90,7 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Capture:
 
     Raises
     ------
-    CaptureFormatError
+    FileFormatError
         For a file that is not UTF-8 or breaks the format; the message names the line.
     """
     path = Path(path)
@@ -105,43 +104,34 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Capture:
         message = (f"{path}: the header says NumFrames = {header['NumFrames']} but {len(table)} "
                    "data rows follow")
         if strict:
-            raise CaptureFormatError(message)
+            raise FileFormatError(message)
         warnings.warn(message + f"; read the {len(table)} rows present, no frames invented",
-                      FrameCountWarning, stacklevel=3)
+                      FileFormatWarning, stacklevel=3)
     if np.isnan(table[:, 1]).any():
-        raise CaptureFormatError(f"{path}: the Time column has empty fields")
+        raise FileFormatError(f"{path}: the Time column has empty fields")
     markers = {name: table[:, 2 + 3 * i:5 + 3 * i] * scale for i, name in enumerate(names)}
-    try:
-        capture = Capture(table[:, 1], markers, header["DataRate"], source_units=unit,
-                          description=f"TRC file {path.name}")
-    except ValueError as err:
-        raise CaptureFormatError(f"{path}: {err}") from None
-    check_rate(path, capture.time, capture.rate_hz, "DataRate", strict)
-    dropouts = {k: v for k, v in capture.dropouts().items() if v}
-    if dropouts:
-        total = sum(dropouts.values())
-        warnings.warn(f"{path}: {total} missing marker-frames kept as NaN in {len(dropouts)} "
-                      f"marker(s)", DropoutWarning, stacklevel=3)
-    return capture
+    check_rate(path, table[:, 1], header["DataRate"], "DataRate", strict)
+    warn_dropouts(path, markers)
+    return Recording(table[:, 1], markers, header["DataRate"], unit, f"TRC file {path.name}")
 
 
 def _delimiter(path: Path, lines: list[str], strict: bool) -> str:
     """Tab, or a comma with a warning (refused when ``strict``), after the first checks."""
     if len(lines) < 5:
-        raise CaptureFormatError(f"{path}: a TRC file has five header lines; this one has "
+        raise FileFormatError(f"{path}: a TRC file has five header lines; this one has "
                                  f"{len(lines)} lines in all")
     if not lines[0].startswith("PathFileType"):
-        raise CaptureFormatError(f"{path}, line 1: a TRC file starts with 'PathFileType', "
+        raise FileFormatError(f"{path}, line 1: a TRC file starts with 'PathFileType', "
                                  f"got {lines[0][:40]!r}")
     if "\t" in lines[0]:
         return "\t"
     if "," in lines[0]:
         message = f"{path}: comma-separated, not tab-separated as TRC is"
         if strict:
-            raise CaptureFormatError(message)
-        warnings.warn(message + "; read anyway", TRCFormatWarning, stacklevel=4)
+            raise FileFormatError(message)
+        warnings.warn(message + "; read anyway", FileFormatWarning, stacklevel=4)
         return ","
-    raise CaptureFormatError(f"{path}, line 1: no tab (or comma) between the fields")
+    raise FileFormatError(f"{path}, line 1: no tab (or comma) between the fields")
 
 
 def _header(path: Path, lines: list[str], delimiter: str) -> dict:
@@ -151,13 +141,13 @@ def _header(path: Path, lines: list[str], delimiter: str) -> dict:
     header: dict = dict(zip(keys, values, strict=False))
     for key in ("DataRate", "NumFrames", "NumMarkers"):
         if not header.get(key):
-            raise CaptureFormatError(f"{path}, lines 2-3: the header has no {key} value")
+            raise FileFormatError(f"{path}, lines 2-3: the header has no {key} value")
     try:
         header["DataRate"] = float(header["DataRate"])
         header["NumFrames"] = int(float(header["NumFrames"]))
         header["NumMarkers"] = int(float(header["NumMarkers"]))
     except ValueError:
-        raise CaptureFormatError(f"{path}, line 3: DataRate, NumFrames and NumMarkers must be "
+        raise FileFormatError(f"{path}, line 3: DataRate, NumFrames and NumMarkers must be "
                                  f"numbers, got {values[:4]}") from None
     return header
 
@@ -172,14 +162,14 @@ def _marker_names(path: Path, lines: list[str], delimiter: str, declared: int,
     """
     name_fields = lines[3].split(delimiter)
     if len(name_fields) < 2 or name_fields[0].strip() != "Frame#":
-        raise CaptureFormatError(f"{path}, line 4: expected 'Frame#', 'Time', marker names")
+        raise FileFormatError(f"{path}, line 4: expected 'Frame#', 'Time', marker names")
     names = [n.strip() for n in _trim(name_fields)[2::3]]
     labelled = _coordinate_count(lines[4], delimiter)
     # More names than labels is left to the label check, which names the marker concerned.
     count = max(labelled, len(names))
     names += [""] * (count - len(names))
     if count == 0:
-        raise CaptureFormatError(f"{path}, line 4: no marker names and, on line 5, no "
+        raise FileFormatError(f"{path}, line 4: no marker names and, on line 5, no "
                                  "coordinate labels: the file holds no markers")
     unnamed = [i for i, name in enumerate(names, start=1) if not name]
     for i in unnamed:
@@ -194,10 +184,10 @@ def _marker_names(path: Path, lines: list[str], delimiter: str, declared: int,
                      f"markers; read the {count} that lines 4-5 name")
     for note in notes:
         if strict:
-            raise CaptureFormatError(f"{path}, {note}")
-        warnings.warn(f"{path}, {note}", TRCFormatWarning, stacklevel=4)
+            raise FileFormatError(f"{path}, {note}")
+        warnings.warn(f"{path}, {note}", FileFormatWarning, stacklevel=4)
     if len(set(names)) != len(names):
-        raise CaptureFormatError(f"{path}, line 4: some marker names appear twice")
+        raise FileFormatError(f"{path}, line 4: some marker names appear twice")
     _check_coordinate_labels(path, lines[4], delimiter, names, strict)
     return names
 
@@ -214,7 +204,7 @@ def _generated_name(index: int, names: list[str]) -> str:
 def _coordinate_count(line: str, delimiter: str) -> int:
     """Markers labelled on line 5 (``X1 Y1 Z1 ... Zn`` -> n), 0 for a line without labels."""
     fields = [f.strip() for f in _trim(line.split(delimiter))][2:]
-    if not fields or any(_is_float(f) for f in fields[:3] if f):
+    if not fields or any(is_number(f) for f in fields[:3] if f):
         return 0
     return -(-len(fields) // 3)
 
@@ -228,19 +218,19 @@ def _rows(path: Path, lines: list[str], delimiter: str, markers: int) -> np.ndar
         if not "".join(fields).strip():
             continue  # the blank line after the header, or a trailing one
         if len(_trim(list(fields))) > width:
-            raise CaptureFormatError(f"{path}, line {number}: {len(_trim(fields))} fields, more "
+            raise FileFormatError(f"{path}, line {number}: {len(_trim(fields))} fields, more "
                                      f"than the {width} of Frame#, Time and {markers} markers")
         if len(fields) < width:
-            raise CaptureFormatError(f"{path}, line {number}: {len(fields)} fields, expected "
+            raise FileFormatError(f"{path}, line {number}: {len(fields)} fields, expected "
                                      f"{width} (Frame#, Time and x, y, z of {markers} "
                                      "markers); columns are missing or the row is cut short")
         try:
             rows.append([float(v) if v.strip() else np.nan for v in fields[:width]])
         except ValueError:
-            bad = next(v for v in fields[:width] if v.strip() and not _is_float(v))
-            raise CaptureFormatError(f"{path}, line {number}: {bad!r} is not a number") from None
+            bad = next(v for v in fields[:width] if v.strip() and not is_number(v))
+            raise FileFormatError(f"{path}, line {number}: {bad!r} is not a number") from None
     if not rows:
-        raise CaptureFormatError(f"{path}: no data rows after the header")
+        raise FileFormatError(f"{path}: no data rows after the header")
     return np.asarray(rows)
 
 
@@ -252,11 +242,11 @@ def _check_coordinate_labels(path: Path, line: str, delimiter: str, names: list[
         message = (f"{path}, line 5: blank where the X1/Y1/Z1 coordinate labels belong; the "
                    "data are read from line 6 as x, y, z of each marker")
         if strict:
-            raise CaptureFormatError(message)
-        warnings.warn(message, TRCFormatWarning, stacklevel=4)
+            raise FileFormatError(message)
+        warnings.warn(message, FileFormatWarning, stacklevel=4)
         return
-    if any(_is_float(f) for f in fields[:3] if f):
-        raise CaptureFormatError(
+    if any(is_number(f) for f in fields[:3] if f):
+        raise FileFormatError(
             f"{path}, line 5: expected the X1/Y1/Z1 coordinate labels, got a data row "
             f"({line[:40]!r}...); the label line is missing: insert a line "
             "'<tab><tab>X1<tab>Y1<tab>Z1<tab>X2...' after the marker names (line 4)")
@@ -270,21 +260,13 @@ def _check_coordinate_labels(path: Path, line: str, delimiter: str, names: list[
     for i, name in enumerate(names):
         got, want = labels[3 * i:3 * i + 3], expected[3 * i:3 * i + 3]
         if got != want:
-            raise CaptureFormatError(f"{path}, line 5: the coordinate labels of marker {i + 1} "
+            raise FileFormatError(f"{path}, line 5: the coordinate labels of marker {i + 1} "
                                      f"({name!r}) are {got}, expected {want}; {rule}")
-    raise CaptureFormatError(f"{path}, line 5: {len(labels)} coordinate labels for "
+    raise FileFormatError(f"{path}, line 5: {len(labels)} coordinate labels for "
                              f"{len(names)} markers (expected {len(expected)}); {rule}")
 
 
-def _is_float(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
-def write(path, capture: Capture, *, units: str = "mm", decimals: int | None = None) -> None:
+def write(path, capture, *, units: str = "mm", decimals: int | None = None) -> None:
     """Write a tab-separated TRC file (``units`` mm by default, as OpenSim expects).
 
     Coordinates get ``decimals`` places (by default 0.1 µm); a missing marker is ``NaN``.
