@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 
 from wristlib.capture import read_capture
+from wristlib.errors import WristlibWarning
 from wristlib.fit import FitError
 from wristlib.identifiability import diagnose, fit_radius_held, fit_with_prior
-from wristlib.markersets import ForearmRigidityWarning, hand_points, resolve
+from wristlib.markersets import hand_points, resolve
 
 RADII = np.array([0.11, 0.0773, 0.0614])  # the paper's, m
 
@@ -69,7 +70,7 @@ def _arm(real_captures, name, side):
         warnings.simplefilter("ignore")
         capture = read_capture(real_captures / name)
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", ForearmRigidityWarning)
+        warnings.simplefilter("ignore", WristlibWarning)
         points, valid = hand_points(capture, resolve(capture, "plugingait", side))
     return points[valid]
 

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from wristlib.capture import Capture, hand_in_forearm, read_capture
-from wristlib.errors import MarkerNotFoundError, WristlibWarning
+from wristlib.errors import MarkerNotFoundError, WristlibError, WristlibWarning
 from wristlib.markersets import (
     explicit,
     hand_points,
@@ -101,9 +101,9 @@ def test_a_set_the_capture_does_not_have_names_the_missing_marker_and_what_it_ma
     with pytest.raises(MarkerNotFoundError, match=r"no marker 'R_RSP' \(q2\).*matches: plugingait "
                                              r"--side R: forearm RFRM"):
         resolve(capture, "isb", "R")
-    with pytest.raises(MarkerNotFoundError, match="unknown marker set 'vicon'"):
+    with pytest.raises(WristlibError, match="unknown marker set 'vicon'"):
         resolve(capture, "vicon", "R")
-    with pytest.raises(MarkerNotFoundError, match="side must be 'R' or 'L'"):
+    with pytest.raises(WristlibError, match="side must be 'R' or 'L'"):
         resolve(capture, "plugingait", "right")
     assert matching_sets(capture) == [resolve(capture, "plugingait", "R").describe()]
 

@@ -298,7 +298,7 @@ def test_shipped_data_hold_the_contracted_capture(repo):
     ({"noise_m": 0.2}, "did you give millimetres"),
     ({"soft_tissue_m": 5.0}, "did you give millimetres"),
     ({"duration_s": 1e9}, "at most 1e\\+07"),
-    ({"duration_s": None}, "duration_s must be a number"),
+    ({"duration_s": None}, "duration_s must be a finite number"),
     ({"dropout_fraction": 0.9999}, "rounds to all of them"),
 ])
 def test_parameters_in_the_wrong_unit_are_caught(options, message):

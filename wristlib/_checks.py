@@ -182,8 +182,8 @@ def rotation(x, name: str, what: str = "a rotation matrix", *,
         raise WristlibError(f"the columns of {name} must be orthonormal ({what}: a rotation "
                             f"matrix)")
     if np.any(np.linalg.det(R) < 0):
-        raise WristlibError(f"{name} must be right-handed (determinant +1; {what}); flip one "
-                            f"column")
+        raise WristlibError(f"{name} must be a rotation, right-handed (determinant +1; {what}); "
+                            f"it is a reflection: flip one column")
     return R
 
 

@@ -32,7 +32,7 @@ the real captures in the tests confirm these signs: the hand marker on the back 
 **Rigid forearm markers.** Eq. (1) assumes the three forearm markers are fixed to one another.
 :func:`forearm_rigidity` measures how much each pair's distance varies (the 5th to 95th
 percentile range, so that a few mislabelled frames do not count), and :func:`resolve` and
-:func:`hand_points` warn with a :class:`ForearmRigidityWarning` naming the marker and its
+:func:`hand_points` warn with a :class:`WristlibWarning` naming the marker and its
 spread when it exceeds :data:`RIGID_SPREAD_M`.
 """
 
@@ -44,13 +44,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .capture import Capture, CaptureError, MarkerNotFoundError, hand_in_forearm
+from .capture import Capture, hand_in_forearm
+from .errors import MarkerNotFoundError, WristlibError, WristlibWarning
 
 __all__ = [
     "MARKER_SETS",
     "RIGID_SPREAD_M",
-    "ForearmRigidityWarning",
-    "MarkerSetError",
     "WristMarkers",
     "explicit",
     "forearm_rigidity",
@@ -66,14 +65,6 @@ __all__ = [
 RIGID_SPREAD_M = 0.010
 
 SIDES = ("R", "L")
-
-
-class MarkerSetError(CaptureError):
-    """A named marker set does not apply to a capture (the message says which marker lacks)."""
-
-
-class ForearmRigidityWarning(UserWarning):
-    """Two forearm markers change their distance by more than soft tissue explains."""
 
 
 @dataclass(frozen=True)
@@ -183,7 +174,7 @@ def _choose_q1(capture: Capture, kind: _Set, side: str, q2: str, q3: str) -> tup
     present = [found for name in kind.q1 if (found := _find(capture, _name(kind, side, name)))]
     if not present:
         wanted = " or ".join(_name(kind, side, n) for n in kind.q1)
-        raise MarkerSetError(f"no forearm marker {wanted} (q1) in this capture")
+        raise MarkerNotFoundError(f"no forearm marker {wanted} (q1) in this capture")
     if not kind.choose_q1_by_rigidity:
         return present[0], ""
     spreads = {name: max(_spread(capture, name, q2), _spread(capture, name, q3))
@@ -194,7 +185,7 @@ def _choose_q1(capture: Capture, kind: _Set, side: str, q2: str, q3: str) -> tup
     best = rigid[0] if rigid else None
     listed = ", ".join(f"{name} {1000 * value:.1f} mm" for name, value in spreads.items())
     if best is None:
-        raise MarkerSetError(f"no third marker keeps its distances to {q2} and {q3} within "
+        raise MarkerNotFoundError(f"no third marker keeps its distances to {q2} and {q3} within "
                              f"{1000 * RIGID_SPREAD_M:.0f} mm (largest 5-95 % range of the two: "
                              f"{listed}), so none is fixed to the forearm and eq. (1) has no "
                              "frame here; name three forearm markers explicitly")
@@ -206,20 +197,22 @@ def resolve(capture: Capture, markerset: str, side: str) -> WristMarkers:
 
     Raises
     ------
-    MarkerSetError
-        An unknown set or side, or a marker of the set missing from the capture (the message
-        names it, and the sets the capture does match).
+    MarkerNotFoundError
+        A marker of the set missing from the capture (the message names it, and the sets the
+        capture does match).
+    WristlibError
+        An unknown set or side.
     """
     if markerset not in MARKER_SETS:
-        raise MarkerSetError(f"unknown marker set {markerset!r}; known: "
-                             f"{', '.join(MARKER_SETS)}")
+        raise WristlibError(f"unknown marker set {markerset!r}; known: "
+                            f"{', '.join(MARKER_SETS)}")
     if side not in SIDES:
-        raise MarkerSetError(f"side must be 'R' or 'L', got {side!r}")
+        raise WristlibError(f"side must be 'R' or 'L', got {side!r}")
     try:
         forearm, hand = _roles(capture, MARKER_SETS[markerset], side)
-    except MarkerSetError as err:
+    except MarkerNotFoundError as err:
         matches = matching_sets(capture)
-        raise MarkerSetError(f"marker set {markerset} --side {side}: {err}; this capture "
+        raise MarkerNotFoundError(f"marker set {markerset} --side {side}: {err}; this capture "
                              f"matches: {'; '.join(matches) if matches else 'no known set'}"
                              ) from None
     markers = WristMarkers(forearm, hand, side, markerset, mirrored=side == "L",
@@ -229,13 +222,13 @@ def resolve(capture: Capture, markerset: str, side: str) -> WristMarkers:
 
 
 def _roles(capture: Capture, kind: _Set, side: str) -> tuple[tuple[str, str, str], str]:
-    """The full names playing q1, q2, q3 and p; a MarkerSetError naming a missing one."""
+    """The full names playing q1, q2, q3 and p; a MarkerNotFoundError naming a missing one."""
     names = {}
     for role in ("q2", "q3", "hand"):
         wanted = _name(kind, side, getattr(kind, role))
         names[role] = _find(capture, wanted)
         if names[role] is None:
-            raise MarkerSetError(f"no marker {wanted!r} ({role}) in this capture")
+            raise MarkerNotFoundError(f"no marker {wanted!r} ({role}) in this capture")
     q1, _ = _choose_q1(capture, kind, side, names["q2"], names["q3"])
     return (q1, names["q2"], names["q3"]), names["hand"]
 
@@ -245,10 +238,10 @@ def _roles(capture: Capture, kind: _Set, side: str) -> tuple[tuple[str, str, str
 def explicit(capture: Capture, forearm: Sequence[str], hand: str, side: str = "") -> WristMarkers:
     """Markers named by the user, resolved to full names; ``side="L"`` mirrors. Warns as above."""
     if side not in ("", *SIDES):
-        raise MarkerSetError(f"side must be 'R', 'L' or '' (not mirrored), got {side!r}")
+        raise WristlibError(f"side must be 'R', 'L' or '' (not mirrored), got {side!r}")
     full = tuple(capture.resolve(name) for name in forearm)
     if len(full) != 3:
-        raise MarkerSetError(f"forearm must name three markers (q1, q2, q3), got {forearm!r}")
+        raise WristlibError(f"forearm must name three markers (q1, q2, q3), got {forearm!r}")
     markers = WristMarkers(full, capture.resolve(hand), side, mirrored=side == "L",
                            spreads=forearm_rigidity(capture, full))
     _warn_if_not_rigid(markers)
@@ -258,7 +251,7 @@ def explicit(capture: Capture, forearm: Sequence[str], hand: str, side: str = ""
 def _warn_if_not_rigid(markers: WristMarkers) -> None:
     message = rigidity_message(markers.spreads)
     if message:
-        warnings.warn(message, ForearmRigidityWarning, stacklevel=3)
+        warnings.warn(message, WristlibWarning, stacklevel=3)
 
 
 def matching_sets(capture: Capture) -> list[str]:
@@ -268,7 +261,7 @@ def matching_sets(capture: Capture) -> list[str]:
         for side in SIDES:
             try:
                 forearm, hand = _roles(capture, MARKER_SETS[markerset], side)
-            except MarkerSetError:
+            except MarkerNotFoundError:
                 continue
             found.append(WristMarkers(forearm, hand, side, markerset,
                                       mirrored=side == "L").describe())

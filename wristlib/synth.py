@@ -77,9 +77,10 @@ from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
+from . import _checks, lie
 from .capture import Capture
+from .errors import FileFormatError, WristlibError
 
 __all__ = [
     "PAPER_RADII_M",
@@ -97,7 +98,6 @@ __all__ = [
     "TWO_AXIS_OFFSET_M",
     "TWO_AXIS_SKEW_RAD",
     "TWO_AXIS_LEVER_M",
-    "SimulationError",
     "CaptureTruth",
     "TwoAxisTruth",
     "two_axis_point",
@@ -122,7 +122,7 @@ DEFAULT_SEED = 2009
 DEFAULT_CENTER_M = (0.135, 0.018, 0.004)
 #: Ellipsoid axes in the forearm frame (columns e1, e2, e3): tilted a little from (x', y', z')
 #: so that a fit has a general orientation to find. Rotation vector (0.06, 0.04, -0.15) rad.
-DEFAULT_AXES = Rotation.from_rotvec([0.06, 0.04, -0.15]).as_matrix()
+DEFAULT_AXES = lie.exp_so3(np.array([0.06, 0.04, -0.15]))
 #: Forearm markers in the forearm frame (metres): the frame of eq. (1) they define is the
 #: frame itself, which is what makes the ground truth a forearm-frame truth.
 FOREARM_MARKERS_M = {"q1": (0.0, 0.0, 0.0), "q2": (0.10, 0.0, 0.0), "q3": (0.05, 0.0, -0.04)}
@@ -168,12 +168,103 @@ MAX_CROSSTALK_RAD = 0.5
 MAX_FRAMES = 10_000_000
 
 
-class SimulationError(ValueError):
-    """A parameter of the simulation is out of its physical range (the message says which)."""
+class _Truth:
+    """What the two truths share: fields read by key, JSON, and the checks of a truth file.
+
+    A subclass is a frozen dataclass; ``_SHAPES`` gives the shape of its array fields
+    (``(-1,)``: one value per frame), ``_check`` what its fields must satisfy together.
+    """
+
+    _SHAPES: dict = {}
+
+    def __getitem__(self, key: str):
+        if key not in self.keys():
+            raise KeyError(f"no field {key!r} in the truth; fields: {', '.join(self.keys())}")
+        return getattr(self, key)
+
+    def keys(self) -> list[str]:
+        """Field names, as for a dict."""
+        return [f.name for f in fields(self)]
+
+    def __contains__(self, key) -> bool:
+        return key in self.keys()
+
+    def to_dict(self) -> dict:
+        """Plain JSON-able values (lists for arrays)."""
+        out = {}
+        for key, value in asdict(self).items():
+            if isinstance(value, np.ndarray):
+                value = value.tolist()
+            elif key == "forearm_markers":
+                value = {name: np.asarray(xyz, float).tolist() for name, xyz in value.items()}
+            elif key == "segments":
+                value = [dict(seg) for seg in value]
+            out[key] = value
+        return out
+
+    @classmethod
+    def from_dict(cls, data: dict):
+        """Inverse of :meth:`to_dict`, checking every field as :func:`simulate_capture` would.
+
+        Raises
+        ------
+        WristlibError
+            A field missing, of the wrong type or shape, or inconsistent with the others.
+        """
+        if not isinstance(data, dict):
+            raise WristlibError(f"a truth is a JSON object of fields; got {type(data).__name__}")
+        names = {f.name for f in fields(cls)}
+        missing = sorted(names - set(data) - {"parametrisation"})
+        if missing:
+            kind = "two-axis truth" if cls is TwoAxisTruth else "truth"
+            raise WristlibError(f"the {kind} lacks the field(s) {missing}")
+        values = {key: cls._field(key, data[key]) for key in names & set(data)}
+        if not values["rate_hz"] > 0:
+            raise WristlibError(f"the truth's rate_hz must be positive, got {values['rate_hz']}")
+        n = values["n_frames"]
+        for key in ("flexion_rad", "deviation_rad"):
+            if len(values[key]) != n:
+                raise WristlibError(f"the truth has n_frames = {n} but {len(values[key])} "
+                                    f"values of {key}")
+        cls._check(values)
+        return cls(**values)
+
+    @classmethod
+    def _field(cls, key: str, value):
+        """One field of a truth file as the dataclass holds it."""
+        try:
+            shape = cls._SHAPES.get(key)
+            if shape == (-1,):
+                return _checks.shaped(value, (), f"the truth's {key}", "radians, one per frame",
+                                      leading=1)
+            if shape is not None:
+                return _checks.shaped(value, shape, f"the truth's {key}", "SI units", leading=0)
+            if key == "forearm_markers":
+                return {str(name): np.asarray(xyz, float).reshape(3)
+                        for name, xyz in value.items()}
+            if key == "segments":
+                segments = tuple(dict(seg) for seg in value)
+                for seg in segments:
+                    if not {"name", "start_s", "stop_s"} <= set(seg):
+                        raise WristlibError(f"each segment of the truth needs name, start_s and "
+                                            f"stop_s; got {seg}")
+                return segments
+            if key in ("seed", "n_frames"):
+                return int(value)
+            return value if key in ("mechanism", "parametrisation") else float(value)
+        except WristlibError:
+            raise
+        except (TypeError, ValueError, AttributeError) as err:
+            raise WristlibError(f"the truth's field {key!r} is malformed ({value!r:.60}): "
+                                f"{err}") from None
+
+    @classmethod
+    def _check(cls, values: dict) -> None:
+        """What the fields of this kind of truth must satisfy together."""
 
 
 @dataclass(frozen=True, eq=False)
-class CaptureTruth:
+class CaptureTruth(_Truth):
     """The ground truth of a simulated capture, in the forearm frame of eq. (1).
 
     Read fields as attributes or by key (``truth.center`` or ``truth["center"]``).
@@ -234,100 +325,20 @@ class CaptureTruth:
     parametrisation: str = ("p' = center + axes @ diag(radii) @ (cos(dev) cos(flex), "
                             "cos(dev) sin(flex), sin(dev)) - depression * normal")
 
-    def __getitem__(self, key: str):
-        if key not in self.keys():
-            raise KeyError(f"no field {key!r} in the truth; fields: {', '.join(self.keys())}")
-        return getattr(self, key)
-
-    def keys(self) -> list[str]:
-        """Field names, as for a dict."""
-        return [f.name for f in fields(self)]
-
-    def __contains__(self, key) -> bool:
-        return key in self.keys()
-
-    def to_dict(self) -> dict:
-        """Plain JSON-able values (lists for arrays)."""
-        out = {}
-        for key, value in asdict(self).items():
-            if isinstance(value, np.ndarray):
-                value = value.tolist()
-            elif key == "forearm_markers":
-                value = {name: np.asarray(xyz, float).tolist() for name, xyz in value.items()}
-            elif key == "segments":
-                value = [dict(seg) for seg in value]
-            out[key] = value
-        return out
+    _SHAPES = {"center": (3,), "axes": (3, 3), "radii": (3,), "flexion_rad": (-1,),
+               "deviation_rad": (-1,), "flexion_range_rad": (2,), "deviation_range_rad": (2,),
+               "depression_center_rad": (2,)}
 
     @classmethod
-    def from_dict(cls, data: dict) -> CaptureTruth:
-        """Inverse of :meth:`to_dict`, checking every field as :func:`simulate_capture` would.
-
-        Raises
-        ------
-        SimulationError
-            A field missing, of the wrong type or shape, or inconsistent with the others.
-        """
-        if not isinstance(data, dict):
-            raise SimulationError(f"a truth is a JSON object of fields; got "
-                                  f"{type(data).__name__}")
-        names = {f.name for f in fields(cls)}
-        missing = sorted(names - set(data) - {"parametrisation"})
-        if missing:
-            raise SimulationError(f"the truth lacks the field(s) {missing}")
-        shapes = {"center": (3,), "axes": (3, 3), "radii": (3,), "flexion_rad": (-1,),
-                  "deviation_rad": (-1,), "flexion_range_rad": (2,), "deviation_range_rad": (2,),
-                  "depression_center_rad": (2,)}
-        values = {}
-        for key in names & set(data):
-            value = data[key]
-            try:
-                if key in shapes:
-                    value = np.asarray(value, dtype=float)
-                    shape = shapes[key]
-                    if value.ndim != len(shape) or any(
-                            want not in (-1, got) for want, got in zip(shape, value.shape,
-                                                                       strict=True)):
-                        raise SimulationError(f"the truth's {key} must have shape "
-                                              f"{shape if -1 not in shape else '(n_frames,)'}, "
-                                              f"got {value.shape}")
-                    if not np.all(np.isfinite(value)):
-                        raise SimulationError(f"the truth's {key} contains NaN or infinity")
-                elif key == "forearm_markers":
-                    value = {str(name): np.asarray(xyz, float).reshape(3)
-                             for name, xyz in value.items()}
-                elif key == "segments":
-                    value = tuple(dict(seg) for seg in value)
-                    for seg in value:
-                        if not {"name", "start_s", "stop_s"} <= set(seg):
-                            raise SimulationError(f"each segment of the truth needs name, "
-                                                  f"start_s and stop_s; got {seg}")
-                elif key in ("seed", "n_frames"):
-                    value = int(value)
-                elif key != "parametrisation":
-                    value = float(value)
-            except SimulationError:
-                raise
-            except (TypeError, ValueError, AttributeError) as err:
-                raise SimulationError(f"the truth's field {key!r} is malformed ({value!r:.60}): "
-                                      f"{err}") from None
-            values[key] = value
+    def _check(cls, values: dict) -> None:
         if np.any(values["radii"] <= 0):
-            raise SimulationError(f"the truth's radii must be positive, got "
-                                  f"{values['radii'].tolist()}")
-        _check_axes(values["axes"])
-        if not values["rate_hz"] > 0:
-            raise SimulationError(f"the truth's rate_hz must be positive, got {values['rate_hz']}")
-        n = values["n_frames"]
-        for key in ("flexion_rad", "deviation_rad"):
-            if len(values[key]) != n:
-                raise SimulationError(f"the truth has n_frames = {n} but {len(values[key])} "
-                                      f"values of {key}")
-        return cls(**values)
+            raise WristlibError(f"the truth's radii must be positive, got "
+                                f"{values['radii'].tolist()}")
+        _checks.rotation(values["axes"], "the truth's axes", "its columns are the unit axes")
 
 
 @dataclass(frozen=True, eq=False)
-class TwoAxisTruth:
+class TwoAxisTruth(_Truth):
     """The ground truth of a two-axis capture, in the forearm frame of eq. (1).
 
     Read fields as attributes or by key, like :class:`CaptureTruth`.
@@ -382,101 +393,27 @@ class TwoAxisTruth:
                             "(c1, a1) the flexion axis, (c2, a2) the deviation axis at rest, "
                             "m0 the marker at rest")
 
-    __getitem__ = CaptureTruth.__getitem__
-    keys = CaptureTruth.keys
-    __contains__ = CaptureTruth.__contains__
-    to_dict = CaptureTruth.to_dict
+    _SHAPES = {"flexion_axis_point": (3,), "flexion_axis": (3,), "deviation_axis_point": (3,),
+               "deviation_axis": (3,), "marker_rest": (3,), "flexion_rad": (-1,),
+               "deviation_rad": (-1,), "flexion_range_rad": (2,), "deviation_range_rad": (2,)}
 
     @classmethod
-    def from_dict(cls, data: dict) -> TwoAxisTruth:
-        """Inverse of :meth:`to_dict`, checking every field.
-
-        Raises
-        ------
-        SimulationError
-            A field missing, of the wrong type or shape, or inconsistent with the others.
-        """
-        names = {f.name for f in fields(cls)}
-        missing = sorted(names - set(data) - {"parametrisation"})
-        if missing:
-            raise SimulationError(f"the two-axis truth lacks the field(s) {missing}")
-        vectors = ("flexion_axis_point", "flexion_axis", "deviation_axis_point",
-                   "deviation_axis", "marker_rest")
-        values = {}
-        try:
-            for key in names & set(data):
-                value = data[key]
-                if key in vectors or key.endswith("_range_rad"):
-                    value = _array(f"the truth's {key}", value,
-                                   (2,) if key.endswith("_range_rad") else (3,))
-                elif key in ("flexion_rad", "deviation_rad"):
-                    value = np.asarray(value, dtype=float).reshape(-1)
-                    if not np.all(np.isfinite(value)):
-                        raise SimulationError(f"the truth's {key} contains NaN or infinity")
-                elif key == "forearm_markers":
-                    value = {str(k): np.asarray(v, float).reshape(3) for k, v in value.items()}
-                elif key == "segments":
-                    value = tuple(dict(seg) for seg in value)
-                elif key in ("seed", "n_frames"):
-                    value = int(value)
-                elif key not in ("mechanism", "parametrisation"):
-                    value = float(value)
-                values[key] = value
-        except SimulationError:
-            raise
-        except (TypeError, ValueError, AttributeError) as err:
-            raise SimulationError(f"the two-axis truth is malformed: {err}") from None
+    def _check(cls, values: dict) -> None:
         if values["mechanism"] != "two_axis":
-            raise SimulationError(f"a two-axis truth has mechanism 'two_axis', got "
-                                  f"{values['mechanism']!r}")
+            raise WristlibError(f"a two-axis truth has mechanism 'two_axis', got "
+                                f"{values['mechanism']!r}")
         for key in ("flexion_axis", "deviation_axis"):
             if abs(np.linalg.norm(values[key]) - 1) > 1e-9:
-                raise SimulationError(f"the truth's {key} must be a unit vector")
-        n = values["n_frames"]
-        for key in ("flexion_rad", "deviation_rad"):
-            if len(values[key]) != n:
-                raise SimulationError(f"the truth has n_frames = {n} but {len(values[key])} "
-                                      f"values of {key}")
-        return cls(**values)
-
-
-def _check_positive(name: str, value, allow_zero: bool = False) -> float:
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise SimulationError(f"{name} must be a number, got {value!r}") from None
-    if not np.isfinite(value) or value < 0 or (value == 0 and not allow_zero):
-        bound = ">= 0" if allow_zero else "> 0"
-        raise SimulationError(f"{name} must be a finite number {bound}, got {value!r}")
-    return value
-
-
-def _array(name: str, value, shape: tuple[int, ...]) -> np.ndarray:
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise SimulationError(f"{name} must be numbers of shape {shape}, got {value!r}") from None
-    if array.shape != shape or not np.all(np.isfinite(array)):
-        raise SimulationError(f"{name} must be finite numbers of shape {shape}, got {value!r}")
-    return array
+                raise WristlibError(f"the truth's {key} must be a unit vector")
 
 
 def _check_range(name: str, value) -> np.ndarray:
     pair = np.asarray(value, dtype=float).reshape(-1)
     if pair.size != 2 or not (-np.pi / 2 < pair[0] < 0 < pair[1] < np.pi / 2):
-        raise SimulationError(f"{name} must be (lowest, highest) radians with "
-                              f"-pi/2 < lowest < 0 < highest < pi/2 (neutral inside), "
-                              f"got {value!r}")
+        raise WristlibError(f"{name} must be (lowest, highest) radians with "
+                            f"-pi/2 < lowest < 0 < highest < pi/2 (neutral inside), "
+                            f"got {value!r}")
     return pair
-
-
-def _check_axes(axes) -> np.ndarray:
-    axes = np.asarray(axes, dtype=float)
-    if axes.shape != (3, 3) or not np.allclose(axes.T @ axes, np.eye(3), atol=1e-9) \
-            or np.linalg.det(axes) < 0:
-        raise SimulationError("axes must be a (3, 3) rotation matrix (orthonormal columns, "
-                              "det +1) whose columns are the ellipsoid's unit axes")
-    return axes
 
 
 def ellipsoid_point(flexion_rad, deviation_rad, center, axes, radii) -> np.ndarray:
@@ -513,13 +450,6 @@ def _surface(alpha, beta, center, axes, radii, depth, width, middle):
     return point - bump[..., None] * normal
 
 
-def _turn(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
-    """(..., 3, 3) rotations by ``angle`` about the unit ``axis`` (Rodrigues, eq. (12))."""
-    angle = np.asarray(angle, float)[..., None, None]
-    K = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
-    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * (K @ K)
-
-
 def two_axis_point(flexion_rad, deviation_rad, flexion_axis_point, flexion_axis,
                    deviation_axis_point, deviation_axis, marker_rest) -> np.ndarray:
     """The hand marker of the two-axis wrist (module docstring).
@@ -542,8 +472,9 @@ def two_axis_point(flexion_rad, deviation_rad, flexion_axis_point, flexion_axis,
                                       np.asarray(deviation_rad, float))
     c1, a1, c2, a2, m0 = (np.asarray(v, float) for v in (
         flexion_axis_point, flexion_axis, deviation_axis_point, deviation_axis, marker_rest))
-    inner = (c2 - c1) + (_turn(a2, beta) @ (m0 - c2)[:, None])[..., 0]
-    return c1 + (_turn(a1, alpha) @ inner[..., None])[..., 0]
+    # Rodrigues' formula, eq. (12), turns about each unit axis.
+    inner = (c2 - c1) + (lie.exp_so3(a2, beta) @ (m0 - c2)[:, None])[..., 0]
+    return c1 + (lie.exp_so3(a1, alpha) @ inner[..., None])[..., 0]
 
 
 def _two_axis_geometry(center, axes, offset, skew, lever):
@@ -601,7 +532,7 @@ def segment_mask(truth: CaptureTruth, name: str) -> np.ndarray:
         mask |= (time >= seg["start_s"]) & upper
     if not found:
         names = ", ".join(seg["name"] for seg in truth.segments)
-        raise SimulationError(f"no segment {name!r}; the segments are {names}")
+        raise WristlibError(f"no segment {name!r}; the segments are {names}")
     return mask
 
 
@@ -654,7 +585,7 @@ def _forearm_pose(time, scale, rng):
     rotvec = scale * _SWAY_ROTATION_RAD * np.sin(2 * np.pi * _SWAY_ROTATION_HZ * time[:, None]
                                                  + phases[0])
     # The sway is about the forearm's own axes, so it composes on the right of the rest pose.
-    rotation = _LAB_ROTATION @ Rotation.from_rotvec(rotvec).as_matrix()
+    rotation = _LAB_ROTATION @ lie.exp_so3(rotvec)
     origin = _LAB_ORIGIN_M + scale * _SWAY_TRANSLATION_M * np.sin(
         2 * np.pi * _SWAY_TRANSLATION_HZ * time[:, None] + phases[1])
     return rotation, origin
@@ -754,141 +685,160 @@ def simulate_capture(*, duration_s: float = 60.0, rate_hz: float = 60.0,
         The model behind it, in the forearm frame of eq. (1).
     """
     mechanism = _check_mechanism(mechanism, radii_m, depression_depth_m, offset_m, skew_rad)
-    duration = _check_positive("duration_s", duration_s)
-    rate = _check_positive("rate_hz", rate_hz)
-    n = int(round(duration * rate))
-    if n < 10:
-        raise SimulationError(f"duration_s * rate_hz gives {n} frames; at least 10 are needed")
-    if n > MAX_FRAMES:
-        raise SimulationError(f"duration_s * rate_hz gives {n:.3g} frames; at most "
-                              f"{MAX_FRAMES:.0e} are simulated (4 markers of {n:.3g} frames "
-                              f"would take {n * 96 / 1e9:.3g} GB)")
-    radii = _array("radii_m", radii_m, (3,))
-    if np.any(radii <= 0):
-        raise SimulationError(f"radii_m must be three positive lengths in metres, got {radii_m!r}")
-    if np.any(radii > MAX_RADIUS_M):
-        raise SimulationError(f"radii_m={tuple(radii.tolist())} m is not a wrist (semi-axes of "
-                              f"at most {MAX_RADIUS_M} m); did you give millimetres?")
-    center = _array("center_m", center_m, (3,))
-    if np.linalg.norm(center) > MAX_CENTER_M:
-        raise SimulationError(f"center_m={tuple(center.tolist())} m puts the joint "
-                              f"{np.linalg.norm(center):.3g} m from the forearm markers; did "
-                              f"you give millimetres?")
-    axes = _check_axes(DEFAULT_AXES if axes is None else axes)
-    flex_range = _check_range("flexion_range_rad", flexion_range_rad)
-    dev_range = _check_range("deviation_range_rad", deviation_range_rad)
-    crosstalk = _check_positive("crosstalk_rad", crosstalk_rad, allow_zero=True)
-    if crosstalk > MAX_CROSSTALK_RAD:
-        raise SimulationError(f"crosstalk_rad={crosstalk!r} is more than "
-                              f"{MAX_CROSSTALK_RAD:.3g} rad; did you give degrees?")
-    noise = _check_positive("noise_m", noise_m, allow_zero=True)
-    soft = _check_positive("soft_tissue_m", soft_tissue_m, allow_zero=True)
-    for name, value in (("noise_m", noise), ("soft_tissue_m", soft)):
-        if value >= radii.min() / 2:
-            raise SimulationError(f"{name}={value!r} m is not small against the wrist's smallest "
-                                  f"radius {radii.min()} m; did you give millimetres?")
-    fraction = _check_positive("dropout_fraction", dropout_fraction, allow_zero=True)
-    if fraction >= 1 or int(round(fraction * n)) >= n:
-        raise SimulationError(f"dropout_fraction must be below 1 and leave some frames: "
-                              f"{dropout_fraction!r} of "
-                              f"{n} frames rounds to all of them")
-    mean_run = _check_positive("dropout_mean_run_s", dropout_mean_run_s) * rate
-    depth = _check_positive("depression_depth_m", depression_depth_m, allow_zero=True)
-    if depth >= radii.min():
-        raise SimulationError(f"depression_depth_m {depth} m must be smaller than the smallest "
-                              f"radius {radii.min()} m")
-    width = _check_positive("depression_width_rad", depression_width_rad)
-    if width >= np.pi:
-        raise SimulationError(f"depression_width_rad={width!r} is wider than the whole range of "
-                              f"motion (pi rad); did you give degrees?")
-    motion = _check_positive("forearm_motion", forearm_motion, allow_zero=True)
-    if motion > 3:
-        raise SimulationError(f"forearm_motion {motion} is beyond 3 times a natural sway; "
-                              "the forearm would turn over")
-    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
-        raise SimulationError(f"seed must be a non-negative integer, got {seed!r}")
-
+    p = _check_parameters(duration_s, rate_hz, radii_m, center_m, axes, flexion_range_rad,
+                          deviation_range_rad, crosstalk_rad, noise_m, soft_tissue_m,
+                          dropout_fraction, dropout_mean_run_s, depression_depth_m,
+                          depression_width_rad, forearm_motion, seed)
+    n, rate = p["n"], p["rate"]
     time = np.arange(n) / rate
-    alpha, beta, segments = _angles(time, n / rate, flex_range, dev_range, crosstalk)
-    middle = np.array([flex_range.mean(), dev_range.mean()])
+    alpha, beta, segments = _angles(time, n / rate, p["flex_range"], p["dev_range"],
+                                    p["crosstalk"])
+    middle = np.array([p["flex_range"].mean(), p["dev_range"].mean()])
     if mechanism == "two_axis":
-        geometry = _two_axis_geometry(center, axes, float(offset_m), float(skew_rad),
+        geometry = _two_axis_geometry(p["center"], p["axes"], float(offset_m), float(skew_rad),
                                       TWO_AXIS_LEVER_M)
         hand = two_axis_point(alpha, beta, *geometry)
     else:
-        hand = _surface(alpha, beta, center, axes, radii, depth, width, middle)
-
-    sway_rng, noise_rng, soft_rng, drop_rng = (np.random.default_rng(s) for s in
-                                               np.random.SeedSequence(int(seed)).spawn(4))
-    names = ("q1", "q2", "q3", "p")
-    local = np.stack([np.broadcast_to(FOREARM_MARKERS_M[m], (n, 3)) for m in names[:3]]
-                     + [hand])
-    if soft > 0:
-        local = local + _soft_tissue(alpha, beta, flex_range, dev_range, soft, soft_rng, 4)
-    rotation, origin = _forearm_pose(time, motion, sway_rng)
-    lab = np.einsum("nij,mnj->mni", rotation, local) + origin
-    lab = lab + noise_rng.normal(scale=noise, size=lab.shape) if noise > 0 else lab
-    if fraction > 0:
-        for m in range(len(names)):
-            lab[m, _dropouts(n, fraction, mean_run, drop_rng)] = np.nan
-
-    capture = Capture(time, dict(zip(names, lab, strict=True)), rate, source_units="m",
-                      description=f"simulated {'two-axis ' if mechanism == 'two_axis' else ''}"
-                                  f"wrist capture (wristlib.synth, seed {seed})")
-    common = dict(noise_m=noise, seed=int(seed), rate_hz=rate, duration_s=n / rate, n_frames=n,
-                  segments=segments, flexion_rad=alpha, deviation_rad=beta,
-                  flexion_range_rad=flex_range, deviation_range_rad=dev_range,
-                  crosstalk_rad=crosstalk,
-                  forearm_markers={m: np.asarray(FOREARM_MARKERS_M[m], float)
-                                   for m in names[:3]},
-                  soft_tissue_m=soft, dropout_fraction=fraction, forearm_motion=motion)
+        hand = _surface(alpha, beta, p["center"], p["axes"], p["radii"], p["depth"], p["width"],
+                        middle)
+    capture = _capture(time, hand, alpha, beta, p, mechanism)
+    common = dict(noise_m=p["noise"], seed=p["seed"], rate_hz=rate, duration_s=n / rate,
+                  n_frames=n, segments=segments, flexion_rad=alpha, deviation_rad=beta,
+                  flexion_range_rad=p["flex_range"], deviation_range_rad=p["dev_range"],
+                  crosstalk_rad=p["crosstalk"],
+                  forearm_markers={m: np.asarray(xyz, float)
+                                   for m, xyz in FOREARM_MARKERS_M.items()},
+                  soft_tissue_m=p["soft"], dropout_fraction=p["fraction"])
     if mechanism == "two_axis":
         c1, a1, c2, a2, m0 = geometry
         truth = TwoAxisTruth(mechanism="two_axis", flexion_axis_point=c1, flexion_axis=a1,
                              deviation_axis_point=c2, deviation_axis=a2, marker_rest=m0,
                              offset_m=float(offset_m),
                              axes_angle_rad=float(np.arccos(np.clip(a1 @ a2, -1, 1))),
-                             **common)
+                             **common, forearm_motion=p["motion"])
         return capture, truth
-    truth = CaptureTruth(
-        center=center, axes=axes, radii=radii, noise_m=noise, seed=int(seed), rate_hz=rate,
-        duration_s=n / rate, n_frames=n, segments=segments, flexion_rad=alpha,
-        deviation_rad=beta, flexion_range_rad=flex_range, deviation_range_rad=dev_range,
-        crosstalk_rad=crosstalk,
-        forearm_markers={m: np.asarray(FOREARM_MARKERS_M[m], float) for m in names[:3]},
-        soft_tissue_m=soft, dropout_fraction=fraction, depression_depth_m=depth,
-        depression_width_rad=width, depression_center_rad=middle, forearm_motion=motion)
+    truth = CaptureTruth(center=p["center"], axes=p["axes"], radii=p["radii"], **common,
+                         depression_depth_m=p["depth"], depression_width_rad=p["width"],
+                         depression_center_rad=middle, forearm_motion=p["motion"])
     return capture, truth
+
+
+def _capture(time, hand, alpha, beta, p: dict, mechanism: str) -> Capture:
+    """The four markers in the laboratory: sway, soft tissue, noise and drop-outs added."""
+    n = time.size
+    sway_rng, noise_rng, soft_rng, drop_rng = (np.random.default_rng(s) for s in
+                                               np.random.SeedSequence(p["seed"]).spawn(4))
+    names = ("q1", "q2", "q3", "p")
+    local = np.stack([np.broadcast_to(FOREARM_MARKERS_M[m], (n, 3)) for m in names[:3]]
+                     + [hand])
+    if p["soft"] > 0:
+        local = local + _soft_tissue(alpha, beta, p["flex_range"], p["dev_range"], p["soft"],
+                                     soft_rng, 4)
+    rotation, origin = _forearm_pose(time, p["motion"], sway_rng)
+    lab = np.einsum("nij,mnj->mni", rotation, local) + origin
+    lab = lab + noise_rng.normal(scale=p["noise"], size=lab.shape) if p["noise"] > 0 else lab
+    if p["fraction"] > 0:
+        for m in range(len(names)):
+            lab[m, _dropouts(n, p["fraction"], p["mean_run"], drop_rng)] = np.nan
+    kind = "two-axis " if mechanism == "two_axis" else ""
+    return Capture(time, dict(zip(names, lab, strict=True)), p["rate"], source_units="m",
+                   description=f"simulated {kind}wrist capture (wristlib.synth, seed "
+                               f"{p['seed']})")
+
+
+def _check_parameters(duration_s, rate_hz, radii_m, center_m, axes, flexion_range_rad,
+                      deviation_range_rad, crosstalk_rad, noise_m, soft_tissue_m,
+                      dropout_fraction, dropout_mean_run_s, depression_depth_m,
+                      depression_width_rad, forearm_motion, seed) -> dict:
+    """The parameters of :func:`simulate_capture`, checked, by short name."""
+    def length(value, name, zero=False):
+        return _checks.positive(value, name, "metres", zero=zero)
+
+    rate = _checks.positive(rate_hz, "rate_hz", "hertz")
+    n = int(round(_checks.positive(duration_s, "duration_s", "seconds") * rate))
+    if n < 10:
+        raise WristlibError(f"duration_s * rate_hz gives {n} frames; at least 10 are needed")
+    if n > MAX_FRAMES:
+        raise WristlibError(f"duration_s * rate_hz gives {n:.3g} frames; at most "
+                            f"{MAX_FRAMES:.0e} are simulated (4 markers of {n:.3g} frames "
+                            f"would take {n * 96 / 1e9:.3g} GB)")
+    radii = _checks.shaped(radii_m, (3,), "radii_m", "three lengths in metres", leading=0)
+    if np.any(radii <= 0):
+        raise WristlibError(f"radii_m must be three positive lengths in metres, got {radii_m!r}")
+    if np.any(radii > MAX_RADIUS_M):
+        raise WristlibError(f"radii_m={tuple(radii.tolist())} m is not a wrist (semi-axes of "
+                            f"at most {MAX_RADIUS_M} m); did you give millimetres?")
+    center = _checks.shaped(center_m, (3,), "center_m", "a point in metres", leading=0)
+    if np.linalg.norm(center) > MAX_CENTER_M:
+        raise WristlibError(f"center_m={tuple(center.tolist())} m puts the joint "
+                            f"{np.linalg.norm(center):.3g} m from the forearm markers; did "
+                            f"you give millimetres?")
+    axes = _checks.shaped(DEFAULT_AXES if axes is None else axes, (3, 3), "axes",
+                          "a rotation matrix", leading=0)
+    axes = _checks.rotation(axes, "axes", "its columns are the ellipsoid's unit axes")
+    crosstalk = _checks.positive(crosstalk_rad, "crosstalk_rad", "radians", zero=True)
+    if crosstalk > MAX_CROSSTALK_RAD:
+        raise WristlibError(f"crosstalk_rad={crosstalk!r} is more than "
+                            f"{MAX_CROSSTALK_RAD:.3g} rad; did you give degrees?")
+    noise, soft = length(noise_m, "noise_m", True), length(soft_tissue_m, "soft_tissue_m", True)
+    for name, value in (("noise_m", noise), ("soft_tissue_m", soft)):
+        if value >= radii.min() / 2:
+            raise WristlibError(f"{name}={value!r} m is not small against the wrist's smallest "
+                                f"radius {radii.min()} m; did you give millimetres?")
+    fraction = _checks.positive(dropout_fraction, "dropout_fraction", "a share of the frames",
+                                zero=True)
+    if fraction >= 1 or int(round(fraction * n)) >= n:
+        raise WristlibError(f"dropout_fraction must be below 1 and leave some frames: "
+                            f"{dropout_fraction!r} of {n} frames rounds to all of them")
+    depth = length(depression_depth_m, "depression_depth_m", True)
+    if depth >= radii.min():
+        raise WristlibError(f"depression_depth_m {depth} m must be smaller than the smallest "
+                            f"radius {radii.min()} m")
+    width = _checks.positive(depression_width_rad, "depression_width_rad", "radians")
+    if width >= np.pi:
+        raise WristlibError(f"depression_width_rad={width!r} is wider than the whole range of "
+                            f"motion (pi rad); did you give degrees?")
+    motion = _checks.positive(forearm_motion, "forearm_motion", "a scale", zero=True)
+    if motion > 3:
+        raise WristlibError(f"forearm_motion {motion} is beyond 3 times a natural sway; "
+                            "the forearm would turn over")
+    return dict(n=n, rate=rate, radii=radii, center=center, axes=axes, crosstalk=crosstalk,
+                flex_range=_check_range("flexion_range_rad", flexion_range_rad),
+                dev_range=_check_range("deviation_range_rad", deviation_range_rad),
+                noise=noise, soft=soft, fraction=fraction, depth=depth, width=width,
+                motion=motion, seed=_checks.count(seed, "seed", "a non-negative integer"),
+                mean_run=_checks.positive(dropout_mean_run_s, "dropout_mean_run_s",
+                                          "seconds") * rate)
 
 
 def _check_mechanism(mechanism, radii_m, depression_depth_m, offset_m, skew_rad) -> str:
     """The mechanism's canonical name; parameters of the other mechanism are refused."""
     name = str(mechanism).replace("-", "_") if isinstance(mechanism, str) else mechanism
     if name not in MECHANISMS:
-        raise SimulationError(f"mechanism must be one of {', '.join(MECHANISMS)} (or "
-                              f"two-axis), got {mechanism!r}")
+        raise WristlibError(f"mechanism must be one of {', '.join(MECHANISMS)} (or "
+                            f"two-axis), got {mechanism!r}")
     if name == "ellipsoid":
         if offset_m != TWO_AXIS_OFFSET_M or skew_rad != TWO_AXIS_SKEW_RAD:
-            raise SimulationError("offset_m and skew_rad describe the two-axis wrist; pass "
-                                  "mechanism='two_axis' to use them")
+            raise WristlibError("offset_m and skew_rad describe the two-axis wrist; pass "
+                                "mechanism='two_axis' to use them")
         return name
     if not np.allclose(np.asarray(radii_m, float), PAPER_RADII_M) or depression_depth_m != 0:
-        raise SimulationError("radii_m and depression_depth_m describe the ellipsoid; the "
-                              "two-axis wrist is set by offset_m and skew_rad")
+        raise WristlibError("radii_m and depression_depth_m describe the ellipsoid; the "
+                            "two-axis wrist is set by offset_m and skew_rad")
     for label, value, bound in (("offset_m", offset_m, 0.05), ("skew_rad", skew_rad, np.pi / 6)):
-        if isinstance(value, bool) or not isinstance(value, int | float | np.floating) \
-                or not np.isfinite(value) or abs(value) >= bound:
-            raise SimulationError(f"{label} must be a finite number of magnitude below "
-                                  f"{bound:.3g} (SI units), got {value!r}; did you give "
-                                  f"millimetres or degrees?")
+        number = _checks.number(value, label, "SI units")
+        if abs(number) >= bound:
+            raise WristlibError(f"{label} must be a finite number of magnitude below "
+                                f"{bound:.3g} (SI units), got {value!r}; did you give "
+                                f"millimetres or degrees?")
     return name
 
 
 def save_truth(path, truth: CaptureTruth | TwoAxisTruth) -> Path:
     """Write the truth as JSON (arrays as lists, SI units); returns the path."""
-    if not isinstance(truth, CaptureTruth | TwoAxisTruth):
-        raise SimulationError(f"save_truth needs the CaptureTruth of simulate_capture; got "
-                              f"{type(truth).__name__}")
+    if not isinstance(truth, _Truth):
+        raise WristlibError(f"save_truth needs the CaptureTruth of simulate_capture; got "
+                            f"{type(truth).__name__}")
     path = Path(path)
     # One field per line, each value compact: readable at the top, short for the long arrays.
     items = [f"  {json.dumps(key)}: {json.dumps(value)}" for key, value in truth.to_dict().items()]
@@ -901,21 +851,25 @@ def load_truth(path) -> CaptureTruth | TwoAxisTruth:
 
     A file with ``"mechanism": "two_axis"`` gives a :class:`TwoAxisTruth`; one without a
     ``mechanism`` key (the book's first capture) a :class:`CaptureTruth`.
+
+    Raises
+    ------
+    FileFormatError
+        No such file, not UTF-8 JSON, or a field missing or malformed (the message names it).
     """
     path = Path(path)
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
-        raise SimulationError(f"no truth file at {path}") from None
+        raise FileFormatError(f"no truth file at {path}") from None
     except IsADirectoryError:
-        raise SimulationError(f"{path} is a folder, not a truth file") from None
+        raise FileFormatError(f"{path} is a folder, not a truth file") from None
     except UnicodeDecodeError as err:
-        raise SimulationError(f"{path} is not UTF-8 text (a truth is JSON): {err}") from None
+        raise FileFormatError(f"{path} is not UTF-8 text (a truth is JSON): {err}") from None
     except json.JSONDecodeError as err:
-        raise SimulationError(f"{path} is not valid JSON: {err}") from None
+        raise FileFormatError(f"{path} is not valid JSON: {err}") from None
+    two_axis = isinstance(data, dict) and data.get("mechanism", "ellipsoid") == "two_axis"
     try:
-        if isinstance(data, dict) and data.get("mechanism", "ellipsoid") == "two_axis":
-            return TwoAxisTruth.from_dict(data)
-        return CaptureTruth.from_dict(data)
-    except SimulationError as err:
-        raise SimulationError(f"{path}: {err}") from None
+        return (TwoAxisTruth if two_axis else CaptureTruth).from_dict(data)
+    except WristlibError as err:
+        raise FileFormatError(f"{path}: {err}") from None

@@ -14,8 +14,9 @@ import warnings
 import numpy as np
 
 from wristlib.capture import Capture, hand_in_forearm, to_forearm
+from wristlib.errors import WristlibWarning
 from wristlib.identifiability import diagnose
-from wristlib.markersets import ForearmRigidityWarning, forearm_rigidity
+from wristlib.markersets import forearm_rigidity
 from wristlib.synth import simulate_capture
 
 from .capture import EXERCISE_MARKERS
@@ -74,7 +75,7 @@ def check_rigidity_spread(spread_mm, *, amplitude_m, seed) -> None:
     value = require_number(spread_mm, "spread_mm", hint, "mm")
     capture = swaying_capture(amplitude_m, seed)
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", ForearmRigidityWarning)
+        warnings.simplefilter("ignore", WristlibWarning)
         spreads = forearm_rigidity(capture, ("q1", "q2", "q3"))
     expected = 1000 * spreads[("q1", "q2")]
     if np.isclose(value, expected, rtol=1e-6):
