@@ -150,10 +150,10 @@ def _fake_fit(monkeypatch, run):
 def test_warnings_are_printed_before_the_error_they_explain(monkeypatch, capsys):
     import warnings
 
-    from wristlib.capture import DegenerateFrameWarning
+    from wristlib.errors import DropoutWarning
 
     def run(args):
-        warnings.warn("forearm markers are coincident in 3600 frame(s)", DegenerateFrameWarning,
+        warnings.warn("forearm markers are coincident in 3600 frame(s)", DropoutWarning,
                       stacklevel=1)
         raise ValueError("got 0 points after dropping 3600 rows")
 

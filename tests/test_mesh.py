@@ -8,7 +8,8 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from wristlib.distance import distance_to_ellipsoid
-from wristlib.fit import Ellipsoid, ShapeError, Sphere
+from wristlib.errors import WristlibError
+from wristlib.fit import Ellipsoid, Sphere
 from wristlib.mesh import ellipsoid_mesh, export_surface, mesh_deviation, sample_surface
 
 PAPER = Ellipsoid(center=[0.135, 0.018, 0.004], radii=[0.110, 0.0773, 0.0614],
@@ -78,13 +79,13 @@ def test_sphere_surfaces_and_bad_arguments():
     sphere = Sphere(center=[0, 0, 0], radius=0.0456)
     np.testing.assert_allclose(np.linalg.norm(ellipsoid_mesh(sphere, 2).vertices, axis=1),
                                0.0456, rtol=1e-12)
-    with pytest.raises(ShapeError, match="subdivisions"):
+    with pytest.raises(WristlibError, match="subdivisions"):
         ellipsoid_mesh(PAPER, 9)
-    with pytest.raises(ShapeError, match="Ellipsoid or a Sphere"):
+    with pytest.raises(WristlibError, match="Ellipsoid or a Sphere"):
         ellipsoid_mesh((0, 0, 0), 2)
-    with pytest.raises(ShapeError, match="cap_half_angle"):
+    with pytest.raises(WristlibError, match="cap_half_angle"):
         sample_surface(PAPER, 10, cap_half_angle=0)
-    with pytest.raises(ShapeError, match="noise"):
+    with pytest.raises(WristlibError, match="noise"):
         sample_surface(PAPER, 10, noise=-1)
 
 
@@ -92,9 +93,9 @@ def test_sphere_surfaces_and_bad_arguments():
     ({"noise": float("nan")}, "noise must be a finite number"),  # gave all-NaN points
     ({"noise": float("inf")}, "noise must be a finite number"),  # gave ±inf points
     ({"noise": "a"}, "noise must be a finite number"),
-    ({"noise": [0.1, 0.2]}, "noise must be a single number"),
+    ({"noise": [0.1, 0.2]}, "noise must be a finite number"),
     ({"cap_half_angle": "a"}, "cap_half_angle must be a finite number"),
-    ({"cap_half_angle": [1, 2]}, "cap_half_angle must be a single number"),
+    ({"cap_half_angle": [1, 2]}, "cap_half_angle must be a finite number"),
     ({"cap_half_angle": np.nan}, "cap_half_angle must be a finite number"),
     ({"cap_half_angle": 90}, r"\(0, pi\] radians, got 90.0 \(degrees\?\)"),
     ({"axis": 1.0}, "axis must be the integer 0, 1 or 2"),  # gave an IndexError
@@ -105,13 +106,13 @@ def test_sphere_surfaces_and_bad_arguments():
     ({"seed": -1}, "seed must be None, an integer >= 0"),
 ])
 def test_sample_surface_checks_its_options(options, match):
-    with pytest.raises(ShapeError, match=match):
+    with pytest.raises(WristlibError, match=match):
         sample_surface(PAPER, 3, **options)
 
 
 @pytest.mark.parametrize("n", [0, -1, 2.5, "5", None, True])
 def test_sample_surface_needs_a_positive_integer_count(n):
-    with pytest.raises(ShapeError, match="n must be an integer >= 1"):
+    with pytest.raises(WristlibError, match="n must be an integer >= 1"):
         sample_surface(PAPER, n)
 
 
@@ -123,10 +124,10 @@ def test_sample_surface_accepts_numpy_integers_and_generators():
 
 
 def test_subdivisions_true_is_not_taken_as_one():
-    with pytest.raises(ShapeError, match="subdivisions"):
+    with pytest.raises(WristlibError, match="subdivisions"):
         ellipsoid_mesh(PAPER, True)
 
 
-def test_export_to_an_unknown_format_is_a_shape_error(tmp_path):
-    with pytest.raises(ShapeError, match="writes"):
+def test_export_to_an_unknown_format_is_refused(tmp_path):
+    with pytest.raises(WristlibError, match="writes"):
         export_surface(PAPER, tmp_path / "joint.obj")

@@ -37,6 +37,7 @@ from wristlib import ik
 from wristlib import osim as wo
 from wristlib.capture import read_capture
 from wristlib.cli import main
+from wristlib.errors import FileFormatError, MarkerNotFoundError, WristlibError
 from wristlib.fit_command import _MIRROR, _unmirrored, fit_capture
 from wristlib.joints import SimbodyEllipsoidJoint
 
@@ -126,19 +127,19 @@ def test_document_has_the_papers_joint_and_the_captures_markers(fitted):
 
 def test_bad_input_gets_a_clear_error(fitted, tmp_path):
     result, model = fitted
-    with pytest.raises(wo.OsimError, match="Ellipsoid"):
+    with pytest.raises(WristlibError, match="Ellipsoid"):
         wo.wrist_model(result["sphere"], result["capture"], result["points"])
-    with pytest.raises(wo.OsimError, match="nose"):
+    with pytest.raises(MarkerNotFoundError, match="cannot place the markers.*nose"):
         wo.wrist_model(result["refined"], result["capture"], result["points"], hand="nose")
-    with pytest.raises(wo.OsimError, match=r"\.osim"):
+    with pytest.raises(WristlibError, match=r"\.osim"):
         wo.write_osim(tmp_path / "wrist.xml", model)
-    with pytest.raises(wo.OsimError, match="does not exist"):
+    with pytest.raises(WristlibError, match="does not exist"):
         wo.write_trc(tmp_path / "no" / "wrist.trc", result["capture"])
     spaced = result["capture"].select(["q1", "q2", "q3", "p"], rename={"p": "hand marker"})
-    with pytest.raises(wo.OsimError, match="spaces"):
+    with pytest.raises(WristlibError, match="spaces"):
         wo.write_trc(tmp_path / "wrist.trc", spaced)
     (tmp_path / "bad.mot").write_text("no header\n")
-    with pytest.raises(wo.OsimError, match="endheader"):
+    with pytest.raises(FileFormatError, match="endheader"):
         wo.read_motion(tmp_path / "bad.mot")
 
 

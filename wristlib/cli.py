@@ -32,6 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import WristlibError
+
 __all__ = ["main", "build_parser", "truth_path_for"]
 
 
@@ -51,17 +53,17 @@ def _simulate(args) -> int:
     out = Path(args.out)
     writer_for(out)  # an unknown extension is refused here, naming the formats
     if not out.parent.is_dir():
-        raise ValueError(f"the folder {out.parent} does not exist; create it first")
+        raise WristlibError(f"the folder {out.parent} does not exist; create it first")
     truth_path = Path(args.truth) if args.truth else truth_path_for(out)
     if truth_path.resolve() == out.resolve():
-        raise ValueError(f"--truth {truth_path} is the output capture itself; the truth would "
+        raise WristlibError(f"--truth {truth_path} is the output capture itself; the truth would "
                          "overwrite the capture: give the truth a different file name")
     if not truth_path.parent.is_dir():
-        raise ValueError(f"the folder {truth_path.parent} of --truth does not exist; create it "
+        raise WristlibError(f"the folder {truth_path.parent} of --truth does not exist; create it "
                          "first")
     for path in (out, truth_path):
         if path.is_dir():
-            raise ValueError(f"{path} is a folder; give a file name")
+            raise WristlibError(f"{path} is a folder; give a file name")
     capture, truth = simulate_capture(
         duration_s=args.duration_s,
         rate_hz=args.rate_hz,
@@ -86,11 +88,11 @@ def _mechanism_options(args) -> dict:
     mechanism = args.mechanism.replace("-", "_")
     if mechanism == "ellipsoid":
         if args.offset_mm is not None or args.skew_deg is not None:
-            raise ValueError("--offset-mm and --skew-deg describe the two-axis wrist; add "
+            raise WristlibError("--offset-mm and --skew-deg describe the two-axis wrist; add "
                              "--mechanism two-axis")
         return {}
     if args.depression_depth_mm:
-        raise ValueError("--depression-depth-mm belongs to the ellipsoid; the two-axis wrist "
+        raise WristlibError("--depression-depth-mm belongs to the ellipsoid; the two-axis wrist "
                          "has no hollow")
     options = {"mechanism": mechanism}
     if args.offset_mm is not None:
@@ -104,7 +106,7 @@ def _coverage(args) -> int:
     from .coverage import coverage_study, write_study
 
     if not Path(args.out).parent.is_dir():
-        raise ValueError(f"the folder {Path(args.out).parent} does not exist; create it first")
+        raise WristlibError(f"the folder {Path(args.out).parent} does not exist; create it first")
     study = coverage_study(args.captures, args.first_seed, args.level)
     write_study(args.out, study)
     for key, values in study["coverage"].items():
@@ -147,7 +149,21 @@ def build_parser(with_fit: bool = False) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="wristlib", description="The ellipsoid wrist joint from motion capture.")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    _add_simulate(commands)
+    _add_info(commands)
+    _add_fit(commands, with_fit)
+    _add_coverage(commands)
+    compare = commands.add_parser(
+        "compare", help="score the joint models on held-out frames",
+        description="Blocked cross-validation of the sphere, ellipsoid and two-axis wrist.")
+    from . import compare_command
 
+    compare_command.add_arguments(compare)
+    compare.set_defaults(handler=compare_command.run)
+    return parser
+
+
+def _add_simulate(commands) -> None:
     sim = commands.add_parser(
         "simulate", help="simulate a wrist capture with its ground truth",
         description="Simulate a wrist capture like the paper's (Section 3.1) and write it with "
@@ -180,6 +196,8 @@ def build_parser(with_fit: bool = False) -> argparse.ArgumentParser:
                           "(default 5)")
     sim.set_defaults(handler=_simulate)
 
+
+def _add_info(commands) -> None:
     info = commands.add_parser("info", help="describe a capture file",
                                description="Print markers, rate, units, frames and drop-outs "
                                            "of a CSV, TRC or C3D capture.")
@@ -189,6 +207,8 @@ def build_parser(with_fit: bool = False) -> argparse.ArgumentParser:
                            "without a known unit")
     info.set_defaults(handler=_info)
 
+
+def _add_fit(commands, with_fit: bool) -> None:
     fit = commands.add_parser("fit", help="fit the wrist ellipsoid to a capture",
                               description="Fit the wrist ellipsoid of eqs. (2)-(7) to a capture.")
     if with_fit:
@@ -203,6 +223,9 @@ def build_parser(with_fit: bool = False) -> argparse.ArgumentParser:
     else:
         fit.add_argument("rest", nargs=argparse.REMAINDER)
         fit.set_defaults(handler=_fit_missing, fit_import_error="not requested")
+
+
+def _add_coverage(commands) -> None:
     cov = commands.add_parser(
         "coverage", help="how often the fit's intervals hold the truth",
         description="The coverage study of wristlib.fit.ellipsoid_intervals over simulated "
@@ -212,15 +235,6 @@ def build_parser(with_fit: bool = False) -> argparse.ArgumentParser:
     cov.add_argument("--first-seed", type=int, default=10_000, help="first seed (10000)")
     cov.add_argument("--level", type=float, default=0.95, help="interval level (0.95)")
     cov.set_defaults(handler=_coverage)
-
-    compare = commands.add_parser(
-        "compare", help="score the joint models on held-out frames",
-        description="Blocked cross-validation of the sphere, ellipsoid and two-axis wrist.")
-    from . import compare_command
-
-    compare_command.add_arguments(compare)
-    compare.set_defaults(handler=compare_command.run)
-    return parser
 
 
 def _wants_fit(argv: list[str]) -> bool:

@@ -22,6 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import WristlibError
+
 __all__ = ["add_arguments", "add_marker_arguments", "run", "compare_capture", "DEFAULT_BLOCKS"]
 
 #: Contiguous blocks when the capture carries no segments.
@@ -122,7 +124,6 @@ def compare_capture(path, forearm=None, hand=None, folds=None, models=None, *, m
     from .evaluate import (
         MODELS,
         N_RESAMPLES,
-        EvaluationError,
         block_folds,
         cross_validate,
         segment_folds,
@@ -133,12 +134,12 @@ def compare_capture(path, forearm=None, hand=None, folds=None, models=None, *, m
     capture, markers, points, valid, messages = read_wrist(path, forearm, hand, markerset, side,
                                                            units)
     if not np.any(valid):
-        raise EvaluationError("no frame has the four markers and a defined forearm frame")
+        raise WristlibError("no frame has the four markers and a defined forearm frame")
     segments = _segments_beside(path)
     if folds == "segments" and segments is None:
-        raise EvaluationError(f"--folds segments needs the movement segments, from a truth file "
-                              f"{path.stem}_truth.json beside {path.name}; there is none (or "
-                              f"it has no segments): use --folds K for K contiguous blocks")
+        raise WristlibError(f"--folds segments needs the movement segments, from a truth file "
+                            f"{path.stem}_truth.json beside {path.name}; there is none (or it "
+                            f"has no segments): use --folds K for K contiguous blocks")
     if folds is None:
         folds = "segments" if segments is not None else DEFAULT_BLOCKS
     chosen = (segment_folds(segments, capture.time) if folds == "segments"

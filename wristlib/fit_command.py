@@ -21,6 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import FitError, WristlibError
+
 __all__ = ["add_arguments", "run", "fit_capture", "read_wrist"]
 
 
@@ -47,7 +49,7 @@ def _level(text: str) -> float:
 
 def _intervals(result: dict, level: float) -> tuple[dict | None, str | None]:
     """``radii_ci`` and ``center_ci`` of the refined fit, or why there are none."""
-    from .fit import FitError, ellipsoid_intervals
+    from .fit import ellipsoid_intervals
 
     if result["refined"] is None:
         return None, (f"no interval: the refinement failed ({result['refine_error']}), so the "
@@ -87,14 +89,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _choose_markers(capture, forearm, hand, markerset, side):
-    from .markersets import MarkerSetError, explicit, resolve
+    from .markersets import explicit, resolve
 
     if markerset is not None:
         if forearm is not None or hand is not None:
-            raise MarkerSetError("give either a marker set (--markerset) or the markers "
-                                 "(--forearm, --hand), not both")
+            raise WristlibError("give either a marker set (--markerset) or the markers "
+                                "(--forearm, --hand), not both")
         if side is None:
-            raise MarkerSetError(f"--markerset {markerset} needs --side R or --side L")
+            raise WristlibError(f"--markerset {markerset} needs --side R or --side L")
         return resolve(capture, markerset, side)
     return explicit(capture, forearm or ("q1", "q2", "q3"), hand or "p", side or "")
 
@@ -144,7 +146,7 @@ def fit_capture(path, forearm=None, hand=None, k=4.0, *, markerset=None, side=No
         and ``diagnosis``, an :class:`~wristlib.identifiability.Identifiability`, when the
         refinement fails); ``sphere``.
     """
-    from .fit import FitError, fit_ellipsoid, fit_sphere, refine_ellipsoid
+    from .fit import fit_ellipsoid, fit_sphere, refine_ellipsoid
     from .identifiability import diagnose
 
     capture, markers, points, valid, messages = read_wrist(path, forearm, hand, markerset,
@@ -222,68 +224,86 @@ def _diagnosis_dict(report) -> dict | None:
 
 def run(args) -> int:
     """Run ``wristlib fit`` with parsed ``args``; returns the exit status."""
-    from .figures.fitting import figure3
     from .mesh import export_surface
 
     result = fit_capture(args.capture, forearm=args.forearm, hand=args.hand, k=args.k,
                          markerset=args.markerset, side=args.side, units=args.units)
-    markers = result["markers"]
     for message in result["warnings"]:
         print(f"wristlib: warning: {message}", file=sys.stderr)
-    algebraic, refined, sphere = result["algebraic"], result["refined"], result["sphere"]
-    best = refined if refined is not None else algebraic
-    figure_path = None
-    if not args.no_figure:
-        figure_path = Path(args.figure) if args.figure else Path(
-            f"{Path(args.capture).stem}_figure3.png")
-        if not figure_path.parent.is_dir():
-            raise ValueError(f"cannot write the figure: the folder {figure_path.parent} does "
-                             f"not exist")
-        figure3(result["points"], best, sphere,
-                title=f"Figure 3 for {Path(args.capture).name}").savefig(figure_path, dpi=150)
-    mesh_path = export_surface(best, args.mesh) if args.mesh else None
-    osim_path, trc_path = _write_opensim(args, result, best)
-    n_frames = len(result["valid"])
-    n_used = int(np.count_nonzero(result["valid"]))
-    centre_offset = float(np.linalg.norm(sphere.center - best.center))
+    best = result["refined"] if result["refined"] is not None else result["algebraic"]
+    written = {"figure": _write_figure(args, result, best),
+               "mesh": export_surface(best, args.mesh) if args.mesh else None}
+    written["osim"], written["trc"] = _write_opensim(args, result, best)
     intervals, ci_error = _intervals(result, args.ci) if args.ci else (None, None)
     if args.json:
-        refined_json = refined.as_dict() if refined is not None else None
-        if refined_json is not None and intervals is not None:
-            refined_json.update(intervals)
-        print(json.dumps({
-            "capture": str(args.capture),
-            "forearm": list(markers.forearm),
-            "hand": markers.hand,
-            "markerset": markers.markerset,
-            "side": markers.side,
-            "mirrored": markers.mirrored,
-            "frames": n_frames,
-            "frames_used": n_used,
-            "frames_skipped": n_frames - n_used,
-            "dropouts": result["dropouts"],
-            "warnings": result["warnings"],
-            "algebraic": algebraic.as_dict(),
-            "refined": refined_json,
-            "refine_error": result["refine_error"],
-            "diagnosis": _diagnosis_dict(result["diagnosis"]),
-            **({"ci_error": ci_error} if args.ci else {}),
-            "sphere": sphere.as_dict(),
-            "sphere_center_offset_m": centre_offset,
-            "figure": str(figure_path) if figure_path else None,
-            "mesh": str(mesh_path) if mesh_path else None,
-            "osim": str(osim_path) if osim_path else None,
-            "trc": str(trc_path) if trc_path else None,
-        }, indent=2))
-        return 0
-    print(f"capture: {args.capture}")
-    print(f"markers: {markers.describe()}")
-    print(f"frames: {n_frames}, used {n_used}, skipped {n_frames - n_used} (a marker missing "
-          f"or the forearm frame undefined)")
+        print(json.dumps(_report(args, result, best, written, intervals, ci_error), indent=2))
+    else:
+        print("\n".join(_summary(args, result, best, intervals, ci_error)
+                        + _written(written, result["markers"])))
+    return 0
+
+
+def _write_figure(args, result, best) -> Path | None:
+    """Figure 3 of the fit, where ``--figure`` says (None with ``--no-figure``)."""
+    from .figures.fitting import figure3
+
+    if args.no_figure:
+        return None
+    path = Path(args.figure) if args.figure else Path(f"{Path(args.capture).stem}_figure3.png")
+    if not path.parent.is_dir():
+        raise WristlibError(f"cannot write the figure: the folder {path.parent} does not exist")
+    figure3(result["points"], best, result["sphere"],
+            title=f"Figure 3 for {Path(args.capture).name}").savefig(path, dpi=150)
+    return path
+
+
+def _frames(result) -> tuple[int, int]:
+    """Frames of the capture, and those used by the fits."""
+    return len(result["valid"]), int(np.count_nonzero(result["valid"]))
+
+
+def _report(args, result, best, written, intervals, ci_error) -> dict:
+    """What ``wristlib fit --json`` prints (lengths in metres)."""
+    markers, refined, sphere = result["markers"], result["refined"], result["sphere"]
+    n_frames, n_used = _frames(result)
+    refined_json = refined.as_dict() if refined is not None else None
+    if refined_json is not None and intervals is not None:
+        refined_json.update(intervals)
+    return {
+        "capture": str(args.capture),
+        "forearm": list(markers.forearm),
+        "hand": markers.hand,
+        "markerset": markers.markerset,
+        "side": markers.side,
+        "mirrored": markers.mirrored,
+        "frames": n_frames,
+        "frames_used": n_used,
+        "frames_skipped": n_frames - n_used,
+        "dropouts": result["dropouts"],
+        "warnings": result["warnings"],
+        "algebraic": result["algebraic"].as_dict(),
+        "refined": refined_json,
+        "refine_error": result["refine_error"],
+        "diagnosis": _diagnosis_dict(result["diagnosis"]),
+        **({"ci_error": ci_error} if args.ci else {}),
+        "sphere": sphere.as_dict(),
+        "sphere_center_offset_m": float(np.linalg.norm(sphere.center - best.center)),
+        **{key: str(path) if path else None for key, path in written.items()},
+    }
+
+
+def _summary(args, result, best, intervals, ci_error) -> list[str]:
+    """The lines ``wristlib fit`` prints: markers, frames, the fits and their residuals."""
+    refined, sphere = result["refined"], result["sphere"]
+    n_frames, n_used = _frames(result)
+    lines = [f"capture: {args.capture}", f"markers: {result['markers'].describe()}",
+             f"frames: {n_frames}, used {n_used}, skipped {n_frames - n_used} (a marker "
+             f"missing or the forearm frame undefined)"]
     missing = {name: count for name, count in result["dropouts"].items() if count}
     if missing:
-        print("drop-outs: " + ", ".join(f"{name} {count}" for name, count in missing.items()))
-    lines = _describe("ellipsoid, algebraic", algebraic)
+        lines.append("drop-outs: " + ", ".join(f"{name} {count}"
+                                               for name, count in missing.items()))
+    lines += _describe("ellipsoid, algebraic", result["algebraic"])
     if refined is not None:
         lines += _describe("ellipsoid, refined", refined)
     else:
@@ -299,20 +319,25 @@ def run(args) -> int:
         lines.append(f"  {ci_error}")
     lines += _describe("sphere", sphere)
     which = "refined" if refined is not None else "algebraic"
-    lines.append(f"sphere centre is {centre_offset * 100:.3f} cm from the {which} ellipsoid's "
-                 f"centre")
-    print("\n".join(lines))
-    if figure_path:
-        print(f"wrote Figure 3 to {figure_path}")
-    if mesh_path:
-        print(f"wrote the joint surface to {mesh_path}")
-    if osim_path:
+    offset = float(np.linalg.norm(sphere.center - best.center))
+    lines.append(f"sphere centre is {offset * 100:.3f} cm from the {which} ellipsoid's centre")
+    return lines
+
+
+def _written(written: dict, markers) -> list[str]:
+    """One line per file written."""
+    lines = []
+    if written["figure"]:
+        lines.append(f"wrote Figure 3 to {written['figure']}")
+    if written["mesh"]:
+        lines.append(f"wrote the joint surface to {written['mesh']}")
+    if written["osim"]:
         where = " in the left arm's own forearm frame, unmirrored" if markers.mirrored else ""
-        print(f"wrote the OpenSim model to {osim_path}{where} (masses and inertias are "
-              "placeholders)")
-    if trc_path:
-        print(f"wrote the capture as TRC to {trc_path}")
-    return 0
+        lines.append(f"wrote the OpenSim model to {written['osim']}{where} (masses and "
+                     "inertias are placeholders)")
+    if written["trc"]:
+        lines.append(f"wrote the capture as TRC to {written['trc']}")
+    return lines
 
 
 # A left arm is fitted mirrored, y' -> -y' (wristlib.markersets).

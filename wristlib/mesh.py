@@ -17,7 +17,9 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from ._shapes import Ellipsoid, ShapeError, Sphere
+from . import _checks
+from ._shapes import Ellipsoid, Sphere
+from .errors import WristlibError
 
 __all__ = ["ellipsoid_mesh", "mesh_deviation", "export_surface", "sample_surface"]
 
@@ -29,32 +31,12 @@ def _frame(shape) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return shape.center, shape.radii, np.eye(3)
     if isinstance(shape, Ellipsoid):
         return shape.center, shape.radii, shape.axes
-    raise ShapeError(f"expected an Ellipsoid or a Sphere, got {type(shape).__name__}")
-
-
-def _is_integer(value) -> bool:
-    """A Python or NumPy integer, but not a bool (``True`` would pass as 1 unnoticed)."""
-    return isinstance(value, int | np.integer) and not isinstance(value, bool | np.bool_)
-
-
-def _real_number(value, name: str, meaning: str) -> float:
-    """``value`` as a finite float, or a ShapeError naming ``name``."""
-    if isinstance(value, bool | np.bool_) or np.ndim(value) != 0:
-        raise ShapeError(f"{name} must be a single number ({meaning}), got {value!r}")
-    try:
-        number = float(value) if not isinstance(value, str | bytes | complex) else None
-    except (TypeError, ValueError):
-        number = None
-    if number is None or not np.isfinite(number):
-        raise ShapeError(f"{name} must be a finite number ({meaning}), got {value!r}")
-    return number
+    raise WristlibError(f"expected an Ellipsoid or a Sphere, got {type(shape).__name__}")
 
 
 def _unit_icosphere(subdivisions: int) -> trimesh.Trimesh:
-    if not (_is_integer(subdivisions) and 0 <= subdivisions <= 7):
-        raise ShapeError(f"subdivisions must be an integer in 0..7 (7 has 327,680 faces), "
-                         f"got {subdivisions!r}")
-    return trimesh.creation.icosphere(subdivisions=int(subdivisions), radius=1.0)
+    subdivisions = _checks.count(subdivisions, "subdivisions", "7 has 327,680 faces", maximum=7)
+    return trimesh.creation.icosphere(subdivisions=subdivisions, radius=1.0)
 
 
 def ellipsoid_mesh(shape: Ellipsoid | Sphere, subdivisions: int = 4) -> trimesh.Trimesh:
@@ -119,7 +101,7 @@ def export_surface(shape: Ellipsoid | Sphere, path, subdivisions: int = 4) -> Pa
     path = Path(path)
     file_type = _FORMATS.get(path.suffix.lower())
     if file_type is None:
-        raise ShapeError(f"export_surface writes {sorted(_FORMATS)} files; got {path.name!r}")
+        raise WristlibError(f"export_surface writes {sorted(_FORMATS)} files; got {path.name!r}")
     path.parent.mkdir(parents=True, exist_ok=True)
     data = ellipsoid_mesh(shape, subdivisions).export(file_type=file_type)
     path.write_bytes(data if isinstance(data, bytes) else data.encode())
@@ -154,28 +136,26 @@ def sample_surface(shape: Ellipsoid | Sphere, n: int, *, cap_half_angle: float =
 
     Raises
     ------
-    ShapeError
+    WristlibError
         If ``shape`` is not an Ellipsoid or a Sphere or an argument is out of its range.
     """
     center, radii, axes = _frame(shape)
-    if not (_is_integer(n) and n >= 1):
-        raise ShapeError(f"n must be an integer >= 1 (the number of points), got {n!r}")
-    cap_half_angle = _real_number(cap_half_angle, "cap_half_angle", "radians")
+    n = _checks.count(n, "n", "the number of points", minimum=1)
+    cap_half_angle = _checks.number(cap_half_angle, "cap_half_angle", "radians")
     if not (0 < cap_half_angle <= np.pi):
-        raise ShapeError(f"cap_half_angle must be in (0, pi] radians, got {cap_half_angle}"
+        raise WristlibError(f"cap_half_angle must be in (0, pi] radians, got {cap_half_angle}"
                          + (" (degrees?)" if cap_half_angle > np.pi else ""))
-    if not (_is_integer(axis) and axis in (0, 1, 2)):
-        raise ShapeError(f"axis must be the integer 0, 1 or 2 (the axis at the cap's pole), "
+    if not (_checks.is_count(axis) and axis in (0, 1, 2)):
+        raise WristlibError(f"axis must be the integer 0, 1 or 2 (the axis at the cap's pole), "
                          f"got {axis!r}")
-    noise = _real_number(noise, "noise", "a standard deviation in the units of the shape")
+    noise = _checks.number(noise, "noise", "a standard deviation in the units of the shape")
     if noise < 0:
-        raise ShapeError(f"noise must be >= 0 (a standard deviation), got {noise}")
-    if not (seed is None or (_is_integer(seed) and seed >= 0)
+        raise WristlibError(f"noise must be >= 0 (a standard deviation), got {noise}")
+    if not (seed is None or (_checks.is_count(seed) and seed >= 0)
             or isinstance(seed, np.random.Generator | np.random.SeedSequence)):
-        raise ShapeError(f"seed must be None, an integer >= 0 or a numpy.random.Generator, "
+        raise WristlibError(f"seed must be None, an integer >= 0 or a numpy.random.Generator, "
                          f"got {seed!r}")
     rng = np.random.default_rng(seed)
-    n = int(n)
     axis = int(axis)
     # Uniform on the cap: cos(polar angle) is uniform on [cos(half angle), 1].
     cos_polar = rng.uniform(np.cos(cap_half_angle), 1.0, n)

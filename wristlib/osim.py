@@ -46,13 +46,13 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .capture import Capture, CaptureError, forearm_frame, write_capture
+from . import lie
+from .capture import Capture, forearm_frame, write_capture
+from .errors import FileFormatError, WristlibError
 from .fit import Ellipsoid
 from .joints import SimbodyEllipsoidJoint
-from .joints.base import axis_rotation
 
 __all__ = [
-    "OsimError",
     "LockedSpinEllipsoidJoint",
     "PLACEHOLDER_BODIES",
     "FOREARM_COORDINATES",
@@ -90,10 +90,6 @@ FOREARM_COORDINATES = ("forearm_rx", "forearm_ry", "forearm_rz",
 WRIST_COORDINATES = ("wrist_rx", "wrist_ry", "wrist_rz")
 # Characters OpenSim refuses in a component name (they separate or glob component paths).
 _BAD_NAME_CHARACTERS = "/\\*+ \t\n"
-
-
-class OsimError(ValueError):
-    """A fit or a capture cannot be written as an OpenSim model (the message says why)."""
 
 
 class LockedSpinEllipsoidJoint(SimbodyEllipsoidJoint):
@@ -150,8 +146,9 @@ class WristModel:
 def xyz_rotation(angles) -> np.ndarray:
     """``Rx(a) Ry(b) Rz(c)``, OpenSim's body-fixed x-y-z sequence, shape (..., 3, 3)."""
     angles = np.asarray(angles, dtype=float)
-    return (axis_rotation(0, angles[..., 0]) @ axis_rotation(1, angles[..., 1])
-            @ axis_rotation(2, angles[..., 2]))
+    x, y, z = np.eye(3)
+    return (lie.exp_so3(x, angles[..., 0]) @ lie.exp_so3(y, angles[..., 1])
+            @ lie.exp_so3(z, angles[..., 2]))
 
 
 def xyz_angles(R) -> np.ndarray:
@@ -224,7 +221,7 @@ def forearm_markers(capture: Capture, forearm: Sequence[str]) -> dict[str, np.nd
     local = [np.einsum("nij,nj->ni", R, qi - origin) for qi in q]
     valid = np.all([np.isfinite(p).all(axis=1) for p in local], axis=0)
     if not np.any(valid):
-        raise OsimError("no frame has the three forearm markers and a defined forearm frame, "
+        raise WristlibError("no frame has the three forearm markers and a defined forearm frame, "
                         "so they cannot be placed on the forearm body")
     return {name: p[valid].mean(axis=0) for name, p in zip(names, local, strict=True)}
 
@@ -239,7 +236,7 @@ def _first_forearm_pose(capture: Capture, forearm: Sequence[str]) -> np.ndarray:
 
 def _check_name(name: str) -> str:
     if not isinstance(name, str) or not name or any(c in name for c in _BAD_NAME_CHARACTERS):
-        raise OsimError(f"marker name {name!r} cannot name an OpenSim marker: it must be "
+        raise WristlibError(f"marker name {name!r} cannot name an OpenSim marker: it must be "
                         f"non-empty and free of spaces and of / \\ * +")
     return name
 
@@ -259,15 +256,15 @@ def wrist_model(ellipsoid: Ellipsoid, capture: Capture, points,
     forearm, hand : marker names (or unique suffixes) playing q1, q2, q3 and p.
     """
     if not isinstance(ellipsoid, Ellipsoid):
-        raise OsimError(f"ellipsoid must be a fitted Ellipsoid; got {type(ellipsoid).__name__}")
+        raise WristlibError(f"ellipsoid must be a fitted Ellipsoid; got {type(ellipsoid).__name__}")
     if not isinstance(capture, Capture):
-        raise OsimError(f"capture must be a Capture; got {type(capture).__name__}")
+        raise WristlibError(f"capture must be a Capture; got {type(capture).__name__}")
     try:
         markers = forearm_markers(capture, forearm)
         hand_name = capture.resolve(hand)
         default = _first_forearm_pose(capture, forearm)
-    except CaptureError as err:
-        raise OsimError(f"cannot place the markers on the model: {err}") from None
+    except WristlibError as err:  # kept a MarkerNotFoundError when it is one
+        raise type(err)(f"cannot place the markers on the model: {err}") from None
     for name in (*markers, hand_name):
         _check_name(name)
     radii, axes = joint_axes(ellipsoid, points)
@@ -351,7 +348,7 @@ def _markers(model_el: ET.Element, model: WristModel) -> None:
 def osim_xml(model: WristModel, name: str = "wrist") -> str:
     """The ``.osim`` document (OpenSim 4) of a :class:`WristModel`, as text."""
     if not isinstance(model, WristModel):
-        raise OsimError(f"model must be a WristModel (wrist_model()); got "
+        raise WristlibError(f"model must be a WristModel (wrist_model()); got "
                         f"{type(model).__name__}")
     document = ET.Element("OpenSimDocument", Version=OSIM_DOCUMENT_VERSION)
     model_el = _sub(document, "Model", name=_check_name(name))
@@ -376,9 +373,9 @@ def write_osim(path, model: WristModel, name: str = "wrist") -> Path:
     """Write :func:`osim_xml` to ``path`` (``.osim``); returns the path."""
     path = Path(path)
     if path.suffix.lower() != ".osim":
-        raise OsimError(f"an OpenSim model file ends in .osim; got {path.name!r}")
+        raise WristlibError(f"an OpenSim model file ends in .osim; got {path.name!r}")
     if not path.parent.is_dir():
-        raise OsimError(f"cannot write the model: the folder {path.parent} does not exist")
+        raise WristlibError(f"cannot write the model: the folder {path.parent} does not exist")
     path.write_text(osim_xml(model, name), encoding="utf-8")
     return path
 
@@ -389,9 +386,9 @@ def write_trc(path, capture: Capture) -> Path:
     under marker names OpenSim accepts."""
     path = Path(path)
     if path.suffix.lower() != ".trc":
-        raise OsimError(f"a TRC file ends in .trc; got {path.name!r}")
+        raise WristlibError(f"a TRC file ends in .trc; got {path.name!r}")
     if not path.parent.is_dir():
-        raise OsimError(f"cannot write the TRC: the folder {path.parent} does not exist")
+        raise WristlibError(f"cannot write the TRC: the folder {path.parent} does not exist")
     for name in capture.names:
         _check_name(name)
     write_capture(path, capture, units="mm")
@@ -427,7 +424,8 @@ def read_motion(path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     try:
         end = next(i for i, line in enumerate(lines) if line.strip() == "endheader")
     except StopIteration:
-        raise OsimError(f"{path}: no 'endheader' line, so not an OpenSim motion file") from None
+        raise FileFormatError(f"{path}: no 'endheader' line, so not an OpenSim motion "
+                              "file") from None
     degrees = any(line.replace(" ", "") == "inDegrees=yes" for line in lines[:end])
     labels = lines[end + 1].split("\t")
     table = np.loadtxt(lines[end + 2:], ndmin=2)
@@ -483,7 +481,7 @@ def opensim_ik(osim_path, trc_path, model: WristModel, start: float, end: float,
     try:
         import opensim
     except ImportError as err:
-        raise OsimError(f"OpenSim's Python package is needed to run its IK ({err}); "
+        raise WristlibError(f"OpenSim's Python package is needed to run its IK ({err}); "
                         f"pip install opensim") from None
     folder = Path(folder)
     tool = opensim.InverseKinematicsTool()
@@ -512,7 +510,7 @@ def opensim_ik(osim_path, trc_path, model: WristModel, start: float, end: float,
     finally:
         opensim.Logger.setLevelString(level)
     if not ok:
-        raise OsimError("OpenSim's InverseKinematicsTool reported a failure")
+        raise WristlibError("OpenSim's InverseKinematicsTool reported a failure")
     time, columns = read_motion(motion)
     forearm_q = np.column_stack([columns[name] for name in FOREARM_COORDINATES])
     wrist_q = np.column_stack([columns[name] for name in WRIST_COORDINATES[:2]])

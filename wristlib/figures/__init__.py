@@ -5,9 +5,5 @@
 figures; they compute nothing that the rest of wristlib does not already provide. For the 3-D
 figures, ``figure3_data`` and ``figure8_data`` return the numbers drawn, so that an interactive
 rendering (the book's) shows the same figure. An argument they cannot draw raises
-:class:`FigureError`, a ``ValueError``.
+:class:`~wristlib.errors.WristlibError`, a ``ValueError``.
 """
-
-from ._checks import FigureError
-
-__all__ = ["FigureError"]

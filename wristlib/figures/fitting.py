@@ -15,16 +15,10 @@ from matplotlib.colors import to_rgb
 from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
+from .. import _checks
 from .._shapes import Ellipse, Ellipsoid, Sphere
+from ..errors import WristlibError
 from ..mesh import ellipsoid_mesh
-from ._checks import (
-    FigureError,
-    check_array,
-    check_count,
-    check_mapping,
-    check_number,
-    check_points,
-)
 
 __all__ = [
     "PAPER_RADII_CM",
@@ -47,7 +41,7 @@ _UNITS = {"m": 1.0, "cm": 100.0, "mm": 1000.0}
 
 def _scale(unit: str) -> float:
     if not isinstance(unit, str) or unit not in _UNITS:
-        raise FigureError(f"unit must be one of {sorted(_UNITS)}, got {unit!r}")
+        raise WristlibError(f"unit must be one of {sorted(_UNITS)}, got {unit!r}")
     return _UNITS[unit]
 
 
@@ -89,15 +83,15 @@ def figure3_data(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *,
         centre, in the order of the ellipsoid's radii.
     """
     scale = _scale(unit)
-    points = check_points(points, "points", 3, "hand positions in metres")
+    points = _checks.shaped(points, (3,), "points", "hand positions in metres", leading=1, nan=True)
     for name, shape in (("ellipsoid", ellipsoid), ("sphere", sphere)):
         if not (isinstance(shape, Ellipsoid | Sphere) or (shape is None and name == "sphere")):
-            raise FigureError(f"{name} must be an Ellipsoid or a Sphere (a fitted joint "
+            raise WristlibError(f"{name} must be an Ellipsoid or a Sphere (a fitted joint "
                               f"surface); got {type(shape).__name__}")
     if max_points is not None:
-        max_points = check_count(max_points, "max_points", 0,
-                                 meaning="the most points drawn, or None for all")
-    seed = check_count(seed, "seed", 0, meaning="the seed of the subset drawn")
+        max_points = _checks.count(max_points, "max_points",
+                                   "the most points drawn, or None for all", minimum=0)
+    seed = _checks.count(seed, "seed", "the seed of the subset drawn", minimum=0)
     points = points[np.isfinite(points).all(axis=1)]
     if max_points is not None and len(points) > max_points:
         keep = np.sort(np.random.default_rng(seed).choice(len(points), max_points,
@@ -144,7 +138,7 @@ def figure3(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *, unit:
 
     Raises
     ------
-    FigureError
+    WristlibError
         For points of the wrong shape, a shape of the wrong kind or a bad option.
 
     See Also
@@ -153,8 +147,8 @@ def figure3(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *, unit:
     """
     data = figure3_data(points, ellipsoid, sphere, unit=unit, subdivisions=subdivisions,
                         max_points=max_points, seed=seed)
-    elev = check_number(elev, "elev", "the viewing elevation in degrees")
-    azim = check_number(azim, "azim", "the viewing azimuth in degrees")
+    elev = _checks.number(elev, "elev", "the viewing elevation in degrees")
+    azim = _checks.number(azim, "azim", "the viewing azimuth in degrees")
     fig = Figure(figsize=(7.0, 6.0), layout="constrained")
     ax = fig.add_subplot(projection="3d")
     # Draw in the order given (surfaces, then points and axes) rather than by depth: the
@@ -192,9 +186,9 @@ def figure3(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *, unit:
 def _radii_of(name, value) -> np.ndarray:
     if isinstance(value, Ellipsoid | Sphere):
         return np.asarray(value.radii, dtype=float)
-    radii = check_array(value, f"columns[{name!r}]", "an Ellipsoid, a Sphere or three radii")
+    radii = _checks.real_array(value, f"columns[{name!r}]", "an Ellipsoid, a Sphere or three radii")
     if radii.shape != (3,):
-        raise FigureError(f"columns[{name!r}] needs three radii, got shape {radii.shape}")
+        raise WristlibError(f"columns[{name!r}] needs three radii, got shape {radii.shape}")
     return radii
 
 
@@ -220,10 +214,10 @@ def radii_table(columns: Mapping[str, object], *, unit: str = "cm", digits: int 
     str
         Markdown (display it with ``IPython.display.Markdown``).
     """
-    columns = check_mapping(columns, "columns", "an Ellipsoid, a Sphere or three radii")
-    digits = check_count(digits, "digits", 0, 15, "decimals shown")
+    columns = _checks.mapping(columns, "columns", "an Ellipsoid, a Sphere or three radii")
+    digits = _checks.count(digits, "digits", "decimals shown", minimum=0, maximum=15)
     scale = _scale(unit)
-    units_of = dict(check_mapping(units_of or {}, "units_of", "a unit"))
+    units_of = dict(_checks.mapping(units_of or {}, "units_of", "a unit"))
     header = "| semi-axis | " + " | ".join(str(name) for name in columns) + " |"
     rule = "|---|" + "---:|" * len(columns)
     values = []
@@ -252,14 +246,14 @@ def residuals_figure(residuals: Mapping[str, np.ndarray], *, unit: str = "mm",
                      bins: int = 60) -> Figure:
     """Histograms of signed orthogonal distances (m) of the points to each fitted surface."""
     scale = _scale(unit)
-    residuals = check_mapping(residuals, "residuals", "signed distances (m)")
+    residuals = _checks.mapping(residuals, "residuals", "signed distances (m)")
     if not residuals:
-        raise FigureError("residuals is empty; give at least one surface's distances, e.g. "
+        raise WristlibError("residuals is empty; give at least one surface's distances, e.g. "
                           "{'ellipsoid': distances}")
-    bins = check_count(bins, "bins", 1, meaning="the number of histogram bins")
+    bins = _checks.count(bins, "bins", "the number of histogram bins", minimum=1)
     finite = []
     for name, r in residuals.items():
-        r = check_array(r, f"residuals[{name!r}]", "signed distances in metres").ravel()
+        r = _checks.real_array(r, f"residuals[{name!r}]", "signed distances in metres").ravel()
         finite.append(r[np.isfinite(r)] * scale)
     edges = np.histogram_bin_edges(np.concatenate(finite), bins=bins)
     fig = Figure(figsize=(7.0, 3.5), layout="constrained")
@@ -290,25 +284,25 @@ def bias_figure(cap_angles_deg, noises_mm, errors_mm, *, refined_mm=None,
 
     Raises
     ------
-    FigureError
+    WristlibError
         If the shapes do not match: ``errors_mm`` (and ``refined_mm``) must be (k, m).
     """
-    cap_angles_deg = check_array(cap_angles_deg, "cap_angles_deg", "half-angles in degrees")
-    noises_mm = check_array(noises_mm, "noises_mm", "noise levels in millimetres")
+    cap_angles_deg = _checks.real_array(cap_angles_deg, "cap_angles_deg", "half-angles in degrees")
+    noises_mm = _checks.real_array(noises_mm, "noises_mm", "noise levels in millimetres")
     for name, array in (("cap_angles_deg", cap_angles_deg), ("noises_mm", noises_mm)):
         if array.ndim != 1:
-            raise FigureError(f"{name} must have shape (n,); got shape {array.shape}.")
+            raise WristlibError(f"{name} must have shape (n,); got shape {array.shape}.")
     # One row per noise level and one column per cap: extra rows used to be ignored and
     # missing ones gave an IndexError.
     expected = (len(noises_mm), len(cap_angles_deg))
-    errors_mm = check_array(errors_mm, "errors_mm", "errors in millimetres")
+    errors_mm = _checks.real_array(errors_mm, "errors_mm", "errors in millimetres")
     if errors_mm.shape != expected:
-        raise FigureError(f"errors_mm must have shape {expected} (one row per noise level, one "
+        raise WristlibError(f"errors_mm must have shape {expected} (one row per noise level, one "
                           f"column per cap); got shape {errors_mm.shape}.")
     if refined_mm is not None:
-        refined_mm = check_array(refined_mm, "refined_mm", "errors in millimetres")
+        refined_mm = _checks.real_array(refined_mm, "refined_mm", "errors in millimetres")
         if refined_mm.shape != expected:
-            raise FigureError(f"refined_mm must have the shape of errors_mm, {expected}; got "
+            raise WristlibError(f"refined_mm must have the shape of errors_mm, {expected}; got "
                               f"shape {refined_mm.shape}.")
     fig = Figure(figsize=(7.0, 4.0), layout="constrained")
     ax = fig.add_subplot()
@@ -342,14 +336,14 @@ def conic_figure(xy, *, ellipse: Ellipse | None = None, conic=None, truth: Ellip
     margin : float
         Extra room around the points, as a fraction of their extent.
     """
-    xy = check_points(xy, "xy", 2, "points in the plane")
+    xy = _checks.shaped(xy, (2,), "xy", "points in the plane", leading=1, nan=True)
     if len(xy) == 0:
-        raise FigureError("xy holds no points; the figure is framed around them.")
-    margin = check_number(margin, "margin", "a fraction of the points' extent")
+        raise WristlibError("xy holds no points; the figure is framed around them.")
+    margin = _checks.number(margin, "margin", "a fraction of the points' extent")
     if conic is not None:
-        conic = check_array(conic, "conic", "six coefficients (a, b, c, d, e, f)")
+        conic = _checks.real_array(conic, "conic", "six coefficients (a, b, c, d, e, f)")
         if conic.shape != (6,) or not np.all(np.isfinite(conic)):
-            raise FigureError(f"conic must be six finite coefficients (a, b, c, d, e, f); got "
+            raise WristlibError(f"conic must be six finite coefficients (a, b, c, d, e, f); got "
                               f"shape {conic.shape}" + ("" if conic.shape != (6,) else
                                                         f" with values {conic.tolist()}"))
     fig = Figure(figsize=(6.0, 5.0), layout="constrained")

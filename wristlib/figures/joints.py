@@ -14,6 +14,8 @@ import numpy as np
 from matplotlib.animation import FuncAnimation
 from matplotlib.figure import Figure
 
+from .. import _checks
+from ..errors import WristlibError
 from ..joints import (
     ELLIPSOID_ORIENTATIONS,
     CircleJoint,
@@ -27,7 +29,6 @@ from ..joints import (
     scaled_point_angle_as_printed,
     wrist_q,
 )
-from ._checks import FigureError, check_count, check_number
 
 __all__ = [
     "PAPER_RADII",
@@ -75,10 +76,10 @@ def circumduction_q(n: int = 36, flexion_range=WRIST_FLEXION_RANGE,
 
     Raises
     ------
-    FigureError
+    WristlibError
         If ``n`` is not a positive integer or a range is not two angles in radians.
     """
-    n = check_count(n, "n", 1, meaning="the number of postures")
+    n = _checks.count(n, "n", "the number of postures", minimum=1)
     f0, f1 = _angle_range(flexion_range, "flexion_range")
     d0, d1 = _angle_range(deviation_range, "deviation_range")
     s = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
@@ -92,18 +93,18 @@ def _angle_range(value, name: str) -> tuple[float, float]:
     try:
         low, high = value
     except (TypeError, ValueError):
-        raise FigureError(f"{name} must be a pair (low, high) of angles in radians; got "
+        raise WristlibError(f"{name} must be a pair (low, high) of angles in radians; got "
                           f"{value!r}.") from None
-    low = check_number(low, f"{name}[0]", "an angle in radians")
-    high = check_number(high, f"{name}[1]", "an angle in radians")
+    low = _checks.number(low, f"{name}[0]", "an angle in radians")
+    high = _checks.number(high, f"{name}[1]", "an angle in radians")
     if max(abs(low), abs(high)) > np.pi:
-        raise FigureError(f"{name} = ({low:g}, {high:g}) goes beyond ±π; were degrees passed? "
+        raise WristlibError(f"{name} = ({low:g}, {high:g}) goes beyond ±π; were degrees passed? "
                           f"Convert with np.radians.")
     return low, high
 
 
 def _semi_axis(value, name: str) -> float:
-    return check_number(value, name, "a semi-axis", positive=True)
+    return _checks.positive(value, name, "a semi-axis")
 
 
 def _unit_rows(v):
@@ -122,10 +123,10 @@ def figure5(a: float = 0.11, b: float = 0.06, n: int = 12) -> Figure:
     (where eq. (17)'s angle points) and the true normal ``(M⁻¹)ᵀ n`` of eq. (16).
 
     ``a`` and ``b`` are positive semi-axes (metres) and ``n`` the number of normals drawn,
-    at least 1; anything else raises :class:`~wristlib.figures.FigureError`.
+    at least 1; anything else raises :class:`~wristlib.figures.WristlibError`.
     """
     a, b = _semi_axis(a, "a"), _semi_axis(b, "b")
-    n = check_count(n, "n", 1, meaning="the number of normals drawn")
+    n = _checks.count(n, "n", "the number of normals drawn", minimum=1)
     q = np.linspace(0, 2 * np.pi, n, endpoint=False)[:, None]
     r = min(a, b)
     circle, ellipse = CircleJoint(r), EllipseJoint(a, b, "normal")
@@ -171,11 +172,11 @@ def figure6(a: float = 2.0, b: float = 1.0, theta: float = np.radians(50.0)) -> 
     ellipse's normal there at angle ψ. Right: θ′ (atan2 and atan as printed) and ψ against θ.
 
     ``a`` and ``b`` are positive scale factors and ``theta`` a finite angle in radians;
-    anything else raises :class:`~wristlib.figures.FigureError` (``b = 0`` used to end in a
+    anything else raises :class:`~wristlib.figures.WristlibError` (``b = 0`` used to end in a
     ZeroDivisionError when the title divided by it).
     """
     a, b = _semi_axis(a, "a"), _semi_axis(b, "b")
-    theta = check_number(theta, "theta", "an angle in radians")
+    theta = _checks.number(theta, "theta", "an angle in radians")
     fig = Figure(figsize=(9.5, 4.2), layout="constrained")
     ax1, ax2 = fig.subplots(1, 2, width_ratios=(1.2, 1))
     t = np.linspace(0, 2 * np.pi, 300)
@@ -268,8 +269,8 @@ def figure7(theta: float = np.radians(55.0), phi: float = np.radians(35.0),
 
     ``theta`` and ``phi`` are finite angles in radians, ``radius`` a positive length.
     """
-    theta = check_number(theta, "theta", "an angle in radians")
-    phi = check_number(phi, "phi", "an angle in radians")
+    theta = _checks.number(theta, "theta", "an angle in radians")
+    phi = _checks.number(phi, "phi", "an angle in radians")
     radius = _semi_axis(radius, "radius")
     fig = Figure(figsize=(9, 4.4), layout="constrained")
     q = np.array([theta, phi])
@@ -342,7 +343,7 @@ def figure8_data(radii: Sequence[float] = PAPER_RADII, orientation: str = "norma
         and ``frames`` (n_frames, 4, 4) the child frames drawn (translation in cm, columns
         of the rotation the child's x, y, z axes); ``length`` of the drawn axes, cm.
     """
-    n_frames = check_count(n_frames, "n_frames", 1, meaning="the child frames drawn")
+    n_frames = _checks.count(n_frames, "n_frames", "the child frames drawn", minimum=1)
     joint = EllipsoidJoint(radii, orientation)
     q = circumduction_q(n_frames)
     frames = joint.G(q)
@@ -407,7 +408,7 @@ def conventions_figure(radii: Sequence[float] = PAPER_RADII,
     Pinocchio's ellipsoid joint (their child z axis is the unscaled sphere point). ``n`` is
     the number of samples along each curve, at least 2.
     """
-    n = check_count(n, "n", 2, meaning="the samples along each curve")
+    n = _checks.count(n, "n", "the samples along each curve", minimum=2)
     joints = _conventions(radii)
     flexion = np.linspace(*flexion_range, n)
     q_fe = wrist_q(flexion, 0.0)
@@ -464,12 +465,12 @@ def circumduction_animation(joint: EllipsoidJoint | SimbodyEllipsoidJoint | None
     if joint is None:
         joint = EllipsoidJoint(PAPER_RADII)
     # int(2.9) used to draw 2 frames silently: a count that is not an integer is refused.
-    n_frames = check_count(n_frames, "n_frames", 2, 40,
-                           "frames of an animation embedded in the page, so between 2 and 40")
-    interval_ms = check_number(interval_ms, "interval_ms", "the delay between frames in ms",
-                               positive=True)
+    n_frames = _checks.count(n_frames, "n_frames",
+                             "frames of an animation embedded in the page, so between 2 and 40",
+                             minimum=2, maximum=40)
+    interval_ms = _checks.positive(interval_ms, "interval_ms", "the delay between frames in ms")
     if not isinstance(joint, EllipsoidJoint):  # Simbody's has 3 variables; others no radii
-        raise FigureError(f"circumduction_animation draws two-variable ellipsoid joints; pass "
+        raise WristlibError(f"circumduction_animation draws two-variable ellipsoid joints; pass "
                           f"an EllipsoidJoint, got {type(joint).__name__}.")
     q = circumduction_q(n_frames)
     G = joint.G(q)

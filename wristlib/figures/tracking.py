@@ -12,15 +12,8 @@ from collections.abc import Mapping
 import numpy as np
 from matplotlib.figure import Figure
 
-from ._checks import (
-    FigureError,
-    check_array,
-    check_count,
-    check_mapping,
-    check_number,
-    check_points,
-    series_style,
-)
+from .. import _checks
+from ..errors import WristlibError
 
 __all__ = ["figure9", "straight_path_figure", "convergence_figure"]
 
@@ -30,6 +23,24 @@ _COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab
             "tab:pink", "tab:gray", "tab:olive", "tab:cyan")
 # More bins than a median line can show; also what keeps a tiny bin_deg from running for hours.
 _MAX_BINS = 10_000
+
+
+def series_style(index: int, colours: tuple[str, ...]) -> tuple[str, str]:
+    """Colour and line style of the ``index``-th series: colours cycle, then the style changes.
+
+    So that a sixth series is drawn (the colours used to be zipped with the series, which
+    dropped every series past the fifth) and still tells itself apart from the first.
+    """
+    cycle, position = divmod(index, len(colours))
+    return colours[position], ("-", "--", ":", "-.")[cycle % 4]
+
+
+def _rows(points: np.ndarray, name: str, rows: int) -> np.ndarray:
+    """``points`` if it has ``rows`` rows (one per target), else a WristlibError."""
+    if len(points) != rows:
+        raise WristlibError(f"{name} must have shape ({rows}, 3), one row per target; got shape "
+                            f"{points.shape}")
+    return points
 
 
 def _binned_median(x: np.ndarray, y: np.ndarray, width: float):
@@ -79,34 +90,33 @@ def figure9(flexion_rad, errors: Mapping[str, np.ndarray], *, signed: bool = Tru
 
     Raises
     ------
-    FigureError
+    WristlibError
         For arguments of the wrong shape or type, a ``bin_deg`` that is not positive or too
         fine, or flexion angles beyond a turn (degrees passed as radians).
     """
-    flexion = check_array(flexion_rad, "flexion_rad", "flexion angles in radians")
+    flexion = _checks.real_array(flexion_rad, "flexion_rad", "flexion angles in radians")
     if flexion.ndim != 1:
-        raise FigureError(f"flexion_rad must have shape (n,), one angle per frame; got shape "
+        raise WristlibError(f"flexion_rad must have shape (n,), one angle per frame; got shape "
                           f"{flexion.shape}.")
-    errors = check_mapping(errors, "errors", "per-frame distances (m)")
-    bin_deg = check_number(bin_deg, "bin_deg", "the width of the median's bins in degrees",
-                           positive=True)
+    errors = _checks.mapping(errors, "errors", "per-frame distances (m)")
+    bin_deg = _checks.positive(bin_deg, "bin_deg", "the width of the median's bins in degrees")
     finite = flexion[np.isfinite(flexion)]
     if finite.size and np.max(np.abs(finite)) > 2 * np.pi:
-        raise FigureError(f"flexion_rad reaches {np.max(np.abs(finite)):.3g}, more than a turn "
+        raise WristlibError(f"flexion_rad reaches {np.max(np.abs(finite)):.3g}, more than a turn "
                           f"in radians; were degrees passed? Convert with np.radians.")
     x = np.degrees(flexion)
     span = float(np.ptp(x[np.isfinite(x)])) if finite.size else 0.0
     if span / bin_deg > _MAX_BINS:
-        raise FigureError(f"bin_deg={bin_deg:g} cuts the {span:.3g}° of flexion into "
+        raise WristlibError(f"bin_deg={bin_deg:g} cuts the {span:.3g}° of flexion into "
                           f"{span / bin_deg:.3g} bins, more than {_MAX_BINS}; use a width of at "
                           f"least {span / _MAX_BINS:.3g}° (the default is 5°).")
     fig = Figure(figsize=(7.0, 4.0), layout="constrained")
     ax = fig.add_subplot()
     for i, (label, err) in enumerate(errors.items()):
         colour, style = series_style(i, _COLOURS)
-        y = check_array(err, f"errors[{label!r}]", "distances in metres") * _MM
+        y = _checks.real_array(err, f"errors[{label!r}]", "distances in metres") * _MM
         if y.shape != x.shape:
-            raise FigureError(f"errors[{label!r}] has shape {y.shape}; the flexion angles have "
+            raise WristlibError(f"errors[{label!r}] has shape {y.shape}; the flexion angles have "
                               f"shape {x.shape}.")
         if not signed:
             y = np.abs(y)
@@ -154,28 +164,32 @@ def straight_path_figure(targets, reached, *, start=None, surface=None,
 
     Raises
     ------
-    FigureError
+    WristlibError
         For arrays of the wrong shape or a ``plane`` that is not two coordinates.
     """
     try:
         i, j = plane
-        i = check_count(i, "plane[0]", 0, 2, "a coordinate: 0 for x, 1 for y, 2 for z")
-        j = check_count(j, "plane[1]", 0, 2, "a coordinate: 0 for x, 1 for y, 2 for z")
+        i = _checks.count(i, "plane[0]", "a coordinate: 0 for x, 1 for y, 2 for z", minimum=0,
+                          maximum=2)
+        j = _checks.count(j, "plane[1]", "a coordinate: 0 for x, 1 for y, 2 for z", minimum=0,
+                          maximum=2)
     except (TypeError, ValueError) as err:
-        raise FigureError(f"plane must be a pair of distinct coordinates 0, 1, 2 (x, y, z), "
+        raise WristlibError(f"plane must be a pair of distinct coordinates 0, 1, 2 (x, y, z), "
                           f"e.g. (0, 1); got {plane!r}. {err}") from None
     if i == j:
-        raise FigureError(f"plane must name two different coordinates; got {plane!r}.")
-    t = check_points(targets, "targets", 3, "sub-targets in metres") * _CM
-    r = check_points(reached, "reached", 3, "positions reached in metres", rows=len(t)) * _CM
+        raise WristlibError(f"plane must name two different coordinates; got {plane!r}.")
+    t = _checks.shaped(targets, (3,), "targets", "sub-targets in metres", leading=1, nan=True) * _CM
+    r = _rows(_checks.shaped(reached, (3,), "reached", "positions reached in metres", leading=1,
+                             nan=True), "reached", len(t)) * _CM
     if start is not None:
-        start = check_array(start, "start", "a position in metres")
+        start = _checks.real_array(start, "start", "a position in metres")
         if start.shape != (3,):
-            raise FigureError(f"start must have shape (3,); got shape {start.shape}.")
+            raise WristlibError(f"start must have shape (3,); got shape {start.shape}.")
     fig = Figure(figsize=(5.5, 5.0), layout="constrained")
     ax = fig.add_subplot()
     if surface is not None:
-        s = check_points(surface, "surface", 3, "surface points in metres") * _CM
+        s = _checks.shaped(surface, (3,), "surface", "surface points in metres", leading=1,
+                           nan=True) * _CM
         ax.plot(s[:, i], s[:, j], color="0.7", lw=1, label="joint surface")
     ax.plot(t[:, i], t[:, j], "o-", ms=3, color="tab:red", lw=1, label="targets (straight line)")
     ax.plot(r[:, i], r[:, j], "o-", ms=3, color="tab:blue", lw=1.5, label="reached")
@@ -209,14 +223,14 @@ def convergence_figure(histories: Mapping[str, np.ndarray], *, ylabel: str = "er
     -------
     matplotlib.figure.Figure
     """
-    histories = check_mapping(histories, "histories", "a quantity per iteration")
+    histories = _checks.mapping(histories, "histories", "a quantity per iteration")
     fig = Figure(figsize=(6.0, 3.8), layout="constrained")
     ax = fig.add_subplot()
     for i, (label, h) in enumerate(histories.items()):
         colour, style = series_style(i, _COLOURS)
-        h = check_array(h, f"histories[{label!r}]", "one value per iteration")
+        h = _checks.real_array(h, f"histories[{label!r}]", "one value per iteration")
         if h.ndim != 1:
-            raise FigureError(f"histories[{label!r}] must have shape (k,), one value per "
+            raise WristlibError(f"histories[{label!r}] must have shape (k,), one value per "
                               f"iteration; got shape {h.shape}.")
         ax.semilogy(np.arange(len(h)), np.maximum(h, 1e-18), marker="o", ls=style, ms=3,
                     color=colour, label=label)
