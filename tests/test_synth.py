@@ -330,3 +330,15 @@ def test_a_malformed_truth_file_is_refused_with_its_field(tmp_path, edit, messag
     path.write_text(json.dumps(edit(truth.to_dict())), encoding="utf-8")
     with pytest.raises(WristlibError, match=message):
         load_truth(path)
+
+
+def test_default_axes_are_the_rotation_their_comment_names():
+    from wristlib import lie
+    from wristlib.synth import DEFAULT_AXES
+
+    # Written out to the bit of the shipped truth; Rodrigues' formula gives the same rotation
+    # to rounding (a few units of 1e-17), so the literal is that rotation and no other.
+    np.testing.assert_allclose(DEFAULT_AXES, lie.exp_so3(np.array([0.06, 0.04, -0.15])),
+                               rtol=0, atol=1e-15)
+    np.testing.assert_allclose(DEFAULT_AXES.T @ DEFAULT_AXES, np.eye(3), rtol=0, atol=1e-15)
+    assert np.linalg.det(DEFAULT_AXES) == pytest.approx(1.0, abs=1e-15)

@@ -121,8 +121,15 @@ DEFAULT_SEED = 2009
 #: 1.8 cm under the skin, i.e. in the carpus just beyond the end of the radius.
 DEFAULT_CENTER_M = (0.135, 0.018, 0.004)
 #: Ellipsoid axes in the forearm frame (columns e1, e2, e3): tilted a little from (x', y', z')
-#: so that a fit has a general orientation to find. Rotation vector (0.06, 0.04, -0.15) rad.
-DEFAULT_AXES = lie.exp_so3(np.array([0.06, 0.04, -0.15]))
+#: so that a fit has a general orientation to find: the rotation of rotation vector
+#: (0.06, 0.04, -0.15) rad, ``lie.exp_so3`` of it to 1e-16. Written out to the last bit, as
+#: the book's truth files hold it, so that ``wristlib simulate`` remakes them byte for byte
+#: (``tests/test_synth.py`` checks that it is that rotation).
+DEFAULT_AXES = np.array([
+    (0.9879777897464652, 0.15050569103655437, 0.035325966841667264),
+    (-0.14811122592381715, 0.9869800959494914, -0.06271646478299583),
+    (-0.044305211014431814, 0.05673030200115279, 0.9974059961278681),
+])
 #: Forearm markers in the forearm frame (metres): the frame of eq. (1) they define is the
 #: frame itself, which is what makes the ground truth a forearm-frame truth.
 FOREARM_MARKERS_M = {"q1": (0.0, 0.0, 0.0), "q2": (0.10, 0.0, 0.0), "q3": (0.05, 0.0, -0.04)}
