@@ -32,7 +32,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from . import _checks
+from . import _checks, formats
 from .errors import (
     DegenerateFrameError,
     DropoutWarning,
@@ -40,14 +40,7 @@ from .errors import (
     MarkerNotFoundError,
     WristlibError,
 )
-from .formats import (
-    LENGTH_UNITS,
-    metres_per_unit,
-    read_options,
-    reader_for,
-    write_options,
-    writer_for,
-)
+from .formats import LENGTH_UNITS, metres_per_unit
 
 __all__ = [
     "Capture",
@@ -500,15 +493,6 @@ def _file_path(path, what: str) -> Path:
     return Path(path)
 
 
-def _check_options(path: Path, options: Mapping, accepted: Sequence[str], kind: str) -> None:
-    unknown = sorted(set(options) - set(accepted))
-    if unknown:
-        suffix = path.suffix.lower()
-        takes = (f"it accepts {', '.join(accepted)}" if accepted else "it takes no options")
-        raise FileFormatError(f"the {suffix} {kind} does not understand option(s) "
-                                 f"{', '.join(unknown)} (for {path}); {takes}")
-
-
 def read_capture(path, **options) -> Capture:
     """Read a capture from CSV (``.csv``), TRC (``.trc``) or C3D (``.c3d``), in metres.
 
@@ -538,9 +522,7 @@ def read_capture(path, **options) -> Capture:
         raise FileFormatError(f"{path} is a folder, not a capture file")
     if not path.is_file():
         raise FileFormatError(f"no capture file at {path}")
-    reader = reader_for(path)
-    _check_options(path, options, read_options(path), "reader")
-    recording = reader(path, **options)
+    recording = formats.read(path, **options)
     try:
         return Capture(*recording)
     except WristlibError as err:
@@ -572,13 +554,13 @@ def write_capture(path, capture: Capture, **options) -> Path:
     if not isinstance(capture, Capture):
         raise WristlibError(f"capture must be a Capture, got {type(capture).__name__}")
     path = _file_path(path, "the output path")
-    writer = writer_for(path)
-    _check_options(path, options, write_options(path), "writer")
+    module = formats.format_for(path)
+    formats.check_options(path, options, module.WRITE_OPTIONS, "writer")
     if path.is_dir():
         raise FileFormatError(f"cannot write {path}: it is a folder")
     folder = path.parent
     if not folder.is_dir():
         raise FileFormatError(f"cannot write {path}: the folder {folder} does not exist; "
                                  "create it first")
-    writer(path, capture, **options)
+    module.write(path, capture, **options)
     return path

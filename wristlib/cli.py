@@ -45,13 +45,13 @@ def truth_path_for(out: Path) -> Path:
 
 def _simulate(args) -> int:
     from .capture import write_capture
-    from .formats import writer_for
+    from .formats import format_for
     from .synth import save_truth, simulate_capture
 
     # Every check on the two output paths comes before anything is simulated or written, so
     # that a wrong --truth never leaves a capture without its truth (or overwrites it).
     out = Path(args.out)
-    writer_for(out)  # an unknown extension is refused here, naming the formats
+    format_for(out)  # an unknown extension is refused here, naming the formats
     if not out.parent.is_dir():
         raise WristlibError(f"the folder {out.parent} does not exist; create it first")
     truth_path = Path(args.truth) if args.truth else truth_path_for(out)

@@ -10,42 +10,41 @@ the file to the capture, and the formats raise the errors of :mod:`wristlib.erro
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from ..errors import FileFormatError
 from ._common import LENGTH_UNITS, Recording, metres_per_unit
 
-__all__ = ["FORMATS", "LENGTH_UNITS", "Recording", "metres_per_unit", "reader_for",
-           "writer_for", "read_options", "write_options"]
+__all__ = ["FORMATS", "LENGTH_UNITS", "Recording", "metres_per_unit", "format_for",
+           "check_options", "read"]
 
 FORMATS = {".csv": "_csv", ".trc": "_trc", ".c3d": "_c3d"}
 
 
-def _module(path: Path):
+def format_for(path):
+    """The module of the format of ``path``, by its extension; refuses an unknown one."""
     suffix = Path(path).suffix.lower()
     if suffix not in FORMATS:
         raise FileFormatError(f"unknown capture format {suffix or '(no extension)'!r} for "
-                                 f"{path}; supported: {', '.join(FORMATS)}")
+                              f"{path}; supported: {', '.join(FORMATS)}")
     from importlib import import_module
 
     return import_module(f"{__name__}.{FORMATS[suffix]}")
 
 
-def reader_for(path):
-    """The ``read(path, **options) -> Recording`` function for the extension of ``path``."""
-    return _module(Path(path)).read
+def check_options(path: Path, options: Mapping, accepted: Sequence[str], kind: str) -> None:
+    """Refuse options that the ``kind`` (reader or writer) of a format does not take."""
+    unknown = sorted(set(options) - set(accepted))
+    if unknown:
+        suffix = path.suffix.lower()
+        takes = (f"it accepts {', '.join(accepted)}" if accepted else "it takes no options")
+        raise FileFormatError(f"the {suffix} {kind} does not understand option(s) "
+                              f"{', '.join(unknown)} (for {path}); {takes}")
 
 
-def writer_for(path):
-    """The ``write(path, capture, **options)`` function for the extension of ``path``."""
-    return _module(Path(path)).write
-
-
-def read_options(path) -> tuple[str, ...]:
-    """The keyword options the reader for the extension of ``path`` accepts."""
-    return tuple(_module(Path(path)).READ_OPTIONS)
-
-
-def write_options(path) -> tuple[str, ...]:
-    """The keyword options the writer for the extension of ``path`` accepts."""
-    return tuple(_module(Path(path)).WRITE_OPTIONS)
+def read(path: Path, **options) -> Recording:
+    """The :class:`Recording` of the file at ``path``, read by the reader of its format."""
+    module = format_for(path)
+    check_options(path, options, module.READ_OPTIONS, "reader")
+    return module.read(path, **options)
