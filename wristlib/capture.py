@@ -84,9 +84,9 @@ def nan_runs(missing: np.ndarray) -> list[tuple[int, int]]:
     array = np.asarray(missing)
     if array.dtype != bool or array.ndim != 1:
         raise WristlibError(
-            f"nan_runs needs a 1-D boolean mask (True = missing frame), got "
+                            f"nan_runs needs a 1-D boolean mask (True = missing frame), got "
             f"{type(missing).__name__} of dtype {array.dtype} and shape {array.shape}; pass "
-            "for example capture.missing(name) or np.isnan(xyz).any(axis=1)")
+                            "for example capture.missing(name) or np.isnan(xyz).any(axis=1)")
     missing = array
     edges = np.diff(np.concatenate(([0], missing.astype(np.int8), [0])))
     starts = np.flatnonzero(edges == 1)
@@ -98,7 +98,7 @@ def _marker_name(name, what: str = "marker name") -> str:
     """``name`` if it is a string; a clear WristlibError otherwise (not a TypeError from str)."""
     if not isinstance(name, str):
         raise WristlibError(f"{what} must be a string (a marker name or a unique suffix of one), "
-                           f"got {type(name).__name__} {name!r}")
+                            f"got {type(name).__name__} {name!r}")
     return name
 
 
@@ -146,7 +146,7 @@ class Capture:
             time = np.array(self.time, dtype=float)
         except (TypeError, ValueError) as err:
             raise WristlibError(f"time must be numbers (seconds), got {type(self.time).__name__} "
-                               f"({err})") from None
+                                f"({err})") from None
         if time.ndim != 1:
             raise WristlibError(f"time must have shape (n,), got {time.shape}")
         if time.size == 0:
@@ -158,7 +158,7 @@ class Capture:
         if time.size > 1 and not np.all(np.diff(time) > 0):
             bad = np.flatnonzero(np.diff(time) <= 0)
             raise WristlibError(f"time must be strictly increasing; it is not after frame(s) "
-                               f"{bad[:10].tolist()}")
+                                f"{bad[:10].tolist()}")
         rate = _checks.positive(self.rate_hz, "rate_hz", "the sampling rate in hertz")
         metres_per_unit(self.source_units)
         if not isinstance(self.markers, Mapping) or not self.markers:
@@ -171,7 +171,7 @@ class Capture:
                                             nan=True))
             if array.shape != (time.size, 3):
                 raise WristlibError(f"marker {name!r} must have shape ({time.size}, 3) to match "
-                                   f"time, got {array.shape}")
+                                    f"time, got {array.shape}")
             # A marker with one coordinate missing is missing: keep no half-known points.
             array[np.isnan(array).any(axis=1)] = np.nan
             array.flags.writeable = False
@@ -255,7 +255,7 @@ class Capture:
             raise WristlibError(f"names must be a list of marker names, got {names!r}")
         if rename is not None and not isinstance(rename, Mapping):
             raise WristlibError(f"rename must be a mapping of old name -> new name, got "
-                               f"{type(rename).__name__}")
+                                f"{type(rename).__name__}")
         rename = dict(rename or {})
         chosen: dict[str, np.ndarray] = {}
         source: dict[str, str] = {}
@@ -275,7 +275,7 @@ class Capture:
         unused = sorted(set(rename) - used_keys, key=str)
         if unused:
             raise WristlibError(f"rename names marker(s) {unused} that are not selected; "
-                               f"selected: {list(source.values())}")
+                                f"selected: {list(source.values())}")
         return Capture(self.time, chosen, self.rate_hz, self.source_units, self.description)
 
     def summary(self) -> str:
@@ -442,7 +442,7 @@ def to_forearm(p, q1, q2, q3, **frame_options) -> np.ndarray:
         offset = point - origin
     except ValueError:
         raise WristlibError(f"p shape {point.shape} does not broadcast with the forearm markers "
-                           f"{origin.shape}") from None
+                            f"{origin.shape}") from None
     return np.einsum("...ij,...j->...i", rotation, offset)
 
 
@@ -489,7 +489,7 @@ def _file_path(path, what: str) -> Path:
         path = path.decode(errors="surrogateescape")
     if not isinstance(path, str | PathLike) or not str(path).strip():
         raise FileFormatError(f"{what} must be a file path (str or pathlib.Path), got "
-                                 f"{type(path).__name__} {path!r}")
+                              f"{type(path).__name__} {path!r}")
     return Path(path)
 
 
@@ -561,6 +561,6 @@ def write_capture(path, capture: Capture, **options) -> Path:
     folder = path.parent
     if not folder.is_dir():
         raise FileFormatError(f"cannot write {path}: the folder {folder} does not exist; "
-                                 "create it first")
+                              "create it first")
     module.write(path, capture, **options)
     return path

@@ -57,10 +57,10 @@ def _simulate(args) -> int:
     truth_path = Path(args.truth) if args.truth else truth_path_for(out)
     if truth_path.resolve() == out.resolve():
         raise WristlibError(f"--truth {truth_path} is the output capture itself; the truth would "
-                         "overwrite the capture: give the truth a different file name")
+                            "overwrite the capture: give the truth a different file name")
     if not truth_path.parent.is_dir():
         raise WristlibError(f"the folder {truth_path.parent} of --truth does not exist; create it "
-                         "first")
+                            "first")
     for path in (out, truth_path):
         if path.is_dir():
             raise WristlibError(f"{path} is a folder; give a file name")
@@ -89,11 +89,11 @@ def _mechanism_options(args) -> dict:
     if mechanism == "ellipsoid":
         if args.offset_mm is not None or args.skew_deg is not None:
             raise WristlibError("--offset-mm and --skew-deg describe the two-axis wrist; add "
-                             "--mechanism two-axis")
+                                "--mechanism two-axis")
         return {}
     if args.depression_depth_mm:
         raise WristlibError("--depression-depth-mm belongs to the ellipsoid; the two-axis wrist "
-                         "has no hollow")
+                            "has no hollow")
     options = {"mechanism": mechanism}
     if args.offset_mm is not None:
         options["offset_m"] = args.offset_mm * 1e-3

@@ -188,7 +188,7 @@ def _choose_q1(capture: Capture, kind: _Set, side: str, q2: str, q3: str) -> tup
         raise MarkerNotFoundError(f"no third marker keeps its distances to {q2} and {q3} within "
                              f"{1000 * RIGID_SPREAD_M:.0f} mm (largest 5-95 % range of the two: "
                              f"{listed}), so none is fixed to the forearm and eq. (1) has no "
-                             "frame here; name three forearm markers explicitly")
+                                  "frame here; name three forearm markers explicitly")
     return best, f"q1 = {best}, rigid with {q2} and {q3} ({listed})"
 
 
@@ -213,7 +213,7 @@ def resolve(capture: Capture, markerset: str, side: str) -> WristMarkers:
     except MarkerNotFoundError as err:
         matches = matching_sets(capture)
         raise MarkerNotFoundError(f"marker set {markerset} --side {side}: {err}; this capture "
-                             f"matches: {'; '.join(matches) if matches else 'no known set'}"
+                                  f"matches: {'; '.join(matches) if matches else 'no known set'}"
                              ) from None
     markers = WristMarkers(forearm, hand, side, markerset, mirrored=side == "L",
                            spreads=forearm_rigidity(capture, forearm))

@@ -147,14 +147,14 @@ def sample_surface(shape: Ellipsoid | Sphere, n: int, *, cap_half_angle: float =
                          + (" (degrees?)" if cap_half_angle > np.pi else ""))
     if not (_checks.is_count(axis) and axis in (0, 1, 2)):
         raise WristlibError(f"axis must be the integer 0, 1 or 2 (the axis at the cap's pole), "
-                         f"got {axis!r}")
+                            f"got {axis!r}")
     noise = _checks.number(noise, "noise", "a standard deviation in the units of the shape")
     if noise < 0:
         raise WristlibError(f"noise must be >= 0 (a standard deviation), got {noise}")
     if not (seed is None or (_checks.is_count(seed) and seed >= 0)
             or isinstance(seed, np.random.Generator | np.random.SeedSequence)):
         raise WristlibError(f"seed must be None, an integer >= 0 or a numpy.random.Generator, "
-                         f"got {seed!r}")
+                            f"got {seed!r}")
     rng = np.random.default_rng(seed)
     axis = int(axis)
     # Uniform on the cap: cos(polar angle) is uniform on [cos(half angle), 1].

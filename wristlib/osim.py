@@ -222,7 +222,7 @@ def forearm_markers(capture: Capture, forearm: Sequence[str]) -> dict[str, np.nd
     valid = np.all([np.isfinite(p).all(axis=1) for p in local], axis=0)
     if not np.any(valid):
         raise WristlibError("no frame has the three forearm markers and a defined forearm frame, "
-                        "so they cannot be placed on the forearm body")
+                            "so they cannot be placed on the forearm body")
     return {name: p[valid].mean(axis=0) for name, p in zip(names, local, strict=True)}
 
 
@@ -237,7 +237,7 @@ def _first_forearm_pose(capture: Capture, forearm: Sequence[str]) -> np.ndarray:
 def _check_name(name: str) -> str:
     if not isinstance(name, str) or not name or any(c in name for c in _BAD_NAME_CHARACTERS):
         raise WristlibError(f"marker name {name!r} cannot name an OpenSim marker: it must be "
-                        f"non-empty and free of spaces and of / \\ * +")
+                            f"non-empty and free of spaces and of / \\ * +")
     return name
 
 
@@ -349,7 +349,7 @@ def osim_xml(model: WristModel, name: str = "wrist") -> str:
     """The ``.osim`` document (OpenSim 4) of a :class:`WristModel`, as text."""
     if not isinstance(model, WristModel):
         raise WristlibError(f"model must be a WristModel (wrist_model()); got "
-                        f"{type(model).__name__}")
+                            f"{type(model).__name__}")
     document = ET.Element("OpenSimDocument", Version=OSIM_DOCUMENT_VERSION)
     model_el = _sub(document, "Model", name=_check_name(name))
     _sub(model_el, "credits", "written by wristlib from an ellipsoid fit")
@@ -482,7 +482,7 @@ def opensim_ik(osim_path, trc_path, model: WristModel, start: float, end: float,
         import opensim
     except ImportError as err:
         raise WristlibError(f"OpenSim's Python package is needed to run its IK ({err}); "
-                        f"pip install opensim") from None
+                            f"pip install opensim") from None
     folder = Path(folder)
     tool = opensim.InverseKinematicsTool()
     osim_model = opensim.Model(str(osim_path))

@@ -249,7 +249,7 @@ def residuals_figure(residuals: Mapping[str, np.ndarray], *, unit: str = "mm",
     residuals = _checks.mapping(residuals, "residuals", "signed distances (m)")
     if not residuals:
         raise WristlibError("residuals is empty; give at least one surface's distances, e.g. "
-                          "{'ellipsoid': distances}")
+                            "{'ellipsoid': distances}")
     bins = _checks.count(bins, "bins", "the number of histogram bins", minimum=1)
     finite = []
     for name, r in residuals.items():
@@ -303,7 +303,7 @@ def bias_figure(cap_angles_deg, noises_mm, errors_mm, *, refined_mm=None,
         refined_mm = _checks.real_array(refined_mm, "refined_mm", "errors in millimetres")
         if refined_mm.shape != expected:
             raise WristlibError(f"refined_mm must have the shape of errors_mm, {expected}; got "
-                              f"shape {refined_mm.shape}.")
+                                f"shape {refined_mm.shape}.")
     fig = Figure(figsize=(7.0, 4.0), layout="constrained")
     ax = fig.add_subplot()
     for i, noise in enumerate(noises_mm):
@@ -344,7 +344,7 @@ def conic_figure(xy, *, ellipse: Ellipse | None = None, conic=None, truth: Ellip
         conic = _checks.real_array(conic, "conic", "six coefficients (a, b, c, d, e, f)")
         if conic.shape != (6,) or not np.all(np.isfinite(conic)):
             raise WristlibError(f"conic must be six finite coefficients (a, b, c, d, e, f); got "
-                              f"shape {conic.shape}" + ("" if conic.shape != (6,) else
+                                f"shape {conic.shape}" + ("" if conic.shape != (6,) else
                                                         f" with values {conic.tolist()}"))
     fig = Figure(figsize=(6.0, 5.0), layout="constrained")
     ax = fig.add_subplot()

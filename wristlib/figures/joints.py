@@ -94,12 +94,12 @@ def _angle_range(value, name: str) -> tuple[float, float]:
         low, high = value
     except (TypeError, ValueError):
         raise WristlibError(f"{name} must be a pair (low, high) of angles in radians; got "
-                          f"{value!r}.") from None
+                            f"{value!r}.") from None
     low = _checks.number(low, f"{name}[0]", "an angle in radians")
     high = _checks.number(high, f"{name}[1]", "an angle in radians")
     if max(abs(low), abs(high)) > np.pi:
         raise WristlibError(f"{name} = ({low:g}, {high:g}) goes beyond ±π; were degrees passed? "
-                          f"Convert with np.radians.")
+                            f"Convert with np.radians.")
     return low, high
 
 
@@ -471,7 +471,7 @@ def circumduction_animation(joint: EllipsoidJoint | SimbodyEllipsoidJoint | None
     interval_ms = _checks.positive(interval_ms, "interval_ms", "the delay between frames in ms")
     if not isinstance(joint, EllipsoidJoint):  # Simbody's has 3 variables; others no radii
         raise WristlibError(f"circumduction_animation draws two-variable ellipsoid joints; pass "
-                          f"an EllipsoidJoint, got {type(joint).__name__}.")
+                            f"an EllipsoidJoint, got {type(joint).__name__}.")
     q = circumduction_q(n_frames)
     G = joint.G(q)
     path = joint.position(circumduction_q(120)) * _CM

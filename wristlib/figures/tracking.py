@@ -97,19 +97,19 @@ def figure9(flexion_rad, errors: Mapping[str, np.ndarray], *, signed: bool = Tru
     flexion = _checks.real_array(flexion_rad, "flexion_rad", "flexion angles in radians")
     if flexion.ndim != 1:
         raise WristlibError(f"flexion_rad must have shape (n,), one angle per frame; got shape "
-                          f"{flexion.shape}.")
+                            f"{flexion.shape}.")
     errors = _checks.mapping(errors, "errors", "per-frame distances (m)")
     bin_deg = _checks.positive(bin_deg, "bin_deg", "the width of the median's bins in degrees")
     finite = flexion[np.isfinite(flexion)]
     if finite.size and np.max(np.abs(finite)) > 2 * np.pi:
         raise WristlibError(f"flexion_rad reaches {np.max(np.abs(finite)):.3g}, more than a turn "
-                          f"in radians; were degrees passed? Convert with np.radians.")
+                            f"in radians; were degrees passed? Convert with np.radians.")
     x = np.degrees(flexion)
     span = float(np.ptp(x[np.isfinite(x)])) if finite.size else 0.0
     if span / bin_deg > _MAX_BINS:
         raise WristlibError(f"bin_deg={bin_deg:g} cuts the {span:.3g}° of flexion into "
-                          f"{span / bin_deg:.3g} bins, more than {_MAX_BINS}; use a width of at "
-                          f"least {span / _MAX_BINS:.3g}° (the default is 5°).")
+                            f"{span / bin_deg:.3g} bins, more than {_MAX_BINS}; use a width of at "
+                            f"least {span / _MAX_BINS:.3g}° (the default is 5°).")
     fig = Figure(figsize=(7.0, 4.0), layout="constrained")
     ax = fig.add_subplot()
     for i, (label, err) in enumerate(errors.items()):
@@ -117,7 +117,7 @@ def figure9(flexion_rad, errors: Mapping[str, np.ndarray], *, signed: bool = Tru
         y = _checks.real_array(err, f"errors[{label!r}]", "distances in metres") * _MM
         if y.shape != x.shape:
             raise WristlibError(f"errors[{label!r}] has shape {y.shape}; the flexion angles have "
-                              f"shape {x.shape}.")
+                                f"shape {x.shape}.")
         if not signed:
             y = np.abs(y)
         ok = np.isfinite(x) & np.isfinite(y)
@@ -175,7 +175,7 @@ def straight_path_figure(targets, reached, *, start=None, surface=None,
                           maximum=2)
     except (TypeError, ValueError) as err:
         raise WristlibError(f"plane must be a pair of distinct coordinates 0, 1, 2 (x, y, z), "
-                          f"e.g. (0, 1); got {plane!r}. {err}") from None
+                            f"e.g. (0, 1); got {plane!r}. {err}") from None
     if i == j:
         raise WristlibError(f"plane must name two different coordinates; got {plane!r}.")
     t = _checks.shaped(targets, (3,), "targets", "sub-targets in metres", leading=1, nan=True) * _CM
@@ -231,7 +231,7 @@ def convergence_figure(histories: Mapping[str, np.ndarray], *, ylabel: str = "er
         h = _checks.real_array(h, f"histories[{label!r}]", "one value per iteration")
         if h.ndim != 1:
             raise WristlibError(f"histories[{label!r}] must have shape (k,), one value per "
-                              f"iteration; got shape {h.shape}.")
+                                f"iteration; got shape {h.shape}.")
         ax.semilogy(np.arange(len(h)), np.maximum(h, 1e-18), marker="o", ls=style, ms=3,
                     color=colour, label=label)
     ax.set_xlabel("iterations")

@@ -180,7 +180,7 @@ def _rate(path: Path, layout: Layout, point: dict, c3d) -> float:
         source = "the header's frame rate (the file has no POINT:RATE)"
     if not np.isfinite(rate) or rate <= 0:
         raise FileFormatError(f"{path}: {source} is {rate:g}; a C3D file needs a positive "
-                                 "frame rate in hertz there, so its time axis is unknown")
+                              "frame rate in hertz there, so its time axis is unknown")
     return rate
 
 
@@ -192,13 +192,13 @@ def _decode(path: Path, layout: Layout):
     if raw_rate is not None and not np.isfinite(raw_rate):
         # An IEEE float (Intel files; DEC floats differ): NaN here makes ezc3d fail obscurely.
         raise FileFormatError(f"{path}: POINT:RATE is {raw_rate}; a C3D file needs a "
-                                 "positive frame rate in hertz there, so its time axis is "
-                                 "unknown")
+                              "positive frame rate in hertz there, so its time axis is "
+                              "unknown")
     try:
         return ezc3d.c3d(str(path))
     except Exception as err:  # ezc3d raises bare RuntimeError/IOError on what it cannot read
         raise FileFormatError(f"{path}: the C3D decoder (ezc3d) could not read this file: "
-                                 f"{err}") from None
+                              f"{err}") from None
 
 
 def _positions(c3d, scale: float) -> tuple[np.ndarray, np.ndarray]:
@@ -267,7 +267,7 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
     markers = {name: xyz[i] for i, name in enumerate(names) if name not in excluded}
     if not markers:
         raise FileFormatError(f"{path}: no marker positions: its {len(names)} points are "
-                                 "all model outputs (angles, forces, moments, powers, scalars)")
+                              "all model outputs (angles, forces, moments, powers, scalars)")
     warn_dropouts(path, markers)
     return Recording(time, markers, rate, unit, f"C3D file {path.name}")
 
@@ -284,23 +284,23 @@ def _first_frame(path: Path, capture) -> int:
     if time.size > _LAST_FRAME_MAX:
         # ezc3d writes such a file but reads back only its first 65535 frames.
         raise FileFormatError(f"cannot write {path}: {time.size} frames, more than the "
-                                 f"{_LAST_FRAME_MAX} a C3D file can give back through ezc3d; "
-                                 "write CSV or TRC, or split the capture")
+                              f"{_LAST_FRAME_MAX} a C3D file can give back through ezc3d; "
+                              "write CSV or TRC, or split the capture")
     stored = float(np.float32(rate))
     if not np.isfinite(stored) or stored <= 0:
         raise FileFormatError(f"cannot write {path}: rate_hz = {rate:g} Hz does not fit the "
-                                 "32-bit float of POINT:RATE")
+                              "32-bit float of POINT:RATE")
     prefix = (f"cannot write {path}: C3D stores the time axis as a first frame number and "
               f"POINT:RATE only, so time must be uniform at rate_hz = {rate:g} Hz")
     first = round(float(time[0]) * rate)
     if first < 0:
         raise FileFormatError(f"{prefix}, and frames are numbered from 1 (time 0 s); this "
-                                 f"capture starts at {time[0]:g} s: shift its time to start at "
-                                 "0 s or later")
+                              f"capture starts at {time[0]:g} s: shift its time to start at "
+                              "0 s or later")
     if first + 1 > _LAST_FRAME_MAX:
         raise FileFormatError(f"{prefix}; this capture starts at {time[0]:g} s, frame "
-                                 f"{first + 1}, past the largest first frame number C3D holds "
-                                 f"({_LAST_FRAME_MAX}); shift its time to start earlier")
+                              f"{first + 1}, past the largest first frame number C3D holds "
+                              f"({_LAST_FRAME_MAX}); shift its time to start earlier")
     grid = (first + np.arange(time.size)) / rate
     off = np.abs(time - grid)
     tolerance = max(_TIME_TOLERANCE_FRAMES / rate, _TIME_TOLERANCE_S)
@@ -314,7 +314,7 @@ def _first_frame(path: Path, capture) -> int:
             why = (f"its frame {worst} is at {time[worst]:.9g} s, {off[worst]:.3g} s "
                    f"({off[worst] * rate:.3g} frames) off the uniform axis")
         raise FileFormatError(f"{prefix}, and {why}; write CSV or TRC, which keep the "
-                                 "times, or resample the capture to a uniform time axis")
+                              "times, or resample the capture to a uniform time axis")
     return first
 
 

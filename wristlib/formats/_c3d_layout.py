@@ -82,7 +82,7 @@ class Layout:
 def structure_error(path: Path, where: str, what: str) -> FileFormatError:
     """The error for a damaged file: where in the file, and what is wrong there."""
     return FileFormatError(f"{path}: not a readable C3D file: {where}: {what}; the file is "
-                              "damaged there, or is not C3D (export it again from the capture "
+                           "damaged there, or is not C3D (export it again from the capture "
                               "software)")
 
 
@@ -135,9 +135,9 @@ def _section_header(path: Path, head: bytes, start: int) -> tuple[int, int]:
                               "a C3D file has 84 (Intel), 85 (DEC) or 86 (MIPS)")
     if processor == 86:
         raise FileFormatError(f"{path}: a big-endian (MIPS/SGI) C3D file, a variant of the "
-                                 "format that wristlib does not support (its C3D decoder, ezc3d, "
+                              "format that wristlib does not support (its C3D decoder, ezc3d, "
                                  "cannot read it); convert the file to Intel byte order first, "
-                                 "or export it as TRC")
+                              "or export it as TRC")
     return blocks, processor
 
 

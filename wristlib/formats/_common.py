@@ -152,12 +152,12 @@ def check_names(capture, format_name: str, forbidden: str) -> None:
     for name in capture.names:
         if name != name.strip():
             raise FileFormatError(f"marker name {name!r} has blanks around it, which the "
-                                     f"{format_name} reader strips; rename it (Capture.select "
+                                  f"{format_name} reader strips; rename it (Capture.select "
                                      "with rename=...)")
         bad = [c for c in forbidden if c in name]
         if bad:
             raise FileFormatError(f"marker name {name!r} cannot be written to "
-                                     f"{format_name}: it contains {bad}")
+                                  f"{format_name}: it contains {bad}")
 
 
 def _how_to_give_units(message: str) -> str:

@@ -84,11 +84,11 @@ def _header(path: Path, lines: list[str]):
 def _marker_names(path: Path, columns: list[str], line: int) -> list[str]:
     if not columns or columns[0].strip().lower() != "time":
         raise FileFormatError(f"{path}, line {line}: the header row must start with 'time', "
-                                 f"got {columns[:1]}")
+                              f"got {columns[:1]}")
     rest = [c.strip() for c in columns[1:]]
     if not rest or len(rest) % 3:
         raise FileFormatError(f"{path}, line {line}: after 'time' there must be three columns "
-                                 f"per marker (<name>_x, <name>_y, <name>_z); got {len(rest)}")
+                              f"per marker (<name>_x, <name>_y, <name>_z); got {len(rest)}")
     names = []
     for i in range(0, len(rest), 3):
         triple = rest[i:i + 3]
@@ -96,7 +96,7 @@ def _marker_names(path: Path, columns: list[str], line: int) -> list[str]:
         if not name or [c[-2:] for c in triple] != ["_x", "_y", "_z"] or any(
                 c[:-2] != name for c in triple):
             raise FileFormatError(f"{path}, line {line}: columns {triple} are not "
-                                     f"'<name>_x, <name>_y, <name>_z' of one marker")
+                                  f"'<name>_x, <name>_y, <name>_z' of one marker")
         if name in names:
             raise FileFormatError(f"{path}, line {line}: marker {name!r} appears twice")
         names.append(name)
@@ -126,7 +126,7 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
     meta, header_line = _header(path, lines)
     if "rate_hz" not in meta:
         raise FileFormatError(f"{path}: the header has no '# rate_hz: ...' line; add it "
-                                 "(for example '# rate_hz: 60')")
+                              "(for example '# rate_hz: 60')")
     try:
         rate = float(meta["rate_hz"])
     except ValueError:
@@ -146,7 +146,7 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
             continue
         if len(row) != width:
             raise FileFormatError(f"{path}, line {number}: {len(row)} field(s), expected "
-                                     f"{width}; the file looks truncated or damaged")
+                                  f"{width}; the file looks truncated or damaged")
         try:
             values[count] = [float(v) if v.strip() else np.nan for v in row]
         except ValueError:
@@ -159,10 +159,10 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
             declared = int(meta["frames"])
         except ValueError:
             raise FileFormatError(
-                f"{path}: frames {meta['frames']!r} is not an integer") from None
+                                  f"{path}: frames {meta['frames']!r} is not an integer") from None
         if declared != count:
             raise FileFormatError(f"{path}: the header says {declared} frames but {count} rows "
-                                     "follow; the file looks truncated")
+                                  "follow; the file looks truncated")
     if count == 0:
         raise FileFormatError(f"{path}: no data rows after the header")
     if np.isnan(values[:, 0]).any():

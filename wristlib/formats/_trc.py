@@ -119,10 +119,10 @@ def _delimiter(path: Path, lines: list[str], strict: bool) -> str:
     """Tab, or a comma with a warning (refused when ``strict``), after the first checks."""
     if len(lines) < 5:
         raise FileFormatError(f"{path}: a TRC file has five header lines; this one has "
-                                 f"{len(lines)} lines in all")
+                              f"{len(lines)} lines in all")
     if not lines[0].startswith("PathFileType"):
         raise FileFormatError(f"{path}, line 1: a TRC file starts with 'PathFileType', "
-                                 f"got {lines[0][:40]!r}")
+                              f"got {lines[0][:40]!r}")
     if "\t" in lines[0]:
         return "\t"
     if "," in lines[0]:
@@ -148,7 +148,7 @@ def _header(path: Path, lines: list[str], delimiter: str) -> dict:
         header["NumMarkers"] = int(float(header["NumMarkers"]))
     except ValueError:
         raise FileFormatError(f"{path}, line 3: DataRate, NumFrames and NumMarkers must be "
-                                 f"numbers, got {values[:4]}") from None
+                              f"numbers, got {values[:4]}") from None
     return header
 
 
@@ -170,7 +170,7 @@ def _marker_names(path: Path, lines: list[str], delimiter: str, declared: int,
     names += [""] * (count - len(names))
     if count == 0:
         raise FileFormatError(f"{path}, line 4: no marker names and, on line 5, no "
-                                 "coordinate labels: the file holds no markers")
+                              "coordinate labels: the file holds no markers")
     unnamed = [i for i, name in enumerate(names, start=1) if not name]
     for i in unnamed:
         names[i - 1] = _generated_name(i, names)
@@ -219,10 +219,10 @@ def _rows(path: Path, lines: list[str], delimiter: str, markers: int) -> np.ndar
             continue  # the blank line after the header, or a trailing one
         if len(_trim(list(fields))) > width:
             raise FileFormatError(f"{path}, line {number}: {len(_trim(fields))} fields, more "
-                                     f"than the {width} of Frame#, Time and {markers} markers")
+                                  f"than the {width} of Frame#, Time and {markers} markers")
         if len(fields) < width:
             raise FileFormatError(f"{path}, line {number}: {len(fields)} fields, expected "
-                                     f"{width} (Frame#, Time and x, y, z of {markers} "
+                                  f"{width} (Frame#, Time and x, y, z of {markers} "
                                      "markers); columns are missing or the row is cut short")
         try:
             rows.append([float(v) if v.strip() else np.nan for v in fields[:width]])
@@ -248,7 +248,7 @@ def _check_coordinate_labels(path: Path, line: str, delimiter: str, names: list[
     if any(is_number(f) for f in fields[:3] if f):
         raise FileFormatError(
             f"{path}, line 5: expected the X1/Y1/Z1 coordinate labels, got a data row "
-            f"({line[:40]!r}...); the label line is missing: insert a line "
+                              f"({line[:40]!r}...); the label line is missing: insert a line "
             "'<tab><tab>X1<tab>Y1<tab>Z1<tab>X2...' after the marker names (line 4)")
     labels = [label.upper() for label in fields[2:]]
     expected = [f"{axis}{i}" for i in range(1, len(names) + 1) for axis in "XYZ"]
@@ -261,9 +261,9 @@ def _check_coordinate_labels(path: Path, line: str, delimiter: str, names: list[
         got, want = labels[3 * i:3 * i + 3], expected[3 * i:3 * i + 3]
         if got != want:
             raise FileFormatError(f"{path}, line 5: the coordinate labels of marker {i + 1} "
-                                     f"({name!r}) are {got}, expected {want}; {rule}")
+                                  f"({name!r}) are {got}, expected {want}; {rule}")
     raise FileFormatError(f"{path}, line 5: {len(labels)} coordinate labels for "
-                             f"{len(names)} markers (expected {len(expected)}); {rule}")
+                          f"{len(names)} markers (expected {len(expected)}); {rule}")
 
 
 def write(path, capture, *, units: str = "mm", decimals: int | None = None) -> None:
