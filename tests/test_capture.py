@@ -291,9 +291,14 @@ def test_a_rate_that_is_not_one_positive_number_is_refused_by_name(rate):
         Capture([0, 1], {"a": np.zeros((2, 3))}, rate)
 
 
-def test_times_that_are_not_numbers_are_refused():
-    with pytest.raises(WristlibError, match="time must be numbers"):
-        Capture(["a", "b"], {"a": np.zeros((2, 3))}, 1)
+@pytest.mark.parametrize(("time", "message"), [
+    (["a", "b"], r"time must be an array of numbers \(seconds\)"),
+    ([[0.0, 1.0]], r"time must have shape \(n,\)"),
+    ([0.0, np.nan], "time contains NaN or infinity"),
+])
+def test_times_that_are_not_numbers_are_refused(time, message):
+    with pytest.raises(WristlibError, match=message):
+        Capture(time, {"a": np.zeros((2, 3))}, 1)
 
 
 @pytest.mark.parametrize("name", [5, None, ("RWRA",), b"RWRA"])

@@ -142,19 +142,12 @@ class Capture:
     units: str = field(default="m", init=False)
 
     def __post_init__(self):
-        try:
-            time = np.array(self.time, dtype=float)
-        except (TypeError, ValueError) as err:
-            raise WristlibError(f"time must be numbers (seconds), got {type(self.time).__name__} "
-                                f"({err})") from None
-        if time.ndim != 1:
-            raise WristlibError(f"time must have shape (n,), got {time.shape}")
+        # NaN or infinity refused: every frame needs a time.
+        time = np.array(_checks.shaped(self.time, (), "time", "seconds", leading=1))
         if time.size == 0:
             # Every summary, duration and fit needs at least one frame; an empty capture is a
             # reader or slicing mistake upstream, so say so here rather than fail later.
             raise WristlibError("a capture needs at least one frame; time is empty")
-        if not np.all(np.isfinite(time)):
-            raise WristlibError("time contains NaN or infinity; every frame needs a time")
         if time.size > 1 and not np.all(np.diff(time) > 0):
             bad = np.flatnonzero(np.diff(time) <= 0)
             raise WristlibError(f"time must be strictly increasing; it is not after frame(s) "

@@ -369,13 +369,19 @@ def osim_xml(model: WristModel, name: str = "wrist") -> str:
     return '<?xml version="1.0" encoding="UTF-8" ?>\n' + ET.tostring(document, "unicode") + "\n"
 
 
+def _output(path, suffix: str, kind: str, what: str) -> Path:
+    """``path`` as a Path if it ends in ``suffix`` and its folder exists."""
+    path = Path(path)
+    if path.suffix.lower() != suffix:
+        raise WristlibError(f"{kind} ends in {suffix}; got {path.name!r}")
+    if not path.parent.is_dir():
+        raise WristlibError(f"cannot write {what}: the folder {path.parent} does not exist")
+    return path
+
+
 def write_osim(path, model: WristModel, name: str = "wrist") -> Path:
     """Write :func:`osim_xml` to ``path`` (``.osim``); returns the path."""
-    path = Path(path)
-    if path.suffix.lower() != ".osim":
-        raise WristlibError(f"an OpenSim model file ends in .osim; got {path.name!r}")
-    if not path.parent.is_dir():
-        raise WristlibError(f"cannot write the model: the folder {path.parent} does not exist")
+    path = _output(path, ".osim", "an OpenSim model file", "the model")
     path.write_text(osim_xml(model, name), encoding="utf-8")
     return path
 
@@ -384,11 +390,7 @@ def write_osim(path, model: WristModel, name: str = "wrist") -> Path:
 def write_trc(path, capture: Capture) -> Path:
     """Write the capture as OpenSim reads a TRC: tab-separated, mm, a drop-out ``NaN``,
     under marker names OpenSim accepts."""
-    path = Path(path)
-    if path.suffix.lower() != ".trc":
-        raise WristlibError(f"a TRC file ends in .trc; got {path.name!r}")
-    if not path.parent.is_dir():
-        raise WristlibError(f"cannot write the TRC: the folder {path.parent} does not exist")
+    path = _output(path, ".trc", "a TRC file", "the TRC")
     for name in capture.names:
         _check_name(name)
     write_capture(path, capture, units="mm")
