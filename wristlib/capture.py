@@ -350,7 +350,7 @@ def forearm_frame(q1, q2, q3, *, on_degenerate: str = "warn",
     """
     options = _frame_options({"on_degenerate": on_degenerate, "min_sine": min_sine,
                               "min_separation_m": min_separation_m}, "forearm_frame")
-    return _frame(*_forearm_points(q1, q2, q3), **options)
+    return _forearm_rotation(*_forearm_points(q1, q2, q3), **options)
 
 
 def _forearm_points(q1, q2, q3) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -364,7 +364,7 @@ def _forearm_points(q1, q2, q3) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         raise WristlibError(f"q1, q2, q3 shapes {shapes} do not broadcast together") from None
 
 
-def _frame(a, b, c, on_degenerate, min_sine, min_separation_m):
+def _forearm_rotation(a, b, c, on_degenerate, min_sine, min_separation_m):
     """:func:`forearm_frame` of checked markers and options."""
     u = b - a
     v = c - a
@@ -430,7 +430,7 @@ def to_forearm(p, q1, q2, q3, **frame_options) -> np.ndarray:
     """
     options = _frame_options(frame_options, "to_forearm")
     point = _checks.points(p, "p", "x, y, z in metres", nan=True)
-    rotation, origin = _frame(*_forearm_points(q1, q2, q3), **options)
+    rotation, origin = _forearm_rotation(*_forearm_points(q1, q2, q3), **options)
     try:
         offset = point - origin
     except ValueError:
@@ -470,7 +470,8 @@ def hand_in_forearm(capture: Capture, forearm: Sequence[str] = ("q1", "q2", "q3"
     _marker_name(hand, "hand")
     options = _frame_options(frame_options, "hand_in_forearm")
     q1, q2, q3 = (capture.marker(name) for name in forearm)
-    rotation, origin = _frame(q1, q2, q3, **options)  # a Capture's markers are checked
+    # A Capture's markers are checked already: straight to the kernel.
+    rotation, origin = _forearm_rotation(q1, q2, q3, **options)
     points = np.einsum("...ij,...j->...i", rotation, capture.marker(hand) - origin)
     valid = np.isfinite(points).all(axis=1)
     return points, valid

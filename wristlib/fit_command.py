@@ -257,7 +257,7 @@ def _write_figure(args, result, best) -> Path | None:
     return path
 
 
-def _frames(result) -> tuple[int, int]:
+def _frame_counts(result) -> tuple[int, int]:
     """Frames of the capture, and those used by the fits."""
     return len(result["valid"]), int(np.count_nonzero(result["valid"]))
 
@@ -265,7 +265,7 @@ def _frames(result) -> tuple[int, int]:
 def _report(args, result, best, written, intervals, ci_error) -> dict:
     """What ``wristlib fit --json`` prints (lengths in metres)."""
     markers, refined, sphere = result["markers"], result["refined"], result["sphere"]
-    n_frames, n_used = _frames(result)
+    n_frames, n_used = _frame_counts(result)
     refined_json = refined.as_dict() if refined is not None else None
     if refined_json is not None and intervals is not None:
         refined_json.update(intervals)
@@ -295,7 +295,7 @@ def _report(args, result, best, written, intervals, ci_error) -> dict:
 def _summary(args, result, best, intervals, ci_error) -> list[str]:
     """The lines ``wristlib fit`` prints: markers, frames, the fits and their residuals."""
     refined, sphere = result["refined"], result["sphere"]
-    n_frames, n_used = _frames(result)
+    n_frames, n_used = _frame_counts(result)
     lines = [f"capture: {args.capture}", f"markers: {result['markers'].describe()}",
              f"frames: {n_frames}, used {n_used}, skipped {n_frames - n_used} (a marker "
              f"missing or the forearm frame undefined)"]

@@ -35,7 +35,7 @@ def series_style(index: int, colours: tuple[str, ...]) -> tuple[str, str]:
     return colours[position], ("-", "--", ":", "-.")[cycle % 4]
 
 
-def _rows(points: np.ndarray, name: str, rows: int) -> np.ndarray:
+def _one_row_per_target(points: np.ndarray, name: str, rows: int) -> np.ndarray:
     """``points`` if it has ``rows`` rows (one per target), else a WristlibError."""
     if len(points) != rows:
         raise WristlibError(f"{name} must have shape ({rows}, 3), one row per target; got shape "
@@ -179,8 +179,9 @@ def straight_path_figure(targets, reached, *, start=None, surface=None,
     if i == j:
         raise WristlibError(f"plane must name two different coordinates; got {plane!r}.")
     t = _checks.shaped(targets, (3,), "targets", "sub-targets in metres", leading=1, nan=True) * _CM
-    r = _rows(_checks.shaped(reached, (3,), "reached", "positions reached in metres", leading=1,
-                             nan=True), "reached", len(t)) * _CM
+    r = _checks.shaped(reached, (3,), "reached", "positions reached in metres", leading=1,
+                       nan=True)
+    r = _one_row_per_target(r, "reached", len(t)) * _CM
     if start is not None:
         start = _checks.real_array(start, "start", "a position in metres")
         if start.shape != (3,):
