@@ -800,3 +800,13 @@ def test_any_printable_ascii_parameter_name_is_accepted(tmp_path_factory, name):
     # and so must the structure check.
     path = _c3d(tmp_path_factory.mktemp("names") / "n.c3d", extra=[("PROCESSING", name, [1.0])])
     assert_reads_as_ezc3d(_read_quietly(path, strict=True), path)
+
+
+@pytest.mark.parametrize("suffix", [".trc", ".c3d"])
+def test_reader_warnings_point_at_the_line_that_read_the_file(tmp_path, suffix):
+    # A warning shown at the caller's line says where the capture was read; one shown inside
+    # wristlib (as when a reader's stacklevel is one short) says nothing to the reader.
+    path = write_capture(tmp_path / f"c{suffix}", _capture())
+    with pytest.warns(DropoutWarning) as record:
+        read_capture(path)
+    assert {w.filename for w in record} == {__file__}

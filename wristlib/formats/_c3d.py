@@ -120,7 +120,7 @@ def _check_frame_count(path: Path, layout: Layout, frames: int, c3d, strict: boo
         if strict:
             raise FileFormatError(message + "; get a complete copy of the file")
         warnings.warn(message + f"; read the {frames} frames present, none invented",
-                      FileFormatWarning, stacklevel=4)
+                      FileFormatWarning, stacklevel=5)
         return
     per_frame = _frame_bytes(c3d["parameters"], c3d["data"]["points"].shape[1])
     if per_frame is None or layout.data_start < 2:
@@ -144,7 +144,7 @@ def _check_frame_count(path: Path, layout: Layout, frames: int, c3d, strict: boo
     if strict:
         raise FileFormatError(f"{message}; {fix}")
     warnings.warn(message + f"; at least {at_least - frames} frame(s) at the end are left out",
-                  FileFormatWarning, stacklevel=4)
+                  FileFormatWarning, stacklevel=5)
 
 
 def _labels(point: dict) -> list[str]:

@@ -72,7 +72,8 @@ def is_number(text: str) -> bool:
     return True
 
 
-def warn_dropouts(path: Path, markers: Mapping[str, np.ndarray], stacklevel: int = 4) -> None:
+def warn_dropouts(path: Path, markers: Mapping[str, np.ndarray],
+                  stacklevel: int = 5) -> None:
     """A DropoutWarning counting the frames where a marker is missing, if any is."""
     missing = {name: int(np.isnan(xyz).any(axis=1).sum()) for name, xyz in markers.items()}
     dropouts = {k: v for k, v in missing.items() if v}
@@ -110,7 +111,7 @@ def read_text(path: Path, format_name: str) -> str:
 
 
 def check_rate(path: Path, time: np.ndarray, rate: float, key: str, strict: bool,
-               stacklevel: int = 4) -> None:
+               stacklevel: int = 5) -> None:
     """Warn (or refuse, when ``strict``) when the header ``rate`` disagrees with ``time``.
 
     Both the median step (immune to a few gaps) and the mean step over the whole span (immune
@@ -167,7 +168,7 @@ def _how_to_give_units(message: str) -> str:
 
 
 def file_units(path: Path, stated: str | None, given: str | None, where: str,
-               stacklevel: int = 4) -> tuple[float, str]:
+               stacklevel: int = 5) -> tuple[float, str]:
     """Metres per unit of a file's coordinates and the unit's name: ``given``, or ``stated``.
 
     ``stated`` is what the file says (None when it says nothing), ``given`` the reader's

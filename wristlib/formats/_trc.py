@@ -106,7 +106,7 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
         if strict:
             raise FileFormatError(message)
         warnings.warn(message + f"; read the {len(table)} rows present, no frames invented",
-                      FileFormatWarning, stacklevel=3)
+                      FileFormatWarning, stacklevel=4)
     if np.isnan(table[:, 1]).any():
         raise FileFormatError(f"{path}: the Time column has empty fields")
     markers = {name: table[:, 2 + 3 * i:5 + 3 * i] * scale for i, name in enumerate(names)}
@@ -129,7 +129,7 @@ def _delimiter(path: Path, lines: list[str], strict: bool) -> str:
         message = f"{path}: comma-separated, not tab-separated as TRC is"
         if strict:
             raise FileFormatError(message)
-        warnings.warn(message + "; read anyway", FileFormatWarning, stacklevel=4)
+        warnings.warn(message + "; read anyway", FileFormatWarning, stacklevel=5)
         return ","
     raise FileFormatError(f"{path}, line 1: no tab (or comma) between the fields")
 
@@ -185,7 +185,7 @@ def _marker_names(path: Path, lines: list[str], delimiter: str, declared: int,
     for note in notes:
         if strict:
             raise FileFormatError(f"{path}, {note}")
-        warnings.warn(f"{path}, {note}", FileFormatWarning, stacklevel=4)
+        warnings.warn(f"{path}, {note}", FileFormatWarning, stacklevel=5)
     if len(set(names)) != len(names):
         raise FileFormatError(f"{path}, line 4: some marker names appear twice")
     _check_coordinate_labels(path, lines[4], delimiter, names, strict)
@@ -243,7 +243,7 @@ def _check_coordinate_labels(path: Path, line: str, delimiter: str, names: list[
                    "data are read from line 6 as x, y, z of each marker")
         if strict:
             raise FileFormatError(message)
-        warnings.warn(message, FileFormatWarning, stacklevel=4)
+        warnings.warn(message, FileFormatWarning, stacklevel=6)
         return
     if any(is_number(f) for f in fields[:3] if f):
         raise FileFormatError(
