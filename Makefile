@@ -19,7 +19,7 @@ help:
 	@echo "make book     build the HTML book into $(HTML) (sets up $(VENV))"
 	@echo "make test     lint, tests, notebooks (nbval), strict book build, rendered-page check"
 	@echo "make lab      open the chapters in JupyterLab"
-	@echo "make student  write the student edition into _build/student"
+	@echo "make student  write the student notebooks and HTML book into _build/student"
 	@echo "make assignments  write the nbgrader course into _build/assignments"
 	@echo "make pdf      print the whole book to $(PDF)"
 	@echo "make bench    run the benchmarks, write bench/results.json"
@@ -78,9 +78,12 @@ test: lint unit notebooks book-strict rendered classroom
 lab: $(STAMP_TEST)
 	$(BIN)/jupyter lab book $(ALLOW_ROOT)
 
+# The student notebooks, then the student HTML book (the chapters executed as `make book` does,
+# from the same cache), without solutions.
 student: $(STAMP_TEST)
 	PYTHONPATH=book $(BIN)/python -m _support.student book _build/student
-	@echo "Student edition written to _build/student"
+	PYTHONPATH=book $(BIN)/python -m _support.student_book . _build/student/html
+	@echo "Student edition written to _build/student, its HTML book to _build/student/html"
 
 assignments: $(STAMP_TEST)
 	rm -rf _build/assignments/source

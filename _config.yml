@@ -58,6 +58,10 @@ sphinx:
     offline_assets: book/_ext
     # plotly.js from the plotly wheel, served from _static on the pages with a 3-D figure
     _support.interactive: book
+    # Exercises numbered chapter.exercise (5.2), the chapter's place in _toc.yml
+    _support.numbering: book
+    # The student HTML book (`make student`): solutions and the self-checks' outputs removed
+    _support.student_book: book
   config:
     # Equations carry the paper's numbers (see book/_ext/paper_equations.py), not Sphinx's.
     math_numfig: false

@@ -17,7 +17,11 @@ In each source notebook
   region as comments, so it reaches the instructor and never the student;
 - every self-check cell (tag ``check``) is a read-only *autograded test* cell worth
   :func:`points` points, passed exactly when the self-check passes;
-- every other cell is read-only, so a student cannot edit the chapter around the answers.
+- every other cell is read-only, so a student cannot edit the chapter around the answers;
+- the markdown is plain Markdown with numbered exercise headings, as in the student edition,
+  and the answer and check cells carry their exercise's number (``wristbook`` metadata), from
+  which :func:`course_exercises` and the grading report (:mod:`_support.grading`) name the
+  exercises of nbgrader's gradebook.
 
 The self-checks live in the book's ``_support`` package (``_support.exercises``); a chapter
 that imports a package kept in ``book/`` gets a copy of it beside the notebook, since nbgrader
@@ -28,7 +32,6 @@ from __future__ import annotations
 
 import argparse
 import ast
-import re
 import shutil
 import sys
 from dataclasses import dataclass
@@ -36,6 +39,8 @@ from pathlib import Path
 
 import nbformat
 
+from _support.numbering import EXERCISE, HEADING, exercise_labels
+from _support.plain_markdown import PlainMarkdownError, References, plain_notebook
 from _support.student import (
     CHECK_TAG,
     DATA_PATH,
@@ -43,12 +48,11 @@ from _support.student import (
     SOLUTION_START,
     SOLUTION_TAG,
     StudentEditionError,
+    exercise_metadata,
     stub_source,
     without_cell_ids,
 )
 
-EXERCISE = re.compile(r"^(`{3,}|:{3,})\{exercise\}\s*(?P<title>.*)$")
-LABEL = re.compile(r"^:label:\s*(?P<label>\S+)\s*$")
 SCHEMA_VERSION = 3
 COURSE_ID = "wrist-ellipsoid-joint"
 BEGIN, END = "### BEGIN SOLUTION", "### END SOLUTION"
@@ -91,20 +95,10 @@ def points(position: int, count: int) -> int:
 
 def exercises(notebook: nbformat.NotebookNode) -> list[Exercise]:
     """The exercises of a chapter, in order, with their labels, titles and points."""
-    found: list[tuple[str, str]] = []
-    for cell in notebook.cells:
-        if cell.cell_type != "markdown":
-            continue
-        lines = cell.source.splitlines()
-        for i, line in enumerate(lines):
-            match = EXERCISE.match(line.strip())
-            if match is None:
-                continue
-            labels = [LABEL.match(rest.strip()) for rest in lines[i + 1 : i + 6]]
-            label = next((m["label"] for m in labels if m), None)
-            if label is None:
-                raise AssignmentError(f"the exercise {match['title']!r} has no :label:")
-            found.append((label, match["title"].strip()))
+    try:
+        found = exercise_labels(notebook)
+    except ValueError as err:
+        raise AssignmentError(str(err)) from None
     return [Exercise(label, title, points(i, len(found))) for i, (label, title) in enumerate(found)]
 
 
@@ -141,8 +135,8 @@ def _as_comments(text: str) -> list[str]:
 class _Builder:
     """Walks a chapter's cells once and collects the source notebook's cells."""
 
-    def __init__(self, name: str, marked: list[Exercise]):
-        self.name, self.cells, self.exercises = name, [], iter(marked)
+    def __init__(self, name: str, marked: list[Exercise], refs: References | None = None):
+        self.name, self.cells, self.exercises, self.refs = name, [], iter(marked), refs
         self.current: Exercise | None = None
         self.answer: nbformat.NotebookNode | None = None  # this solution's answer cell
         self.pending: list[str] = []  # solution text met before its answer cell
@@ -177,7 +171,8 @@ class _Builder:
         new = nbformat.v4.new_code_cell("\n".join(body))
         tags = sorted(set(cell.metadata.get("tags", [])) - {SOLUTION_TAG} | {"answer"})
         new.metadata = {"tags": tags, "nbgrader": _nbgrader(
-            f"{self.current.label}-answer-{len(self.cells)}", solution=True)}
+            f"{self.current.label}-answer-{len(self.cells)}", solution=True),
+            **exercise_metadata(self.current.label, self.refs)}
         self.answer = new
         self.cells.append(new)
 
@@ -189,15 +184,21 @@ class _Builder:
                                   "but no code cell tagged 'solution' to carry it")
         new = nbformat.v4.new_code_cell(cell.source)
         new.metadata = {"tags": list(cell.metadata.get("tags", [])), "nbgrader": _nbgrader(
-            f"{self.current.label}-check", grade=True, points_=self.current.points)}
+            f"{self.current.label}-check", grade=True, points_=self.current.points),
+            **exercise_metadata(self.current.label, self.refs)}
         self.cells.append(new)
         self.current = None  # one graded check per exercise
 
 
-def assignment_notebook(notebook: nbformat.NotebookNode, name: str) -> nbformat.NotebookNode:
-    """The nbgrader source notebook of one chapter (a new notebook; the input is not changed)."""
+def assignment_notebook(notebook: nbformat.NotebookNode, name: str,
+                        refs: References | None = None) -> nbformat.NotebookNode:
+    """The nbgrader source notebook of one chapter (a new notebook; the input is not changed).
+
+    With ``refs`` (the book's :class:`References`) the markdown is made plain Markdown and the
+    answer and check cells are marked with their exercise's number.
+    """
     marked = exercises(notebook)
-    builder = _Builder(name, marked)
+    builder = _Builder(name, marked, refs)
     for cell in notebook.cells:
         tags = set(cell.get("metadata", {}).get("tags", []))
         if cell.cell_type == "markdown":
@@ -223,7 +224,29 @@ def assignment_notebook(notebook: nbformat.NotebookNode, name: str) -> nbformat.
                               "each exercise needs exactly one cell tagged 'check'")
     source = nbformat.v4.new_notebook(cells=builder.cells, metadata=dict(notebook.metadata))
     source.nbformat, source.nbformat_minor = notebook.nbformat, notebook.nbformat_minor
+    if refs is not None:
+        try:
+            plain_notebook(source, refs)
+        except PlainMarkdownError as err:
+            raise AssignmentError(f"{name}: {err}") from None
+        for index, cell in enumerate(source.cells):  # the list of references, read-only
+            cell.metadata.setdefault("nbgrader", _nbgrader(f"{name}-cell-{index}"))
     return without_cell_ids(source)
+
+
+def course_exercises(course: Path) -> dict[str, tuple[str, str]]:
+    """(number, title) of every exercise of a course directory's source notebooks, by label."""
+    found: dict[str, tuple[str, str]] = {}
+    for path in sorted((Path(course) / "source").glob("*/*.ipynb")):
+        titles: dict[str, str] = {}
+        for cell in nbformat.read(path, as_version=4).cells:
+            if cell.cell_type == "markdown":
+                for heading in filter(None, map(HEADING.match, cell.source.splitlines())):
+                    titles[heading["number"]] = heading["title"].strip()
+            meta = cell.metadata.get("wristbook", {})
+            if "label" in meta:
+                found[meta["label"]] = (meta["exercise"], titles.get(meta["exercise"], ""))
+    return found
 
 
 def local_packages(notebook: nbformat.NotebookNode, book: Path) -> list[Path]:
@@ -256,6 +279,7 @@ def write_course(book: Path, out: Path, data: Path | None = None) -> list[Path]:
     data = Path(data) if data is not None else book.parent / "data"
     out.mkdir(parents=True, exist_ok=True)
     (out / "nbgrader_config.py").write_text(CONFIG)
+    refs = References.from_book(book)
     written = []
     for path in chapters:
         notebook = nbformat.read(path, as_version=4)
@@ -264,7 +288,7 @@ def write_course(book: Path, out: Path, data: Path | None = None) -> list[Path]:
             shutil.rmtree(folder)
         folder.mkdir(parents=True)
         target = folder / path.name
-        nbformat.write(assignment_notebook(notebook, path.stem), target)
+        nbformat.write(assignment_notebook(notebook, path.stem, refs), target)
         if data.is_dir():
             shutil.copytree(data, folder / "data")
         for package in local_packages(notebook, book):

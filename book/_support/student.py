@@ -9,7 +9,15 @@ copy in which
   follow fail with their helpful "not answered yet" message until the student answers,
 - every other cell, the exercises and the ``check`` cells included, is kept as it is,
 - paths to the book's data (``../data/``) point to the ``data/`` folder copied beside the
-  notebooks, so that the edition can be handed out as one folder.
+  notebooks, so that the edition can be handed out as one folder,
+- the markdown is plain Markdown (:mod:`_support.plain_markdown`): exercises are headings with
+  their numbers (``### Exercise 5.2: …``), references are their text, so that the notebooks
+  read the same in any notebook front end,
+- every answer and self-check cell carries its exercise in its metadata
+  (``"wristbook": {"exercise": "5.2", "label": "ex-planar-joints-2"}``), which the grading
+  report (:mod:`_support.grading`) reads.
+
+``make student`` also builds the student HTML book (:mod:`_support.student_book`).
 """
 
 from __future__ import annotations
@@ -22,6 +30,9 @@ import sys
 from pathlib import Path
 
 import nbformat
+
+from _support.numbering import exercise_labels
+from _support.plain_markdown import PlainMarkdownError, References, plain_notebook
 
 SOLUTION_TAG = "solution"
 CHECK_TAG = "check"
@@ -107,13 +118,28 @@ def _strip_solution_markdown(source: str, inside: bool) -> tuple[str, bool]:
     return "\n".join(kept).strip("\n"), inside
 
 
-def student_notebook(notebook: nbformat.NotebookNode, name: str = "") -> nbformat.NotebookNode:
-    """The student edition of one chapter (a new notebook; the input is not changed)."""
+def exercise_metadata(label: str | None, refs: References | None) -> dict:
+    """The ``wristbook`` metadata of an answer or check cell of exercise ``label``."""
+    if label is None or refs is None or label not in refs.exercises:
+        return {}
+    return {"wristbook": {"exercise": refs.exercises[label].number, "label": label}}
+
+
+def student_notebook(notebook: nbformat.NotebookNode, name: str = "",
+                     refs: References | None = None) -> nbformat.NotebookNode:
+    """The student edition of one chapter (a new notebook; the input is not changed).
+
+    With ``refs`` (the book's :class:`References`) the markdown is made plain Markdown and the
+    answer and check cells are marked with their exercise's number.
+    """
     cells = []
     inside = False
+    current = None  # the label of the exercise the cells belong to
     for cell in notebook.cells:
         tags = set(cell.get("metadata", {}).get("tags", []))
         if cell.cell_type == "markdown":
+            found = exercise_labels(nbformat.v4.new_notebook(cells=[cell]))
+            current = found[-1][0] if found else current
             text, inside = _strip_solution_markdown(cell.source, inside)
             if text.strip():
                 new = nbformat.v4.new_markdown_cell(text)
@@ -124,7 +150,8 @@ def student_notebook(notebook: nbformat.NotebookNode, name: str = "") -> nbforma
             continue
         if SOLUTION_TAG in tags:
             new = nbformat.v4.new_code_cell(stub_source(cell.source))
-            new.metadata = {"tags": sorted((tags - {SOLUTION_TAG}) | {"answer"})}
+            new.metadata = {"tags": sorted((tags - {SOLUTION_TAG}) | {"answer"}),
+                            **exercise_metadata(current, refs)}
             cells.append(new)
             continue
         if inside:
@@ -133,11 +160,18 @@ def student_notebook(notebook: nbformat.NotebookNode, name: str = "") -> nbforma
                 "answer would be handed out; tag it or move it out of the solution")
         new = nbformat.v4.new_code_cell(DATA_PATH.sub(r"\1data/", cell.source))
         new.metadata = dict(cell.metadata)
+        if CHECK_TAG in tags:
+            new.metadata.update(exercise_metadata(current, refs))
         cells.append(new)
     if inside:
         raise StudentEditionError(f"{name}: a {{solution-start}} has no {{solution-end}}")
     edition = nbformat.v4.new_notebook(cells=cells, metadata=dict(notebook.metadata))
     edition.nbformat, edition.nbformat_minor = notebook.nbformat, notebook.nbformat_minor
+    if refs is not None:
+        try:
+            plain_notebook(edition, refs)
+        except PlainMarkdownError as err:
+            raise StudentEditionError(f"{name}: {err}") from None
     return without_cell_ids(edition)
 
 
@@ -156,9 +190,10 @@ def write_student_edition(book: Path, out: Path, data: Path | None = None) -> li
     if not notebooks:
         raise StudentEditionError(f"no chapter notebooks in {book}")
     out.mkdir(parents=True, exist_ok=True)
+    refs = References.from_book(book)
     written = []
     for path in notebooks:
-        edition = student_notebook(nbformat.read(path, as_version=4), name=path.name)
+        edition = student_notebook(nbformat.read(path, as_version=4), name=path.name, refs=refs)
         target = out / path.name
         nbformat.write(edition, target)
         written.append(target)
