@@ -61,7 +61,7 @@ def setup(app) -> dict:
     return {"version": "1.0", "parallel_read_safe": True, "parallel_write_safe": True}
 
 
-def build(source: Path, out: Path, *, strict: bool = False) -> int:
+def build(source: Path, out: Path, *, strict: bool = False, quiet: bool = False) -> int:
     """Build the student HTML book of the book in ``source`` into ``out``; Sphinx's status."""
     from jupyter_book.sphinx import build_sphinx
 
@@ -72,7 +72,7 @@ def build(source: Path, out: Path, *, strict: bool = False) -> int:
         overrides["nitpicky"] = True
     return build_sphinx(source, out, noconfig=True, path_config=str(source / "_config.yml"),
                         confoverrides=overrides, builder="html", doctreedir=out.parent /
-                        ".doctrees", warningiserror=strict, keep_going=strict)
+                        ".doctrees", warningiserror=strict, keep_going=strict, quiet=quiet)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -5,12 +5,22 @@ from __future__ import annotations
 import ast
 import builtins
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
 
 import nbformat
 import pytest
+from _support.grading import GradingError, exercise_results, report
+from _support.numbering import (
+    NumberingError,
+    book_exercises,
+    chapter_number,
+    chapter_numbers,
+    exercise_labels,
+)
+from _support.plain_markdown import PlainMarkdownError, References, myst_left, plain_notebook
 from _support.student import (
     StudentEditionError,
     assigned_names,
@@ -236,3 +246,214 @@ def test_nbval_fails_on_the_student_edition(edition):
         capture_output=True, text=True, cwd=edition, env=env, timeout=900)
     assert result.returncode == 1, result.stdout[-2000:]
     assert "ExerciseNotDone" in result.stdout and "not answered yet" in result.stdout
+
+
+# --- plain notebooks, one numbering, the student HTML book, the grading report ---------------
+
+TOC = REPO / "_toc.yml"
+
+
+def test_chapters_are_numbered_in_the_order_of_the_table_of_contents(tmp_path):
+    toc = tmp_path / "_toc.yml"
+    toc.write_text("format: jb-book\nroot: book/intro\nparts:\n"
+                   "  - caption: A\n    chapters:\n      - file: book/one\n      - file: book/two\n"
+                   "  - caption: B\n    chapters:\n      - file: book/three.ipynb\n")
+    assert chapter_numbers(toc) == {"book/one": 1, "book/two": 2, "book/three": 3}
+    # a chapter inserted earlier moves the later ones on: nothing is hard-coded
+    toc.write_text(toc.read_text().replace("book/one\n", "book/one\n      - file: book/new\n"))
+    assert chapter_numbers(toc)["book/three"] == 4
+    (tmp_path / "bad.yml").write_text("- just a list\n")
+    with pytest.raises(NumberingError, match="no 'root'"):
+        chapter_numbers(tmp_path / "bad.yml")
+
+
+def test_the_book_numbers_exercises_per_chapter():
+    exercises = book_exercises(REPO / "book")
+    numbers = chapter_numbers(TOC)
+    assert exercises, "no exercises found"
+    for name, chapter in numbers.items():
+        path = REPO / f"{name}.ipynb"
+        if not path.is_file():
+            continue
+        labels = [label for label, _ in exercise_labels(nbformat.read(path, as_version=4))]
+        assert [exercises[label].number for label in labels] == [
+            f"{chapter}.{i}" for i in range(1, len(labels) + 1)], name
+
+
+@pytest.fixture(scope="module")
+def refs() -> References:
+    return References.from_book(REPO / "book")
+
+
+def _markdown(notebook) -> str:
+    return "\n".join(cell.source for cell in notebook.cells if cell.cell_type == "markdown")
+
+
+@pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.name)
+def test_student_notebooks_are_plain_markdown(edition, refs, path):
+    """No MyST role, directive or target is left; exercises are numbered headings."""
+    notebook = nbformat.read(edition / path.name, as_version=4)
+    text = _markdown(notebook)
+    assert not myst_left(text), f"{path.name}: MyST left: {myst_left(text)[:5]}"
+    chapter = chapter_number(TOC, path.stem)
+    titles = [title for _, title in exercise_labels(nbformat.read(path, as_version=4))]
+    for i, title in enumerate(titles, 1):
+        heading = f"### Exercise {chapter}.{i}: {title}"
+        assert heading in text, f"{path.name}: no heading {heading!r}"
+    assert text.count("### Exercise ") == len(titles)
+    marked = [c.metadata["wristbook"]["exercise"] for c in notebook.cells
+              if "check" in _tags(c)]
+    assert marked == [f"{chapter}.{i}" for i in range(1, len(titles) + 1)], path.name
+
+
+def test_plain_markdown_of_each_construct(refs):
+    notebook = nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell(
+        "(sec-x)=\n## A section\n\n% a comment\nAs {cite}`park2009` shows in eq. {eq}`eq-14`,"
+        " and {eq}`eq-14-corrected`, see {ref}`ex-planar-joints-2`, {numref}`ex-conics-1`,"
+        " {ref}`the fit <ex-conics-3>`, {ref}`erratum-lifting`\nand {doc}`errata`.\n\n"
+        "$$\nx = 1\n$$ (eq-8)\n\n```{note}\nMind $x$.\n```\n\n`term`\n: its meaning\n\n"
+        "```{container} ledger\n| a |\n|---|\n| 1 |\n```\n\n```python\n{eq}`kept in code`\n```")])
+    text = plain_notebook(notebook, refs).cells[0].source
+    planar, conics = chapter_number(TOC, "planar_joints"), chapter_number(TOC, "conics")
+    assert "As (Park et al. 2009) shows in eq. (14), and (14*)" in text
+    assert f"see Exercise {planar}.2, Exercise {conics}.1, the fit, Erratum 2: " in text
+    assert "and Errata." in text
+    assert "x = 1\n\\tag{8} $$" in text, "a labelled display keeps the paper's number"
+    assert "> **Note**\n>\n> Mind $x$." in text
+    assert "- `term`: its meaning" in text
+    assert "| a |\n|---|\n| 1 |" in text and "ledger" not in text
+    assert "(sec-x)=" not in text and "a comment" not in text
+    assert "{eq}`kept in code`" in text, "code blocks are left alone"
+    assert notebook.cells[-1].source.startswith("## References\n\n- Park, J., Kyota, F.")
+
+
+@pytest.mark.parametrize("source, message", [
+    ("{eq}`eq-99`", "not a paper equation"),
+    ("{ref}`no-such-label`", "no exercise or section"),
+    ("{cite}`nobody2020`", "not in the book's references"),
+    ("{abbr}`MyST`", "no plain Markdown form"),
+    ("```{mermaid}\ngraph\n```", "no plain Markdown form"),
+    ("```{note}\nnever closed", "never closed"),
+])
+def test_myst_without_a_plain_form_is_refused(refs, source, message):
+    notebook = nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell(source)])
+    with pytest.raises(PlainMarkdownError, match=message):
+        plain_notebook(notebook, refs)
+
+
+def _toy_book(root: Path) -> None:
+    """A two-chapter book whose solutions, check outputs and exercises are easy to find."""
+    (root / "_config.yml").write_text(
+        "title: toy\nonly_build_toc_files: true\nexecute:\n  execute_notebooks: 'off'\n"
+        "sphinx:\n  extra_extensions: [sphinx_exercise]\n  local_extensions:\n"
+        f"    _support.numbering: {REPO / 'book'}\n    _support.student_book: {REPO / 'book'}\n")
+    (root / "_toc.yml").write_text(
+        "format: jb-book\nroot: intro\nparts:\n  - caption: One\n    chapters:\n"
+        "      - file: first\n  - caption: Two\n    chapters:\n      - file: second\n")
+    (root / "intro.md").write_text("# Intro\n\nHello.\n")
+    for name, count in (("first", 2), ("second", 3)):
+        cells = [nbformat.v4.new_markdown_cell(f"# {name}\n\nSee {{numref}}`ex-{name}-2`.")]
+        for i in range(1, count + 1):
+            cells.append(nbformat.v4.new_markdown_cell(
+                f"```{{exercise}} Task {i}\n:label: ex-{name}-{i}\n\nDo {i}.\n```\n"
+                f"```{{solution-start}} ex-{name}-{i}\n:class: dropdown\n```\n"
+                f"SECRET-TEXT-{name}-{i}"))
+            solution = nbformat.v4.new_code_cell(f"x = 'SECRET-CODE-{name}-{i}'",
+                                                 metadata={"tags": ["solution"]})
+            solution.outputs = [nbformat.v4.new_output(
+                "stream", name="stdout", text=f"SECRET-OUT-{name}-{i}\n")]
+            check = nbformat.v4.new_code_cell(f"check({i})", metadata={"tags": ["check"]})
+            check.outputs = [nbformat.v4.new_output(
+                "stream", name="stdout", text=f"Correct: CHECK-OUT-{name}-{i}\n")]
+            cells += [solution, nbformat.v4.new_markdown_cell("```{solution-end}\n```"), check]
+        notebook = nbformat.v4.new_notebook(cells=cells)
+        notebook.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
+                                           "language": "python"}
+        nbformat.write(notebook, root / f"{name}.ipynb")
+
+
+@pytest.fixture(scope="module")
+def toy_books(tmp_path_factory) -> tuple[Path, Path]:
+    """The toy book built as the teacher's book and as the student book."""
+    from _support.student_book import build
+    from jupyter_book.sphinx import build_sphinx
+
+    root = tmp_path_factory.mktemp("toybook")
+    _toy_book(root)
+    teacher = root / "_build" / "html"
+    build_sphinx(root, teacher, noconfig=True, path_config=str(root / "_config.yml"),
+                 confoverrides={"external_toc_path": str(root / "_toc.yml"),
+                                "latex_individualpages": False}, quiet=True)
+    student = root / "_build" / "student" / "html"
+    assert build(root, student, quiet=True) == 0
+    return teacher, student
+
+
+def _all_text(html: Path) -> str:
+    return "\n".join(p.read_text(errors="replace") for p in html.rglob("*") if p.is_file()
+                     and p.suffix in {".html", ".js", ".ipynb", ".txt", ".md"})
+
+
+def test_student_book_has_no_solution_and_no_check_output(toy_books):
+    teacher, student = toy_books
+    everything = _all_text(teacher)
+    for secret in ("SECRET-TEXT-second-2", "SECRET-CODE-first-1", "SECRET-OUT-second-3",
+                   "CHECK-OUT-first-2"):
+        assert secret in everything, f"the teacher's book lost {secret}: the test sees nothing"
+    left = sorted(set(re.findall(r"(?:SECRET-[A-Z]+|CHECK-OUT)-\w+-\d", _all_text(student))))
+    assert not left, f"the student book (pages, search index, sources) gives away {left}"
+    assert not list(student.rglob("_sources/*.ipynb")), "the teacher's notebooks are copied"
+    assert (student / "second.html").read_text().count("tag_check") == 3, "the self-checks stay"
+
+
+def test_both_books_number_exercises_per_chapter(toy_books):
+    for html in toy_books:
+        second = (html / "second.html").read_text()
+        assert {"Exercise 2.1", "Exercise 2.2", "Exercise 2.3"} <= set(
+            re.findall(r"Exercise \d+\.\d+", second)), html
+        assert "Exercise 3" not in second and "Exercise 5" not in second
+        first = (html / "first.html").read_text()
+        assert "Exercise 1.2" in first, "{numref} shows the chapter's number"
+
+
+def test_grading_report_names_the_exercises(edition, tmp_path):
+    """An untouched notebook is reported exercise by exercise as not done; a wrong answer as
+    wrong; a right one as passed."""
+    path = min(CHAPTERS, key=lambda p: p.stat().st_size)
+    chapter = chapter_number(TOC, path.stem)
+    notebook = nbformat.read(edition / path.name, as_version=4)
+    checks = [c for c in notebook.cells if "check" in _tags(c)]
+    # Run only the exercise cells' outcome, as a kernel would leave them: the first check
+    # fails as not done, the second as wrong, the rest pass.
+    for index, cell in enumerate(checks):
+        cell.outputs = []
+        if index == 0:
+            cell.outputs = [nbformat.v4.new_output("error", ename="ExerciseNotDone",
+                                                   evalue="`x` is not answered yet.",
+                                                   traceback=[])]
+        elif index == 1:
+            cell.outputs = [nbformat.v4.new_output("error", ename="ExerciseWrong",
+                                                   evalue="\x1b[0m`x` is in degrees.\nHint:",
+                                                   traceback=[])]
+    results = exercise_results(notebook)
+    assert [r.number for r in results] == [f"{chapter}.{i}" for i in range(1, len(checks) + 1)]
+    assert [r.status for r in results][:3] == ["not done", "wrong", "passed"]
+    assert results[1].message == "ExerciseWrong: `x` is in degrees."
+    text = report(path.name, results)
+    assert f"Exercise {chapter}.2" in text and results[1].title in text
+    assert f"{len(checks) - 2} of {len(checks)} exercises passed" in text
+    with pytest.raises(GradingError, match="no exercises"):
+        exercise_results(nbformat.v4.new_notebook())
+
+
+def test_grading_command_runs_a_returned_notebook(edition):
+    """The command itself, on the untouched student edition of the smallest chapter."""
+    path = min(CHAPTERS, key=lambda p: p.stat().st_size)
+    env = {**os.environ, "PYTHONPATH": str(edition), "PYTHONDONTWRITEBYTECODE": "1"}
+    result = subprocess.run([sys.executable, "-m", "_support.grading", "run",
+                             str(edition / path.name)], capture_output=True, text=True,
+                            cwd=edition, env=env, timeout=900)
+    assert result.returncode == 1, result.stderr[-2000:]
+    count = len(exercise_labels(nbformat.read(path, as_version=4)))
+    assert f"0 of {count} exercises passed" in result.stdout, result.stdout
+    assert result.stdout.count("not done  ExerciseNotDone") == count, result.stdout
