@@ -62,6 +62,8 @@ sphinx:
     _support.numbering: book
     # The student HTML book (`make student`): solutions and the self-checks' outputs removed
     _support.student_book: book
+    # {chapter-objectives}: the instructors' page collects each chapter's objectives
+    _support.syllabus: book
   config:
     # Equations carry the paper's numbers (see book/_ext/paper_equations.py), not Sphinx's.
     math_numfig: false
