@@ -61,8 +61,10 @@ chromium:
 	  echo "Installing Debian's chromium for the rendered-page check"; \
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium fonts-noto-cjk >/dev/null; }
 
-rendered: $(STAMP_TEST) chromium
+# Both HTML books: the teacher's (make book) and the student's (make student).
+rendered: $(STAMP_TEST) chromium student
 	$(BIN)/python -m pytest tests/rendered -q
+	WRISTBOOK_HTML=_build/student/html $(BIN)/python -m pytest tests/rendered/test_pages.py -q
 
 poppler:
 	@command -v pdftotext >/dev/null 2>&1 || { \

@@ -2,16 +2,16 @@
 
 Two sources, one report::
 
-    python -m _support.grading run returned/*.ipynb        # runs each notebook, then reports
+    cd _build/student && python -m _support.grading run ~/returned/alice/*.ipynb
     python -m _support.grading gradebook _build/assignments  # nbgrader's gradebook, by exercise
 
-``run`` executes each notebook in its own folder (where the student edition keeps ``data/``
-and ``_support/``), keeps going after an error, and reports every exercise as passed, not
-done (the self-check raised ``ExerciseNotDone``), wrong (``ExerciseWrong``) or broken (the
-answer cell or the check raised something else), with the first line of the message. The
-exercises are found by the ``wristbook`` metadata of the student edition's cells, else by the
-``Exercise 5.2`` headings or ``{exercise}`` directives before them. It exits with 1 when any
-exercise does not pass.
+``run`` executes each notebook in the current folder, or the one given with ``--in`` (the
+student edition's folder, which holds ``data/`` and ``_support/``), keeps going after an
+error, and reports every exercise as passed, not done (the self-check raised
+``ExerciseNotDone``), wrong (``ExerciseWrong``) or broken (the answer cell or the check raised
+something else), with the first line of the message. The exercises are found by the
+``wristbook`` metadata of the student edition's cells, else by the ``Exercise 5.2`` headings
+or ``{exercise}`` directives before them. It exits with 1 when any exercise does not pass.
 
 ``gradebook`` reads the gradebook that ``nbgrader autograde`` filled and prints, for each
 student and assignment, the score of each exercise (its self-check cell) with its number.
@@ -111,13 +111,16 @@ def exercise_results(notebook: nbformat.NotebookNode,
     return list(results.values())
 
 
-def run_notebook(path: Path, timeout: int = 600) -> list[ExerciseResult]:
-    """Execute a returned notebook in its folder and grade it exercise by exercise."""
+def run_notebook(path: Path, folder: Path, timeout: int = 600) -> list[ExerciseResult]:
+    """Execute a returned notebook in ``folder`` and grade it exercise by exercise."""
     from nbclient import NotebookClient
 
+    if not (Path(folder) / "data").is_dir():
+        raise GradingError(f"{folder} has no data/ folder: run in the student edition's folder "
+                           "(_build/student) or give it with --in")
     notebook = nbformat.read(path, as_version=4)
     NotebookClient(notebook, timeout=timeout, allow_errors=True,
-                   resources={"metadata": {"path": str(Path(path).parent)}}).execute()
+                   resources={"metadata": {"path": str(folder)}}).execute()
     return exercise_results(notebook)
 
 
@@ -169,6 +172,8 @@ def main(argv: list[str] | None = None) -> int:
     sub = parser.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run returned notebooks and report each exercise")
     run.add_argument("notebooks", type=Path, nargs="+")
+    run.add_argument("--in", dest="folder", type=Path, default=Path.cwd(),
+                     help="the folder to run them in (default: here), with data/ and _support/")
     book = sub.add_parser("gradebook", help="report nbgrader's gradebook by exercise")
     book.add_argument("course", type=Path, help="the course directory (_build/assignments)")
     args = parser.parse_args(argv)
@@ -178,7 +183,7 @@ def main(argv: list[str] | None = None) -> int:
             return 0
         failed = False
         for path in args.notebooks:
-            results = run_notebook(path)
+            results = run_notebook(path, args.folder)
             failed |= any(r.status != PASSED for r in results)
             print(report(path.name, results))
     except (GradingError, OSError) as err:

@@ -2,9 +2,11 @@
 
 The test starts its own JupyterLab on a loopback port (a token, no browser, its own settings,
 runtime and workspace folders), opens the first chapter and the same chapter of the student
-edition in Debian's Chromium, and checks that every exercise renders as an exercise block with
-typeset math and that no raw MyST (a ```` ```{exercise} ```` fence, ``$$``, a role) is left in
-the rendered markdown. A screenshot of each is kept under ``_build/screenshots``.
+edition in Debian's Chromium, and checks that every exercise renders, as an exercise block in
+the teacher's chapter and as its numbered heading ("Exercise 1.2: …", plain Markdown) in the
+student edition, with typeset math, and that no raw MyST (a ```` ```{exercise} ```` fence,
+``$$``, a role) is left in the rendered markdown. A screenshot of each is kept under
+``_build/screenshots``.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ import nbformat
 import pytest
 from _support.assignments import exercises
 from _support.browser import CHROMIUM_FLAGS, find_chromium
+from _support.numbering import book_exercises
 from _support.student import write_student_edition
 
 REPO = Path(__file__).resolve().parents[2]
@@ -49,7 +52,13 @@ RENDERED = """(labels) => {
     copy.querySelectorAll('.katex, code, pre').forEach(el => el.remove());
     return copy.innerText;
   });
+  const headings = Array.from(document.querySelectorAll('.jp-MarkdownCell h3'));
   const blocks = labels.map(label => {
+    if (label.startsWith('Exercise ')) {  // the student edition: a heading, then the task
+      const h = headings.find(h => h.innerText.trim().startsWith(label + ':'));
+      const cell = h && h.closest('.jp-MarkdownCell');
+      return h && {title: h.innerText.trim(), math: cell.querySelectorAll('.katex').length};
+    }
     const aside = document.querySelector(`aside.myst-exercise[id="${label}"]`);
     return aside && {
       title: aside.querySelector('.myst-exercise-title')?.innerText || '',
@@ -140,14 +149,22 @@ def browser():
 def test_chapter_renders_as_myst_in_jupyterlab(lab, browser, edition):
     url, token = lab
     labels = [e.label for e in exercises(nbformat.read(REPO / "book" / f"{CHAPTER}.ipynb", 4))]
+    if edition == "student":
+        numbers = book_exercises(REPO / "book")
+        labels = [f"Exercise {numbers[label].number}" for label in labels]
+        last = f'.jp-MarkdownCell h3:has-text("{labels[-1]}:")'
+        first = f'.jp-MarkdownCell h3:has-text("{labels[0]}:")'
+    else:
+        last = f'aside.myst-exercise[id="{labels[-1]}"]'
+        first = f'aside.myst-exercise[id="{labels[0]}"]'
     page = browser.new_page(viewport={"width": 1280, "height": 900})
     try:
         page.goto(f"{url}/lab/tree/{edition}/{CHAPTER}.ipynb?token={token}&reset")
-        page.wait_for_selector(f'aside.myst-exercise[id="{labels[-1]}"]', timeout=120_000)
+        page.wait_for_selector(last, timeout=120_000)
         page.wait_for_timeout(1000)  # the last cells' math
         state = page.evaluate(RENDERED, labels)
         SCREENSHOTS.mkdir(parents=True, exist_ok=True)
-        page.locator(f'aside.myst-exercise[id="{labels[0]}"]').scroll_into_view_if_needed()
+        page.locator(first).scroll_into_view_if_needed()
         page.screenshot(path=str(SCREENSHOTS / f"lab-{edition}-{CHAPTER}.png"))
     finally:
         page.close()
@@ -155,7 +172,7 @@ def test_chapter_renders_as_myst_in_jupyterlab(lab, browser, edition):
     assert state["rendered"] == state["cells"] > 10, (
         f"{edition}: {state['rendered']} of {state['cells']} markdown cells rendered")
     for label, block in zip(labels, state["blocks"], strict=True):
-        assert block, f"{edition}: exercise {label} is not rendered as an exercise block"
+        assert block, f"{edition}: exercise {label} is not rendered as an exercise or heading"
         assert block["title"].startswith("Exercise"), f"{edition}: {label} titled {block}"
     assert any(block["math"] for block in state["blocks"]), "no typeset math in any exercise"
     assert state["inline"] > 50 and state["display"] > 5, (
