@@ -209,3 +209,65 @@ def test_nbgrader_round_trip(course, path):
     assert errors and {o.ename for o in errors} == {"ExerciseNotDone"}, (
         f"{name}: the untouched release should fail only at its checks, with ExerciseNotDone: "
         f"{sorted({o.ename for o in errors})}")
+
+
+# --- the instructors' page: numbers, class time, schedules ---------------------------------
+
+PAGE = REPO / "book" / "instructors.md"
+ROW = re.compile(r"^\| \[(?P<title>[^\]]+)\]\((?P<file>[\w.]+\.ipynb)\) \| [^|]* \| "
+                 r"(?P<minutes>\d+) min \|", re.M)
+SCHEDULE_ROW = re.compile(r"^\| (?P<week>\d+) \| (?P<session>\d+) \| \[[^\]]+\]"
+                          r"\((?P<file>[\w.]+\.ipynb)\) \| (?P<minutes>\d+) min \|$", re.M)
+
+
+def _class_times(page: str) -> dict[str, int]:
+    return {m["file"]: int(m["minutes"]) for m in ROW.finditer(page)}
+
+
+def _schedules(page: str) -> list[list[re.Match]]:
+    """The schedule tables of the page, each a list of its rows."""
+    tables, current = [], []
+    for line in page.splitlines():
+        match = SCHEDULE_ROW.match(line)
+        if match:
+            current.append(match)
+        elif current:
+            tables.append(current)
+            current = []
+    return tables + ([current] if current else [])
+
+
+def test_instructors_page_names_exercises_by_number():
+    """Every exercise the page names is a {numref} (it shows the number), and every exercise
+    of the book is named on it."""
+    page = PAGE.read_text()
+    assert not re.search(r"\{ref\}`[^`]*<ex-", page), "an exercise named without its number"
+    named = set(re.findall(r"\{numref\}`[^`]*<(ex-[\w-]+)>`", page))
+    for path in CHAPTERS:
+        for exercise in exercises(nbformat.read(path, as_version=4)):
+            assert exercise.label in named, f"the instructors' page misses {exercise.label}"
+
+
+def test_class_time_total_and_schedules_agree_with_the_table():
+    page = PAGE.read_text()
+    times = _class_times(page)
+    chapters = {p.name for p in CHAPTERS}
+    assert set(times) == chapters, f"chapters without a class time: {chapters ^ set(times)}"
+    total = sum(times.values())
+    assert f"add up to {total} minutes, {total / 60:g} hours" in page, (
+        f"the page's total does not match its table ({total} min)")
+    two, four = _schedules(page)
+    for schedule, weeks in ((two, 2), (four, 4)):
+        files = [row["file"] for row in schedule]
+        assert len(files) == len(set(files)), f"a chapter twice in the {weeks}-week schedule"
+        assert {int(row["week"]) for row in schedule} == set(range(1, weeks + 1))
+        for row in schedule:
+            assert int(row["minutes"]) == times[row["file"]], (
+                f"{row['file']}: {row['minutes']} min in a schedule, {times[row['file']]} "
+                "in the table")
+        # a chapter comes after the chapters it needs: the table's order here
+        order = [name for name in times if name in files]
+        assert files == order, f"the {weeks}-week schedule is out of the chapters' order"
+    assert {row["file"] for row in four} == chapters, "the four weeks cover the whole book"
+    core = sum(int(row["minutes"]) for row in two)
+    assert f"{core} minutes in class ({core / 60:g} h)" in page
