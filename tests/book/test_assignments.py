@@ -26,6 +26,8 @@ from _support.assignments import (
     points,
     write_course,
 )
+from _support.grading import gradebook_report
+from _support.numbering import book_exercises
 
 REPO = Path(__file__).resolve().parents[2]
 CHAPTERS = sorted((REPO / "book").glob("*.ipynb"))
@@ -203,6 +205,15 @@ def test_nbgrader_round_trip(course, path):
             name, name, "worked").grades if g.score < g.max_score}
         assert worked.score == total, f"{name}: the worked solutions lose points at {lost}"
         assert untouched.score == 0, f"{name}: the untouched release scores {scores}"
+    # the report by exercise: each exercise by its number and title, with its score
+    numbers = book_exercises(REPO / "book")
+    text = gradebook_report(course)
+    untouched_part, worked_part = text.split("\nworked\n")  # students in alphabetical order
+    for exercise in marked:
+        number = numbers[exercise.label].number
+        line = f"    Exercise {number:<6} {exercise.title}  {{}} of {exercise.points}"
+        assert line.format(exercise.points) in worked_part, f"{name}: {line!r} not in:\n{text}"
+        assert line.format(0) in untouched_part, f"{name}: {line!r} not in:\n{text}"
     graded = nbformat.read(course / "autograded" / "untouched" / name / f"{name}.ipynb", 4)
     errors = [o for c in graded.cells if c.cell_type == "code" for o in c.outputs
               if o.output_type == "error"]
