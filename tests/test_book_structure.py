@@ -96,7 +96,8 @@ def test_instructors_table_gives_every_exercise_in_its_chapter_with_its_equation
     exercises = exercise_equations()
     assert set(rows) == {chapter for chapter, _ in exercises.values()}
     for label, (chapter, practised) in exercises.items():
-        entries = dict(re.findall(r"\{ref\}`[^`<]*<(ex-[a-z0-9-]+)>`:([^·]*)", rows[chapter]))
+        entries = dict(re.findall(r"\{(?:num)?ref\}`[^`<]*<(ex-[a-z0-9-]+)>`:([^·]*)",
+                                  rows[chapter]))
         assert label in entries, f"the instructors' table does not list {label} under {chapter}"
         assert equation_numbers(entries[label]) == practised, (
             f"{label} practises {sorted(practised)}, the table says "
