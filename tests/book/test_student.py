@@ -28,6 +28,7 @@ from _support.student import (
     student_notebook,
     write_student_edition,
 )
+from _support.syllabus import chapters_objectives, objectives
 from nbclient import NotebookClient
 
 REPO = Path(__file__).resolve().parents[2]
@@ -457,3 +458,17 @@ def test_grading_command_runs_a_returned_notebook(edition):
     count = len(exercise_labels(nbformat.read(path, as_version=4)))
     assert f"0 of {count} exercises passed" in result.stdout, result.stdout
     assert result.stdout.count("not done  ExerciseNotDone") == count, result.stdout
+
+
+def test_every_chapter_states_its_objectives():
+    """The instructors' page collects them ({chapter-objectives}); a chapter without a list
+    after "In this chapter you will learn" would be missing there (and warn in the build)."""
+    found = chapters_objectives(REPO, TOC)
+    assert [name for _, name, _, _ in found] == [
+        name for name in chapter_numbers(TOC) if (REPO / f"{name}.ipynb").is_file()]
+    for number, name, title, items in found:
+        assert len(items) >= 3, f"{number}. {title} ({name}) lists {len(items)} objectives"
+        assert all(item.strip() and not item.startswith("- ") for item in items), items
+    notebook = nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell(
+        "# T\n\nText. You will learn\n\n- one\n  continued;\n- two.\n\nAfter.")])
+    assert objectives(notebook) == ["one continued;", "two."]
