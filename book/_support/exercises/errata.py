@@ -11,7 +11,15 @@ import numpy as np
 
 from wristlib import lie
 
-from .feedback import ExerciseWrong, passed, require_answer, require_array
+from .feedback import (
+    ExerciseWrong,
+    Mistake,
+    passed,
+    require_answer,
+    require_array,
+    require_close,
+    require_number,
+)
 
 __all__ = [
     "check_normal_claim",
@@ -19,27 +27,6 @@ __all__ = [
     "check_stray_angles",
     "check_cap_spheres",
 ]
-
-
-def _require_match(value: np.ndarray, expected: np.ndarray, name: str, hint: str, *,
-                   atol: float, what: str, labels=None) -> None:
-    """Compare without leaking: name the entries that are off and whether too large or small.
-
-    ``require_close`` of :mod:`.feedback` reports the size of the error, which for an answer of
-    zeros is the answer itself; this reports only positions and directions.
-    """
-    off = np.abs(value - expected) > atol
-    if not off.any():
-        return
-    labels = list(range(len(value))) if labels is None else list(labels)
-    high = [str(labels[i]) for i in np.flatnonzero(off & (value > expected))]
-    low = [str(labels[i]) for i in np.flatnonzero(off & (value < expected))]
-    parts = []
-    if high:
-        parts.append(f"too large at {', '.join(high)}")
-    if low:
-        parts.append(f"too small at {', '.join(low)}")
-    raise ExerciseWrong(f"`{name}` is not the right {what}: {'; '.join(parts)}. Hint: {hint}")
 
 
 def _wrap(angle: np.ndarray) -> np.ndarray:
@@ -60,34 +47,39 @@ def check_normal_claim(theta_prime, normal_angle, *, a: float = 2.0, b: float = 
     a, b, theta : float
         The semi-axes and the circle angle of the exercise.
     """
-    hint_prime = ("θ′ is the direction from the centre to the scaled point "
-                  "(a cos θ, b sin θ); use atan2 so the quadrant is right.")
-    hint_normal = ("the outward normal of x²/a² + y²/b² = 1 is its gradient; evaluate it at "
-                   "the scaled point and take its angle with atan2.")
-    require_answer(theta_prime, "theta_prime", hint_prime)
-    require_answer(normal_angle, "normal_angle", hint_normal)
-    tp = float(require_array(theta_prime, "theta_prime", (), hint_prime))
-    na = float(require_array(normal_angle, "normal_angle", (), hint_normal))
+    hint_prime = "θ′ is a direction from the centre; atan2 keeps its quadrant."
+    hint_normal = ("the outward normal of a level curve is its gradient, taken at the scaled "
+                   "point.")
+    require_answer(theta_prime, "theta_prime")
+    require_answer(normal_angle, "normal_angle")
+    tp = require_number(theta_prime, "theta_prime", hint_prime, "radians")
+    na = require_number(normal_angle, "normal_angle", hint_normal, "radians")
     expected_prime = float(np.arctan2(b * np.sin(theta), a * np.cos(theta)))
     expected_normal = float(np.arctan2(a * np.sin(theta), b * np.cos(theta)))
-    close = lambda x, y: abs(float(_wrap(x - y))) < 1e-9  # noqa: E731
+    def close(x, y):
+        # right to the four digits the chapter prints (in degrees there), up to whole turns
+        return abs(float(_wrap(x - y))) <= max(1e-9, 0.5e-4 * abs(y))
+
     if close(tp, expected_normal) and close(na, expected_prime):
-        raise ExerciseWrong("`theta_prime` and `normal_angle` look swapped: one of them is the "
-                            "direction of the point, the other the direction of the normal. "
-                            f"Hint: {hint_prime}")
+        raise ExerciseWrong("`theta_prime` and `normal_angle` are swapped: one is the "
+                            "direction of the point, the other the direction of the normal.",
+                            mistake="swapped")
     if close(na, theta) and not close(theta, expected_normal):
         raise ExerciseWrong("`normal_angle` equals the circle's normal angle θ: that is the "
                             "paper's claim, which the exercise asks you to test at the scaled "
-                            f"point, not to assume. Hint: {hint_normal}")
-    if abs(tp) > 4 * np.pi or abs(na) > 4 * np.pi:
-        raise ExerciseWrong("the angles should be in radians; these look like degrees. "
-                            "Hint: np.arctan2 returns radians.")
+                            "point, not to assume.", hint_normal, mistake="printed claim")
+    if abs(tp) > 2 * np.pi or abs(na) > 2 * np.pi:
+        raise ExerciseWrong("the angles look like degrees; give them in radians, as "
+                            "np.arctan2 returns them.", mistake="degrees")
+    if close(tp, expected_prime + np.pi) or close(na, expected_normal + np.pi):
+        raise ExerciseWrong("an angle is off by π: it points the opposite way. Is it atan "
+                            "rather than atan2, or the inward normal?", mistake="quadrant")
     if not close(tp, expected_prime):
         side = "large" if _wrap(tp - expected_prime) > 0 else "small"
-        raise ExerciseWrong(f"`theta_prime` is too {side}. Hint: {hint_prime}")
+        raise ExerciseWrong(f"`theta_prime` is too {side}.", hint_prime)
     if not close(na, expected_normal):
         side = "large" if _wrap(na - expected_normal) > 0 else "small"
-        raise ExerciseWrong(f"`normal_angle` is too {side}. Hint: {hint_normal}")
+        raise ExerciseWrong(f"`normal_angle` is too {side}.", hint_normal)
     passed("θ′, the circle's normal angle θ and the ellipse's normal angle are three different "
            "angles here: at the scaled point, where eq. (18) puts the child, the normal is not the "
            "circle's. The claim beside eq. (17) holds at the eccentric parameter θ′ instead.")
@@ -112,9 +104,9 @@ def check_two_link_velocity(v2, xi1, xi2, t) -> None:
     t : float
         The time of the exercise, seconds.
     """
-    hint = ("start from v1 = u1, move it into frame {2} with the adjoint of G2⁻¹ "
-            "(eq. (26)), then add u2; mind that twists are ordered (ω, v).")
-    require_answer(v2, "v2", hint)
+    hint = ("in eq. (26) the parent's twist is carried into the child's frame before the "
+            "child's own twist is added; twists are ordered (ω, v).")
+    require_answer(v2, "v2")
     xi1 = np.asarray(xi1, dtype=float)
     xi2 = np.asarray(xi2, dtype=float)
     value = require_array(v2, "v2", (6,), hint)
@@ -125,16 +117,20 @@ def check_two_link_velocity(v2, xi1, xi2, t) -> None:
     expected = _body_twist_by_differences(pose, float(t))
     # The central difference is exact to O(h²) ~ 1e-12 relative for these smooth poses; 1e-6
     # leaves room for it while catching any real mistake (those are of order |ξ|).
-    if np.allclose(value, xi1 + xi2, atol=1e-6) and not np.allclose(expected, xi1 + xi2,
-                                                                    atol=1e-6):
-        raise ExerciseWrong("`v2` is u1 + u2: the parent's twist has to be expressed in the "
-                            f"child's frame before it is added. Hint: {hint}")
+    G2 = lie.exp_se3(xi2 * float(t))
     spatial = lie.adjoint(pose(float(t))) @ expected
-    if np.allclose(value, spatial, atol=1e-6) and not np.allclose(value, expected, atol=1e-6):
-        raise ExerciseWrong("`v2` is the spatial twist (in the base frame); eq. (24) defines the "
-                            f"body twist T⁻¹Ṫ, in the link's own frame. Hint: {hint}")
-    _require_match(value, expected, "v2", hint, atol=1e-6, what="body twist",
-                   labels=["ω1", "ω2", "ω3", "v1", "v2", "v3"])
+    require_close(value, expected, "v2", hint, atol=1e-6, rtol=0.0, what="body twist",
+                  labels=["ω1", "ω2", "ω3", "v1", "v2", "v3"], mistakes=[
+                      Mistake("frame", xi1 + xi2, "`v2` is u1 + u2: the parent's twist has to "
+                              "be expressed in the child's frame before it is added."),
+                      Mistake("spatial", spatial, "`v2` is the spatial twist (in the base "
+                              "frame); eq. (24*) defines the body twist T⁻¹Ṫ, in the link's "
+                              "own frame."),
+                      Mistake("inverse", lie.adjoint(G2) @ xi1 + xi2, "`v2` carries u1 with "
+                              "the adjoint of G2; into frame {2} it is the adjoint of G2⁻¹."),
+                      Mistake("order", np.r_[expected[3:], expected[:3]], "`v2` has v before "
+                              "ω; the book orders twists (ω, v), as in eq. (24)."),
+                  ])
     passed("the recursion of eq. (26) gives the same twist as differentiating T2 = G1 G2 "
            "directly, so eq. (25) does follow from eqs. (8) and (24*).")
 
@@ -150,17 +146,17 @@ def check_stray_angles(ratios, max_stray) -> None:
         For each ratio, the largest angle (radians) over ``q`` in [-π/2, π/2] between the
         ellipse joint's child x axis with ``orientation="radial"`` and with ``"normal"``.
     """
-    hint = ("for each ratio build both joints, take the child's x axis (first column of the "
-            "rotation) over the grid of q, and the largest angle between the two axes.")
-    require_answer(ratios, "ratios", "keep the ratios the exercise gives.")
+    hint = ("the angle between two unit axes is the arccos of their dot product; the "
+            "largest over the exercise's grid of q, in radians.")
+    require_answer(ratios, "ratios")
     k = np.asarray(ratios, dtype=float)
     if k.ndim != 1 or k.size == 0 or np.any(~np.isfinite(k)) or np.any(k < 1):
         raise ExerciseWrong("`ratios` should be a 1-D array of ratios a/b ≥ 1, as the exercise "
-                            "gives them.")
+                            "gives them.", mistake="ratios")
     value = require_array(max_stray, "max_stray", k.shape, hint)
-    if np.any(value > np.pi):
-        raise ExerciseWrong("`max_stray` should be in radians; values above π look like degrees."
-                            " Hint: np.degrees only for printing.")
+    if np.any(value > np.pi / 2):
+        raise ExerciseWrong("`max_stray` looks like degrees (above π/2); give radians, and "
+                            "use np.degrees only for printing.", mistake="degrees")
     # Closed form: tan ψn = k tan q and tan ψr = tan q / k, so tan(ψn − ψr) =
     # (k − 1/k) tan q / (1 + tan² q), largest at tan q = 1, where it is (k − 1/k) / 2.
     expected = np.arctan((k - 1.0 / k) / 2.0)
@@ -168,9 +164,12 @@ def check_stray_angles(ratios, max_stray) -> None:
             value >= 0.5 * expected):
         raise ExerciseWrong("`max_stray` is a little short of the largest angle for some ratios:"
                             " the stray peaks between grid points of yours. Use the exercise's "
-                            "grid, which contains q = ±π/4.")
-    _require_match(value, expected, "max_stray", hint, atol=1e-6, what="largest angle",
-                   labels=[f"a/b = {x:g}" for x in k])
+                            "grid, which contains q = ±π/4.", mistake="grid")
+    require_close(value, expected, "max_stray", hint, atol=1e-6, rtol=0.0,
+                  what="largest angle", labels=[f"a/b = {x:g}" for x in k], mistakes=[
+                      Mistake("cosine", np.cos(expected), "`max_stray` holds cosines; take "
+                              "the arccos to get the angles."),
+                  ])
     passed("the radial axis of eq. (17) strays from the normal more and more as a/b grows; "
            "the two coincide only for a circle.")
 
@@ -190,31 +189,33 @@ def check_cap_spheres(half_widths, sphere_radii, centre_x, *, radii=(0.110, 0.07
     radii : (3,) floats
         The ellipsoid's semi-axes (a, b, c), metres, descending.
     """
-    hint = ("sample points on the ellipsoid whose direction is within the half-width of +x, "
-            "fit with wristlib.fit.fit_sphere, and keep the radius and the centre's x.")
-    require_answer(half_widths, "half_widths", "keep the half-widths the exercise gives.")
+    hint = ("a cap is the points whose direction from the centre is within the half-width "
+            "of +x, mapped onto the ellipsoid; fit each cap on its own, in metres.")
+    require_answer(half_widths, "half_widths")
     w = np.asarray(half_widths, dtype=float)
     if w.ndim != 1 or w.size < 2 or np.any(np.diff(w) <= 0) or np.any(w <= 0):
         raise ExerciseWrong("`half_widths` should be increasing positive angles in radians, as "
-                            "the exercise gives them.")
+                            "the exercise gives them.", mistake="half-widths")
     r = require_array(sphere_radii, "sphere_radii", w.shape, hint)
     cx = require_array(centre_x, "centre_x", w.shape, hint)
     a, b, c = (float(x) for x in radii)
-    if np.any(r > 5 * a):
-        raise ExerciseWrong("`sphere_radii` should be in metres; some are far larger than the "
-                            f"ellipsoid itself. Hint: {hint}")
+    if np.any(r > 5 * a) or np.any(np.abs(cx) > 5 * a):
+        raise ExerciseWrong("`sphere_radii` and `centre_x` should be in metres; some are far "
+                            "larger than the ellipsoid itself: centimetres or millimetres?",
+                            mistake="units")
     # Principal radii of curvature at the +x tip: b²/a and c²/a. A sphere fitted to a small
     # cap there cannot be curved more than the most curved section or less than the flattest.
     if not c * c / a <= r[0] <= b * b / a:
         raise ExerciseWrong("the smallest cap's sphere should have a radius between the two "
-                            "radii of curvature of the ellipsoid at its +x tip; yours is not. "
-                            f"Hint: {hint}")
+                            "radii of curvature of the ellipsoid at its +x tip; yours does "
+                            "not.", hint, mistake="curvature")
     if np.any(np.diff(r) <= 0):
         raise ExerciseWrong("the fitted radius should grow as the cap grows (the cap reaches "
-                            f"flatter parts of the ellipsoid); yours does not. Hint: {hint}")
+                            "flatter parts of the ellipsoid); yours does not: are the radii "
+                            "in the order of `half_widths`?", hint, mistake="order")
     if np.any(cx <= 0) or np.any(cx >= a):
         raise ExerciseWrong("each sphere's centre should lie on the hand's side of the "
-                            "ellipsoid's centre (0 < x < a); some of yours do not. "
-                            f"Hint: {hint}")
+                            "ellipsoid's centre (0 < x < a); some of yours do not: is the "
+                            "sign of x right?", hint, mistake="side")
     passed("small caps give small spheres whose centres sit towards the hand, as Section 5 "
            "reports; the radius grows with the cap.")

@@ -15,7 +15,15 @@ from wristlib.distance import distance_to_ellipsoid
 from wristlib.section5 import reproduce
 from wristlib.synth import simulate_capture
 
-from .feedback import ExerciseWrong, passed, require_answer, require_array
+from .feedback import (
+    ExerciseWrong,
+    Mistake,
+    passed,
+    require_answer,
+    require_array,
+    require_close,
+    require_number,
+)
 
 __all__ = [
     "check_dls_step",
@@ -30,26 +38,10 @@ HOLLOW_WIDTH = 0.2
 CENTRAL_BAND = np.radians(15.0)
 
 
-def _close(a: np.ndarray, b: np.ndarray, atol: float, rtol: float = 0.0) -> bool:
-    return a.shape == b.shape and bool(np.allclose(a, b, atol=atol, rtol=rtol))
-
-
-def _number(value, name: str, hint: str) -> float:
-    require_answer(value, name, hint)
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ExerciseWrong(f"`{name}` should be one number; got {type(value).__name__}. "
-                            f"Hint: {hint}") from None
-    if not np.isfinite(x):
-        raise ExerciseWrong(f"`{name}` is NaN or infinite. Hint: {hint}")
-    return x
-
-
 def check_dls_step(step, *, joint, q, target, damping: float) -> None:
     """Exercise 1: one damped-least-squares step ``(JᵀJ + λ s I)⁻¹ Jᵀ e``, s = tr(JᵀJ)/dof."""
-    hint = ("J = R · (rows 3–5 of S(q)) is ∂p/∂q in the parent's frame; e = target − p(q); "
-            "solve (JᵀJ + λ s I) Δq = Jᵀ e with s = trace(JᵀJ)/dof, so that λ has no units.")
+    hint = ("J is ∂p/∂q in the parent's frame, e points from p(q) to the target, and λ is "
+            "scaled by s = tr(JᵀJ)/dof so that it has no units.")
     q = np.asarray(q, dtype=float)
     d = require_array(step, "step", q.shape, hint)
     G, S = joint.G(q), joint.S(q)
@@ -63,75 +55,88 @@ def check_dls_step(step, *, joint, q, target, damping: float) -> None:
     J = G[:3, :3] @ S[3:, :]
     expected = dls(J, damping)
     scale = float(np.max(np.abs(expected))) or 1.0
-    if _close(d, expected, 1e-9 * scale + 1e-15):
-        passed("that is the damped step; it lowers ‖e‖ and vanishes only where Jᵀe = 0.")
-        return
-    wrong = {
-        "uses the v rows of S as they are: they are in the child's frame and must be rotated "
-        "by R into the parent's": dls(S[3:, :], damping),
-        "is the undamped Gauss–Newton step: the λ term is missing": dls(J, 0.0),
-        "points away from the target: e is target − p(q), not p(q) − target": dls(J, damping,
-                                                                                  -e),
-        "adds λ without the scale s = tr(JᵀJ)/dof, so the damping depends on the units":
-            dls(J, damping, scaled=False),
-    }
-    for what, value in wrong.items():
-        if _close(d, value, 1e-9 * scale + 1e-15):
-            raise ExerciseWrong(f"`step` {what}. Hint: {hint}")
-    raise ExerciseWrong("`step` is not the damped least-squares step. Hint: " + hint)
+    require_close(d, expected, "step", hint, atol=1e-9 * scale + 1e-15, rtol=0.0,
+                  what="damped step", mistakes=[
+                      Mistake("frame", dls(S[3:, :], damping), "`step` uses the v rows of S as "
+                              "they are: they are in the child's frame and must be rotated by "
+                              "R into the parent's."),
+                      Mistake("undamped", dls(J, 0.0), "`step` is the undamped Gauss–Newton "
+                              "step: the λ term is missing."),
+                      Mistake("sign", dls(J, damping, -e), "`step` points away from the "
+                              "target: e is target − p(q), not p(q) − target."),
+                      Mistake("unscaled", dls(J, damping, scaled=False), "`step` adds λ "
+                              "without the scale s = tr(JᵀJ)/dof, so the damping depends on "
+                              "the units."),
+                      Mistake("gradient", J.T @ e, "`step` is Jᵀe, the gradient's direction, "
+                              "without solving the damped normal equations."),
+                  ])
+    passed("that is the damped step; it lowers ‖e‖ and vanishes only where Jᵀe = 0.")
 
 
 def check_closest_point(ik_error, closest, *, target, ellipsoid) -> None:
     """Exercise 2: the IK's remaining distance and end point equal the exact closest point."""
-    hint = ("solve the IK for the target with wristlib.ik.solve; `ik_error` is its `error` (a "
-            "distance, so not negative) and `closest` its `position`.")
-    err = _number(ik_error, "ik_error", hint)
-    c = require_array(closest, "closest", (3,), hint)
-    signed, point = distance_to_ellipsoid(np.asarray(target, dtype=float), ellipsoid)
-    if err < 0:
-        raise ExerciseWrong("`ik_error` is negative: the remaining distance is a length. "
-                            "Hint: " + hint)
-    if abs(err - abs(float(signed))) > 1e-9:
-        raise ExerciseWrong(f"`ik_error` differs from the exact distance to the surface by "
-                            f"{abs(err - abs(float(signed))):.2g} m: did the solve converge "
-                            f"(look at `converged` and `reason`)? Hint: {hint}")
-    if not _close(c, point, 1e-9):
-        if _close(c, np.asarray(target, dtype=float), 1e-12):
-            raise ExerciseWrong("`closest` is the target itself; the joint cannot reach it. "
-                                "Hint: " + hint)
-        raise ExerciseWrong("`closest` is not the nearest surface point. Hint: " + hint)
+    hint = ("the result of wristlib.ik.solve says how far from the target it stopped and "
+            "where; both in metres.")
+    err = require_number(ik_error, "ik_error", hint, "metres")
+    t = np.asarray(target, dtype=float)
+    signed, point = distance_to_ellipsoid(t, ellipsoid)
+    distance = abs(float(signed))
+    require_close(err, distance, "ik_error", hint, atol=1e-9, rtol=0.0, digits=None,
+                  what="remaining distance", mistakes=[
+                      Mistake("millimetres", 1000 * distance, "`ik_error` is in millimetres; "
+                              "give it in metres."),
+                      Mistake("centimetres", 100 * distance, "`ik_error` is in centimetres; "
+                              "give it in metres."),
+                      Mistake("sign", -distance, "`ik_error` is negative: the remaining "
+                              "distance is a length."),
+                      Mistake("squared", distance**2, "`ik_error` is a squared distance; take "
+                              "its root."),
+                  ])
+    require_close(closest, point, "closest", hint, atol=1e-9, rtol=0.0, what="point",
+                  mistakes=[
+                      Mistake("target", t, "`closest` is the target itself; the joint cannot "
+                              "reach it, and `closest` is where the solve stopped."),
+                      Mistake("millimetres", 1000 * point, "`closest` is in millimetres; give "
+                              "it in metres."),
+                  ])
     passed("the IK stopped exactly at the closest point of the surface: the residual is "
            "normal there, which is what Jᵀe = 0 says.")
 
 
+#: The chapter prints the RMS errors in millimetres to three significant digits.
+RMS_DIGITS = 3
+
+
 def check_noise_study(rms_ellipsoid, rms_sphere, *, noise_m: float, seed: int) -> None:
     """Exercise 3: RMS IK error of both joints over flexion–extension at another noise level."""
-    hint = ("simulate with simulate_capture(noise_m=noise_m, seed=seed), run `reproduce` "
-            "(wristlib.section5) on it and take the root mean square of each joint's "
-            "error over the flexion–extension frames, in metres.")
-    e = _number(rms_ellipsoid, "rms_ellipsoid", hint)
-    s = _number(rms_sphere, "rms_sphere", hint)
+    hint = ("the error of each frame is the signed distance `reproduce` reports, per joint; "
+            "the RMS is the root of the mean of its square, in metres.")
+    require_answer(rms_ellipsoid, "rms_ellipsoid")
+    require_answer(rms_sphere, "rms_sphere")
+    mine = np.array([require_number(rms_ellipsoid, "rms_ellipsoid", hint, "metres"),
+                     require_number(rms_sphere, "rms_sphere", hint, "metres")])
     cap, truth = simulate_capture(noise_m=noise_m, seed=seed)
     r = reproduce(cap, truth, method="distance")
-    expected = np.array([np.sqrt(np.mean(r.signed_ellipsoid ** 2)),
-                         np.sqrt(np.mean(r.signed_sphere ** 2))])
-    mine = np.array([e, s])
-    if _close(mine, expected, 1e-9):
-        passed(f"at {noise_m * 1000:g} mm of noise. Compare with the chapter's numbers at "
-               f"0.2 mm: which joint's error is mostly noise, and which mostly shape?")
-        return
-    if _close(mine, expected[::-1], 1e-9):
-        raise ExerciseWrong("the two values are swapped. Hint: " + hint)
-    if _close(mine, 1000 * expected, 1e-6):
-        raise ExerciseWrong("the values look like millimetres; the answer is in metres. "
-                            "Hint: " + hint)
-    mean_abs = np.array([np.mean(np.abs(r.signed_ellipsoid)),
-                         np.mean(np.abs(r.signed_sphere))])
-    if _close(mine, mean_abs, 1e-9):
-        raise ExerciseWrong("that is the mean absolute error, not the root mean square. "
-                            "Hint: " + hint)
-    raise ExerciseWrong("the RMS errors differ from the pipeline's at this noise level and "
-                        "seed. Hint: " + hint)
+    errors = (r.signed_ellipsoid, r.signed_sphere)
+    expected = np.array([np.sqrt(np.mean(x**2)) for x in errors])
+    cap0, truth0 = simulate_capture(seed=seed)
+    r0 = reproduce(cap0, truth0, method="distance")
+    require_close(mine, expected, "the RMS errors", hint, atol=1e-9, rtol=0.0,
+                  digits=RMS_DIGITS, what="pair of errors",
+                  labels=["`rms_ellipsoid`", "`rms_sphere`"], mistakes=[
+                      Mistake("swapped", expected[::-1], "the two values are swapped."),
+                      Mistake("millimetres", 1000 * expected, "the values look like "
+                              "millimetres; the answer is in metres."),
+                      Mistake("mean", np.array([np.mean(np.abs(x)) for x in errors]),
+                              "that is the mean absolute error, not the root mean square."),
+                      Mistake("noise level", np.array([
+                          np.sqrt(np.mean(r0.signed_ellipsoid**2)),
+                          np.sqrt(np.mean(r0.signed_sphere**2))]),
+                              "those are the errors at the paper's noise; simulate with "
+                              "`noise_m`."),
+                  ])
+    passed(f"at {noise_m * 1000:g} mm of noise. Compare with the chapter's numbers at "
+           f"0.2 mm: which joint's error is mostly noise, and which mostly shape?")
 
 
 @lru_cache(maxsize=64)  # deterministic in its arguments; checks are re-run while answering
@@ -147,30 +152,37 @@ def _central_inside(depth: float, width: float, seed: int) -> bool:
 def check_hollow_depth(depth_inside, *, depths=HOLLOW_DEPTHS, width: float = HOLLOW_WIDTH,
                        seed: int = 2009) -> None:
     """Exercise 4: the shallowest hollow that puts the central frames inside both surfaces."""
-    hint = ("for each depth, simulate with depression_depth_m=depth and depression_width_rad="
-            "width, run `reproduce`, and test whether the mean signed error of "
-            "the frames with |flexion| < 15° is negative for both joints; answer the first "
-            "depth where it is (or None if none is).")
+    hint = ("for each depth in turn, the test is on the mean signed error of the frames with "
+            "|flexion| < 15°, for both joints at once; stop at the first that passes.")
     if depth_inside is Ellipsis:
-        require_answer(depth_inside, "depth_inside", hint)
+        require_answer(depth_inside, "depth_inside")
     inside = [_central_inside(float(d), width, seed) for d in depths]
     first = next((float(d) for d, ok in zip(depths, inside, strict=True) if ok), None)
     if depth_inside is None:
         if first is None:
             passed("no hollow in this list is deep enough; try wider or deeper ones.")
             return
-        raise ExerciseWrong("one of the depths does put the central frames inside both "
-                            "surfaces. Hint: " + hint)
-    d = _number(depth_inside, "depth_inside", hint)
+        raise ExerciseWrong("`depth_inside` is None, but one of the depths does put the "
+                            "central frames inside both surfaces.", hint, mistake="none")
+    d = require_number(depth_inside, "depth_inside", hint, "metres")
     if first is not None and abs(d - first) < 1e-12:
         passed("from that depth on the hollow is deeper than the fits can absorb: the fitted "
                "shapes bridge it, and the central frames fall inside both, as the paper saw.")
         return
-    if not any(abs(d - float(x)) < 1e-12 for x in depths):
-        raise ExerciseWrong("`depth_inside` should be one of the depths of the list (m). "
-                            "Hint: " + hint)
+    in_list = [float(x) for x in depths]
+    if any(abs(d / f - float(x)) < 1e-12 for x in in_list for f in (1000, 100)):
+        unit = "millimetres" if any(abs(d / 1000 - x) < 1e-12 for x in in_list) else "centimetres"
+        raise ExerciseWrong(f"`depth_inside` is in {unit}; the depths are in metres.",
+                            mistake="units")
+    if not any(abs(d - x) < 1e-12 for x in in_list):
+        raise ExerciseWrong("`depth_inside` should be one of the depths of the list (m).",
+                            hint, mistake="not listed")
     if first is None or d < first:
         raise ExerciseWrong("at that depth the central frames are not inside both surfaces "
-                            "yet. Hint: " + hint)
-    raise ExerciseWrong("that hollow is deep enough, but a shallower one in the list already "
-                        "is. Hint: " + hint)
+                            "yet.", hint)
+    if inside[in_list.index(d)]:
+        raise ExerciseWrong("that hollow is deep enough, but a shallower one in the list "
+                            "already is: the exercise asks for the first.",
+                            mistake="not the first")
+    raise ExerciseWrong("at that depth the central frames are not inside both surfaces.",
+                        hint)

@@ -19,7 +19,7 @@ from wristlib.markersets import ForearmRigidityWarning, forearm_rigidity
 from wristlib.synth import simulate_capture
 
 from .capture import EXERCISE_MARKERS
-from .feedback import ExerciseWrong, passed, require_array, require_number
+from .feedback import Mistake, passed, require_close, require_number
 
 __all__ = [
     "left_arm_markers",
@@ -38,23 +38,27 @@ def left_arm_markers() -> dict:
 
 def check_mirrored_point(p_mirrored) -> None:
     """Exercise 1: the left arm's ``p'`` of eq. (1), mirrored so that it means a right arm's."""
-    hint = ("apply eq. (1) to the left arm's markers (to_forearm), then negate the y' "
-            "coordinate only: that is the reflection that maps a left arm onto a right one.")
-    answer = require_array(p_mirrored, "p_mirrored", (3,), hint)
+    hint = ("a mirror changes the sign of one coordinate only: which axis of the forearm "
+            "frame points the other way anatomically on a left arm?")
     left = left_arm_markers()
     raw = to_forearm(left["p"], left["q1"], left["q2"], left["q3"])
     right = to_forearm(*(np.array(EXERCISE_MARKERS[n]) for n in ("p", "q1", "q2", "q3")))
-    if np.allclose(answer, right, atol=1e-9):
-        passed("mirrored, the left arm's hand has exactly the right arm's coordinates: +y' is "
-               "the same anatomical direction on both sides.")
-        return
-    if np.allclose(answer, raw, atol=1e-9):
-        raise ExerciseWrong("`p_mirrored` is eq. (1) on the left arm without the mirror: its "
-                            "y' points the other way anatomically. Hint: " + hint)
-    if np.allclose(answer, raw * np.array([1.0, -1.0, -1.0]), atol=1e-9):
-        raise ExerciseWrong("`p_mirrored` negates y' and z': that is a half turn about x', a "
-                            "rotation, not a mirror. Hint: " + hint)
-    raise ExerciseWrong("`p_mirrored` is not the mirrored p' of the left arm. Hint: " + hint)
+    require_close(p_mirrored, right, "p_mirrored", hint, atol=1e-9, rtol=0.0, what="point",
+                  mistakes=[
+                      Mistake("not mirrored", raw, "`p_mirrored` is eq. (1) on the left arm "
+                              "without the mirror: its y' points the other way "
+                              "anatomically."),
+                      Mistake("rotation", raw * np.array([1.0, -1.0, -1.0]), "`p_mirrored` "
+                              "negates y' and z': that is a half turn about x', a rotation, "
+                              "not a mirror."),
+                      Mistake("wrong axis", raw * np.array([-1.0, 1.0, 1.0]), "`p_mirrored` "
+                              "negates x', the laboratory's mirrored axis; in the forearm "
+                              "frame it is y' that the reflection turns round."),
+                      Mistake("millimetres", 1000 * right, "`p_mirrored` is in millimetres; "
+                              "the markers are in metres, and so is p'."),
+                  ])
+    passed("mirrored, the left arm's hand has exactly the right arm's coordinates: +y' is "
+           "the same anatomical direction on both sides.")
 
 
 def swaying_capture(amplitude_m: float, seed: int) -> Capture:
@@ -69,49 +73,63 @@ def swaying_capture(amplitude_m: float, seed: int) -> Capture:
 
 def check_rigidity_spread(spread_mm, *, amplitude_m, seed) -> None:
     """Exercise 2: the 5-95 % range of the distance q1-q2, in millimetres."""
-    hint = ("take the distance |q1 - q2| in every frame, then the 95th minus the 5th "
-            "percentile (np.percentile), and give it in millimetres.")
+    hint = ("the distance |q1 − q2| of every frame where both are seen; the range between "
+            "its 5th and 95th percentiles, in millimetres.")
     value = require_number(spread_mm, "spread_mm", hint, "mm")
     capture = swaying_capture(amplitude_m, seed)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ForearmRigidityWarning)
         spreads = forearm_rigidity(capture, ("q1", "q2", "q3"))
     expected = 1000 * spreads[("q1", "q2")]
-    if np.isclose(value, expected, rtol=1e-6):
-        passed(f"q1 and q2 change their distance by {expected:.1f} mm, more than the 10 mm "
-               "two skin markers would: wristlib warns before any fit.")
-        return
-    if np.isclose(value * 1000, expected, rtol=1e-6):
-        raise ExerciseWrong("`spread_mm` is off by a factor of 1000: give it in millimetres.")
     distance = np.linalg.norm(capture.marker("q1") - capture.marker("q2"), axis=1)
-    if np.isclose(value, 1000 * np.ptp(distance[np.isfinite(distance)]), rtol=1e-6):
-        raise ExerciseWrong("`spread_mm` is the full range (max - min); the exercise asks for "
-                            "the 5-95 % range, which a few bad frames cannot inflate.")
-    raise ExerciseWrong(f"`spread_mm` is not the 5-95 % range of |q1 - q2|. Hint: {hint}")
+    distance = distance[np.isfinite(distance)]
+    require_close(value, expected, "spread_mm", hint, atol=0.0, rtol=1e-6, digits=3,
+                  what="5–95 % range", mistakes=[
+                      Mistake("metres", expected / 1000, "`spread_mm` is in metres; give it "
+                              "in millimetres."),
+                      Mistake("full range", 1000 * np.ptp(distance), "`spread_mm` is the "
+                              "full range (max − min); the exercise asks for the 5–95 % "
+                              "range, which a few bad frames cannot inflate."),
+                      Mistake("amplitude", 1000 * amplitude_m, "`spread_mm` is the sway's "
+                              "amplitude, the input; the exercise asks what the capture "
+                              "shows."),
+                      Mistake("standard deviation", 1000 * np.std(distance), "`spread_mm` is "
+                              "the standard deviation; the exercise asks for the 5–95 % "
+                              "range."),
+                  ])
+    passed(f"q1 and q2 change their distance by {expected:.1f} mm, more than the 10 mm "
+           "two skin markers would: wristlib warns before any fit.")
 
 
-def _patch_points(flexion_deg, deviation_deg, seed):
+def _patch_points(flexion_deg, deviation_deg, seed, degrees: bool = True):
+    """The valid hand points of the narrowed motion; ``degrees=False`` passes the ranges'
+    degrees as if they were radians, the usual slip."""
+    to_rad = np.radians if degrees else float
+    flexion, deviation = to_rad(flexion_deg), to_rad(deviation_deg)
     capture, _ = simulate_capture(
         duration_s=20.0, seed=seed,
-        flexion_range_rad=(-np.radians(flexion_deg) / 2, np.radians(flexion_deg) / 2),
-        deviation_range_rad=(-np.radians(deviation_deg) / 2, np.radians(deviation_deg) / 2))
+        flexion_range_rad=(-flexion / 2, flexion / 2),
+        deviation_range_rad=(-deviation / 2, deviation / 2))
     points, valid = hand_in_forearm(capture)
     return points[valid]
 
 
 def check_normal_z(z_normal, *, flexion_deg, deviation_deg, seed) -> None:
     """Exercise 3: the curvature z-score along the patch normal for the narrowed motion."""
-    hint = ("simulate with the given flexion and deviation ranges (radians, centred on 0), take "
-            "hand_in_forearm's valid points, and read diagnose(points).curvature_z[2].")
+    hint = ("the motion ranges are given in degrees and the simulation takes radians, "
+            "centred on zero; diagnose reports one z-score per direction of its frame.")
     value = require_number(z_normal, "z_normal", hint)
     report = diagnose(_patch_points(flexion_deg, deviation_deg, seed))
     expected = float(report.curvature_z[2])
-    if np.isclose(value, expected, rtol=1e-6):
-        verdict = ("cannot" if expected < 2 else "can")
-        passed(f"with {flexion_deg:g} x {deviation_deg:g} degrees of motion the data {verdict} "
-               "tell the radius along the normal from an infinite one.")
-        return
-    if any(np.isclose(value, z, rtol=1e-6) for z in report.curvature_z[:2]):
-        raise ExerciseWrong("`z_normal` is a tangent direction's z; the normal is the third "
-                            "column of the frame. Hint: " + hint)
-    raise ExerciseWrong(f"`z_normal` is not the normal's z of this simulation. Hint: {hint}")
+    full = diagnose(_patch_points(flexion_deg, deviation_deg, seed, degrees=False))
+    mistakes = [Mistake("tangent", z, "`z_normal` is a tangent direction's z-score; the "
+                        "normal is the third direction of the frame.")
+                for z in report.curvature_z[:2]]
+    mistakes.append(Mistake("degrees", float(full.curvature_z[2]), "`z_normal` comes from a "
+                            "simulation given the ranges in degrees; simulate_capture takes "
+                            "radians."))
+    require_close(value, expected, "z_normal", hint, atol=0.0, rtol=1e-6, digits=3,
+                  what="z-score", mistakes=mistakes)
+    verdict = "cannot" if expected < 2 else "can"
+    passed(f"with {flexion_deg:g} x {deviation_deg:g} degrees of motion the data {verdict} "
+           "tell the radius along the normal from an infinite one.")
