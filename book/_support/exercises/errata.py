@@ -68,7 +68,7 @@ def check_normal_claim(theta_prime, normal_angle, *, a: float = 2.0, b: float = 
         raise ExerciseWrong("`normal_angle` equals the circle's normal angle θ: that is the "
                             "paper's claim, which the exercise asks you to test at the scaled "
                             "point, not to assume.", hint_normal, mistake="printed claim")
-    if abs(tp) > 2 * np.pi or abs(na) > 2 * np.pi:
+    if abs(tp) > 4 * np.pi or abs(na) > 4 * np.pi:
         raise ExerciseWrong("the angles look like degrees; give them in radians, as "
                             "np.arctan2 returns them.", mistake="degrees")
     if close(tp, expected_prime + np.pi) or close(na, expected_normal + np.pi):

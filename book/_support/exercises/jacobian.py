@@ -72,7 +72,7 @@ def check_circle_jacobian(S_fd, radius: float = CIRCLE_RADIUS, q: float = CIRCLE
                       Mistake("sign", np.r_[expected[:3], -expected[3:]],
                               "the angular part of `S_fd` is right but its linear part has "
                               "the wrong sign."),
-                      Mistake("no inverse", lie.twist_vee(dG, atol=np.inf)[:, None],
+                      Mistake("no inverse", np.r_[dG[2, 1], dG[0, 2], dG[1, 0], dG[:3, 3]][:, None],
                               "`S_fd` is the vee of ∂G/∂q itself; eq. (29) multiplies it by "
                               "G⁻¹ first."),
                   ])
