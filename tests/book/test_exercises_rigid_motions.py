@@ -15,6 +15,7 @@ from _support.exercises import (
 )
 from _support.exercises.rigid_motions import RODRIGUES_OMEGA
 from answer_leaks import leaks
+from mistakes import flat, wrong
 
 from wristlib import lie
 
@@ -32,29 +33,29 @@ def test_rodrigues_stub_is_not_done():
         check_rodrigues(...)
 
 
+R_RIGHT = lie.exp_so3(RODRIGUES_OMEGA)
+
+
 @pytest.mark.parametrize(
-    ("wrong", "match"),
+    ("answer", "says"),
     [
-        (lie.exp_so3(RODRIGUES_OMEGA).T, "wrong way"),
-        (lie.exp_so3(np.array(RODRIGUES_OMEGA) * 1.01), "not the one"),
+        (lie.exp_so3(np.array(RODRIGUES_OMEGA) * 1.01), "not the right rotation"),
         (np.eye(3) * 2, "not orthonormal"),
         (np.zeros((4, 4)), "shape"),
     ],
 )
-def test_rodrigues_wrong_answers(wrong, match):
-    with pytest.raises(ExerciseWrong, match=match) as info:
-        check_rodrigues(wrong)
-    assert not leaks(str(info.value), lie.exp_so3(RODRIGUES_OMEGA))
+def test_rodrigues_other_wrong_answers(answer, says):
+    with pytest.raises(ExerciseWrong) as info:
+        check_rodrigues(answer)
+    assert says in flat(str(info.value))
+    assert not leaks(str(info.value), R_RIGHT)
 
 
-def test_rodrigues_forgetting_to_normalise_is_named():
+def _unnormalised():
     w = np.array(RODRIGUES_OMEGA)
     t = np.linalg.norm(w)
     W = lie.hat(w)
-    wrong = np.eye(3) + W * np.sin(t) + W @ W * (1 - np.cos(t))
-    with pytest.raises(ExerciseWrong, match="unit axis") as info:
-        check_rodrigues(wrong)
-    assert not leaks(str(info.value), lie.exp_so3(w))
+    return np.eye(3) + W * np.sin(t) + W @ W * (1 - np.cos(t))
 
 
 # --------------------------------------------------------------------------------------------
@@ -81,20 +82,10 @@ def test_hand_pose_stub_is_not_done(stub):
                         **GIVENS)
 
 
-@pytest.mark.parametrize(
-    ("pose", "tip", "match"),
-    [
-        (GIVENS["joint_pose"] @ GIVENS["forearm_pose"], TIP, "wrong order"),
-        (GIVENS["forearm_pose"] @ lie.inv_se3(GIVENS["joint_pose"]), TIP, "inverse"),
-        (HAND, HAND[:3, :3] @ GIVENS["fingertip_in_hand"], "not translated"),
-        (HAND, TIP + 0.01, "not where"),
-        (np.ones((4, 4)), TIP, "row"),
-    ],
-)
-def test_hand_pose_wrong_answers(pose, tip, match):
-    with pytest.raises(ExerciseWrong, match=match) as info:
-        check_hand_pose(pose, tip, **GIVENS)
-    assert not leaks(str(info.value), HAND)
+def test_hand_pose_an_unrecognised_fingertip_is_wrong():
+    with pytest.raises(ExerciseWrong) as info:
+        check_hand_pose(HAND, TIP + 0.01, **GIVENS)
+    assert info.value.mistake is None and "`fingertip_world`" in str(info.value)
     assert not leaks(str(info.value), TIP)
 
 
@@ -126,19 +117,24 @@ def test_series_terms_stub_is_not_done():
         check_series_terms(...)
 
 
-@pytest.mark.parametrize("offset", [-3, -1, 1, 5])
-def test_series_terms_off_by_some(offset):
+@pytest.mark.parametrize(("offset", "says"), [(-3, "too small"), (-1, "one short"),
+                                             (1, "one too many"), (5, "smallest number")])
+def test_series_terms_off_by_some(offset, says):
     right = smallest_terms(3.0)
-    with pytest.raises(ExerciseWrong, match="smallest" if offset > 0 else "still") as info:
+    with pytest.raises(ExerciseWrong) as info:
         check_series_terms(right + offset, angle=3.0)
-    assert str(right) not in str(info.value).replace(str(right + offset), "")
+    message = flat(str(info.value))
+    assert says in message
+    assert str(right) not in message.replace(str(right + offset), "").replace(
+        str(right + offset - 1), "")
+    assert "away" not in message, "the error at that count is not told"
 
 
 def test_series_terms_must_be_an_integer():
-    with pytest.raises(ExerciseWrong, match="whole number"):
-        check_series_terms(17.0)
-    with pytest.raises(ExerciseWrong, match="at least 1"):
-        check_series_terms(0)
+    for answer, says in ((17.0, "whole number"), (0, "at least 1")):
+        with pytest.raises(ExerciseWrong) as info:
+            check_series_terms(answer)
+        assert says in flat(str(info.value))
 
 
 # --------------------------------------------------------------------------------------------
@@ -159,18 +155,40 @@ def test_half_turn_axis_stub_is_not_done():
         check_half_turn_axis(..., HALF_TURN)
 
 
-@pytest.mark.parametrize(
-    ("axis", "match"),
-    [(2 * AXIS, "unit vector"), (np.array([1.0, 0, 0]), "does not give"),
-     (np.array([2.0, 1.0, 2.0]) / 3.0, "does not give")],
-)
-def test_half_turn_axis_wrong_answers(axis, match):
-    with pytest.raises(ExerciseWrong, match=match) as info:
+@pytest.mark.parametrize("axis", [np.array([1.0, 0, 0]), np.array([2.0, 1.0, 2.0]) / 3.0])
+def test_half_turn_axis_wrong_answers(axis):
+    with pytest.raises(ExerciseWrong) as info:
         check_half_turn_axis(axis, HALF_TURN)
+    assert "does not give" in flat(str(info.value))
     assert not leaks(str(info.value), AXIS)
 
 
 def test_series_terms_unreachable_tolerance_is_explained():
     # at 40 rad the terms reach ~1e16 and their rounding exceeds the rotation's entries
-    with pytest.raises(ExerciseWrong, match="no number of terms"):
+    with pytest.raises(ExerciseWrong) as info:
         check_series_terms(200, angle=40.0, tolerance=1e-6)
+    assert "no number of terms" in flat(str(info.value))
+
+
+RIGHT_TERMS = smallest_terms(3.0)
+
+MISTAKES = [
+    wrong(check_rodrigues, "turns the wrong way", R_RIGHT.T, right=R_RIGHT),
+    wrong(check_rodrigues, "unit axis", _unnormalised(), right=R_RIGHT),
+    wrong(check_rodrigues, "degrees",
+          lie.exp_so3(np.array(RODRIGUES_OMEGA) / 1.3 * np.radians(1.3)), right=R_RIGHT),
+    wrong(check_hand_pose, "wrong order", GIVENS["joint_pose"] @ GIVENS["forearm_pose"], TIP,
+          right=HAND, **GIVENS),
+    wrong(check_hand_pose, "inverse of the joint's pose",
+          GIVENS["forearm_pose"] @ lie.inv_se3(GIVENS["joint_pose"]), TIP, right=HAND, **GIVENS),
+    wrong(check_hand_pose, "is transposed", HAND.T, TIP, right=HAND, **GIVENS),
+    wrong(check_hand_pose, "not translated", HAND, HAND[:3, :3] @ GIVENS["fingertip_in_hand"],
+          right=TIP, **GIVENS),
+    wrong(check_series_terms, "one short", RIGHT_TERMS - 1, angle=3.0),
+    wrong(check_series_terms, "one too many", RIGHT_TERMS + 1, angle=3.0),
+    wrong(check_series_terms, "whole number", 17.0),
+    wrong(check_half_turn_axis, "unit vector", 2 * AXIS, HALF_TURN, right=AXIS),
+    wrong(check_half_turn_axis, "is zero", np.zeros(3), HALF_TURN, right=AXIS),
+    wrong(check_half_turn_axis, "a column of R itself",
+          HALF_TURN[:, 0] / np.linalg.norm(HALF_TURN[:, 0]), HALF_TURN, right=AXIS),
+]
