@@ -13,6 +13,8 @@ from _support.exercises.capture import (
     check_noise_error,
 )
 
+from mistakes import flat, wrong
+
 from wristlib.capture import forearm_frame, hand_in_forearm, to_forearm
 from wristlib.synth import hand_path, simulate_capture
 
@@ -40,18 +42,15 @@ def test_forearm_point_stub_is_not_done():
 @pytest.mark.parametrize(
     ("answer", "message"),
     [
-        (forearm_frame(Q1, Q2, Q3)[0].T @ (P - Q1), "transpose"),
-        (forearm_frame(Q1, Q2, Q3)[0] @ P, "subtracts q1"),
-        (RIGHT * [1, 1, -1], "third coordinate"),
-        (RIGHT * [1, -1, -1], "other normal"),
         (2 * RIGHT, "not a rotation"),
-        (np.linalg.norm(RIGHT) * np.array([0.0, 1.0, 0.0]), "wrong direction"),
+        (np.linalg.norm(RIGHT) * np.array([0.0, 1.0, 0.0]), "is not the right point"),
         ([1.0, 2.0], "shape"),
     ],
 )
-def test_forearm_point_wrong_answers_are_named(answer, message):
-    with pytest.raises(ExerciseWrong, match=message) as err:
+def test_forearm_point_other_wrong_answers(answer, message):
+    with pytest.raises(ExerciseWrong) as err:
         check_forearm_point(answer)
+    assert message in flat(str(err.value))
     _no_leak(err, RIGHT)
 
 
@@ -60,62 +59,86 @@ def test_flipped_normal(capsys):
     assert "Correct" in capsys.readouterr().out
     with pytest.raises(ExerciseNotDone):
         check_flipped_normal(...)
-    with pytest.raises(ExerciseWrong, match="unchanged") as err:
-        check_flipped_normal(RIGHT)
-    _no_leak(err, RIGHT)
-    with pytest.raises(ExerciseWrong, match="left-handed"):
-        check_flipped_normal(RIGHT * [1, -1, 1])
-    with pytest.raises(ExerciseWrong, match="not p'"):
+    with pytest.raises(ExerciseWrong) as err:
         check_flipped_normal(RIGHT + 0.01)
+    assert err.value.mistake is None
+    _no_leak(err, RIGHT)
 
 
 OPTIONS = {"noise_m": 0.001, "seed": 11, "duration_s": 5.0}
 
 
-def _rms(**options):
+def _errors(**options):
     capture, truth = simulate_capture(**options)
     points, valid = hand_in_forearm(capture)
-    return float(np.sqrt(np.mean(np.sum((points[valid] - hand_path(truth)[valid]) ** 2, 1))))
+    return points[valid] - hand_path(truth)[valid]
+
+
+def _rms(**options):
+    return float(np.sqrt(np.mean(np.sum(_errors(**options) ** 2, 1))))
+
+
+RMS = _rms(**OPTIONS)
 
 
 def test_noise_error(capsys):
-    right = _rms(**OPTIONS)
-    check_noise_error(right, **OPTIONS)
+    check_noise_error(RMS, **OPTIONS)
     assert "Correct" in capsys.readouterr().out
-    with pytest.raises(ExerciseNotDone, match="rms_error_m"):
+    check_noise_error(float(f"{RMS:.3g}"), **OPTIONS)  # the three digits the chapter prints
+    with pytest.raises(ExerciseNotDone):
         check_noise_error(..., **OPTIONS)
-    with pytest.raises(ExerciseWrong, match="factor of 1000") as err:
-        check_noise_error(1000 * right, **OPTIONS)
-    _no_leak(err, right)
-    with pytest.raises(ExerciseWrong, match="per-coordinate"):
-        check_noise_error(right / np.sqrt(3), **OPTIONS)
-    with pytest.raises(ExerciseWrong, match="not the RMS error"):
+    with pytest.raises(ExerciseWrong) as err:
         check_noise_error(_rms(noise_m=0.0002, seed=11, duration_s=5.0), **OPTIONS)
+    assert "%" not in str(err.value), "the size of the error is not told"
     with pytest.raises(ExerciseWrong, match="one number"):
         check_noise_error("small", **OPTIONS)
 
 
 DROP = {"dropout_fraction": 0.15, "seed": 5, "duration_s": 10.0}
+DROP_CAPTURE, _ = simulate_capture(**DROP)
+COUNT = int(hand_in_forearm(DROP_CAPTURE)[1].sum())
+LOST = 1 - COUNT / DROP_CAPTURE.n_frames
+ONE_MARKER = DROP_CAPTURE.n_frames - round(0.15 * DROP_CAPTURE.n_frames)
 
 
 def test_dropout_frames(capsys):
-    capture, _ = simulate_capture(**DROP)
-    _, valid = hand_in_forearm(capture)
-    count = int(valid.sum())
-    lost = 1 - count / capture.n_frames
-    check_dropout_frames(count, lost, **DROP)
+    check_dropout_frames(COUNT, LOST, **DROP)
     assert "Correct" in capsys.readouterr().out
+    check_dropout_frames(COUNT, round(LOST, 3), **DROP)  # as printed, 47.8 %
     with pytest.raises(ExerciseNotDone):
-        check_dropout_frames(..., lost, **DROP)
+        check_dropout_frames(..., LOST, **DROP)
     with pytest.raises(ExerciseNotDone):
-        check_dropout_frames(count, ..., **DROP)
-    one_marker = capture.n_frames - round(0.15 * capture.n_frames)
-    with pytest.raises(ExerciseWrong, match="one marker only") as err:
-        check_dropout_frames(one_marker, 1 - one_marker / capture.n_frames, **DROP)
-    _no_leak(err, count)
+        check_dropout_frames(COUNT, ..., **DROP)
     with pytest.raises(ExerciseWrong, match="too many"):
-        check_dropout_frames(count + 1, lost, **DROP)
-    with pytest.raises(ExerciseWrong, match="percentage"):
-        check_dropout_frames(count, 100 * lost, **DROP)
-    with pytest.raises(ExerciseWrong, match="does not follow"):
-        check_dropout_frames(count, lost / 2, **DROP)
+        check_dropout_frames(COUNT + 1, LOST, **DROP)
+    with pytest.raises(ExerciseWrong, match="not the right"):
+        check_dropout_frames(COUNT, LOST / 2, **DROP)
+
+
+MISTAKES = [
+    wrong(check_forearm_point, "transpose", forearm_frame(Q1, Q2, Q3)[0].T @ (P - Q1),
+          right=RIGHT),
+    wrong(check_forearm_point, "subtracts q1", forearm_frame(Q1, Q2, Q3)[0] @ P, right=RIGHT),
+    wrong(check_forearm_point, "third coordinate", RIGHT * [1, 1, -1], right=RIGHT),
+    wrong(check_forearm_point, "other normal", RIGHT * [1, -1, -1], right=RIGHT),
+    wrong(check_forearm_point, "as eq. (1) is printed", np.stack([
+        forearm_frame(Q1, Q2, Q3)[0][0], forearm_frame(Q1, Q2, Q3)[0][1],
+        np.cross([1.0, 0.0, 0.0], forearm_frame(Q1, Q2, Q3)[0][1])]) @ (P - Q1), right=RIGHT),
+    wrong(check_forearm_point, "millimetres", 1000 * RIGHT, right=RIGHT),
+    wrong(check_flipped_normal, "unchanged", RIGHT, right=RIGHT),
+    wrong(check_flipped_normal, "left-handed", RIGHT * [1, -1, 1], right=RIGHT),
+    wrong(check_flipped_normal, "flips x'", RIGHT * [-1, -1, 1], right=RIGHT),
+    wrong(check_noise_error, "millimetres", 1000 * RMS, right=RMS, **OPTIONS),
+    wrong(check_noise_error, "per-coordinate", float(np.sqrt(np.mean(_errors(**OPTIONS) ** 2))),
+          right=RMS, **OPTIONS),
+    wrong(check_noise_error, "mean distance",
+          float(np.mean(np.linalg.norm(_errors(**OPTIONS), axis=1))), right=RMS, **OPTIONS),
+    wrong(check_noise_error, "at least 3 significant digits", float(f"{RMS:.1g}"), right=RMS,
+          **OPTIONS),
+    wrong(check_dropout_frames, "one marker only", ONE_MARKER,
+          1 - ONE_MARKER / DROP_CAPTURE.n_frames, right=COUNT, **DROP),
+    wrong(check_dropout_frames, "percentage", COUNT, 100 * LOST, **DROP),
+    wrong(check_dropout_frames, "kept", COUNT, 1 - LOST, **DROP),
+    wrong(check_dropout_frames, "lost, not those where", DROP_CAPTURE.n_frames - COUNT, LOST,
+          **DROP),
+]
