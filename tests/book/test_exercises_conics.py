@@ -15,6 +15,7 @@ from _support.exercises import (
 )
 from _support.exercises.conics import EXERCISE_CONIC
 from answer_leaks import leaks
+from mistakes import flat, wrong
 
 from wristlib import fit
 
@@ -35,15 +36,13 @@ def test_conic_constraint_stub_is_not_done():
 
 
 @pytest.mark.parametrize(("value", "kind", "needle"), [
-    (-CONSTRAINT, "ellipse", "wrong sign"),
-    (4 * A[0] * A[2] - (A[1] / 2) ** 2, "ellipse", "cross term"),
-    (CONSTRAINT + 1.0, "ellipse", r"not a\^T C a"),
-    (CONSTRAINT, "hyperbola", "does not follow"),
+    (CONSTRAINT + 1.0, "ellipse", "not the right constraint value"),
     (CONSTRAINT, "circle", "must be one of"),
 ])
 def test_conic_constraint_wrong_answers_explain_without_leaking(value, kind, needle):
-    with pytest.raises(ExerciseWrong, match=needle) as err:
+    with pytest.raises(ExerciseWrong) as err:
         check_conic_constraint(value, kind)
+    assert needle in flat(str(err.value))
     assert not leaks(str(err.value), CONSTRAINT, ignore_units=False)
 
 
@@ -58,10 +57,6 @@ def test_arc_fit_stub_and_wrong_answers():
     ellipse = fit.fit_ellipse(exercise_arc())
     with pytest.raises(ExerciseNotDone):
         check_arc_fit(..., ...)
-    with pytest.raises(ExerciseWrong, match="wrong order"):
-        check_arc_fit(ellipse.semi_axes[::-1], ellipse.center)
-    with pytest.raises(ExerciseWrong, match="full axis"):
-        check_arc_fit(2 * ellipse.semi_axes, ellipse.center)
     with pytest.raises(ExerciseWrong) as err:
         check_arc_fit(fit.fit_ellipse(exercise_arc(noise=0.0)).semi_axes, ellipse.center)
     assert not leaks(str(err.value), ellipse.semi_axes, ignore_units=False)
@@ -99,8 +94,33 @@ def test_noise_sweep_stub_and_wrong_answers():
         check_noise_sweep(kinds, ..., NOISES)
     with pytest.raises(ExerciseWrong, match="one entry per noise"):
         check_noise_sweep(kinds[:-1], rms, NOISES)
-    with pytest.raises(ExerciseWrong, match="wrong at noise"):
-        check_noise_sweep(["ellipse"] * len(NOISES), rms, NOISES)
+    wrong_kinds = list(kinds)
+    wrong_kinds[-1] = "ellipse" if kinds[-1] != "ellipse" else "hyperbola"
+    with pytest.raises(ExerciseWrong, match="wrong at noise level"):
+        check_noise_sweep(wrong_kinds, rms, NOISES)
     with pytest.raises(ExerciseWrong) as err:
         check_noise_sweep(kinds, np.array(rms) * 2, NOISES)
     assert not leaks(str(err.value), rms, ignore_units=False)
+
+
+ELLIPSE = fit.fit_ellipse(exercise_arc())
+KINDS, RMS = _sweep()
+
+MISTAKES = [
+    wrong(check_conic_constraint, "wrong sign", -CONSTRAINT, "ellipse", right=CONSTRAINT),
+    wrong(check_conic_constraint, "cross term as 2bxy", 4 * A[0] * A[2] - (A[1] / 2) ** 2,
+          "ellipse", right=CONSTRAINT),
+    wrong(check_conic_constraint, "‖a‖²", float(A @ A), "ellipse", right=CONSTRAINT),
+    wrong(check_conic_constraint, "does not follow", CONSTRAINT, "hyperbola"),
+    wrong(check_arc_fit, "wrong order", ELLIPSE.semi_axes[::-1], ELLIPSE.center,
+          right=ELLIPSE.semi_axes),
+    wrong(check_arc_fit, "full axis lengths", 2 * ELLIPSE.semi_axes, ELLIPSE.center,
+          right=ELLIPSE.semi_axes),
+    wrong(check_arc_fit, "true ellipse's", np.array([4.0, 1.5]),
+          ELLIPSE.center, right=ELLIPSE.semi_axes),
+    wrong(check_arc_fit, "x and y swapped", ELLIPSE.semi_axes, ELLIPSE.center[::-1],
+          right=ELLIPSE.center),
+    wrong(check_noise_sweep, "ellipse at every level", ["ellipse"] * len(NOISES), RMS, NOISES),
+    wrong(check_noise_sweep, "mean squared", KINDS, np.square(RMS), NOISES, right=RMS),
+    wrong(check_noise_sweep, "one entry per noise level", KINDS[:-1], RMS, NOISES),
+]
