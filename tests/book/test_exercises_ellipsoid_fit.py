@@ -14,6 +14,7 @@ from _support.exercises import (
     exercise_cap,
 )
 from answer_leaks import leaks
+from mistakes import flat, wrong
 
 from wristlib import fit
 from wristlib.mesh import sample_surface
@@ -35,15 +36,16 @@ def test_k4_value_right_answer_passes(capsys):
     check_k4_value(_k4([10, 10, 4]), False, radii_cm=(10, 10, 4))
 
 
-@pytest.mark.parametrize(("value", "needle"), [
-    (-_k4(RADII_CM), "wrong sign"),
-    (_k4(RADII_CM / 100), "metres"),
-    (_k4(np.sqrt(RADII_CM)), "1/r instead"),
-    (_k4(RADII_CM) * 1.5, "not 4J - I"),
-])
-def test_k4_value_wrong_answers_explain_without_leaking(value, needle):
-    with pytest.raises(ExerciseWrong, match=needle) as err:
-        check_k4_value(value, True)
+def test_k4_value_accepts_what_the_chapter_prints(capsys):
+    printed = float(f"{_k4(RADII_CM):.4g}")  # the "Correct" message's 0.0005509
+    check_k4_value(printed, True)
+    assert "Correct" in capsys.readouterr().out
+
+
+def test_k4_value_an_unrecognised_answer_is_wrong_without_leaking():
+    with pytest.raises(ExerciseWrong) as err:
+        check_k4_value(_k4(RADII_CM) * 1.5, True)
+    assert "not the right value of 4J − I²" in flat(str(err.value))
     assert not leaks(str(err.value), _k4(RADII_CM), ignore_units=False)
 
 
@@ -74,12 +76,8 @@ def test_cap_fits_stub_and_wrong_answers():
         check_cap_fits(..., ...)
     with pytest.raises(ExerciseNotDone):
         check_cap_fits(algebraic, ...)
-    with pytest.raises(ExerciseWrong, match="cm or mm"):
-        check_cap_fits(algebraic * 1000, refined)
-    with pytest.raises(ExerciseWrong, match="refined radii"):
-        check_cap_fits(refined, refined)
     with pytest.raises(ExerciseWrong) as err:
-        check_cap_fits(algebraic, algebraic)
+        check_cap_fits(algebraic, refined * 1.01)
     assert not leaks(str(err.value), refined, ignore_units=False)
     with pytest.raises(ExerciseWrong):
         check_cap_fits(algebraic, refined, noise_mm=0.2)  # recomputed for the new setting
@@ -102,12 +100,33 @@ def test_flattest_ellipsoid_stub_and_wrong_answers():
     k4, searched = _flat_fits()
     with pytest.raises(ExerciseNotDone):
         check_flattest_ellipsoid(..., ..., ...)
-    with pytest.raises(ExerciseWrong, match="short radius"):
-        check_flattest_ellipsoid(0.2, k4, searched)
     with pytest.raises(ExerciseWrong) as err:
         check_flattest_ellipsoid(0.04, k4, searched)
     assert not leaks(str(err.value), 0.05, ignore_units=False)
-    with pytest.raises(ExerciseWrong, match="k4_radii"):
-        check_flattest_ellipsoid(0.05, searched, searched)
     with pytest.raises(ExerciseNotDone):
         check_flattest_ellipsoid(0.05, k4, ...)
+
+
+K4 = _k4(RADII_CM)
+ALGEBRAIC, REFINED = _cap_fits()
+FLAT_K4, FLAT_SEARCH = _flat_fits()
+
+MISTAKES = [
+    wrong(check_k4_value, "wrong sign", -K4, True, right=K4),
+    wrong(check_k4_value, "in metres", _k4(RADII_CM / 100), True, right=K4),
+    wrong(check_k4_value, "in millimetres", _k4(RADII_CM * 10), True, right=K4),
+    wrong(check_k4_value, "1/r where", _k4(np.sqrt(RADII_CM)), True, right=K4),
+    wrong(check_k4_value, "radii themselves", _k4(1 / np.sqrt(RADII_CM)), True, right=K4),
+    wrong(check_k4_value, "at least 4 significant digits", float(f"{K4:.2g}"), True, right=K4),
+    wrong(check_k4_value, "does not match the sign", K4, False),
+    wrong(check_cap_fits, "millimetres", ALGEBRAIC * 1000, REFINED, right=ALGEBRAIC),
+    wrong(check_cap_fits, "centimetres", ALGEBRAIC * 100, REFINED, right=ALGEBRAIC),
+    wrong(check_cap_fits, "are the refined radii", REFINED, ALGEBRAIC, right=ALGEBRAIC),
+    wrong(check_cap_fits, "has not been applied", ALGEBRAIC, ALGEBRAIC, right=REFINED),
+    wrong(check_cap_fits, "true radii", np.array([0.110, 0.0773, 0.0614]), REFINED,
+          right=ALGEBRAIC),
+    wrong(check_flattest_ellipsoid, "short radius", 0.2, FLAT_K4, FLAT_SEARCH, right=0.05),
+    wrong(check_flattest_ellipsoid, "centimetres", 5.0, FLAT_K4, FLAT_SEARCH, right=0.05),
+    wrong(check_flattest_ellipsoid, "swapped", 0.05, FLAT_SEARCH, FLAT_K4, right=FLAT_K4),
+    wrong(check_flattest_ellipsoid, "k=\"search\"", 0.05, FLAT_K4, FLAT_K4, right=FLAT_SEARCH),
+]
