@@ -111,7 +111,7 @@ def test_dropout_frames(capsys):
         check_dropout_frames(COUNT, ..., **DROP)
     with pytest.raises(ExerciseWrong, match="too many"):
         check_dropout_frames(COUNT + 1, LOST, **DROP)
-    with pytest.raises(ExerciseWrong, match="not the right"):
+    with pytest.raises(ExerciseWrong, match="`lost_fraction` is too small"):
         check_dropout_frames(COUNT, LOST / 2, **DROP)
 
 

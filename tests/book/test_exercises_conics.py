@@ -36,7 +36,7 @@ def test_conic_constraint_stub_is_not_done():
 
 
 @pytest.mark.parametrize(("value", "kind", "needle"), [
-    (CONSTRAINT + 1.0, "ellipse", "not the right constraint value"),
+    (CONSTRAINT + 1.0, "ellipse", "`constraint_value` is too large"),
     (CONSTRAINT, "circle", "must be one of"),
 ])
 def test_conic_constraint_wrong_answers_explain_without_leaking(value, kind, needle):

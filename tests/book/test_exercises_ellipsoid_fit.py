@@ -45,7 +45,7 @@ def test_k4_value_accepts_what_the_chapter_prints(capsys):
 def test_k4_value_an_unrecognised_answer_is_wrong_without_leaking():
     with pytest.raises(ExerciseWrong) as err:
         check_k4_value(_k4(RADII_CM) * 1.5, True)
-    assert "not the right value of 4J − I²" in flat(str(err.value))
+    assert "`k4_value` is too large" in flat(str(err.value))
     assert not leaks(str(err.value), _k4(RADII_CM), ignore_units=False)
 
 

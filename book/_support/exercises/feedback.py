@@ -227,7 +227,7 @@ def require_close(value, expected, name: str, hint: str | None = None, *, atol: 
             parts.append(f"{text} {'is' if one else 'are'} too {side}")
     if array.size == 1:
         side = "large" if high.any() else "small"
-        raise ExerciseWrong(f"`{name}` is not the right {what}: it is too {side}.", hint)
+        raise ExerciseWrong(f"`{name}` is too {side}.", hint)
     subject = shown if shown.startswith("`") else shown[0].upper() + shown[1:]
     verb = "are" if " " in name else "is"
     raise ExerciseWrong(f"{subject} {verb} not the right {what}: {'; '.join(parts)}.", hint)
