@@ -15,6 +15,7 @@ from _support.exercises import (
 )
 from _support.exercises.jacobian import CIRCLE_Q, CIRCLE_RADIUS, PAPER_RADII
 from answer_leaks import leaks
+from mistakes import flat, wrong
 
 from wristlib import chain, lie
 from wristlib.joints import NEUTRAL_Q, CircleJoint, EllipsoidJoint, SphereJoint, wrist_q
@@ -50,17 +51,10 @@ def forward(h=1e-3):
     return lie.twist_vee(lie.inv_se3(CIRCLE.G(CIRCLE_Q)) @ dG, atol=1e-2)[:, None]
 
 
-@pytest.mark.parametrize(("wrong", "match"), [
-    (S_EXACT.T, "transpose"),
-    (S_EXACT[:, 0], "transpose"),
-    (spatial(), "spatial"),
-    (np.vstack([S_EXACT[:3], -S_EXACT[3:]]), "sign"),
-    (forward(), "close but off"),
-    (2 * S_EXACT, "not the joint"),
-])
-def test_circle_wrong_answers(wrong, match):
-    with pytest.raises(ExerciseWrong, match=match) as info:
-        check_circle_jacobian(wrong)
+def test_circle_an_unrecognised_answer_is_wrong():
+    with pytest.raises(ExerciseWrong) as info:
+        check_circle_jacobian(2 * S_EXACT)
+    assert info.value.mistake is None and "not the right twist" in flat(str(info.value))
     assert not leaks(str(info.value), S_EXACT)
 
 
@@ -85,16 +79,11 @@ def test_hand_twist_stub_is_not_done():
         check_hand_twist(..., **GIVEN)
 
 
-def test_hand_twist_wrong_answers():
-    G = WRIST.G(GIVEN["q"])
-    u = WRIST.S(GIVEN["q"]) @ GIVEN["q_dot"]
-    V = GIVEN["forearm_twist"]
-    for wrong, match in [(V + u, "without carrying"), (lie.adjoint(G) @ V + u, "Ad_G"),
-                         (u, "leaves out the forearm"), (chain.transport(G, V), "own twist"),
-                         (HAND * 1.1, "not the hand")]:
-        with pytest.raises(ExerciseWrong, match=match) as info:
-            check_hand_twist(wrong, **GIVEN)
-        assert not leaks(str(info.value), HAND)
+def test_hand_twist_an_unrecognised_answer_is_wrong():
+    with pytest.raises(ExerciseWrong) as info:
+        check_hand_twist(HAND * 1.1, **GIVEN)
+    assert info.value.mistake is None and "not the right body twist" in flat(str(info.value))
+    assert not leaks(str(info.value), HAND)
 
 
 # exercise 3 -----------------------------------------------------------------------------------
@@ -123,17 +112,20 @@ def test_flexion_speeds_stub_is_not_done():
         check_flexion_speeds(0.1, ...)
 
 
-@pytest.mark.parametrize(("wrong", "match"), [
-    (speeds(column=0), "deviation"),
-    (speeds(rows=slice(0, 3)), "angular"),
-    (speeds()[::-1], "swapped"),
-    ((0.2, 0.3), "not those"),
+@pytest.mark.parametrize(("answer", "match"), [
+    ((0.2, 0.3), "The speeds are not the right pair of speeds"),
     (("fast", 0.3), "one number"),
 ])
-def test_flexion_speeds_wrong_answers(wrong, match):
-    with pytest.raises(ExerciseWrong, match=match) as info:
-        check_flexion_speeds(*wrong)
+def test_flexion_speeds_wrong_answers(answer, match):
+    with pytest.raises(ExerciseWrong) as info:
+        check_flexion_speeds(*answer)
+    assert match in flat(str(info.value))
     assert not leaks(str(info.value), speeds())
+
+
+def test_flexion_speeds_accept_the_printed_digits(capsys):
+    check_flexion_speeds(*(round(x, 4) for x in speeds()))
+    assert "Correct" in capsys.readouterr().out
 
 
 # exercise 4 -----------------------------------------------------------------------------------
@@ -149,14 +141,41 @@ def test_singular_thetas_stub_is_not_done():
         check_singular_thetas(...)
 
 
-@pytest.mark.parametrize(("wrong", "match"), [
-    ([0.0], "more than one"),
+@pytest.mark.parametrize(("answer", "match"), [
     ([0.0, np.pi / 2, np.pi], "rank 2"),
-    ([np.pi / 2], "rank 2"),
-    ([-1.0, 0.0], r"\[0, π\]"),
+    ([-1.0, 0.0], "[0, π]"),
     ("poles", "list of angles"),
 ])
-def test_singular_thetas_wrong_answers(wrong, match):
-    with pytest.raises(ExerciseWrong, match=match) as info:
-        check_singular_thetas(wrong)
+def test_singular_thetas_wrong_answers(answer, match):
+    with pytest.raises(ExerciseWrong) as info:
+        check_singular_thetas(answer)
+    assert match in flat(str(info.value))
     assert "3.14" not in str(info.value)
+
+
+G_Q = WRIST.G(GIVEN["q"])
+U_Q = WRIST.S(GIVEN["q"]) @ GIVEN["q_dot"]
+V_F = GIVEN["forearm_twist"]
+
+MISTAKES = [
+    wrong(check_circle_jacobian, "a row, as eq. (29) is printed", S_EXACT.T),
+    wrong(check_circle_jacobian, "a row, as eq. (29) is printed", S_EXACT[:, 0]),
+    wrong(check_circle_jacobian, "spatial twist", spatial(), right=S_EXACT),
+    wrong(check_circle_jacobian, "wrong sign", np.vstack([S_EXACT[:3], -S_EXACT[3:]]),
+          right=S_EXACT),
+    wrong(check_circle_jacobian, "forward difference", forward(), right=S_EXACT),
+    wrong(check_circle_jacobian, "v before ω", np.vstack([S_EXACT[3:], S_EXACT[:3]]),
+          right=S_EXACT),
+    wrong(check_hand_twist, "without carrying", V_F + U_Q, right=HAND, **GIVEN),
+    wrong(check_hand_twist, "with Ad_G", lie.adjoint(G_Q) @ V_F + U_Q, right=HAND, **GIVEN),
+    wrong(check_hand_twist, "leaves out the forearm", U_Q, right=HAND, **GIVEN),
+    wrong(check_hand_twist, "own twist", chain.transport(G_Q, V_F), right=HAND, **GIVEN),
+    wrong(check_hand_twist, "v before ω", np.r_[HAND[3:], HAND[:3]], right=HAND, **GIVEN),
+    wrong(check_flexion_speeds, "deviation variable", *speeds(column=0), right=speeds()),
+    wrong(check_flexion_speeds, "angular rates", *speeds(rows=slice(0, 3)), right=speeds()),
+    wrong(check_flexion_speeds, "swapped", *speeds()[::-1]),
+    wrong(check_flexion_speeds, "cm/rad", *(100 * np.array(speeds())), right=speeds()),
+    wrong(check_singular_thetas, "misses one", [0.0]),
+    wrong(check_singular_thetas, "in degrees", [0.0, 180.0]),
+    wrong(check_singular_thetas, "still have rank 2", [np.pi / 2]),
+]

@@ -55,12 +55,10 @@ def check_circle_jacobian(S_fd, radius: float = CIRCLE_RADIUS, q: float = CIRCLE
     expected = joint.S(q)
     G, dG = joint.G(q), joint.dG(q)[0]
     S = require_array(S_fd, "S_fd", (6, 1), hint)
-    h = 1e-6
-    forward = lie.twist_vee(lie.inv_se3(G) @ (joint.G(q + h) - G) / h, atol=1e-5)[:, None]
-    if not _close(S, expected, 1e-7) and _close(S, forward, 1e-9):
-        raise ExerciseWrong("`S_fd` is a forward difference, less precise than the exercise "
-                            "asks: use the central difference (G(q + h) − G(q − h)) / 2h.",
-                            mistake="forward difference")
+    if not _close(S, expected, 1e-7) and _close(S, expected, 1e-3):
+        raise ExerciseWrong("`S_fd` is nearly the twist but less precise than a central "
+                            "difference with a small step gives: is it a forward difference, "
+                            "or is h large?", mistake="precision")
     require_close(S, expected, "S_fd", hint, atol=1e-7, rtol=0.0, what="twist",
                   labels=["ω_x", "ω_y", "ω_z", "v_x", "v_y", "v_z"], mistakes=[
                       Mistake("spatial", lie.twist_vee(dG @ lie.inv_se3(G))[:, None],
