@@ -15,6 +15,7 @@ from _support.exercises import (
 )
 from _support.exercises.inverse_kinematics import HOLLOW_DEPTHS, HOLLOW_WIDTH, _central_inside
 from answer_leaks import leaks
+from mistakes import flat, wrong
 
 from wristlib import ik, lie
 from wristlib.capture import hand_in_forearm
@@ -27,7 +28,6 @@ AXES = lie.exp_so3(np.array([0.1, -0.2, 0.15]))
 CENTER = np.array([0.135, 0.018, 0.004])
 WRIST = EllipsoidJoint(RADII, G0=lie.se3(AXES, CENTER))
 ELLIPSOID = Ellipsoid(center=CENTER, radii=RADII, axes=AXES)
-
 
 
 def section5(capture, truth):
@@ -79,18 +79,41 @@ def test_dls_stub_is_not_done():
         check_dls_step(..., **GIVEN)
 
 
-@pytest.mark.parametrize(("wrong", "match"), [
-    (dls(S[3:], 0.05, E_VEC), "child's frame"),
-    (dls(J, 0.0, E_VEC), "Gauss–Newton"),
-    (dls(J, 0.05, -E_VEC), "away from the target"),
-    (dls(J, 0.05, E_VEC, scaled=False), "units"),
-    (STEP * 2, "not the damped"),
+@pytest.mark.parametrize(("answer", "match"), [
+    (STEP * 2, "not the right damped step"),
     (np.zeros(3), "shape"),
 ])
-def test_dls_wrong_answers(wrong, match):
-    with pytest.raises(ExerciseWrong, match=match) as info:
-        check_dls_step(wrong, **GIVEN)
+def test_dls_wrong_answers(answer, match):
+    with pytest.raises(ExerciseWrong) as info:
+        check_dls_step(answer, **GIVEN)
+    assert match in flat(str(info.value))
     assert not leaks(str(info.value), STEP)
+
+
+def own_test(step, J_used=J) -> bool:
+    """The exercise's own test of the step, as the chapter's solution makes it: J agrees with
+    a central difference of ``position``, the step zeroes the gradient of the damped model
+    ‖e − JΔq‖² + λ s ‖Δq‖², and the child origin comes nearer the target."""
+    h = 1e-6
+    J_fd = np.column_stack([(WRIST.position(Q + d) - WRIST.position(Q - d)) / (2 * h)
+                            for d in h * np.eye(2)])
+    scale = np.trace(J_used.T @ J_used) / 2
+    gradient = J_used.T @ (J_used @ step - E_VEC) + 0.05 * scale * step
+    nearer = np.linalg.norm(TARGET - WRIST.position(Q + step)) < np.linalg.norm(E_VEC)
+    return bool(np.allclose(J_used, J_fd, atol=1e-8) and nearer
+                and np.allclose(gradient, 0, atol=1e-10 * np.linalg.norm(J_used.T @ E_VEC)))
+
+
+def test_dls_the_exercises_own_test_refuses_the_wrong_steps():
+    """"Nearer the target" alone passes every wrong step below (the undamped one gets nearer
+    than the right one); the exercise's tightened test passes only the right step."""
+    assert own_test(STEP)
+    wrongs = {"frame": (dls(S[3:], 0.05, E_VEC), S[3:]), "undamped": (dls(J, 0.0, E_VEC), J),
+              "unscaled": (dls(J, 0.05, E_VEC, scaled=False), J)}
+    for step, _ in wrongs.values():
+        assert np.linalg.norm(TARGET - WRIST.position(Q + step)) < np.linalg.norm(E_VEC)
+    for name, (step, J_used) in wrongs.items():
+        assert not own_test(step, J_used), name
 
 
 # exercise 2 -----------------------------------------------------------------------------------
@@ -112,16 +135,16 @@ def test_closest_stub_is_not_done():
 
 
 @pytest.mark.parametrize(("error", "closest", "match"), [
-    (-float(SOLVED.error), SOLVED.position, "negative"),
-    (float(ik.solve(WRIST, OUTSIDE, max_iterations=1).error), SOLVED.position, "converge"),
-    (float(SOLVED.error), OUTSIDE, "target itself"),
-    (float(SOLVED.error), SOLVED.position + 1e-4, "not the nearest"),
+    (float(ik.solve(WRIST, OUTSIDE, max_iterations=1).error), SOLVED.position, "converged"),
+    (float(SOLVED.error), SOLVED.position + 1e-4, "not the right point"),
     ("far", SOLVED.position, "one number"),
 ])
 def test_closest_wrong_answers(error, closest, match):
-    with pytest.raises(ExerciseWrong, match=match) as info:
+    with pytest.raises(ExerciseWrong) as info:
         check_closest_point(error, closest, target=OUTSIDE, ellipsoid=ELLIPSOID)
+    assert match in flat(str(info.value))
     assert not leaks(str(info.value), SOLVED.position)
+    assert not leaks(str(info.value), float(SOLVED.error))
 
 
 # exercises 3 and 4: the studies ---------------------------------------------------------------
@@ -147,11 +170,13 @@ def test_noise_stub_is_not_done():
 
 def test_noise_wrong_answers(noise_answer):
     e, s = noise_answer
-    for wrong, match in [((s, e), "swapped"), ((1000 * e, 1000 * s), "millimetres"),
-                         ((e * 1.2, s), "differ")]:
-        with pytest.raises(ExerciseWrong, match=match) as info:
-            check_noise_study(*wrong, noise_m=NOISE, seed=SEED)
+    for answer, match in [((s, e), "swapped"), ((1000 * e, 1000 * s), "millimetres"),
+                          ((e * 1.2, s), "`rms_ellipsoid` is too large")]:
+        with pytest.raises(ExerciseWrong) as info:
+            check_noise_study(*answer, noise_m=NOISE, seed=SEED)
+        assert match in flat(str(info.value))
         assert not leaks(str(info.value), noise_answer)
+    check_noise_study(float(f"{e:.3g}"), float(f"{s:.3g}"), noise_m=NOISE, seed=SEED)
 
 
 def central_inside(depth):
@@ -177,10 +202,37 @@ def test_hollow_stub_and_wrong_answers():
         check_hollow_depth(...)
     with pytest.raises(ExerciseWrong, match="not inside both"):
         check_hollow_depth(0.002)
-    with pytest.raises(ExerciseWrong, match="shallower"):
-        check_hollow_depth(HOLLOW_DEPTHS[-1])
-    with pytest.raises(ExerciseWrong, match="one of the depths"):
-        check_hollow_depth(0.007)
-    with pytest.raises(ExerciseWrong, match="does put"):
-        check_hollow_depth(None)
     check_hollow_depth(None, depths=(0.0, 0.001))  # none deep enough: None is right
+
+
+def _noise_answer():
+    _, e, s = section5(*simulate_capture(noise_m=NOISE, seed=SEED))
+    return np.array([np.sqrt(np.mean(e**2)), np.sqrt(np.mean(s**2))]), e, s
+
+
+NOISE_RIGHT, NOISE_E, NOISE_S = _noise_answer()
+DISTANCE = float(SOLVED.error)
+STUDY = {"noise_m": NOISE, "seed": SEED}
+CLOSEST = {"target": OUTSIDE, "ellipsoid": ELLIPSOID}
+
+MISTAKES = [
+    wrong(check_dls_step, "child's frame", dls(S[3:], 0.05, E_VEC), right=STEP, **GIVEN),
+    wrong(check_dls_step, "Gauss–Newton", dls(J, 0.0, E_VEC), right=STEP, **GIVEN),
+    wrong(check_dls_step, "away from the target", dls(J, 0.05, -E_VEC), right=STEP, **GIVEN),
+    wrong(check_dls_step, "depends on the units", dls(J, 0.05, E_VEC, scaled=False),
+          right=STEP, **GIVEN),
+    wrong(check_closest_point, "in millimetres", 1000 * DISTANCE, SOLVED.position,
+          right=DISTANCE, **CLOSEST),
+    wrong(check_closest_point, "negative", -DISTANCE, SOLVED.position, right=DISTANCE,
+          **CLOSEST),
+    wrong(check_closest_point, "target itself", DISTANCE, OUTSIDE, right=SOLVED.position,
+          **CLOSEST),
+    wrong(check_noise_study, "swapped", *NOISE_RIGHT[::-1], **STUDY),
+    wrong(check_noise_study, "millimetres", *(1000 * NOISE_RIGHT), right=NOISE_RIGHT, **STUDY),
+    wrong(check_noise_study, "mean absolute", float(np.mean(np.abs(NOISE_E))),
+          float(np.mean(np.abs(NOISE_S))), right=NOISE_RIGHT, **STUDY),
+    wrong(check_hollow_depth, "shallower one", HOLLOW_DEPTHS[-1]),
+    wrong(check_hollow_depth, "one of the depths", 0.007),
+    wrong(check_hollow_depth, "None", None),
+    wrong(check_hollow_depth, "millimetres", 1000 * HOLLOW_DEPTHS[2]),
+]

@@ -75,8 +75,8 @@ def check_dls_step(step, *, joint, q, target, damping: float) -> None:
 
 def check_closest_point(ik_error, closest, *, target, ellipsoid) -> None:
     """Exercise 2: the IK's remaining distance and end point equal the exact closest point."""
-    hint = ("the result of wristlib.ik.solve says how far from the target it stopped and "
-            "where; both in metres.")
+    hint = ("the result of wristlib.ik.solve says how far from the target it stopped, where, "
+            "and whether it converged (`converged`, `reason`); lengths in metres.")
     err = require_number(ik_error, "ik_error", hint, "metres")
     t = np.asarray(target, dtype=float)
     signed, point = distance_to_ellipsoid(t, ellipsoid)
