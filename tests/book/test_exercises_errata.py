@@ -17,6 +17,8 @@ from _support.exercises import (
     check_two_link_velocity,
 )
 
+from mistakes import flat, wrong
+
 from wristlib import lie
 from wristlib.fit import fit_sphere
 from wristlib.joints import EllipseJoint
@@ -53,18 +55,15 @@ def test_normal_claim_stub_is_not_done(answer):
 @pytest.mark.parametrize(
     ("answer", "says"),
     [
-        ((RIGHT_NORMAL, RIGHT_PRIME), "swapped"),
-        ((RIGHT_PRIME, THETA), "circle's normal"),
-        ((np.degrees(RIGHT_PRIME), np.degrees(RIGHT_NORMAL)), "degrees"),
         ((np.arctan(-0.5), RIGHT_NORMAL), "`theta_prime` is too small"),
         ((RIGHT_PRIME, RIGHT_NORMAL + 0.1), "`normal_angle` is too large"),
-        (("left", RIGHT_NORMAL), "numbers"),
+        (("left", RIGHT_NORMAL), "one number"),
     ],
 )
 def test_normal_claim_wrong_answers(answer, says):
     with pytest.raises(ExerciseWrong) as info:
         check_normal_claim(*answer)
-    assert says in str(info.value)
+    assert says in flat(str(info.value))
     assert_no_leak(str(info.value), [RIGHT_PRIME, RIGHT_NORMAL])
 
 
@@ -103,11 +102,7 @@ def test_two_link_stub_is_not_done():
 @pytest.mark.parametrize(
     ("wrong", "says"),
     [
-        (lambda: XI1 + XI2, "expressed in the child's frame"),
-        (lambda: lie.adjoint(lie.exp_se3(XI1 * T) @ lie.exp_se3(XI2 * T)) @ right_v2(),
-         "spatial"),
-        (lambda: lie.adjoint(lie.exp_se3(XI2 * T)) @ XI1 + XI2, "not the right body twist"),
-        (lambda: np.r_[right_v2()[3:], right_v2()[:3]], "ω1"),
+        (lambda: right_v2() * 1.1, "not the right body twist"),
         (lambda: np.zeros(6), "too small"),
         (lambda: right_v2()[:3], "shape"),
     ],
@@ -115,7 +110,7 @@ def test_two_link_stub_is_not_done():
 def test_two_link_wrong_answers(wrong, says):
     with pytest.raises(ExerciseWrong) as info:
         check_two_link_velocity(wrong(), XI1, XI2, T)
-    assert says in str(info.value)
+    assert says in flat(str(info.value))
     assert_no_leak(str(info.value), right_v2())
 
 
@@ -151,18 +146,15 @@ def test_stray_stub_is_not_done():
 @pytest.mark.parametrize(
     ("wrong", "says"),
     [
-        (lambda: np.degrees(stray_by_joints(RATIOS)), "degrees"),
-        (lambda: stray_by_joints(RATIOS, np.linspace(-np.pi / 2, np.pi / 2, 10)[:, None]),
-         "grid"),
         (lambda: stray_by_joints(RATIOS)[:-1], "shape"),
-        (lambda: np.zeros(len(RATIOS)), "too small at a/b = 1.25"),
+        (lambda: np.zeros(len(RATIOS)), "a/b = 1.25, a/b = 1.5, a/b = 2 and a/b = 3 are too small"),
         (lambda: 2 * stray_by_joints(RATIOS), "too large"),
     ],
 )
 def test_stray_wrong_answers(wrong, says):
     with pytest.raises(ExerciseWrong) as info:
         check_stray_angles(RATIOS, wrong())
-    assert says in str(info.value)
+    assert says in flat(str(info.value))
     assert_no_leak(str(info.value), stray_by_joints(RATIOS)[1:])
 
 
@@ -205,10 +197,6 @@ def test_cap_spheres_stub_is_not_done():
 @pytest.mark.parametrize(
     ("wrong", "says"),
     [
-        (lambda r, c: (r * 100, c), "metres"),
-        (lambda r, c: (r[[0, 2, 1]], c), "grow"),
-        (lambda r, c: (r, -c), "hand's side"),
-        (lambda r, c: (r + 0.05, c), "curvature"),
         (lambda r, c: (r[:2], c), "shape"),
     ],
 )
@@ -216,7 +204,7 @@ def test_cap_spheres_wrong_answers(wrong, says):
     radius, centre_x = cap_fits()
     with pytest.raises(ExerciseWrong) as info:
         check_cap_spheres(WIDTHS, *wrong(radius, centre_x))
-    assert says in str(info.value)
+    assert says in flat(str(info.value))
     assert_no_leak(str(info.value), np.r_[radius, centre_x])
 
 
@@ -224,3 +212,32 @@ def test_cap_spheres_rejects_unordered_widths():
     radius, centre_x = cap_fits()
     with pytest.raises(ExerciseWrong):
         check_cap_spheres(WIDTHS[::-1], radius, centre_x)
+
+
+V2 = right_v2()
+STRAY = stray_by_joints(RATIOS)
+CAP_R, CAP_X = cap_fits()
+
+MISTAKES = [
+    wrong(check_normal_claim, "swapped", RIGHT_NORMAL, RIGHT_PRIME),
+    wrong(check_normal_claim, "circle's normal angle θ", RIGHT_PRIME, THETA),
+    wrong(check_normal_claim, "degrees", np.degrees(RIGHT_PRIME), np.degrees(RIGHT_NORMAL)),
+    wrong(check_normal_claim, "off by π", RIGHT_PRIME, RIGHT_NORMAL + np.pi),
+    wrong(check_two_link_velocity, "u1 + u2", XI1 + XI2, XI1, XI2, T, right=V2),
+    wrong(check_two_link_velocity, "spatial twist",
+          lie.adjoint(lie.exp_se3(XI1 * T) @ lie.exp_se3(XI2 * T)) @ V2, XI1, XI2, T, right=V2),
+    wrong(check_two_link_velocity, "adjoint of G2;", lie.adjoint(lie.exp_se3(XI2 * T)) @ XI1
+          + XI2, XI1, XI2, T, right=V2),
+    wrong(check_two_link_velocity, "v before ω", np.r_[V2[3:], V2[:3]], XI1, XI2, T, right=V2),
+    wrong(check_stray_angles, "degrees", RATIOS, np.degrees(STRAY), right=STRAY[1:]),
+    wrong(check_stray_angles, "grid", RATIOS,
+          stray_by_joints(RATIOS, np.linspace(-np.pi / 2, np.pi / 2, 10)[:, None]),
+          right=STRAY[1:]),
+    wrong(check_stray_angles, "cosines", RATIOS, np.cos(STRAY), right=STRAY[1:]),
+    wrong(check_cap_spheres, "metres", WIDTHS, CAP_R * 100, CAP_X * 100,
+          right=np.r_[CAP_R, CAP_X]),
+    wrong(check_cap_spheres, "grow", WIDTHS, CAP_R[[0, 2, 1]], CAP_X, right=np.r_[CAP_R, CAP_X]),
+    wrong(check_cap_spheres, "hand's side", WIDTHS, CAP_R, -CAP_X, right=np.r_[CAP_R, CAP_X]),
+    wrong(check_cap_spheres, "curvature", WIDTHS, CAP_R + 0.05, CAP_X,
+          right=np.r_[CAP_R, CAP_X]),
+]

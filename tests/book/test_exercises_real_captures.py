@@ -88,5 +88,5 @@ MISTAKES = [
     wrong(check_rigidity_spread, "standard deviation", 1000 * np.std(DISTANCE), right=SPREAD,
           **SWAY),
     wrong(check_normal_z, "tangent direction", Z[0], right=Z[2], **PATCH),
-    wrong(check_normal_z, "given the ranges in degrees", _z(20.0, 8.0)[2], right=Z[2], **PATCH),
+    wrong(check_normal_z, "twice as wide", _z(*np.radians([40.0, 16.0]))[2], right=Z[2], **PATCH),
 ]

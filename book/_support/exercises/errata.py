@@ -154,8 +154,8 @@ def check_stray_angles(ratios, max_stray) -> None:
         raise ExerciseWrong("`ratios` should be a 1-D array of ratios a/b ≥ 1, as the exercise "
                             "gives them.", mistake="ratios")
     value = require_array(max_stray, "max_stray", k.shape, hint)
-    if np.any(value > np.pi / 2):
-        raise ExerciseWrong("`max_stray` looks like degrees (above π/2); give radians, and "
+    if np.any(value > np.pi):
+        raise ExerciseWrong("`max_stray` looks like degrees (above π); give radians, and "
                             "use np.degrees only for printing.", mistake="degrees")
     # Closed form: tan ψn = k tan q and tan ψr = tan q / k, so tan(ψn − ψr) =
     # (k − 1/k) tan q / (1 + tan² q), largest at tan q = 1, where it is (k − 1/k) / 2.

@@ -101,11 +101,8 @@ def check_rigidity_spread(spread_mm, *, amplitude_m, seed) -> None:
            "two skin markers would: wristlib warns before any fit.")
 
 
-def _patch_points(flexion_deg, deviation_deg, seed, degrees: bool = True):
-    """The valid hand points of the narrowed motion; ``degrees=False`` passes the ranges'
-    degrees as if they were radians, the usual slip."""
-    to_rad = np.radians if degrees else float
-    flexion, deviation = to_rad(flexion_deg), to_rad(deviation_deg)
+def _patch_points(flexion_deg, deviation_deg, seed):
+    flexion, deviation = np.radians(flexion_deg), np.radians(deviation_deg)
     capture, _ = simulate_capture(
         duration_s=20.0, seed=seed,
         flexion_range_rad=(-flexion / 2, flexion / 2),
@@ -121,13 +118,13 @@ def check_normal_z(z_normal, *, flexion_deg, deviation_deg, seed) -> None:
     value = require_number(z_normal, "z_normal", hint)
     report = diagnose(_patch_points(flexion_deg, deviation_deg, seed))
     expected = float(report.curvature_z[2])
-    full = diagnose(_patch_points(flexion_deg, deviation_deg, seed, degrees=False))
+    doubled = diagnose(_patch_points(2 * flexion_deg, 2 * deviation_deg, seed))
     mistakes = [Mistake("tangent", z, "`z_normal` is a tangent direction's z-score; the "
                         "normal is the third direction of the frame.")
                 for z in report.curvature_z[:2]]
-    mistakes.append(Mistake("degrees", float(full.curvature_z[2]), "`z_normal` comes from a "
-                            "simulation given the ranges in degrees; simulate_capture takes "
-                            "radians."))
+    mistakes.append(Mistake("range", float(doubled.curvature_z[2]), "`z_normal` comes from "
+                            "ranges twice as wide: a motion over a degrees, centred on zero, "
+                            "goes from −a/2 to a/2."))
     require_close(value, expected, "z_normal", hint, atol=0.0, rtol=1e-6, digits=3,
                   what="z-score", mistakes=mistakes)
     verdict = "cannot" if expected < 2 else "can"
