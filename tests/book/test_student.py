@@ -220,7 +220,8 @@ def test_untouched_student_chapter_fails_only_at_its_checks(executed_edition, pa
         assert output["ename"] == "ExerciseNotDone", (
             f"{path.name} cell {index}: a stub should give ExerciseNotDone, got "
             f"{output['ename']}: {output['evalue']}")
-        assert "Hint:" in output["evalue"], f"{path.name} cell {index}: the message has no hint"
+        assert "Hint:" not in output["evalue"], (
+            f"{path.name} cell {index}: a hint before any attempt")
     checks = [i for i, cell in enumerate(notebook.cells) if "check" in _tags(cell)]
     assert sorted(failures) == checks, f"{path.name}: a self-check passes on a stub"
 

@@ -75,8 +75,8 @@ def _frame_mistakes(p, q1, q2, q3, name) -> list[Mistake]:
 
 def check_forearm_point(p_local, markers=None) -> None:
     """Exercise 1: ``p_local`` must be ``p'`` of eq. (1) for the exercise's frame."""
-    hint = ("eq. (1*): unit axes, y' along (q2 − q1) × (q3 − q1), z' = x' × y', as rows, "
-            "applied to a vector from q1.")
+    hint = ("check each of the three axes against eq. (1*): is it a unit vector, and is "
+            "every cross product in the book's order?")
     answer = require_array(p_local, "p_local", (3,), hint)
     p, q1, q2, q3 = _markers(markers)
     expected = to_forearm(p, q1, q2, q3)

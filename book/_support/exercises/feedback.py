@@ -177,7 +177,7 @@ def entries(mask: np.ndarray, name: str, labels=None) -> tuple[str, bool]:
     mask = np.asarray(mask, dtype=bool)
     if mask.ndim == 0 or mask.size == 1:
         return f"`{name}`", True
-    if mask.all():
+    if mask.all() and (labels is None or mask.size > 4):
         return f"every entry of `{name}`", True
     if labels is not None:
         named = [str(labels[i]) for i in np.flatnonzero(mask.ravel())]

@@ -131,7 +131,7 @@ def check_largest_gap(theta_max, gap_max, *, a: float, b: float) -> None:
 def check_ellipse_twist(S_ellipse, *, a: float, b: float, q: float) -> None:
     """Exercise 3: the joint Jacobian of eq. (29) for the ``"normal"`` ellipse joint at ``q``."""
     hint = ("in eq. (29) G⁻¹ stands on the left: in which frame does that express the "
-            "velocity? The twist is ordered (ω, v), as in eq. (24).")
+            "velocity?")
     answer = require_answer(S_ellipse, "S_ellipse")
     S = require_array(np.ravel(np.asarray(answer, dtype=float)), "S_ellipse", (6,), hint)
     joint = EllipseJoint(a, b, "normal")

@@ -125,7 +125,7 @@ def check_normal_z(z_normal, *, flexion_deg, deviation_deg, seed) -> None:
     mistakes.append(Mistake("range", float(doubled.curvature_z[2]), "`z_normal` comes from "
                             "ranges twice as wide: a motion over a degrees, centred on zero, "
                             "goes from −a/2 to a/2."))
-    require_close(value, expected, "z_normal", hint, atol=0.0, rtol=1e-6, digits=3,
+    require_close(value, expected, "z_normal", hint, atol=0.0, rtol=1e-6, digits=2,
                   what="z-score", mistakes=mistakes)
     verdict = "cannot" if expected < 2 else "can"
     passed(f"with {flexion_deg:g} x {deviation_deg:g} degrees of motion the data {verdict} "
