@@ -12,7 +12,6 @@ from _support.exercises.capture import (
     check_forearm_point,
     check_noise_error,
 )
-
 from mistakes import flat, wrong
 
 from wristlib.capture import forearm_frame, hand_in_forearm, to_forearm

@@ -54,7 +54,6 @@ def test_max_deviation_stub_is_not_done():
 
 def test_max_deviation_wrong_answers_explain():
     right = np.degrees(np.max(EllipsoidJoint(RADII, "sphere").normal_deviation(GRID)))
-    radial = np.degrees(np.max(EllipsoidJoint(RADII, "radial").normal_deviation(GRID)))
     for answer, match in [(right + 1.0, "too large"), (right - 1.0, "too small")]:
         with pytest.raises(ExerciseWrong, match=match) as err:
             check_max_deviation(answer, radii=RADII, q_grid=GRID)

@@ -16,7 +16,6 @@ from _support.exercises import (
     check_stray_angles,
     check_two_link_velocity,
 )
-
 from mistakes import flat, wrong
 
 from wristlib import lie

@@ -12,7 +12,6 @@ from _support.exercises import (
     check_ellipse_twist,
     check_largest_gap,
 )
-from answer_leaks import leaks
 from mistakes import flat, wrong
 
 from wristlib import lie

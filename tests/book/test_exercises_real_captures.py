@@ -12,7 +12,6 @@ from _support.exercises.real_captures import (
     left_arm_markers,
     swaying_capture,
 )
-
 from mistakes import flat, wrong
 
 from wristlib.capture import hand_in_forearm, to_forearm
