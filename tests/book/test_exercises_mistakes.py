@@ -111,3 +111,22 @@ def test_entries_read_as_a_sentence():
     with pytest.raises(ExerciseWrong) as info:
         require_close(np.eye(2) * [1, 2], np.eye(2), "M")
     assert "`M[1, 1]` is too large" in flat(str(info.value))
+
+
+def test_a_kernel_shows_the_message_and_no_code_and_still_fails_the_cell():
+    """What a reader sees: the error output is the message alone (no frame of the check's
+    source), and it is still an error output, which nbval and nbgrader count as a failure."""
+    import nbformat
+    from nbclient import NotebookClient
+
+    notebook = nbformat.v4.new_notebook()
+    notebook.cells = [nbformat.v4.new_code_cell(
+        "import numpy as np\nfrom _support.exercises import check_rodrigues\n"
+        "check_rodrigues(np.eye(3) * 2)")]
+    NotebookClient(notebook, timeout=120, allow_errors=True,
+                   resources={"metadata": {"path": str(HERE.parents[1] / "book")}}).execute()
+    errors = [o for o in notebook.cells[0].outputs if o.output_type == "error"]
+    assert len(errors) == 1 and errors[0].ename == "ExerciseWrong"
+    shown = "\n".join(errors[0].traceback)
+    assert shown == f"ExerciseWrong: {errors[0].evalue}"
+    assert "raise" not in shown and "feedback.py" not in shown
