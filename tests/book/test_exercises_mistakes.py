@@ -100,6 +100,9 @@ def test_an_answer_to_the_printed_digits_is_accepted_and_a_rounder_one_told_the_
     assert info.value.mistake == "rounded"
     with pytest.raises(ExerciseWrong, match="too small"):
         require_close(0.0005501, expected, "x", atol=0, rtol=1e-9, digits=4)
+    with pytest.raises(ExerciseWrong, match="too small") as info:
+        require_close(0.0, expected, "x", atol=0, rtol=1e-9, digits=4)
+    assert info.value.mistake is None, "0 is not the answer rounded: it says nothing of it"
 
 
 def test_entries_read_as_a_sentence():

@@ -209,17 +209,18 @@ def require_close(value, expected, name: str, hint: str | None = None, *, atol: 
         if matches(array, mistake.value, atol=atol + rtol * float(np.max(np.abs(
                 np.asarray(mistake.value, dtype=float)), initial=0.0)), digits=digits):
             raise ExerciseWrong(mistake.message, mistake.hint or hint, mistake=mistake.name)
+    shown = name if " " in name else f"`{name}`"
     places = _rounded_to(array)
     scale = float(np.max(np.abs(expected)))
-    if places is not None and scale > 0 and np.allclose(np.round(expected, places), array,
-                                                        rtol=0, atol=1e-12 * scale):
+    # a rounded answer keeps at least one significant digit: 0 for 0.0004 is just wrong
+    if (places is not None and scale > 0 and places >= _decimals(scale, 1)
+            and np.allclose(np.round(expected, places), array, rtol=0, atol=1e-12 * scale)):
         tol = atol + rtol * scale
         need = digits or (max(1, int(np.ceil(np.log10(scale / tol)))) if tol > 0 else 15)
-        raise ExerciseWrong(f"`{name}` is rounded too far: give at least {need} significant "
+        raise ExerciseWrong(f"{shown} is rounded too far: give at least {need} significant "
                             f"digits, or keep the value you computed.", mistake="rounded")
     high = ~close & (array > expected)
     low = ~close & (array < expected)
-    shown = name if " " in name else f"`{name}`"
     parts = []
     for mask, side in ((high, "large"), (low, "small")):
         if mask.any():
@@ -227,7 +228,7 @@ def require_close(value, expected, name: str, hint: str | None = None, *, atol: 
             parts.append(f"{text} {'is' if one else 'are'} too {side}")
     if array.size == 1:
         side = "large" if high.any() else "small"
-        raise ExerciseWrong(f"`{name}` is too {side}.", hint)
+        raise ExerciseWrong(f"{shown} is too {side}.", hint)
     subject = shown if shown.startswith("`") else shown[0].upper() + shown[1:]
     verb = "are" if " " in name else "is"
     raise ExerciseWrong(f"{subject} {verb} not the right {what}: {'; '.join(parts)}.", hint)
