@@ -105,7 +105,8 @@ def _coverage(args) -> int:
 
     if not Path(args.out).parent.is_dir():
         raise ValueError(f"the folder {Path(args.out).parent} does not exist; create it first")
-    study = coverage_study(args.captures, args.first_seed, args.level)
+    study = coverage_study(args.captures, args.first_seed, args.level,
+                           correct_bias=not args.no_bias_correction)
     write_study(args.out, study)
     for key, values in study["coverage"].items():
         print(f"{key}: " + ", ".join(f"{r:.3f} ± {e:.3f}" for r, e in
@@ -206,11 +207,13 @@ def build_parser(with_fit: bool = False) -> argparse.ArgumentParser:
     cov = commands.add_parser(
         "coverage", help="how often the fit's intervals hold the truth",
         description="The coverage study of wristlib.fit.ellipsoid_intervals over simulated "
-                    "captures with known truth (slow: about 2 s a capture).")
+                    "captures with known truth (slow: several seconds a capture).")
     cov.add_argument("out", metavar="OUT.json")
     cov.add_argument("--captures", type=int, default=100, help="captures (default 100)")
     cov.add_argument("--first-seed", type=int, default=10_000, help="first seed (10000)")
     cov.add_argument("--level", type=float, default=0.95, help="interval level (0.95)")
+    cov.add_argument("--no-bias-correction", action="store_true",
+                     help="the intervals about the uncorrected refined fit")
     cov.set_defaults(handler=_coverage)
 
     compare = commands.add_parser(

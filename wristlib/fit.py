@@ -17,7 +17,7 @@ Radii are reported longest first; the axes are the columns of a right-handed rot
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import least_squares
@@ -31,6 +31,7 @@ from ._conic import (
     fit_ellipse,
 )
 from ._direct import choose, constrained_fit, eigensystem, reduce_linear_block
+from ._noise import noise_covariance
 from ._points import prepare
 from ._shapes import (
     Ellipse,
@@ -451,6 +452,10 @@ class EllipsoidInterval:
         ``"jacobian"`` or ``"bootstrap"``.
     n_resamples : int
         Refits of the block bootstrap (0 for the Jacobian interval).
+    radii_bias, center_bias : (3,) arrays
+        The refinement's bias estimated from the noise (zeros when ``correct_bias`` is off):
+        the intervals are about ``ellipsoid.radii - radii_bias`` and
+        ``ellipsoid.center - center_bias``.
     """
 
     ellipsoid: Ellipsoid
@@ -459,6 +464,8 @@ class EllipsoidInterval:
     level: float
     method: str
     n_resamples: int = 0
+    radii_bias: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    center_bias: np.ndarray = field(default_factory=lambda: np.zeros(3))
 
 
 def _perturbed(ellipsoid: Ellipsoid, x: np.ndarray) -> Ellipsoid:
@@ -481,22 +488,34 @@ def _distance_jacobian(points: np.ndarray, ellipsoid: Ellipsoid, step: float) ->
 
 def ellipsoid_intervals(points, ellipsoid: Ellipsoid | None = None, *, level: float = 0.95,
                         method: str = "jacobian", n_resamples: int = 200,
-                        block_frames: int = 60, seed: int = 0) -> EllipsoidInterval:
+                        block_frames: int = 60, seed: int = 0, correct_bias: bool = True,
+                        bias_pairs: int = 1) -> EllipsoidInterval:
     """Confidence intervals of the radii and centre of :func:`refine_ellipsoid`'s fit.
 
     ``"jacobian"`` (default): the linearised least-squares interval,
     ``estimate ± z sqrt(diag(C))`` with the sandwich covariance
     ``C = (JᵀJ)⁻¹ Jᵀ diag(d²) J (JᵀJ)⁻¹ n / (n − 9)``, ``J`` the distances' Jacobian in
     (centre, radii, rotation) by central differences and ``d`` the distances. It is justified
-    when the residuals are independent (the measurement noise of the simulated captures; their
-    spread may vary from frame to frame) and the fit is well determined. Its coverage is
-    measured by :mod:`wristlib.coverage` (``data/coverage_study.json``): the widths are right,
-    but the refined radii come out biased upwards by a fraction of their standard error, so
-    the shortest radius's interval holds the truth less often than ``level``.
+    when the residuals are independent (the measurement noise; their spread may vary from
+    frame to frame) and the fit is well determined.
     ``"bootstrap"``: a block bootstrap over time, which also holds for correlated residuals
     (soft-tissue artefact): the frames are cut into contiguous blocks of ``block_frames``,
     the blocks resampled with replacement ``n_resamples`` times, and each resample refitted by
     :func:`refine_ellipsoid` warm-started from the full fit; percentile intervals.
+
+    Bias correction (``correct_bias``, on by default). In the forearm frame the hand marker's
+    noise is mostly the forearm frame's own error (the forearm markers' noise turned into a
+    rotation and levered over the 0.25 m to the hand), so it is anisotropic and its components
+    normal and tangential to the surface are correlated. The orthogonal-distance fit is then
+    biased at second order in the noise, and with thousands of frames that bias is comparable
+    with the standard error (on the book's protocol +0.29, +0.07, +0.17 mm against standard
+    errors of 0.45, 0.11, 0.16 mm; ``data/README.md``, the coverage study). It is
+    estimated by a parametric bootstrap: the noise covariance of every frame is estimated
+    from the points' third differences in time (:mod:`wristlib._noise`), Gaussian noise of that
+    covariance is added to the fit's closest points in ``bias_pairs`` antithetic pairs (``+z``
+    and ``-z``, so that first-order effects cancel), each refitted, and the mean shift of the
+    refits is the bias. The intervals are about the corrected estimate. This needs the points
+    in time order at a constant rate, with NaN rows left in place.
 
     Parameters
     ----------
@@ -508,7 +527,13 @@ def ellipsoid_intervals(points, ellipsoid: Ellipsoid | None = None, *, level: fl
         Coverage, in (0, 1).
     method : {"jacobian", "bootstrap"}
     n_resamples, block_frames, seed : int
-        Of the bootstrap.
+        Of the bootstrap (``seed`` also seeds the bias correction's noise).
+    correct_bias : bool
+        Estimate the refinement's bias and centre the intervals on the corrected estimate.
+    bias_pairs : int
+        Antithetic pairs of refits for the bias (with one pair the estimate varies by about
+        0.05 of a standard error between seeds: the bias is a deterministic effect of the
+        noise, and the pair cancels the first-order part of the added noise).
 
     Returns
     -------
@@ -518,22 +543,58 @@ def ellipsoid_intervals(points, ellipsoid: Ellipsoid | None = None, *, level: fl
     ------
     FitError
         The refinement fails (no interval for a shape the data do not determine), the
-        Jacobian is singular, too few blocks to resample (fewer than 10), or more than a tenth
-        of the bootstrap refits fail.
+        Jacobian is singular, too few blocks to resample (fewer than 10), more than a tenth
+        of the bootstrap refits fail, a refit of the bias correction fails, or the points
+        have no four consecutive frames to estimate the noise from.
     """
     if method not in ("jacobian", "bootstrap"):
         raise FitError(f"method must be 'jacobian' or 'bootstrap', got {method!r}")
     if not 0 < level < 1:
         raise FitError(f"level must be in (0, 1), e.g. 0.95; got {level!r}")
+    if isinstance(bias_pairs, bool) or not isinstance(bias_pairs, int | np.integer) \
+            or bias_pairs < 1:
+        raise FitError(f"bias_pairs must be a positive integer, got {bias_pairs!r}")
     prepared = prepare(points, 3, 10, "ellipsoid", "omit")
     if ellipsoid is None:
         ellipsoid = refine_ellipsoid(prepared.points, fit_ellipsoid(prepared.points))
+    bias = np.zeros(6)
+    if correct_bias:
+        raw = np.asarray(points, dtype=float)
+        finite = np.isfinite(raw).all(axis=1)
+        try:
+            covariance = noise_covariance(raw)[finite]
+        except ValueError as err:
+            raise FitError(f"no bias correction: {err}; pass correct_bias=False") from None
+        bias = _refinement_bias(prepared.points, ellipsoid, covariance, int(bias_pairs), seed)
     if method == "jacobian":
         radii, center = _jacobian_interval(prepared, ellipsoid, level)
-        return EllipsoidInterval(ellipsoid, radii, center, float(level), method)
-    radii, center = _bootstrap_interval(prepared.points, ellipsoid, level, int(n_resamples),
-                                        int(block_frames), seed)
-    return EllipsoidInterval(ellipsoid, radii, center, float(level), method, int(n_resamples))
+        n_resamples = 0
+    else:
+        radii, center = _bootstrap_interval(prepared.points, ellipsoid, level, int(n_resamples),
+                                            int(block_frames), seed)
+    return EllipsoidInterval(ellipsoid, radii - bias[3:, None], center - bias[:3, None],
+                             float(level), method, int(n_resamples), bias[3:], bias[:3])
+
+
+def _refinement_bias(points, ellipsoid, covariance, pairs, seed):
+    """(6,) mean shift (centre, radii) of refits of noisy copies of the fit's closest points."""
+    closest = distance_to_ellipsoid(points, ellipsoid)[1]
+    values, vectors = np.linalg.eigh(covariance)
+    root = vectors * np.sqrt(np.clip(values, 0.0, None))[:, None, :]
+    rng = np.random.default_rng(seed)
+    shifts = []
+    for _ in range(pairs):
+        noise = np.einsum("nij,nj->ni", root, rng.normal(size=closest.shape))
+        for sign in (1.0, -1.0):
+            try:
+                refit = refine_ellipsoid(closest + sign * noise, ellipsoid)
+            except FitError as err:
+                raise FitError(f"the bias correction's refit failed ({err}): the points do "
+                               f"not determine the ellipsoid well enough for an interval; "
+                               f"pass correct_bias=False to see the uncorrected one") from None
+            shifts.append(np.concatenate([refit.center - ellipsoid.center,
+                                          refit.radii - ellipsoid.radii]))
+    return np.mean(shifts, axis=0)
 
 
 def _jacobian_interval(prepared, ellipsoid, level):

@@ -53,7 +53,7 @@ def _intervals(result: dict, level: float) -> tuple[dict | None, str | None]:
         return None, (f"no interval: the refinement failed ({result['refine_error']}), so the "
                       f"data do not determine the ellipsoid")
     try:
-        ci = ellipsoid_intervals(result["points"][result["valid"]], result["refined"],
+        ci = ellipsoid_intervals(result["points"], result["refined"],
                                  level=level)
     except FitError as err:
         return None, f"no interval: {err}"
