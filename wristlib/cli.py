@@ -115,6 +115,22 @@ def _coverage(args) -> int:
     return 0
 
 
+def _design(args) -> int:
+    from .design import design_chart, write_chart
+
+    if not Path(args.out).parent.is_dir():
+        raise ValueError(f"the folder {Path(args.out).parent} does not exist; create it first")
+    chart = design_chart(captures=args.captures, seed=args.seed)
+    options = "".join(f" --{name} {value}" for name, value, default in
+                      (("captures", args.captures, 1), ("seed", args.seed, 2009))
+                      if value != default)
+    chart["command"] = f"wristlib design {args.out}{options}"
+    write_chart(args.out, chart)
+    failed = sum(row["captures"] == 0 for row in chart["rows"])
+    print(f"wrote {args.out} ({len(chart['rows'])} protocols, {failed} not fitted)")
+    return 0
+
+
 def _info(args) -> int:
     from .capture import read_capture
     from .markersets import matching_sets
@@ -215,6 +231,15 @@ def build_parser(with_fit: bool = False) -> argparse.ArgumentParser:
     cov.add_argument("--no-bias-correction", action="store_true",
                      help="the intervals about the uncorrected refined fit")
     cov.set_defaults(handler=_coverage)
+    design = commands.add_parser(
+        "design", help="interval widths of the radii against the protocol",
+        description="The design chart of wristlib.design: the half-width of each radius's "
+                    "95 %% interval over a grid of flexion and deviation spans, with and "
+                    "without circumduction, and marker noise (slow: minutes).")
+    design.add_argument("out", metavar="OUT.json")
+    design.add_argument("--captures", type=int, default=1, help="captures per protocol (1)")
+    design.add_argument("--seed", type=int, default=2009, help="first seed (2009)")
+    design.set_defaults(handler=_design)
 
     compare = commands.add_parser(
         "compare", help="score the joint models on held-out frames",

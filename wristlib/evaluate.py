@@ -149,6 +149,71 @@ def _closest_angles(geometry, points, angles, iterations: int = 30):
     return angles
 
 
+def _skew(v: np.ndarray) -> np.ndarray:
+    """(..., 3, 3) matrices ``[v]×`` with ``[v]× w = v × w``."""
+    zero = np.zeros(v.shape[:-1])
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    return np.stack([np.stack([zero, -z, y], -1), np.stack([z, zero, -x], -1),
+                     np.stack([-y, x, zero], -1)], -2)
+
+
+def _turn_axis_derivative(axis, angle, v):
+    """(n, 3, 3) ``∂(R(a, θ) v)/∂a`` of Rodrigues' ``R = I + sin θ K + (1 - cos θ) K²``."""
+    s, c = np.sin(angle)[:, None, None], (1 - np.cos(angle))[:, None, None]
+    V = _skew(v)
+    return -s * V - c * (_skew(np.cross(axis, v)) + _skew(axis) @ V)
+
+
+def _point_geometry_jacobian(geometry, angles) -> np.ndarray:
+    """(n, 3, 15) analytic ``∂p/∂(c1, a1, c2, a2, m0)`` of every frame's point at its angles."""
+    c1, a1, c2, a2, m0 = geometry
+    R1, R2 = _turn(a1, angles[:, 0]), _turn(a2, angles[:, 1])
+    u = np.broadcast_to(m0 - c2, (len(angles), 3))
+    w = np.einsum("nij,nj->ni", R2, u)
+    v = (c2 - c1) + w
+    eye = np.eye(3)
+    return np.concatenate([eye - R1, _turn_axis_derivative(a1, angles[:, 0], v),
+                           R1 @ (eye - R2), R1 @ _turn_axis_derivative(a2, angles[:, 1], u),
+                           R1 @ R2], axis=-1)
+
+
+def _geometry_jacobian(theta, origin, frame, step: float = 1e-6) -> np.ndarray:
+    """(15, 9) central differences of the five vectors of :func:`_geometry` in ``theta``.
+
+    Only the five vectors are differenced, never the frames' points (those go through the
+    analytic :func:`_point_geometry_jacobian`), so this costs 18 calls of a 3-vector function.
+    """
+    columns = []
+    for k in range(len(theta)):
+        dx = np.zeros_like(theta)
+        dx[k] = step
+        plus = np.concatenate(_geometry(theta + dx, origin, frame))
+        minus = np.concatenate(_geometry(theta - dx, origin, frame))
+        columns.append((plus - minus) / (2 * step))
+    return np.column_stack(columns)
+
+
+def _orthonormal_columns(T: np.ndarray) -> np.ndarray:
+    """(n, 3, 2) Gram–Schmidt of the two tangents of every frame (a batched QR's Q)."""
+    q1 = T[..., 0] / np.linalg.norm(T[..., 0], axis=-1, keepdims=True)
+    q2 = T[..., 1] - np.sum(q1 * T[..., 1], axis=-1, keepdims=True) * q1
+    q2 /= np.linalg.norm(q2, axis=-1, keepdims=True)
+    return np.stack([q1, q2], axis=-1)
+
+
+class _Stalled(Exception):
+    """Raised inside the solver when the fit has stopped improving by a meaningful amount."""
+
+
+#: Evaluations over which the two-axis fit must improve its sum of squares by more than
+#: :data:`STALL_FRACTION` of one residual's variance, or it is stopped as stalled.
+STALL_WINDOW = 25
+#: See :data:`STALL_WINDOW`: a change of the sum of squares by a small fraction of one
+#: residual's variance moves the fit by that fraction of a standard error at most in the
+#: directions the data determine, which no held-out error can see.
+STALL_FRACTION = 0.01
+
+
 class _Projected:
     """Residuals ``x - p(θ, angles*(θ))`` and their variable-projection Jacobian."""
 
@@ -156,6 +221,7 @@ class _Projected:
         self.unit, self.origin, self.frame = unit, origin, frame
         self.angles = None
         self._key = None
+        self.history = []  # (sum of squares, theta) of every evaluation, to detect a stall
 
     def evaluate(self, theta):
         key = theta.tobytes()
@@ -167,20 +233,28 @@ class _Projected:
         # which trial steps the solver happened to try and reject.
         self.angles = _closest_angles(geometry, self.unit, _initial_angles(geometry, self.unit))
         p, T = _point_and_tangents(geometry, self.angles)
-        Q, _ = np.linalg.qr(T)  # (n, 3, 2): the angles' directions, orthonormal
-        h = 1e-6
-        dp = np.empty(p.shape + (len(theta),))
-        for k in range(len(theta)):
-            step = np.zeros_like(theta)
-            step[k] = h
-            plus = _point_and_tangents(_geometry(theta + step, self.origin, self.frame),
-                                       self.angles)[0]
-            minus = _point_and_tangents(_geometry(theta - step, self.origin, self.frame),
-                                        self.angles)[0]
-            dp[..., k] = (plus - minus) / (2 * h)
-        dp -= np.einsum("nik,njk,njl->nil", Q, Q, dp)  # what the angles cannot absorb
-        self._key, self._value = key, ((self.unit - p).ravel(), -dp.reshape(-1, len(theta)))
+        Q = _orthonormal_columns(T)  # (n, 3, 2): the angles' directions
+        dp = _point_geometry_jacobian(geometry, self.angles) @ _geometry_jacobian(
+            theta, self.origin, self.frame)
+        dp -= Q @ (np.swapaxes(Q, 1, 2) @ dp)  # what the angles cannot absorb
+        residuals = (self.unit - p).ravel()
+        self._key, self._value = key, (residuals, -dp.reshape(-1, len(theta)))
+        self.history.append((float(residuals @ residuals), theta.copy()))
         return self._value
+
+    def residuals(self, theta):
+        """The residuals; raises :class:`_Stalled` once the fit has stopped improving."""
+        value = self.evaluate(theta)[0]
+        if len(self.history) > STALL_WINDOW:
+            costs = [h[0] for h in self.history]
+            variance = min(costs) / (len(value) - len(theta))
+            if min(costs[:-STALL_WINDOW]) - min(costs) < STALL_FRACTION * variance:
+                raise _Stalled
+        return value
+
+    def best(self) -> np.ndarray:
+        """The parameters of the smallest sum of squares evaluated."""
+        return min(self.history, key=lambda h: h[0])[1]
 
 
 @dataclass(frozen=True)
@@ -269,22 +343,33 @@ _TILT_STARTS = (0.1, -0.1)
 
 
 def _solve(unit, origin, frame, theta0, max_nfev):
-    """Levenberg–Marquardt over the nine parameters from the osculating start, tilted."""
-    best = None
+    """Levenberg–Marquardt over the nine parameters from the osculating start, tilted.
+
+    Returns the problem, the parameters, how the better start ended (``"converged"``,
+    ``"stalled"``: stopped because it no longer improved meaningfully, or ``"max_nfev"``) and
+    the evaluations spent over both starts.
+    """
+    best, spent = None, 0
     for tilt in _TILT_STARTS:
         theta = theta0.copy()
         theta[6] = tilt
         problem = _Projected(unit, origin, frame)
-        # Tolerances of 1e-10, not machine precision: the geometry's Jacobian is a central
-        # difference, good to about 1e-10, and the closest points are iterated.
-        result = least_squares(lambda t, pr=problem: pr.evaluate(t)[0], theta,
-                               jac=lambda t, pr=problem: pr.evaluate(t)[1], method="lm",
-                               xtol=1e-10, ftol=1e-10, gtol=1e-10, max_nfev=max_nfev)
-        if best is None or result.cost < best[1].cost:
-            best = (problem, result)
-    problem, result = best
-    problem.evaluate(result.x)
-    return problem, result
+        # Tolerances of 1e-10, not machine precision: the closest points are iterated and the
+        # geometry's own derivatives are central differences, both good to about 1e-10.
+        try:
+            result = least_squares(problem.residuals, theta,
+                                   jac=lambda t, pr=problem: pr.evaluate(t)[1], method="lm",
+                                   xtol=1e-10, ftol=1e-10, gtol=1e-10, max_nfev=max_nfev)
+            x, status = result.x, "max_nfev" if result.status == 0 else "converged"
+        except _Stalled:
+            x, status = problem.best(), "stalled"
+        spent += len(problem.history)
+        cost = problem.evaluate(x)[0] @ problem.evaluate(x)[0]
+        if best is None or cost < best[3]:
+            best = (problem, x, status, cost)
+    problem, x, status, _ = best
+    problem.evaluate(x)
+    return problem, x, status, spent
 
 
 def fit_two_axis(points, initial=None, *, nan_policy: str = "raise",
@@ -337,22 +422,29 @@ def fit_two_axis(points, initial=None, *, nan_policy: str = "raise",
         raise FitError(f"max_nfev must be a positive integer, got {max_nfev!r}")
     prepared = prepare(points, 3, 9, "two-axis", nan_policy)
     origin, frame, theta0 = _start(prepared, initial)
-    problem, result = _solve(prepared.unit, origin, frame, theta0, max_nfev)
-    if result.status == 0 or not np.all(np.isfinite(result.x)):
-        rms = prepared.scale * np.sqrt(2 * result.cost / len(prepared.unit))
-        raise TwoAxisFitError(f"the two-axis fit did not converge in {result.nfev} evaluations "
-                              f"(RMS distance {rms:.3g} m): the surface is too close to one "
-                              f"that other axes also sweep (an ellipsoid or a sphere) for the "
-                              f"axes to be pinned down; pass a larger max_nfev to see where "
-                              f"it goes")
-    singular = np.linalg.svd(problem.evaluate(result.x)[1], compute_uv=False)
-    if singular[-1] < IDENTIFIABLE * singular[0]:
+    problem, theta, status, spent = _solve(prepared.unit, origin, frame, theta0, max_nfev)
+    rms = prepared.scale * np.sqrt(np.mean(problem.evaluate(theta)[0] ** 2) * 3)
+    if status == "max_nfev" or not np.all(np.isfinite(theta)):
+        raise TwoAxisFitError(f"the two-axis fit did not converge in {spent} evaluations "
+                              f"(RMS distance {rms:.3g} m) and was still improving: pass a "
+                              f"larger max_nfev, or a better initial ellipsoid")
+    singular = np.linalg.svd(problem.evaluate(theta)[1], compute_uv=False)
+    if status == "stalled":
+        # A flat valley: the surface is fitted to within a fraction of the noise, and moving
+        # along the valley changes the axes, not the distances.
+        warnings.warn(f"the two-axis fit stopped after {spent} evaluations: over the last "
+                      f"{STALL_WINDOW} its sum of squares fell by less than {STALL_FRACTION} "
+                      f"of one residual's variance, so the points do not determine the axes "
+                      f"(relative singular value {singular[-1] / singular[0]:.2g}); the fitted "
+                      f"surface (RMS {rms:.3g} m) is usable, its axes are not",
+                      TwoAxisUndetermined, stacklevel=2)
+    elif singular[-1] < IDENTIFIABLE * singular[0]:
         # The surface is fitted, but some change of the axes moves it only to second order:
         # the distances are meaningful, the axes' parameters are not.
         warnings.warn(f"the points do not determine the two axes (relative singular value "
                       f"{singular[-1] / singular[0]:.2g} of the fit's Jacobian): the fitted "
                       f"surface is usable, its axes are not", TwoAxisUndetermined, stacklevel=2)
-    return _two_axis_result(result.x, problem, prepared, singular)
+    return _two_axis_result(theta, problem, prepared, singular)
 
 
 def _two_axis_result(theta, problem, prepared, singular) -> TwoAxisFit:
