@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -12,7 +14,7 @@ from wristlib.evaluate import (
     fit_two_axis,
     two_axis_distance,
 )
-from wristlib.fit import FitError, fit_sphere
+from wristlib.fit import FitError, fit_sphere, refine_ellipsoid
 from wristlib.synth import simulate_capture
 
 #: A two-axis wrist the marker's path determines: a large offset, a tilted deviation axis and
@@ -67,6 +69,54 @@ def test_a_fit_that_has_not_converged_says_so(wide):
     points, _, _ = wide
     with pytest.raises(TwoAxisFitError, match="did not converge in"):
         fit_two_axis(points, max_nfev=2)
+
+
+from hypothesis import given  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from wristlib import evaluate  # noqa: E402
+
+
+@given(st.integers(0, 10_000))
+def test_the_points_geometry_jacobian_is_the_derivative_of_the_point(seed):
+    """The analytic ∂p/∂(c1, a1, c2, a2, m0) against central differences of the point."""
+    rng = np.random.default_rng(seed)
+    geometry = [rng.normal(size=3) for _ in range(5)]
+    angles = rng.uniform(-1.5, 1.5, size=(7, 2))
+    analytic = evaluate._point_geometry_jacobian(geometry, angles)
+    flat = np.concatenate(geometry)
+    h = 1e-6
+    for k in range(15):
+        step = np.zeros(15)
+        step[k] = h
+        plus = evaluate._point_and_tangents(np.split(flat + step, 5), angles)[0]
+        minus = evaluate._point_and_tangents(np.split(flat - step, 5), angles)[0]
+        np.testing.assert_allclose(analytic[..., k], (plus - minus) / (2 * h), atol=1e-7)
+
+
+def test_on_the_papers_protocol_the_fit_ends_without_an_error():
+    """The two-axis capture's protocol (20 s at 30 Hz): its path is micrometres from an
+    ellipsoid, so the fit moves along a nearly flat valley. Scaled by its Jacobian it
+    converges (measured: about 220 evaluations; unscaled it had not in 200); it may instead
+    stop where its sum of squares no longer moves, with a warning that the axes are not
+    determined. Either way it fits the surface to the noise, as the ellipsoid does."""
+    capture, truth = simulate_capture(mechanism="two_axis", duration_s=20.0, rate_hz=30.0)
+    points, _ = hand_in_forearm(capture)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", TwoAxisUndetermined)
+        fit = fit_two_axis(points)
+    assert fit.rms < 1.05 * refine_ellipsoid(points).rms
+
+
+def test_a_fit_whose_sum_of_squares_stops_moving_is_stopped_with_a_warning(monkeypatch, wide):
+    """With the stall window shortened to 3 evaluations and the threshold raised to a million
+    residual variances, any fit counts as stalled: the warning names it, and the best
+    parameters evaluated are returned."""
+    monkeypatch.setattr(evaluate, "STALL_WINDOW", 3)
+    monkeypatch.setattr(evaluate, "STALL_FRACTION", 1e6)
+    with pytest.warns(TwoAxisUndetermined, match="stopped after"):
+        fit = fit_two_axis(wide[0])
+    assert np.isfinite(fit.rms)
 
 
 @pytest.mark.parametrize(("points", "message"), [

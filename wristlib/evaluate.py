@@ -356,10 +356,15 @@ def _solve(unit, origin, frame, theta0, max_nfev):
         problem = _Projected(unit, origin, frame)
         # Tolerances of 1e-10, not machine precision: the closest points are iterated and the
         # geometry's own derivatives are central differences, both good to about 1e-10.
+        # Scaled by the Jacobian's columns: the nine parameters mix angles and lengths whose
+        # effects on the surface differ by orders of magnitude (measured: unscaled, the fit on
+        # 20 s of the paper's protocol had not converged after 200 evaluations; scaled, it
+        # converges in about 220).
         try:
             result = least_squares(problem.residuals, theta,
                                    jac=lambda t, pr=problem: pr.evaluate(t)[1], method="lm",
-                                   xtol=1e-10, ftol=1e-10, gtol=1e-10, max_nfev=max_nfev)
+                                   x_scale="jac", xtol=1e-10, ftol=1e-10, gtol=1e-10,
+                                   max_nfev=max_nfev)
             x, status = result.x, "max_nfev" if result.status == 0 else "converged"
         except _Stalled:
             x, status = problem.best(), "stalled"
@@ -373,7 +378,7 @@ def _solve(unit, origin, frame, theta0, max_nfev):
 
 
 def fit_two_axis(points, initial=None, *, nan_policy: str = "raise",
-                 max_nfev: int = 200) -> TwoAxisFit:
+                 max_nfev: int = 400) -> TwoAxisFit:
     """Fit the two-axis wrist to the hand marker's path, by nonlinear least squares.
 
     Minimises ``sum_i min_(α, β) |x_i - p(α, β)|^2`` over the geometry of
