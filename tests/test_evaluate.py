@@ -96,8 +96,8 @@ def test_the_points_geometry_jacobian_is_the_derivative_of_the_point(seed):
 
 def test_on_the_papers_protocol_the_fit_ends_without_an_error():
     """The two-axis capture's protocol (20 s at 30 Hz): its path is micrometres from an
-    ellipsoid, so the fit moves along a nearly flat valley. Scaled by its Jacobian it
-    converges (measured: about 220 evaluations; unscaled it had not in 200); it may instead
+    ellipsoid, so the fit moves along a nearly flat valley. It converges (measured: in about
+    220 evaluations, beyond the 200 it was once limited to); it may instead
     stop where its sum of squares no longer moves, with a warning that the axes are not
     determined. Either way it fits the surface to the noise, as the ellipsoid does."""
     capture, truth = simulate_capture(mechanism="two_axis", duration_s=20.0, rate_hz=30.0)

@@ -356,10 +356,8 @@ def _solve(unit, origin, frame, theta0, max_nfev):
         problem = _Projected(unit, origin, frame)
         # Tolerances of 1e-10, not machine precision: the closest points are iterated and the
         # geometry's own derivatives are central differences, both good to about 1e-10.
-        # Scaled by the Jacobian's columns: the nine parameters mix angles and lengths whose
-        # effects on the surface differ by orders of magnitude (measured: unscaled, the fit on
-        # 20 s of the paper's protocol had not converged after 200 evaluations; scaled, it
-        # converges in about 220).
+        # Scaled by the Jacobian's columns (the nine parameters mix angles and lengths): SciPy's
+        # default for "lm" since 1.16, said here so that older SciPy does the same.
         try:
             result = least_squares(problem.residuals, theta,
                                    jac=lambda t, pr=problem: pr.evaluate(t)[1], method="lm",
@@ -400,7 +398,8 @@ def fit_two_axis(points, initial=None, *, nan_policy: str = "raise",
         algebraic one when the refinement fails).
     nan_policy : {"raise", "omit"}
     max_nfev : int
-        Limit on evaluations of the outer problem.
+        Limit on evaluations of the outer problem, per start (measured: on 20 s of the
+        paper's protocol at 30 Hz the fit converges in about 220).
 
     Returns
     -------
@@ -411,17 +410,20 @@ def fit_two_axis(points, initial=None, *, nan_policy: str = "raise",
     FitError
         Bad points (as :func:`wristlib.fit.fit_ellipsoid`).
     TwoAxisFitError
-        No convergence within ``max_nfev`` (on the paper's protocol with the literature's
-        few millimetres of offset the surface is so close to an ellipsoid that the fit creeps
-        along a flat valley; the message says so).
+        No convergence within ``max_nfev`` while the fit was still improving by more than a
+        fraction :data:`STALL_FRACTION` of one residual's variance every :data:`STALL_WINDOW`
+        evaluations.
 
     Warns
     -----
     TwoAxisUndetermined
-        Converged, but a singular value of the Jacobian is below 1e-6 of the largest: some
-        change of the axes moves the surface only to second order (e.g. a sphere-like path,
-        or an ellipsoid the two-axis surface cannot follow). The distances are usable, the
-        axes are not.
+        The fit stopped in a flat valley: over the last :data:`STALL_WINDOW` evaluations its
+        sum of squares fell by less than :data:`STALL_FRACTION` of one residual's variance
+        (on the two-axis capture, whose path is micrometres from an ellipsoid, it stops so
+        after about 110 evaluations); or it converged, but a singular value of the Jacobian
+        is below 1e-6 of the largest: some change of the axes moves the surface only to
+        second order (e.g. a sphere-like path, or an ellipsoid the two-axis surface cannot
+        follow). Either way the distances are usable, the axes are not.
     """
     if isinstance(max_nfev, bool) or not isinstance(max_nfev, int | np.integer) or max_nfev < 1:
         raise FitError(f"max_nfev must be a positive integer, got {max_nfev!r}")
