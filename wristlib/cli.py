@@ -14,6 +14,10 @@
 ``wristlib compare CAPTURE [--folds segments|K] [--json]``
     Score the sphere, ellipsoid and two-axis wrist on held-out frames
     (:mod:`wristlib.compare_command`).
+``wristlib coverage OUT.json [--captures N] [--no-bias-correction]``
+    The coverage study of the refined ellipsoid's intervals (:mod:`wristlib.coverage`).
+``wristlib design OUT.json [--captures N] [--seed S]``
+    The design chart: the radii's interval widths against the protocol (:mod:`wristlib.design`).
 ``wristlib fit ...``
     Fit the wrist ellipsoid to a capture; provided by :mod:`wristlib.fit_command`, imported only
     when this subcommand is used.
