@@ -238,7 +238,7 @@ def build_parser(with_fit: bool = False) -> argparse.ArgumentParser:
     design = commands.add_parser(
         "design", help="interval widths of the radii against the protocol",
         description="The design chart of wristlib.design: the half-width of each radius's "
-                    "95 %% interval over a grid of flexion and deviation spans, with and "
+                    "95 % interval over a grid of flexion and deviation spans, with and "
                     "without circumduction, and marker noise (slow: minutes).")
     design.add_argument("out", metavar="OUT.json")
     design.add_argument("--captures", type=int, default=1, help="captures per protocol (1)")
