@@ -2,17 +2,19 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 
 from wristlib.capture import hand_in_forearm
 from wristlib.evaluate import (
-    TwoAxisFitError,
-    TwoAxisUndetermined,
+    FitError,
+    WristlibWarning,
     fit_two_axis,
     two_axis_distance,
 )
-from wristlib.fit import FitError, fit_sphere
+from wristlib.fit import fit_sphere, refine_ellipsoid
 from wristlib.synth import simulate_capture
 
 #: A two-axis wrist the marker's path determines: a large offset, a tilted deviation axis and
@@ -58,15 +60,63 @@ def test_the_ellipsoid_truth_is_not_a_two_axis_surface():
     sphere 1.65 mm), and warns that it ended where its axes are not determined."""
     capture, _ = simulate_capture(noise_m=0.0, duration_s=20.0, rate_hz=30.0)
     points, _ = hand_in_forearm(capture)
-    with pytest.warns(TwoAxisUndetermined, match="do not determine the two axes"):
+    with pytest.warns(WristlibWarning, match="do not determine the two axes"):
         fit = fit_two_axis(points)
     assert 1e-3 < fit.rms < fit_sphere(points).rms
 
 
 def test_a_fit_that_has_not_converged_says_so(wide):
     points, _, _ = wide
-    with pytest.raises(TwoAxisFitError, match="did not converge in"):
+    with pytest.raises(FitError, match="did not converge in"):
         fit_two_axis(points, max_nfev=2)
+
+
+from hypothesis import given  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from wristlib import evaluate  # noqa: E402
+
+
+@given(st.integers(0, 10_000))
+def test_the_points_geometry_jacobian_is_the_derivative_of_the_point(seed):
+    """The analytic ∂p/∂(c1, a1, c2, a2, m0) against central differences of the point."""
+    rng = np.random.default_rng(seed)
+    geometry = [rng.normal(size=3) for _ in range(5)]
+    angles = rng.uniform(-1.5, 1.5, size=(7, 2))
+    analytic = evaluate._point_geometry_jacobian(geometry, angles)
+    flat = np.concatenate(geometry)
+    h = 1e-6
+    for k in range(15):
+        step = np.zeros(15)
+        step[k] = h
+        plus = evaluate._point_and_tangents(np.split(flat + step, 5), angles)[0]
+        minus = evaluate._point_and_tangents(np.split(flat - step, 5), angles)[0]
+        np.testing.assert_allclose(analytic[..., k], (plus - minus) / (2 * h), atol=1e-7)
+
+
+def test_on_the_papers_protocol_the_fit_ends_without_an_error():
+    """The two-axis capture's protocol (20 s at 30 Hz): its path is micrometres from an
+    ellipsoid, so the fit moves along a nearly flat valley. It converges (measured: in about
+    220 evaluations, beyond the 200 it was once limited to); it may instead
+    stop where its sum of squares no longer moves, with a warning that the axes are not
+    determined. Either way it fits the surface to the noise, as the ellipsoid does."""
+    capture, truth = simulate_capture(mechanism="two_axis", duration_s=20.0, rate_hz=30.0)
+    points, _ = hand_in_forearm(capture)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", WristlibWarning)
+        fit = fit_two_axis(points)
+    assert fit.rms < 1.05 * refine_ellipsoid(points).rms
+
+
+def test_a_fit_whose_sum_of_squares_stops_moving_is_stopped_with_a_warning(monkeypatch, wide):
+    """With the stall window shortened to 3 evaluations and the threshold raised to a million
+    residual variances, any fit counts as stalled: the warning names it, and the best
+    parameters evaluated are returned."""
+    monkeypatch.setattr(evaluate, "STALL_WINDOW", 3)
+    monkeypatch.setattr(evaluate, "STALL_FRACTION", 1e6)
+    with pytest.warns(WristlibWarning, match="stopped after"):
+        fit = fit_two_axis(wide[0])
+    assert np.isfinite(fit.rms)
 
 
 @pytest.mark.parametrize(("points", "message"), [
@@ -86,8 +136,8 @@ def test_bad_max_nfev_is_refused(wide):
 # held-out evaluation ---------------------------------------------------------------------------
 
 from wristlib.evaluate import (  # noqa: E402
-    EvaluationError,
     Fold,
+    WristlibError,
     block_folds,
     cross_validate,
     segment_folds,
@@ -115,7 +165,7 @@ def test_blocks_are_contiguous_disjoint_and_cover_every_frame():
 
 @pytest.mark.parametrize("k", [1, 0, 104, 2.5, True])
 def test_a_bad_number_of_blocks_is_refused(k):
-    with pytest.raises(EvaluationError, match="folds"):
+    with pytest.raises(WristlibError, match="folds"):
         block_folds(103, k)
 
 
@@ -127,7 +177,7 @@ def test_segment_folds_are_the_truths_segments(book):
 
 
 def test_segment_folds_without_segments_say_what_to_do():
-    with pytest.raises(EvaluationError, match="contiguous blocks"):
+    with pytest.raises(WristlibError, match="contiguous blocks"):
         segment_folds([], np.arange(10.0))
 
 
@@ -205,5 +255,5 @@ def test_bad_cross_validations_are_refused(book, folds, kwargs, message):
     chosen = {"one": [Fold("all", np.ones(300, bool))],
               "overlap": [Fold("a", np.ones(300, bool)), Fold("b", np.ones(300, bool))],
               "short": block_folds(299, 3), "blocks": block_folds(300, 3)}[folds]
-    with pytest.raises(EvaluationError, match=message):
+    with pytest.raises(WristlibError, match=message):
         cross_validate(points, chosen, **({"models": ("sphere",)} | kwargs))

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wristlib import ik, lie
-from wristlib.joints import JointError, TwoAxisJoint
+from wristlib.joints import TwoAxisJoint, WristlibError
 from wristlib.synth import TWO_AXIS_OFFSET_M, TWO_AXIS_SKEW_RAD, simulate_capture
 
 
@@ -106,10 +106,10 @@ def test_bad_parameters_are_refused(kwargs, message):
     if "marker_rest" in kwargs and kwargs["marker_rest"] == [0.0, 0.0, 0.5]:
         args["deviation_axis"] = [0.0, 0.0, 1.0]
         args["deviation_axis_point"] = [0.0, 0.0, 0.0]
-    with pytest.raises(JointError, match=message):
+    with pytest.raises(WristlibError, match=message):
         TwoAxisJoint(**args)
 
 
 def test_bad_q_is_refused(truth):
-    with pytest.raises(JointError, match="shape"):
+    with pytest.raises(WristlibError, match="shape"):
         _joint(truth).G([0.1, 0.2, 0.3])

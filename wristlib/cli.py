@@ -14,6 +14,10 @@
 ``wristlib compare CAPTURE [--folds segments|K] [--json]``
     Score the sphere, ellipsoid and two-axis wrist on held-out frames
     (:mod:`wristlib.compare_command`).
+``wristlib coverage OUT.json [--captures N] [--no-bias-correction]``
+    The coverage study of the refined ellipsoid's intervals (:mod:`wristlib.coverage`).
+``wristlib design OUT.json [--captures N] [--seed S]``
+    The design chart: the radii's interval widths against the protocol (:mod:`wristlib.design`).
 ``wristlib fit ...``
     Fit the wrist ellipsoid to a capture; provided by :mod:`wristlib.fit_command`, imported only
     when this subcommand is used.
@@ -107,12 +111,29 @@ def _coverage(args) -> int:
 
     if not Path(args.out).parent.is_dir():
         raise WristlibError(f"the folder {Path(args.out).parent} does not exist; create it first")
-    study = coverage_study(args.captures, args.first_seed, args.level)
+    study = coverage_study(args.captures, args.first_seed, args.level,
+                           correct_bias=not args.no_bias_correction)
     write_study(args.out, study)
     for key, values in study["coverage"].items():
         print(f"{key}: " + ", ".join(f"{r:.3f} ± {e:.3f}" for r, e in
                                      zip(values["rate"], values["standard_error"], strict=True)))
     print(f"wrote {args.out} ({study['n_captures']} captures, {study['n_failed']} failed)")
+    return 0
+
+
+def _design(args) -> int:
+    from .design import design_chart, write_chart
+
+    if not Path(args.out).parent.is_dir():
+        raise WristlibError(f"the folder {Path(args.out).parent} does not exist; create it first")
+    chart = design_chart(captures=args.captures, seed=args.seed)
+    options = "".join(f" --{name} {value}" for name, value, default in
+                      (("captures", args.captures, 1), ("seed", args.seed, 2009))
+                      if value != default)
+    chart["command"] = f"wristlib design {args.out}{options}"
+    write_chart(args.out, chart)
+    failed = sum(row["captures"] == 0 for row in chart["rows"])
+    print(f"wrote {args.out} ({len(chart['rows'])} protocols, {failed} not fitted)")
     return 0
 
 
@@ -229,12 +250,23 @@ def _add_coverage(commands) -> None:
     cov = commands.add_parser(
         "coverage", help="how often the fit's intervals hold the truth",
         description="The coverage study of wristlib.fit.ellipsoid_intervals over simulated "
-                    "captures with known truth (slow: about 2 s a capture).")
+                    "captures with known truth (slow: several seconds a capture).")
     cov.add_argument("out", metavar="OUT.json")
     cov.add_argument("--captures", type=int, default=100, help="captures (default 100)")
     cov.add_argument("--first-seed", type=int, default=10_000, help="first seed (10000)")
     cov.add_argument("--level", type=float, default=0.95, help="interval level (0.95)")
+    cov.add_argument("--no-bias-correction", action="store_true",
+                     help="the intervals about the uncorrected refined fit")
     cov.set_defaults(handler=_coverage)
+    design = commands.add_parser(
+        "design", help="interval widths of the radii against the protocol",
+        description="The design chart of wristlib.design: the half-width of each radius's "
+                    "95 % interval over a grid of flexion and deviation spans, with and "
+                    "without circumduction, and marker noise (slow: minutes).")
+    design.add_argument("out", metavar="OUT.json")
+    design.add_argument("--captures", type=int, default=1, help="captures per protocol (1)")
+    design.add_argument("--seed", type=int, default=2009, help="first seed (2009)")
+    design.set_defaults(handler=_design)
 
 
 def _wants_fit(argv: list[str]) -> bool:

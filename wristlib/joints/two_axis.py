@@ -24,7 +24,7 @@ import numpy as np
 
 from wristlib import lie
 
-from .base import Joint, JointError, real_array
+from .base import Joint, WristlibError, real_array
 
 __all__ = ["TwoAxisJoint"]
 
@@ -32,11 +32,11 @@ __all__ = ["TwoAxisJoint"]
 def _vector(value, name: str, unit: bool = False) -> np.ndarray:
     v = real_array(value, name, "a 3-vector in metres" if not unit else "a direction")
     if v.shape != (3,) or not np.all(np.isfinite(v)):
-        raise JointError(f"{name} must be three finite numbers; got shape {v.shape}.")
+        raise WristlibError(f"{name} must be three finite numbers; got shape {v.shape}.")
     if unit:
         norm = float(np.linalg.norm(v))
         if norm < 1e-12:
-            raise JointError(f"{name} is the zero vector; an axis needs a direction.")
+            raise WristlibError(f"{name} is the zero vector; an axis needs a direction.")
         v = v / norm
     return v
 
@@ -78,7 +78,7 @@ class TwoAxisJoint(Joint):
         self.marker_rest = _vector(marker_rest, "marker_rest")
         lever = self.marker_rest - self.deviation_axis_point
         if np.linalg.norm(np.cross(self.deviation_axis, lever)) < 1e-9:
-            raise JointError("marker_rest lies on the deviation axis: the child would not move "
+            raise WristlibError("marker_rest lies on the deviation axis: the child would not move "
                              "when the axis turns")
         for array in (self.flexion_axis_point, self.flexion_axis, self.deviation_axis_point,
                       self.deviation_axis, self.marker_rest):
