@@ -217,7 +217,7 @@ def test_note_eq12_rodrigues_with_the_angle_folded_in_is_eq10():
     u1, u2 = sp.symbols("u1 u2", real=True)
     u3 = sp.sqrt(1 - u1**2 - u2**2)  # a unit axis
     u = sp.Matrix([u1, u2, u3])
-    printed = slie.rodrigues(u * th)  # eq. (12): e^{ω̂} with ω = θ u
+    printed = slie.exp_so3(u * th)  # eq. (12): e^{ω̂} with ω = θ u
     W = slie.hat(u)
     eq10 = sp.eye(3) + W * sp.sin(th) + W * W * (1 - sp.cos(th))
     difference = (printed - eq10).applyfunc(sp.simplify)
@@ -226,7 +226,7 @@ def test_note_eq12_rodrigues_with_the_angle_folded_in_is_eq10():
 
 def test_note_eq12_eq12_needs_its_limit_at_zero():
     w = sp.symbols("w1:4", real=True)
-    printed = slie.rodrigues(sp.Matrix(w))
+    printed = slie.exp_so3(sp.Matrix(w))
     at_zero = printed.subs(dict.fromkeys(w, 0))
     assert any(entry.has(sp.nan) or entry == sp.nan for entry in at_zero)
     s = sp.symbols("s", positive=True)
@@ -248,7 +248,7 @@ def test_note_eq12_both_conventions_agree_in_wristlib(theta):
 
 def test_erratum_4_hinge_as_printed_cannot_move():
     q = sp.symbols("q", real=True)
-    printed = slie.se3(slie.rodrigues(sp.Matrix([0, 0, 1])), sp.zeros(3, 1))
+    printed = slie.se3(slie.exp_so3(sp.Matrix([0, 0, 1])), sp.zeros(3, 1))
     assert printed.diff(q) == sp.zeros(4, 4)  # a joint with no joint variable: S = 0
     assert sp.simplify(printed[0, 0] - sp.cos(1)) == 0  # a fixed turn of 1 rad
     assert lie.hat([0.0, 0.0, 1.0]).shape == (3, 3)  # ω̂ is a matrix, not [0, 0, 1]ᵀ
@@ -318,9 +318,9 @@ def test_erratum_6_eq18_places_the_child_where_theta_prime_is_the_radius():
     assert sp.simplify(point[1] / point[0] - b_s / a_s * sp.tan(t_s)) == 0
     gap = sp.factor(sp.simplify(a_s / b_s * sp.tan(t_s) - sp.tan(t_s)))
     assert sp.solve(gap.subs(a_s, 2 * b_s), t_s) == [0]
-    # wristlib's "paper" ellipse joint (eq. (18) as printed, corrected translation) turns its
+    # wristlib's "as_printed" ellipse joint (eq. (18) as printed, corrected translation) turns its
     # child by θ′ at M p(θ): along the radius, where cos θ > 0.
-    paper = EllipseJoint(0.11, 0.0773, orientation="paper")
+    paper = EllipseJoint(0.11, 0.0773, orientation="as_printed")
     q = np.linspace(-1.2, 1.2, 25)[:, None]
     radius = paper.position(q) / np.linalg.norm(paper.position(q), axis=-1, keepdims=True)
     np.testing.assert_allclose(paper.child_axis(q), radius, atol=1e-12)
@@ -365,7 +365,7 @@ def test_erratum_7_atan_points_the_child_into_the_ellipse():
     printed = scaled_point_angle_as_printed(theta, 1.0, 1.0)
     assert printed == pytest.approx(-np.pi / 4)  # a circle, and still not θ
     assert scaled_point_angle(theta, 1.0, 1.0) == pytest.approx(theta)
-    paper = EllipseJoint(0.110, 0.0773, orientation="paper")
+    paper = EllipseJoint(0.110, 0.0773, orientation="as_printed")
     assert np.dot(paper.child_axis(theta), paper.surface_normal(theta)) < 0  # inward
     radial = EllipseJoint(0.110, 0.0773, orientation="radial")
     assert np.dot(radial.child_axis(theta), radial.surface_normal(theta)) > 0
@@ -385,7 +385,7 @@ def test_erratum_7_atan_is_right_on_the_wrists_range(theta):
 def test_erratum_8_eq18_as_printed_is_not_the_circle_joint_at_a_equal_b():
     q = sp.symbols("q", real=True)
     r = sp.symbols("r", positive=True)
-    rotation = slie.rodrigues(sp.Matrix([0, 0, 1]), q)  # e^{ω̂ atan(b sin q / a cos q)}, a = b
+    rotation = slie.exp_so3(sp.Matrix([0, 0, 1]), q)  # e^{ω̂ atan(b sin q / a cos q)}, a = b
     p_printed = sp.Matrix([r * sp.sin(q), r * sp.cos(q), 0])
     alignment = sp.simplify(rotation[:, 0].dot(p_printed / r))
     assert sp.simplify(alignment - sp.sin(2 * q)) == 0  # cos of the angle from the radius
@@ -420,8 +420,8 @@ th_s, ph_s = sp.symbols("theta phi", real=True)
 
 
 def rotation_20():
-    return (slie.rodrigues(sp.Matrix([1, 0, 0]), th_s)
-            * slie.rodrigues(sp.Matrix([0, 0, 1]), ph_s))
+    return (slie.exp_so3(sp.Matrix([1, 0, 0]), th_s)
+            * slie.exp_so3(sp.Matrix([0, 0, 1]), ph_s))
 
 
 def polar_22():
@@ -442,7 +442,7 @@ def test_erratum_9_no_body_axis_of_eq20_follows_p_sphere():
 
 
 def test_erratum_9_consistent_rotation_has_p_sphere_as_its_z_axis():
-    R = slie.rodrigues(sp.Matrix([0, 0, 1]), ph_s) * slie.rodrigues(sp.Matrix([0, 1, 0]), th_s)
+    R = slie.exp_so3(sp.Matrix([0, 0, 1]), ph_s) * slie.exp_so3(sp.Matrix([0, 1, 0]), th_s)
     assert (R[:, 2] - polar_22()).applyfunc(sp.simplify) == sp.zeros(3, 1)
 
 
@@ -451,13 +451,13 @@ def test_erratum_9_wristlib_sphere_joints(phi, theta, r):
     q = np.array([theta, phi])
     consistent = SphereJoint(r)
     np.testing.assert_allclose(consistent.child_axis(q), consistent.position(q) / r, atol=1e-14)
-    printed = SphereJoint(r, orientation="paper")
+    printed = SphereJoint(r, orientation="as_printed")
     np.testing.assert_allclose(printed.rotation(q), rx(theta) @ rz(phi), atol=1e-14)
     np.testing.assert_allclose(printed.position(q), consistent.position(q), atol=1e-15)
 
 
 def test_erratum_9_printed_sphere_axis_is_off_its_radius():
-    printed = SphereJoint(0.05, orientation="paper")
+    printed = SphereJoint(0.05, orientation="as_printed")
     q = np.array([np.pi / 2, 0.3])
     assert printed.normal_deviation(q) > np.radians(45)
 
@@ -470,8 +470,8 @@ def test_erratum_10_printed_rotation_ignores_c():
     a, b, c = sp.symbols("a b c", positive=True)
     factor_1 = sp.atan(b * sp.sin(th_s) / (a * sp.cos(th_s)))
     factor_2 = sp.atan(b * sp.sin(ph_s) / (a * sp.cos(ph_s)))
-    R = (slie.rodrigues(sp.Matrix([1, 0, 0]), factor_1)
-         * slie.rodrigues(sp.Matrix([0, 0, 1]), factor_2))
+    R = (slie.exp_so3(sp.Matrix([1, 0, 0]), factor_1)
+         * slie.exp_so3(sp.Matrix([0, 0, 1]), factor_2))
     M = sp.diag(a, b, c)
     normal = M.inv() * polar_22()  # the outward normal of the ellipsoid at M p^sphere
     assert c not in R.free_symbols
@@ -488,7 +488,7 @@ def test_erratum_10_printed_rotation_ignores_c():
 
 def test_erratum_10_printed_rotation_is_far_from_the_normal_at_the_wrists_rest():
     q = np.array([np.pi / 2 - 0.2, 0.4])  # near the wrist's rest on the x semi-axis
-    paper = EllipsoidJoint(PAPER_RADII, orientation="paper")
+    paper = EllipsoidJoint(PAPER_RADII, orientation="as_printed")
     normal = EllipsoidJoint(PAPER_RADII, orientation="normal")
     assert normal.normal_deviation(q) == pytest.approx(0.0, abs=1e-12)
     assert paper.normal_deviation(q) > np.radians(45)
@@ -528,11 +528,11 @@ def test_headline_numbers_of_the_errata():
     assert round(worst["sphere"], 1) == 14.9  # OpenSim's convention
     assert round(worst["radial"], 1) == 26.2  # 26.15: nearly twice the sphere's
     assert worst["normal"] < 1e-9
-    printed = EllipsoidJoint(PAPER_RADII, orientation="paper")
+    printed = EllipsoidJoint(PAPER_RADII, orientation="as_printed")
     printed_ellipsoid = best_signed_axis_degrees(printed, q)
     assert round(printed_ellipsoid, 1) == 83.4
     assert printed_ellipsoid > 80  # "no axis of the child stays within 80° of the normal"
-    printed_sphere = best_signed_axis_degrees(SphereJoint(0.05, orientation="paper"), q)
+    printed_sphere = best_signed_axis_degrees(SphereJoint(0.05, orientation="as_printed"), q)
     assert round(printed_sphere, 1) == 113.1  # "more than 100°"
     assert best_signed_axis_degrees(SphereJoint(0.05), q) < 1e-4
 
@@ -547,7 +547,7 @@ def test_headline_numbers_of_the_ellipsoid_joint_chapter():
     worst = {o: float(np.degrees(EllipsoidJoint(radii, orientation=o).normal_deviation(q).max()))
              for o in ("sphere", "radial")}
     assert (round(worst["sphere"], 1), round(worst["radial"], 1)) == (14.9, 26.1)
-    best = best_signed_axis_degrees(EllipsoidJoint(radii, orientation="paper"), q)
+    best = best_signed_axis_degrees(EllipsoidJoint(radii, orientation="as_printed"), q)
     assert round(best, 1) == 83.4  # "even the best of its six signed axes strays up to 83°"
 
 
@@ -586,13 +586,13 @@ def test_erratum_11_body_twist_is_T_inverse_T_dot():
     t = sp.symbols("t", real=True)
     alpha = sp.Function("alpha")(t)
     position = sp.Matrix([sp.Function(n)(t) for n in ("x", "y", "z")])
-    T = slie.se3(slie.rodrigues(sp.Matrix([0, 0, 1]), alpha), position)
+    T = slie.se3(slie.exp_so3(sp.Matrix([0, 0, 1]), alpha), position)
     twist = (slie.inv_se3(T) * T.diff(t)).applyfunc(sp.simplify)
     assert twist[3, :] == sp.zeros(1, 4)  # bottom row of an element of se(3)
     assert (twist[:3, :3] + twist[:3, :3].T).applyfunc(sp.simplify) == sp.zeros(3, 3)
     omega_v = slie.twist_vee(twist)
     assert sp.simplify(omega_v[2] - alpha.diff(t)) == 0
-    expected_v = slie.rodrigues(sp.Matrix([0, 0, 1]), alpha).T * position.diff(t)
+    expected_v = slie.exp_so3(sp.Matrix([0, 0, 1]), alpha).T * position.diff(t)
     assert (omega_v[3:, 0] - expected_v).applyfunc(sp.simplify) == sp.zeros(3, 1)
 
 

@@ -57,7 +57,7 @@ def random_polar_q(n, margin=0.2):
 
 
 @pytest.mark.parametrize("joint", [CircleJoint(0.05, G0=G0), EllipseJoint(0.11, 0.06, G0=G0),
-                                   BALL, WRIST, EllipsoidJoint(RADII, "paper"),
+                                   BALL, WRIST, EllipsoidJoint(RADII, "as_printed"),
                                    SimbodyEllipsoidJoint(RADII, G0=G0)],
                          ids=repr)
 def test_targets_on_the_surface_are_reached(joint):

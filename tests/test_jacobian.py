@@ -30,7 +30,7 @@ rng = np.random.default_rng(29)
 
 def joints(G0=None):
     out = [HingeJoint(G0=G0), CircleJoint(0.05, G0=G0), SphereJoint(0.0, G0=G0),
-           SphereJoint(0.0456, G0=G0), SphereJoint(0.0456, "paper", G0=G0),
+           SphereJoint(0.0456, G0=G0), SphereJoint(0.0456, "as_printed", G0=G0),
            SimbodyEllipsoidJoint(RADII, G0=G0)]
     out += [EllipseJoint(0.11, 0.0773, o, G0=G0) for o in ELLIPSE_ORIENTATIONS]
     out += [EllipsoidJoint(RADII, o, G0=G0) for o in ELLIPSOID_ORIENTATIONS]
@@ -42,7 +42,7 @@ IDS = [repr(j) + (" G0" if k >= len(JOINTS) // 2 else "") for k, j in enumerate(
 
 
 def sample_q(joint, n=40):
-    """Joint variables away from where the 'paper' conventions jump (atan at cos = 0)."""
+    """Joint variables away from where the 'as_printed' conventions jump (atan at cos = 0)."""
     q = rng.uniform(-np.pi, np.pi, (n, joint.dof))
     # keep |cos q| >= 0.1 so that a central difference never straddles atan's jump
     return np.where(np.abs(np.cos(q)) < 0.1, q + 0.3, q)
@@ -122,7 +122,7 @@ SYMBOLIC = [
        (0.11, 0.0773)) for o in ELLIPSE_ORIENTATIONS],
     ("sphere-0", SphereJoint(0.0), sj.sphere(th_, ph_, 0), [th_, ph_], ()),
     ("sphere", SphereJoint(0.0456), sj.sphere(th_, ph_, r_), [th_, ph_], (0.0456,)),
-    ("sphere-paper", SphereJoint(0.0456, "paper"), sj.sphere(th_, ph_, r_, "paper"),
+    ("sphere-as_printed", SphereJoint(0.0456, "as_printed"), sj.sphere(th_, ph_, r_, "as_printed"),
      [th_, ph_], (0.0456,)),
     ("ellipsoid-sphere", EllipsoidJoint(RADII, "sphere"),
      sj.ellipsoid(th_, ph_, (a_, b_, c_), "sphere"), [th_, ph_], RADII),
@@ -139,7 +139,7 @@ def _params(G, values):
 @pytest.mark.parametrize("name, joint, G, variables, values", SYMBOLIC,
                          ids=[s[0] for s in SYMBOLIC])
 def test_S_against_sympy(name, joint, G, variables, values):
-    # unsimplified: the comparison is numeric, and simplifying the atan forms of the 'paper'
+    # unsimplified: the comparison is numeric, and simplifying the atan forms of the 'as_printed'
     # conventions costs seconds
     f = lambdify_jacobian(G, variables, _params(G, values), simplify="none")
     q = sample_q(joint, 12)

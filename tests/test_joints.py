@@ -39,7 +39,7 @@ G0 = lie.exp_se3(np.array([0.3, -0.5, 0.8, 0.02, -0.01, 0.05]))
 def all_joints(G0=None):
     """One of every joint and convention, with the wrist's radii where radii are needed."""
     joints = [HingeJoint(G0=G0), CircleJoint(0.05, G0=G0), SphereJoint(0.0, G0=G0),
-              SphereJoint(0.07, G0=G0), SphereJoint(0.07, "paper", G0=G0),
+              SphereJoint(0.07, G0=G0), SphereJoint(0.07, "as_printed", G0=G0),
               SimbodyEllipsoidJoint(RADII, G0=G0)]
     joints += [EllipseJoint(0.11, 0.06, o, G0=G0) for o in ELLIPSE_ORIENTATIONS]
     joints += [EllipsoidJoint(RADII, o, G0=G0) for o in ELLIPSOID_ORIENTATIONS]
@@ -263,10 +263,10 @@ def test_ellipse_orientations_do_what_they_promise(a, b, q):
     assert np.allclose(np.sum(normal.surface_normal(q) * tangent, axis=-1), 0.0, atol=1e-14)
 
 
-def test_ellipse_paper_orientation_is_eq_17_as_printed():
+def test_ellipse_as_printed_orientation_turns_by_eq_17_with_atan():
     a, b = 0.11, 0.06
     q = np.linspace(-3, 3, 61)[:, None]
-    paper = EllipseJoint(a, b, "paper")
+    paper = EllipseJoint(a, b, "as_printed")
     expected = np.arctan(b * np.sin(q[:, 0]) / (a * np.cos(q[:, 0])))
     assert np.allclose(paper.angle(q), expected)
     # where cos q < 0, atan puts the child's axis into the ellipse: off the radial one by π
@@ -302,7 +302,7 @@ def test_ellipse_normal_equals_scaled_angle_only_at_vertices():
 
 @given(r=radius, q=angles2)
 def test_sphere_child_on_sphere(r, q):
-    for orientation in ("radial", "paper"):
+    for orientation in ("radial", "as_printed"):
         joint = SphereJoint(r, orientation, G0=G0)
         local = lie.inv_se3(G0) @ joint.G(q)  # undo G0 (eq. 19) to get G_local
         assert np.allclose(np.linalg.norm(local[..., :3, 3], axis=-1), r, rtol=1e-12)
@@ -318,7 +318,7 @@ def test_sphere_radial_axis_is_along_the_translation(r, q):
 def test_sphere_as_printed_axis_does_not_follow_the_translation():
     """Eqs. (20)–(22): no column of Rx(θ) Rz(φ) stays along p^sphere (erratum)."""
     q = rng.uniform([0.2, -1.0], [1.4, 1.0], (50, 2))
-    joint = SphereJoint(1.0, "paper")
+    joint = SphereJoint(1.0, "as_printed")
     R, p = joint.rotation(q), joint.position(q)
     along = np.abs(np.einsum("nij,ni->nj", R, p))  # |cos| of each child axis with p
     assert np.all(along.max(axis=-1) < 1 - 1e-3)
@@ -367,9 +367,9 @@ def test_normal_convention_x_axis_is_tangent():
     assert np.allclose(x, meridian / np.linalg.norm(meridian, axis=-1, keepdims=True))
 
 
-def test_paper_convention_flips_at_the_wrist_rest_pose():
+def test_as_printed_convention_flips_at_the_wrist_rest_pose():
     """atan in eq. (23): the child frame turns by π between θ = π/2 - ε and π/2 + ε."""
-    joint = EllipsoidJoint(RADII, "paper")
+    joint = EllipsoidJoint(RADII, "as_printed")
     eps = 1e-6
     below = joint.child_axis(NEUTRAL_Q - [eps, 0])
     above = joint.child_axis(NEUTRAL_Q + [eps, 0])

@@ -25,7 +25,7 @@ PLANAR = [(nj.HingeJoint(), sj.hinge(th)),
           (nj.CircleJoint(0.05), sj.circle(th, 0.05))]
 PLANAR += [(nj.EllipseJoint(0.11, 0.06, o), sj.ellipse(th, 0.11, 0.06, o))
            for o in nj.ELLIPSE_ORIENTATIONS]
-SPATIAL = [(nj.SphereJoint(0.07, o), sj.sphere(th, ph, 0.07, o)) for o in ("radial", "paper")]
+SPATIAL = [(nj.SphereJoint(0.07, o), sj.sphere(th, ph, 0.07, o)) for o in ("radial", "as_printed")]
 SPATIAL += [(nj.SphereJoint(0.0), sj.sphere(th, ph, 0))]
 SPATIAL += [(nj.EllipsoidJoint(RADII, o), sj.ellipsoid(th, ph, RADII, o))
             for o in nj.ELLIPSOID_ORIENTATIONS]
@@ -193,7 +193,7 @@ def test_eq_20_is_a_rotation_and_turns_the_childs_axes():
     assert sp.simplify(expected_y.dot(expected_y)) == 1
     assert not R[0, 1].has(th)
     # And its twist is the pair of axes seen from the child: e_x turned back by Rz(φ), then e_z.
-    S = sj.joint_jacobian(sj.sphere(th, ph, 0, "paper"), [th, ph])
+    S = sj.joint_jacobian(sj.sphere(th, ph, 0, "as_printed"), [th, ph])
     assert (S[:3, 0] - sj.rotation_about(2, ph).T * sp.Matrix([1, 0, 0])).applyfunc(
         sp.simplify) == sp.zeros(3, 1)
     assert S[:3, 1] == sp.Matrix([0, 0, 1])

@@ -40,7 +40,7 @@ def test_series_coefficients_regroup_the_series(terms):
     axis = sp.Matrix([0, 0, 1])
     W = slie.hat(axis)
     b, c = slie.series_coefficients(terms, theta)
-    diff = slie.exp_series(axis, terms, theta) - (sp.eye(3) + b * W + c * W**2)
+    diff = slie.exp_so3_series(axis, terms, theta) - (sp.eye(3) + b * W + c * W**2)
     assert sp.expand(diff) == sp.zeros(3, 3)
 
 
@@ -52,7 +52,7 @@ def test_series_coefficients_are_the_sin_and_cos_series():
 
 
 def test_rodrigues_with_an_angle_is_the_rotation_about_z():
-    R = slie.rodrigues(sp.Matrix([0, 0, 1]), theta)
+    R = slie.exp_so3(sp.Matrix([0, 0, 1]), theta)
     Rz = sp.Matrix([[sp.cos(theta), -sp.sin(theta), 0], [sp.sin(theta), sp.cos(theta), 0],
                     [0, 0, 1]])
     assert sp.simplify(R - Rz) == sp.zeros(3, 3)
@@ -61,13 +61,13 @@ def test_rodrigues_with_an_angle_is_the_rotation_about_z():
 @pytest.mark.parametrize("w", [[0.3, -0.2, 0.9], [1.0, 2.0, -0.5], [0.0, 3.1, 0.0],
                                [1e-3, 0.0, 2e-3]])
 def test_rodrigues_agrees_with_exp_so3(w):
-    assert np.allclose(numeric(slie.rodrigues(sp.Matrix(w))), lie.exp_so3(w), atol=1e-15)
+    assert np.allclose(numeric(slie.exp_so3(sp.Matrix(w))), lie.exp_so3(w), atol=1e-15)
 
 
 @pytest.mark.parametrize("terms", [1, 3, 8])
 def test_exp_series_agrees_with_exp_so3_series(terms):
     w = [0.4, -1.2, 0.7]
-    sym = numeric(slie.exp_series(sp.Matrix(w), terms))
+    sym = numeric(slie.exp_so3_series(sp.Matrix(w), terms))
     assert np.allclose(sym, lie.exp_so3_series(w, terms), atol=1e-15)
 
 
@@ -107,7 +107,7 @@ def test_adjoint_identity_symbolically():
     # Ad_G ξ = (G ξ̂ G⁻¹)^∨ for G = Rz(a) Rx(b) with a symbolic translation
     a, b = sp.symbols("a b", real=True)
     p = sp.Matrix(sp.symbols("p1:4", real=True))
-    R = slie.rodrigues(sp.Matrix([0, 0, 1]), a) * slie.rodrigues(sp.Matrix([1, 0, 0]), b)
+    R = slie.exp_so3(sp.Matrix([0, 0, 1]), a) * slie.exp_so3(sp.Matrix([1, 0, 0]), b)
     R = sp.simplify(R)
     G = slie.se3(R, p)
     xi = sp.Matrix([w1, w2, w3, v1, v2, v3])
@@ -133,7 +133,7 @@ def test_bad_shapes(f, arg):
 @pytest.mark.parametrize("terms", [0, 1.5, True])
 def test_bad_terms(terms):
     with pytest.raises(ValueError, match="terms"):
-        slie.exp_series(sp.Matrix([0, 0, 1]), terms)
+        slie.exp_so3_series(sp.Matrix([0, 0, 1]), terms)
     with pytest.raises(ValueError, match="terms"):
         slie.series_coefficients(terms, theta)
 
@@ -144,7 +144,7 @@ def test_exp_se3_is_the_matrix_exponential_of_the_twist():
     xi = sp.Matrix([0, 0, 1, sp.Rational(1, 10), 0, h])
     assert sp.simplify(slie.twist_hat(xi * theta).exp() - slie.exp_se3(xi, theta)) == sp.zeros(4)
     axis = sp.Matrix([1, 2, 2]) / 3
-    assert sp.simplify(slie.hat(axis * theta).exp() - slie.rodrigues(axis, theta)) == sp.zeros(3)
+    assert sp.simplify(slie.hat(axis * theta).exp() - slie.exp_so3(axis, theta)) == sp.zeros(3)
 
 
 # --------------------------------------------------------------------------------------------
@@ -173,7 +173,7 @@ def test_inv_se3_and_adjoint_refuse_what_is_not_a_rigid_transform():
 
 
 def test_rigid_checks_accept_symbols_and_poses_from_numpy():
-    R = slie.rodrigues(sp.Matrix([0, 0, 1]), theta)
+    R = slie.exp_so3(sp.Matrix([0, 0, 1]), theta)
     assert slie.se3(R, vel).shape == (4, 4)  # symbolic: taken as given
     G = lie.exp_se3([0.3, -0.2, 0.9, 0.1, 0.5, -0.4])  # floats: last row Float(0.0), Float(1)
     np.testing.assert_allclose(np.array(slie.inv_se3(sp.Matrix(G)), dtype=float),
@@ -193,7 +193,7 @@ def test_eq_8_composes_two_eq_9_poses_into_an_eq_9_pose():
     R2, p2, T2 = generic_pose("s", "u")
     assert (T1 * T2 - slie.se3(R1 * R2, R1 * p2 + p1)).expand() == sp.zeros(4, 4)
     # G_i = T_{i-1}^-1 T_i recovers the joint from the two link poses when R1 is a rotation.
-    R1_rot = slie.rodrigues(sp.Matrix([1, 2, 2]) / 3, theta)
+    R1_rot = slie.exp_so3(sp.Matrix([1, 2, 2]) / 3, theta)
     T1_rot = slie.se3(R1_rot, p1)
     recovered = (slie.inv_se3(T1_rot) * (T1_rot * T2)).applyfunc(sp.simplify)
     assert (recovered - T2).applyfunc(sp.simplify) == sp.zeros(4, 4)

@@ -164,7 +164,11 @@ def hat(omega) -> np.ndarray:
     -------
     ndarray, shape (..., 3, 3)
     """
-    w = _as_array(omega, "omega", (3,), "a 3-vector")
+    return _hat(_as_array(omega, "omega", (3,), "a 3-vector"))
+
+
+def _hat(w: np.ndarray) -> np.ndarray:
+    """The kernel of :func:`hat`: ``w`` (..., 3) is a checked float array."""
     out = np.zeros(w.shape[:-1] + (3, 3))
     out[..., 0, 1] = -w[..., 2]
     out[..., 0, 2] = w[..., 1]
@@ -191,7 +195,12 @@ def vee(Omega, *, atol: float = 1e-8) -> np.ndarray:
         Taken from the skew part ``(Ω - Ωᵀ)/2``, so rounding in ``Ω`` averages out.
     """
     atol = _tolerance(atol)
-    W = _skew_part(_as_array(Omega, "Omega", (3, 3), "a 3x3 skew matrix"), "Omega", atol)
+    return _vee(_skew_part(_as_array(Omega, "Omega", (3, 3), "a 3x3 skew matrix"), "Omega",
+                           atol))
+
+
+def _vee(W: np.ndarray) -> np.ndarray:
+    """The kernel of :func:`vee`: the vector of the skew part of ``W`` (..., 3, 3), unchecked."""
     return 0.5 * np.stack([W[..., 2, 1] - W[..., 1, 2],
                            W[..., 0, 2] - W[..., 2, 0],
                            W[..., 1, 0] - W[..., 0, 1]], axis=-1)
@@ -259,7 +268,14 @@ def exp_so3(omega, theta=None) -> np.ndarray:
     with np.errstate(over="ignore"):  # ‖ω‖ overflowing to inf is refused just below
         t = np.linalg.norm(w, axis=-1)[..., None, None]
     _check_angle(t, "omega" if theta is None else "omega * theta")
-    W = hat(w)
+    return _exp_so3(w, t)
+
+
+def _exp_so3(w: np.ndarray, t: np.ndarray | None = None) -> np.ndarray:
+    """The kernel of :func:`exp_so3`: ``w`` (..., 3) checked; ``t`` its norm (..., 1, 1)."""
+    if t is None:
+        t = np.linalg.norm(w, axis=-1)[..., None, None]
+    W = _hat(w)
     return np.eye(3) + _sin_over(t) * W + _one_minus_cos_over_sq(t) * (W @ W)
 
 
@@ -299,7 +315,7 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
     with np.errstate(over="ignore"):
         length = np.linalg.norm(w, axis=-1)
     _check_angle(length, "omega" if theta is None else "omega * theta")
-    W = hat(w)
+    W = _hat(w)
     term = np.broadcast_to(np.eye(3), W.shape).copy()
     total = term.copy()
     # θ^k / k! grows up to k ≈ θ, to about e^θ, before it shrinks: beyond θ ≈ 700 it overflows.
@@ -336,10 +352,12 @@ def log_so3(R, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     atol = _tolerance(atol)
     R = _as_array(R, "R", (3, 3), "a rotation matrix")
     _check_rotation(R, "R", atol)
-    # s = sin θ · axis, c = cos θ
-    s = 0.5 * np.stack([R[..., 2, 1] - R[..., 1, 2],
-                        R[..., 0, 2] - R[..., 2, 0],
-                        R[..., 1, 0] - R[..., 0, 1]], axis=-1)
+    return _log_so3(R)
+
+
+def _log_so3(R: np.ndarray) -> np.ndarray:
+    """The kernel of :func:`log_so3`: ``R`` (..., 3, 3) checked rotations."""
+    s = _vee(R)  # sin θ · axis; and c = cos θ
     c = np.clip(0.5 * (np.trace(R, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0)
     sin_t = np.linalg.norm(s, axis=-1)
     theta = np.arctan2(sin_t, c)
@@ -388,7 +406,12 @@ def se3(R, p, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     except ValueError:
         raise LieInputError(f"R with leading axes {R.shape[:-2]} and p with leading axes "
                             f"{p.shape[:-1]} do not broadcast.") from None
-    G = np.zeros(lead + (4, 4))
+    return _se3(R, p, lead)
+
+
+def _se3(R: np.ndarray, p: np.ndarray, lead: tuple[int, ...] | None = None) -> np.ndarray:
+    """The kernel of :func:`se3`; ``lead`` the leading shape (default that of ``R``)."""
+    G = np.zeros((R.shape[:-2] if lead is None else lead) + (4, 4))
     G[..., :3, :3] = R
     G[..., :3, 3] = p
     G[..., 3, 3] = 1.0
@@ -409,7 +432,7 @@ def twist_hat(xi) -> np.ndarray:
     """
     x = _as_array(xi, "xi", (6,), "a twist (ω, v)")
     out = np.zeros(x.shape[:-1] + (4, 4))
-    out[..., :3, :3] = hat(x[..., :3])
+    out[..., :3, :3] = _hat(x[..., :3])
     out[..., :3, 3] = x[..., 3:]
     return out
 
@@ -436,7 +459,7 @@ def twist_vee(Xi, *, atol: float = 1e-8) -> np.ndarray:
             raise LieInputError(f"Xi must have a zero last row to be in se(3); it is up to "
                                 f"{float(np.max(row)):.3g} (relative) away. Did you pass a "
                                 f"pose G instead of G⁻¹ dG?")
-    w = vee(X[..., :3, :3], atol=atol)
+    w = _vee(_skew_part(X[..., :3, :3], "the rotation block of Xi", atol))
     return np.concatenate([w, X[..., :3, 3]], axis=-1)
 
 
@@ -487,7 +510,7 @@ def exp_se3(xi, theta=None) -> np.ndarray:
     with np.errstate(over="ignore"):  # ‖ω‖ overflowing to inf is refused just below
         t = np.linalg.norm(w, axis=-1)[..., None, None]
     _check_angle(t, "the ω part of xi" if theta is None else "the ω part of xi * theta")
-    W = hat(w)
+    W = _hat(w)
     W2 = W @ W
     a, b, c = _exp_se3_coefficients(t)
     eye = np.eye(3)
@@ -525,9 +548,9 @@ def log_se3(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     atol = _tolerance(atol)
     G = _as_array(G, "G", (4, 4), "a 4x4 SE(3) matrix")
     _check_pose(G, "G", atol)
-    w = log_so3(G[..., :3, :3], atol=atol)
+    w = _log_so3(G[..., :3, :3])
     t = np.linalg.norm(w, axis=-1)[..., None, None]
-    W = hat(w)
+    W = _hat(w)
     half = np.where(t < _SMALL_ANGLE, 1.0, t / 2)  # discarded branch kept finite
     t2 = t * t
     d = np.where(t < _SMALL_ANGLE,
@@ -554,6 +577,11 @@ def inv_se3(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     atol = _tolerance(atol)
     G = _as_array(G, "G", (4, 4), "a 4x4 SE(3) matrix")
     _check_pose(G, "G", atol)
+    return _inv_se3(G)
+
+
+def _inv_se3(G: np.ndarray) -> np.ndarray:
+    """The kernel of :func:`inv_se3`: ``G`` (..., 4, 4) checked rigid transforms."""
     Rt = np.swapaxes(G[..., :3, :3], -1, -2)
     out = np.zeros_like(G)
     out[..., :3, :3] = Rt
@@ -579,9 +607,14 @@ def adjoint(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     atol = _tolerance(atol)
     G = _as_array(G, "G", (4, 4), "a 4x4 SE(3) matrix")
     _check_pose(G, "G", atol)
+    return _adjoint(G)
+
+
+def _adjoint(G: np.ndarray) -> np.ndarray:
+    """The kernel of :func:`adjoint`: ``G`` (..., 4, 4) checked rigid transforms."""
     R = G[..., :3, :3]
     out = np.zeros(G.shape[:-2] + (6, 6))
     out[..., :3, :3] = R
     out[..., 3:, 3:] = R
-    out[..., 3:, :3] = hat(G[..., :3, 3]) @ R
+    out[..., 3:, :3] = _hat(G[..., :3, 3]) @ R
     return out

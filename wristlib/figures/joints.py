@@ -52,7 +52,7 @@ WRIST_DEVIATION_RANGE = (np.radians(-25.0), np.radians(15.0))
 
 _CM = 100.0
 _AXIS_COLOURS = ("tab:red", "tab:green", "tab:blue")
-_CONVENTION_COLOURS = {"paper": "tab:red", "sphere": "tab:orange", "radial": "tab:purple",
+_CONVENTION_COLOURS = {"as_printed": "tab:red", "sphere": "tab:orange", "radial": "tab:purple",
                        "normal": "tab:green", "simbody": "k"}
 
 
@@ -305,7 +305,7 @@ def figure7(theta: float = np.radians(55.0), phi: float = np.radians(35.0),
         else:
             length = 0.8 * radius * _CM
             ax.plot(*np.stack([p, 1.9 * p]).T, "k:", lw=1.0)  # the radius, extended
-            _frame(ax, SphereJoint(radius, "paper").G(q), length, lw=1.5, alpha=0.35)
+            _frame(ax, SphereJoint(radius, "as_printed").G(q), length, lw=1.5, alpha=0.35)
             _frame(ax, SphereJoint(radius).G(q), length, lw=2.4)
             ax.set_title("child frames at that point\nfaint: Rx(θ)Rz(φ), eq. (20); "
                          "bold: Rz(φ)Ry(θ), eq. (22*)", fontsize=9)

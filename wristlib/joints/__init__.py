@@ -5,9 +5,15 @@ Every joint is a :class:`Joint`: ``G(q)`` (eq. 19, with its initial pose ``G0``)
 ``child_axis(q)`` and ``surface_normal(q)``.
 
 - :mod:`.planar`: :class:`HingeJoint` (13), :class:`CircleJoint` (14), :class:`EllipseJoint`
-  (15)–(18) and the angle of eq. (17);
+  (15)–(18), the functions :func:`hinge`, :func:`circle`, :func:`ellipse` of those equations
+  and the angles of eqs. (16)–(17);
 - :mod:`.spatial`: :class:`SphereJoint` (20)–(22), :class:`EllipsoidJoint` (23) with its four
-  orientation conventions;
+  orientation conventions, and the functions :func:`sphere_rotation_as_printed` (20),
+  :func:`sphere` (21)–(22) and :func:`ellipsoid` (23);
+
+Each equation has one public function (``hinge`` ... ``ellipsoid``, the twins of
+:mod:`wristlib.symbolic.joints`): it checks its arguments and calls the module's unchecked
+kernel, which the joint classes call with the parameters they checked when they were built.
 - :mod:`.simbody`: :class:`SimbodyEllipsoidJoint`, the convention of OpenSim and Pinocchio;
 - :mod:`.two_axis`: :class:`TwoAxisJoint`, two offset revolute axes (the biomechanical wrist).
 """
@@ -18,7 +24,10 @@ from .planar import (
     CircleJoint,
     EllipseJoint,
     HingeJoint,
+    circle,
+    ellipse,
     ellipse_normal_angle,
+    hinge,
     scaled_point_angle,
     scaled_point_angle_as_printed,
 )
@@ -29,7 +38,10 @@ from .spatial import (
     SPHERE_ORIENTATIONS,
     EllipsoidJoint,
     SphereJoint,
+    ellipsoid,
     polar_direction,
+    sphere,
+    sphere_rotation_as_printed,
     wrist_angles,
     wrist_q,
 )
@@ -49,6 +61,12 @@ __all__ = [
     "SPHERE_ORIENTATIONS",
     "ELLIPSOID_ORIENTATIONS",
     "NEUTRAL_Q",
+    "hinge",
+    "circle",
+    "ellipse",
+    "sphere_rotation_as_printed",
+    "sphere",
+    "ellipsoid",
     "scaled_point_angle",
     "scaled_point_angle_as_printed",
     "ellipse_normal_angle",

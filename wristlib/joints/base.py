@@ -57,28 +57,59 @@ def check_radii(radii, count: int, name: str = "radii") -> np.ndarray:
     return r
 
 
-def axis_rotation(axis: int, angle: np.ndarray) -> np.ndarray:
-    """``e^{ê_axis angle}``, Rodrigues' formula (eq. 12) about a coordinate axis, (..., 3, 3).
+#: ``ê_x, ê_y, ê_z``, the skew matrices of eq. (11) of the coordinate axes.
+_AXIS_HATS = lie._hat(np.eye(3))
+_AXIS_HATS.flags.writeable = False
 
-    Written out (``I + sin θ ê + (1 - cos θ) ê²`` has only four non-trivial entries) because
-    joints are evaluated inside solver loops, where :func:`wristlib.lie.exp_so3`'s input checks
-    would dominate; ``tests/test_joints.py`` checks it against ``exp_so3``.
+
+def axis_rotation(axis: int, angle: np.ndarray) -> np.ndarray:
+    """``e^{ê_axis angle}`` (..., 3, 3): Rodrigues' formula (eq. 12) about a coordinate axis.
+
+    The kernel of :func:`wristlib.lie.exp_so3` on the rotation vectors ``angle e_axis``; the
+    joints have checked their ``q``, so nothing is checked again here.
     """
     angle = np.asarray(angle, dtype=float)
-    c, s = np.cos(angle), np.sin(angle)
-    j, k = (axis + 1) % 3, (axis + 2) % 3  # the plane the rotation turns, in cyclic order
-    R = np.zeros(angle.shape + (3, 3))
-    R[..., axis, axis] = 1.0
-    R[..., j, j] = c
-    R[..., k, k] = c
-    R[..., k, j] = s
-    R[..., j, k] = -s
-    return R
+    return lie._exp_so3(angle[..., None] * np.eye(3)[axis])
 
 
 def axis_hat(axis: int) -> np.ndarray:
     """The skew matrix ``ê_axis`` of eq. (11); ``d/dq e^{ê q} = ê e^{ê q} = e^{ê q} ê``."""
-    return lie.hat(np.eye(3)[axis])
+    return _AXIS_HATS[axis]
+
+
+def check_q(q, dof: int, owner: str) -> np.ndarray:
+    """``q`` as a finite float array of shape (..., dof); a scalar becomes shape (1,) for dof 1.
+
+    ``owner`` names the joint in the messages.
+    """
+    a = real_array(q, "q", f"joint variables in radians, shape (..., {dof})")
+    if a.ndim == 0:
+        if dof != 1:
+            raise JointError(f"{owner} has {dof} joint variables, so q must have shape "
+                             f"(..., {dof}); got a single number.")
+        a = a[None]
+    if a.shape[-1] != dof:
+        extra = ""
+        if dof == 1:
+            extra = (f" For {a.shape[-1]} values of a one-variable joint, pass "
+                     f"q[..., None] (shape {a.shape + (1,)}).")
+        raise JointError(f"q must have shape (..., {dof}), one column per joint variable of "
+                         f"{owner}; got shape {a.shape}.{extra}")
+    if not np.all(np.isfinite(a)):
+        raise JointError("q contains NaN or infinity; joint variables must be finite.")
+    return a
+
+
+def check_choice(value, choices: tuple[str, ...], name: str = "orientation") -> str:
+    """``value`` if it is one of ``choices``, else a :class:`JointError` listing them."""
+    if not isinstance(value, str) or value not in choices:
+        raise JointError(f"{name} must be one of {choices}; got {value!r}.")
+    return value
+
+
+def local_pose(R: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """``[[R, p], [0, 1]]`` of eq. (9) for the kernels' ``R`` (..., 3, 3) and ``p`` (..., 3)."""
+    return lie._se3(R, p)
 
 
 def unit(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -150,22 +181,7 @@ class Joint:
 
     def _q(self, q) -> np.ndarray:
         """``q`` as a float array of shape (..., dof); a scalar becomes shape (1,)."""
-        a = real_array(q, "q", f"joint variables in radians, shape (..., {self.dof})")
-        if a.ndim == 0:
-            if self.dof != 1:
-                raise JointError(f"{type(self).__name__} has {self.dof} joint variables, so q "
-                                 f"must have shape (..., {self.dof}); got a single number.")
-            a = a[None]
-        if a.shape[-1] != self.dof:
-            extra = ""
-            if self.dof == 1:
-                extra = (f" For {a.shape[-1]} values of a one-variable joint, pass "
-                         f"q[..., None] (shape {a.shape + (1,)}).")
-            raise JointError(f"q must have shape (..., {self.dof}), one column per joint "
-                             f"variable of {type(self).__name__}; got shape {a.shape}.{extra}")
-        if not np.all(np.isfinite(a)):
-            raise JointError("q contains NaN or infinity; joint variables must be finite.")
-        return a
+        return check_q(q, self.dof, type(self).__name__)
 
     # ---------------------------------------------------------------------------------------
     # the joint
@@ -181,14 +197,8 @@ class Joint:
         -------
         ndarray, shape (..., 4, 4)
         """
-        a = self._q(q)
-        R, p, _, _ = self._local(a)
-        G = np.zeros(a.shape[:-1] + (4, 4))
-        G[..., :3, :3] = R
-        G[..., :3, 3] = p
-        G[..., 3, 3] = 1.0
-        G = self._G0 @ G
-        return G
+        R, p, _, _ = self._local(self._q(q))
+        return self._G0 @ local_pose(R, p)
 
     def dG(self, q) -> np.ndarray:
         """The partial derivatives ``∂G/∂q_k`` (analytic), the terms of eq. (27).
@@ -229,9 +239,8 @@ class Joint:
         a = self._q(q)
         R, _, dR, dp = self._local(a)
         Rt = np.swapaxes(R, -1, -2)[..., None, :, :]  # broadcast over the dof axis
-        W = Rt @ dR  # skew to rounding: Rᵀ ∂R is in so(3) because RᵀR = I
-        omega = 0.5 * np.stack([W[..., 2, 1] - W[..., 1, 2], W[..., 0, 2] - W[..., 2, 0],
-                                W[..., 1, 0] - W[..., 0, 1]], axis=-1)  # vee, (..., dof, 3)
+        # Rᵀ ∂R is in so(3) because RᵀR = I (skew to rounding): its vee is ω, (..., dof, 3)
+        omega = lie._vee(Rt @ dR)
         v = (Rt @ dp[..., None])[..., 0]
         out = np.swapaxes(np.concatenate([omega, v], axis=-1), -1, -2)
         return out

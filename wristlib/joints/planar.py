@@ -5,7 +5,7 @@ the circle joint of eq. (14) also carries the child round a circle, and the elli
 eqs. (15)–(18) scales that circle by ``M = diag(a, b, ·)``. The ellipse joint's rotation is the
 subject of the paper's eq. (17); three readings of it are offered (``orientation``):
 
-``"paper"``
+``"as_printed"``
     the rotation of eq. (18) as printed, ``Rz(atan(b sin q / (a cos q)))``, with the corrected
     translation ``(a cos q, b sin q, 0)`` of eq. (15*) (the printed one swaps sin and cos).
     ``atan`` forgets the quadrant, so for ``cos q < 0`` the child's x axis points *into* the
@@ -25,20 +25,32 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Joint, JointError, axis_hat, axis_rotation, check_length, real_array
+from .base import (
+    Joint,
+    axis_hat,
+    axis_rotation,
+    check_choice,
+    check_length,
+    check_q,
+    local_pose,
+    real_array,
+)
 
 __all__ = [
     "HingeJoint",
     "CircleJoint",
     "EllipseJoint",
     "ELLIPSE_ORIENTATIONS",
+    "hinge",
+    "circle",
+    "ellipse",
     "scaled_point_angle",
     "scaled_point_angle_as_printed",
     "ellipse_normal_angle",
 ]
 
 #: The accepted values of ``EllipseJoint(orientation=...)``.
-ELLIPSE_ORIENTATIONS = ("paper", "radial", "normal")
+ELLIPSE_ORIENTATIONS = ("as_printed", "radial", "normal")
 
 _Z = 2
 
@@ -62,6 +74,14 @@ def scaled_point_angle(theta, a, b) -> np.ndarray:
     ------
     JointError
         If ``theta`` is not numbers, or ``a`` or ``b`` is not a single positive finite number.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> round(float(np.degrees(scaled_point_angle(np.radians(45), 2.0, 1.0))), 4)
+    26.5651
+    >>> round(float(np.degrees(scaled_point_angle(np.radians(135), 2.0, 1.0))), 4)
+    153.4349
     """
     return _scaled_point_angle(*_angle_arguments(theta, a, b))
 
@@ -118,11 +138,11 @@ def scaled_point_angle_as_printed(theta, a, b) -> np.ndarray:
 
 
 def ellipse_normal_angle(theta, a, b) -> np.ndarray:
-    """Angle of the ellipse's outward normal at ``(a cos θ, b sin θ)``: ``atan2(a sin θ, b cos θ)``.
+    """Eq. (16): the angle of the ellipse's outward normal at ``(a cos θ, b sin θ)``.
 
-    The normal is the gradient of ``x²/a² + y²/b²``, proportional to ``(cos θ / a, sin θ / b)``,
-    i.e. eq. (16)'s ``(M⁻¹)ᵀ`` applied to the circle's normal with the invertible 2x2 block of
-    ``M``.
+    ``atan2(a sin θ, b cos θ)``. The normal is the gradient of ``x²/a² + y²/b²``, proportional
+    to ``(cos θ / a, sin θ / b)``, i.e. eq. (16)'s ``(M⁻¹)ᵀ`` applied to the circle's normal with
+    the invertible 2x2 block of ``M`` (normalised after the map, not before).
 
     Parameters
     ----------
@@ -138,6 +158,12 @@ def ellipse_normal_angle(theta, a, b) -> np.ndarray:
     ------
     JointError
         As :func:`scaled_point_angle`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> round(float(np.degrees(ellipse_normal_angle(np.radians(45), 2.0, 1.0))), 4)
+    63.4349
     """
     return _ellipse_normal_angle(*_angle_arguments(theta, a, b))
 
@@ -154,6 +180,130 @@ def _planar(angle, rate, p, dp):
     return R, p, dR, dp[..., None, :]
 
 
+# The kernels of eqs. (13)-(18): ``t`` (...) the checked joint variable; they return ``R``,
+# ``p``, ``∂R/∂q`` (..., 1, 3, 3) and ``∂p/∂q`` (..., 1, 3), which the joint classes use.
+
+
+def _hinge(t):
+    p = np.zeros(t.shape + (3,))
+    return _planar(t, np.ones_like(t), p, p)
+
+
+def _circle(t, radius: float):
+    c, s, z = np.cos(t), np.sin(t), np.zeros_like(t)
+    p = radius * np.stack([c, s, z], axis=-1)
+    dp = radius * np.stack([-s, c, z], axis=-1)
+    return _planar(t, np.ones_like(t), p, dp)
+
+
+def _ellipse_angle(t, a: float, b: float, orientation: str):
+    """The child's angle ψ(q) about z and its rate dψ/dq, for each ``orientation``."""
+    if orientation == "as_printed":
+        return _scaled_point_angle_as_printed(t, a, b), _angle_rate(t, a, b)
+    if orientation == "radial":
+        return _scaled_point_angle(t, a, b), _angle_rate(t, a, b)
+    # normal: the same form with a and b exchanged
+    return _ellipse_normal_angle(t, a, b), _angle_rate(t, b, a)
+
+
+def _ellipse(t, a: float, b: float, orientation: str):
+    c, s, z = np.cos(t), np.sin(t), np.zeros_like(t)
+    p = np.stack([a * c, b * s, z], axis=-1)
+    dp = np.stack([-a * s, b * c, z], axis=-1)
+    psi, rate = _ellipse_angle(t, a, b, orientation)
+    return _planar(psi, rate, p, dp)
+
+
+def hinge(q) -> np.ndarray:
+    """The hinge of eq. (13) with its joint variable: ``[[e^{ω̂ q}, 0], [0, 1]]``, ω = e_z.
+
+    The paper prints ``e^{ω̂}``, without ``q`` (erratum 4); this is the joint it means, before
+    the initial pose ``G0`` of eq. (19) (:class:`HingeJoint` applies it).
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 1) or a single number
+        Joint angle(s), radians.
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> hinge(np.pi / 2).round(12) + 0.0
+    array([[ 0., -1.,  0.,  0.],
+           [ 1.,  0.,  0.,  0.],
+           [ 0.,  0.,  1.,  0.],
+           [ 0.,  0.,  0.,  1.]])
+    """
+    R, p, _, _ = _hinge(check_q(q, 1, "the hinge")[..., 0])
+    return local_pose(R, p)
+
+
+def circle(q, radius) -> np.ndarray:
+    """The circle joint of eq. (14): ``[[e^{ω̂ q}, r (cos q, sin q, 0)], [0, 1]]``, ω = e_z.
+
+    With the joint variable in the exponent (erratum 4), before ``G0``.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 1) or a single number
+        Joint angle(s), radians.
+    radius : float
+        Radius in metres, > 0.
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> circle(np.pi / 2, 0.05)[:3, 3].round(12) + 0.0
+    array([0.  , 0.05, 0.  ])
+    """
+    t = check_q(q, 1, "the circle joint")[..., 0]
+    R, p, _, _ = _circle(t, check_length(radius, "radius"))
+    return local_pose(R, p)
+
+
+def ellipse(q, a, b, orientation: str = "normal") -> np.ndarray:
+    """The ellipse joint of eqs. (15)–(18): ``[[Rz(ψ(q)), (a cos q, b sin q, 0)], [0, 1]]``.
+
+    The translation is eq. (15) with eq. (14)'s ``p^circle`` and ``r = 1`` (eq. (18) prints
+    its sine and cosine swapped, erratum 8); the angle ψ is chosen by ``orientation``: the
+    normal's angle (eq. 16, default), the scaled point's angle with atan2 (eq. 17) or eq. (18)
+    as printed, with atan. Before ``G0``.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 1) or a single number
+        Eccentric parameter(s), radians.
+    a, b : float
+        Semi-axes along x and y, metres, > 0.
+    orientation : {"normal", "radial", "as_printed"}
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> G = ellipse(np.pi / 4, 0.11, 0.0773)
+    >>> G[:3, 3].round(4)
+    array([0.0778, 0.0547, 0.    ])
+    >>> round(float(np.degrees(np.arctan2(G[1, 0], G[0, 0]))), 2)  # the normal's angle
+    54.9
+    """
+    t = check_q(q, 1, "the ellipse joint")[..., 0]
+    a, b = check_length(a, "a"), check_length(b, "b")
+    R, p, _, _ = _ellipse(t, a, b, check_choice(orientation, ELLIPSE_ORIENTATIONS))
+    return local_pose(R, p)
+
+
 class HingeJoint(Joint):
     """The hinge of eq. (13): ``G = [[e^{ω̂ q}, 0], [0, 1]]`` with ``ω = (0, 0, 1)``.
 
@@ -167,9 +317,7 @@ class HingeJoint(Joint):
     child_axis_index = 0
 
     def _local(self, q):
-        t = q[..., 0]
-        p = np.zeros(t.shape + (3,))
-        return _planar(t, np.ones_like(t), p, p)
+        return _hinge(q[..., 0])
 
 
 class CircleJoint(Joint):
@@ -197,11 +345,7 @@ class CircleJoint(Joint):
         return f"radius={self.radius!r}"
 
     def _local(self, q):
-        t = q[..., 0]
-        c, s, z = np.cos(t), np.sin(t), np.zeros_like(t)
-        p = self.radius * np.stack([c, s, z], axis=-1)
-        dp = self.radius * np.stack([-s, c, z], axis=-1)
-        return _planar(t, np.ones_like(t), p, dp)
+        return _circle(q[..., 0], self.radius)
 
     def _normal_local(self, q):
         t = q[..., 0]
@@ -219,7 +363,7 @@ class EllipseJoint(Joint):
     ----------
     a, b : float
         Semi-axes along x and y, metres, > 0.
-    orientation : {"normal", "radial", "paper"}
+    orientation : {"normal", "radial", "as_printed"}
         Which direction the child's x axis takes.
     G0 : array_like, shape (4, 4), optional
         Initial pose, eq. (19).
@@ -232,34 +376,17 @@ class EllipseJoint(Joint):
         super().__init__(G0)
         self.a = check_length(a, "a")
         self.b = check_length(b, "b")
-        if orientation not in ELLIPSE_ORIENTATIONS:
-            raise JointError(f"orientation must be one of {ELLIPSE_ORIENTATIONS}; got "
-                             f"{orientation!r}.")
-        self.orientation = orientation
+        self.orientation = check_choice(orientation, ELLIPSE_ORIENTATIONS)
 
     def _params(self):
         return f"a={self.a!r}, b={self.b!r}, orientation={self.orientation!r}"
 
     def angle(self, q) -> np.ndarray:
         """The rotation angle ψ(q) of the child about z, shape (...)."""
-        return self._angle(self._q(q)[..., 0])[0]
-
-    def _angle(self, t):
-        a, b = self.a, self.b
-        if self.orientation == "paper":
-            return _scaled_point_angle_as_printed(t, a, b), _angle_rate(t, a, b)
-        if self.orientation == "radial":
-            return _scaled_point_angle(t, a, b), _angle_rate(t, a, b)
-        # normal: the same form with a and b exchanged
-        return _ellipse_normal_angle(t, a, b), _angle_rate(t, b, a)
+        return _ellipse_angle(self._q(q)[..., 0], self.a, self.b, self.orientation)[0]
 
     def _local(self, q):
-        t = q[..., 0]
-        c, s, z = np.cos(t), np.sin(t), np.zeros_like(t)
-        p = np.stack([self.a * c, self.b * s, z], axis=-1)
-        dp = np.stack([-self.a * s, self.b * c, z], axis=-1)
-        psi, rate = self._angle(t)
-        return _planar(psi, rate, p, dp)
+        return _ellipse(q[..., 0], self.a, self.b, self.orientation)
 
     def _normal_local(self, q):
         t = q[..., 0]

@@ -17,7 +17,7 @@ wrist's range — start iterative solvers from :data:`NEUTRAL_Q`, not from ``q =
 
 Orientation conventions of :class:`EllipsoidJoint` (the child's z axis is "its axis"):
 
-``"paper"``
+``"as_printed"``
     eq. (23) as printed, ``Rx(atan(b sin θ / a cos θ)) Rz(atan(b sin φ / a cos φ))`` with the
     same (a, b) = (radii[0], radii[1]) in both factors. Its z axis stays in the yz plane, so it
     is nowhere near the normal at the wrist's rest pose, and ``atan`` makes it jump by π at
@@ -48,8 +48,11 @@ from .base import (
     JointError,
     axis_hat,
     axis_rotation,
+    check_choice,
     check_length,
+    check_q,
     check_radii,
+    local_pose,
     real_array,
 )
 from .frames import frame_from_axis
@@ -58,6 +61,9 @@ from .planar import _angle_rate, _scaled_point_angle_as_printed
 __all__ = [
     "SphereJoint",
     "EllipsoidJoint",
+    "sphere_rotation_as_printed",
+    "sphere",
+    "ellipsoid",
     "SPHERE_ORIENTATIONS",
     "ELLIPSOID_ORIENTATIONS",
     "NEUTRAL_Q",
@@ -67,9 +73,9 @@ __all__ = [
 ]
 
 #: Accepted values of ``SphereJoint(orientation=...)``.
-SPHERE_ORIENTATIONS = ("radial", "paper")
+SPHERE_ORIENTATIONS = ("radial", "as_printed")
 #: Accepted values of ``EllipsoidJoint(orientation=...)``.
-ELLIPSOID_ORIENTATIONS = ("normal", "radial", "sphere", "paper")
+ELLIPSOID_ORIENTATIONS = ("normal", "radial", "sphere", "as_printed")
 #: The wrist at rest, ``(θ, φ) = (π/2, 0)``: the child on the x semi-axis (see module docs).
 NEUTRAL_Q = np.array([np.pi / 2, 0.0])
 NEUTRAL_Q.flags.writeable = False
@@ -160,7 +166,11 @@ def _polar(q):
     return u, du, du_t
 
 
-def _sphere_frame(q):
+# The kernels of eqs. (20)-(23): ``q`` (..., 2) is checked; a rotation kernel returns ``R`` and
+# ``∂R/∂(θ, φ)`` (..., 2, 3, 3), a joint kernel ``R``, ``p``, ``dR`` and ``dp`` (..., 2, 3).
+
+
+def _sphere_rotation(q):
     """``R = Rz(φ) Ry(θ)`` (z axis = u) and its derivatives, the rotation of eq. (22*)."""
     Rz, Ry = axis_rotation(_Z, q[..., 1]), axis_rotation(_Y, q[..., 0])
     R = Rz @ Ry
@@ -168,12 +178,139 @@ def _sphere_frame(q):
     return R, dR
 
 
-def _paper_sphere_frame(q):
+def _sphere_rotation_as_printed(q):
     """``R = e^{ω̂1 θ} e^{ω̂2 φ} = Rx(θ) Rz(φ)`` of eq. (20) and its derivatives."""
     Rx, Rz = axis_rotation(_X, q[..., 0]), axis_rotation(_Z, q[..., 1])
     R = Rx @ Rz
     dR = np.stack([axis_hat(_X) @ R, R @ axis_hat(_Z)], axis=-3)
     return R, dR
+
+
+def _sphere(q, radius: float, orientation: str):
+    u, du, _ = _polar(q)
+    rotation = _sphere_rotation_as_printed if orientation == "as_printed" else _sphere_rotation
+    R, dR = rotation(q)
+    return R, radius * u, dR, radius * du
+
+
+def _ellipsoid_rotation_as_printed(q, a: float, b: float):
+    """Eq. (23)'s rotation, literally: the same (a, b) and ``atan`` in both factors."""
+    th, ph = q[..., 0], q[..., 1]
+    A = axis_rotation(_X, _scaled_point_angle_as_printed(th, a, b))
+    B = axis_rotation(_Z, _scaled_point_angle_as_printed(ph, a, b))
+    dA = axis_hat(_X) @ A * _angle_rate(th, a, b)[..., None, None]
+    dB = B @ axis_hat(_Z) * _angle_rate(ph, a, b)[..., None, None]
+    return A @ B, np.stack([dA @ B, A @ dB], axis=-3)
+
+
+def _ellipsoid(q, radii: np.ndarray, orientation: str):
+    u, du, du_t = _polar(q)
+    p, dp = radii * u, radii * du
+    if orientation == "as_printed":
+        R, dR = _ellipsoid_rotation_as_printed(q, radii[0], radii[1])
+    elif orientation == "sphere":
+        R, dR = _sphere_rotation(q)
+    else:
+        M = radii if orientation == "radial" else 1.0 / radii
+        # z axis along M u; tangent t = ∂p/∂θ = M u_θ, whose derivatives are M ∂u_θ/∂(θ, φ)
+        R, dR = frame_from_axis(M * u, M * du, radii * du[..., 0, :], radii * du_t)
+    return R, p, dR, dp
+
+
+def sphere_rotation_as_printed(q) -> np.ndarray:
+    """Eq. (20): ``R(q) = e^{ω̂1 θ} e^{ω̂2 φ} = Rx(θ) Rz(φ)``, with ω1 = e_x, ω2 = e_z.
+
+    The rotation of the sphere joints as printed; its axes do not follow eq. (22)'s
+    ``p^sphere``, which uses another polar convention (erratum 9). The book's rotation is
+    ``Rz(φ) Ry(θ)`` (``SphereJoint(orientation="radial")``).
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 2)
+        ``(θ, φ)`` in radians.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> R = sphere_rotation_as_printed([np.pi / 2, 0.0])
+    >>> R[:, 2].round(12) + 0.0  # e_z turned a quarter turn about x
+    array([ 0., -1.,  0.])
+    """
+    return _sphere_rotation_as_printed(check_q(q, 2, "the sphere joint"))[0]
+
+
+def sphere(q, radius=0.0, orientation: str = "radial") -> np.ndarray:
+    """The sphere joints of eqs. (21)–(22): ``[[R(q), r u(q)], [0, 1]]``, before ``G0``.
+
+    ``radius = 0`` is eq. (21), a pure rotation; ``r > 0`` is eq. (22), the child origin at
+    ``r u(θ, φ)``. The rotation is the book's ``Rz(φ) Ry(θ)`` (``"radial"``, eq. (22*), whose z
+    axis is ``u``) or eq. (20) as printed (``"as_printed"``).
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 2)
+        ``(θ, φ)`` in radians.
+    radius : float
+        Metres, >= 0.
+    orientation : {"radial", "as_printed"}
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> G = sphere([np.pi / 2, 0.0], 0.05)
+    >>> G[:3, 3].round(12) + 0.0, G[:3, 2].round(12) + 0.0
+    (array([0.05, 0.  , 0.  ]), array([1., 0., 0.]))
+    """
+    q = check_q(q, 2, "the sphere joint")
+    radius = check_length(radius, "radius", allow_zero=True)
+    R, p, _, _ = _sphere(q, radius, check_choice(orientation, SPHERE_ORIENTATIONS))
+    return local_pose(R, p)
+
+
+def ellipsoid(q, radii, orientation: str = "normal") -> np.ndarray:
+    """The ellipsoid joint of eq. (23): ``[[R(q), M u(q)], [0, 1]]``, before ``G0``.
+
+    The child origin is ``p = M u(θ, φ)``, ``M = diag(radii)``; the rotation is chosen by
+    ``orientation``: z axis along the outward normal ``M⁻¹u`` (``"normal"``, eq. (23*), the
+    default), along the radius ``M u`` (``"radial"``), the sphere's ``Rz(φ) Ry(θ)``
+    (``"sphere"``) or eq. (23) as printed, ``Rx(atan(b sin θ / a cos θ)) Rz(atan(b sin φ /
+    a cos φ))`` (``"as_printed"``, erratum 10). For the first two the x axis is the meridian
+    tangent ``∂p/∂θ`` made orthogonal to the z axis.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 2)
+        ``(θ, φ)`` in radians.
+    radii : array_like, shape (3,)
+        Semi-axes along x, y, z, metres, > 0.
+    orientation : {"normal", "radial", "sphere", "as_printed"}
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    The wrist at rest, ``q = (π/2, 0)``, with the paper's radii: the child on the x semi-axis,
+    its z axis along the normal there.
+
+    >>> import numpy as np
+    >>> G = ellipsoid([np.pi / 2, 0.0], [0.110, 0.0773, 0.0614])
+    >>> G[:3, 3].round(12) + 0.0, G[:3, 2].round(12) + 0.0
+    (array([0.11, 0.  , 0.  ]), array([1., 0., 0.]))
+    """
+    q = check_q(q, 2, "the ellipsoid joint")
+    radii = check_radii(radii, 3)
+    R, p, _, _ = _ellipsoid(q, radii, check_choice(orientation, ELLIPSOID_ORIENTATIONS))
+    return local_pose(R, p)
 
 
 def _from_direction(d):
@@ -219,10 +356,6 @@ class _PolarJoint(Joint):
                              "same distance away; its q is undefined.")
         return _from_direction(d)
 
-    def _translation(self, q):
-        u, du, _ = _polar(q)
-        return self.radii * u, self.radii * du
-
 
 class SphereJoint(_PolarJoint):
     """The sphere joints of eqs. (21) (``radius = 0``) and (22) (``radius = r``).
@@ -232,9 +365,9 @@ class SphereJoint(_PolarJoint):
     radius : float
         Radius in metres, ≥ 0. Zero is the zero-radius sphere joint of eq. (21): a pure
         rotation, the child origin fixed at the centre.
-    orientation : {"radial", "paper"}
-        ``"paper"``: the rotation of eqs. (20)–(22) as printed, ``Rx(θ) Rz(φ)``; its axes do not
-        follow ``p^sphere``, which uses another polar convention. ``"radial"`` (default): the
+    orientation : {"radial", "as_printed"}
+        ``"as_printed"``: the rotation of eqs. (20)–(22) as printed, ``Rx(θ) Rz(φ)``; its axes
+        do not follow ``p^sphere``, which uses another polar convention. ``"radial"`` (default): the
         consistent rotation of eq. (22*), ``Rz(φ) Ry(θ)``, whose z axis is ``u`` — along the
         translation and along the sphere's normal.
     G0 : array_like, shape (4, 4), optional
@@ -244,19 +377,14 @@ class SphereJoint(_PolarJoint):
     def __init__(self, radius=0.0, orientation: str = "radial", G0=None):
         super().__init__(G0)
         self.radius = check_length(radius, "radius", allow_zero=True)
-        if orientation not in SPHERE_ORIENTATIONS:
-            raise JointError(f"orientation must be one of {SPHERE_ORIENTATIONS}; got "
-                             f"{orientation!r}.")
-        self.orientation = orientation
+        self.orientation = check_choice(orientation, SPHERE_ORIENTATIONS)
         self.radii = np.full(3, self.radius)
 
     def _params(self):
         return f"radius={self.radius!r}, orientation={self.orientation!r}"
 
     def _local(self, q):
-        p, dp = self._translation(q)
-        R, dR = (_paper_sphere_frame if self.orientation == "paper" else _sphere_frame)(q)
-        return R, p, dR, dp
+        return _sphere(q, self.radius, self.orientation)
 
     def _normal_local(self, q):
         if self.radius == 0:
@@ -280,7 +408,7 @@ class EllipsoidJoint(_PolarJoint):
     ----------
     radii : array_like, shape (3,)
         Semi-axes along the joint frame's x, y, z, metres, > 0 (any order of sizes).
-    orientation : {"normal", "radial", "sphere", "paper"}
+    orientation : {"normal", "radial", "sphere", "as_printed"}
         The child frame's convention; see the module docstring. The position does not depend
         on it.
     G0 : array_like, shape (4, 4), optional
@@ -292,37 +420,13 @@ class EllipsoidJoint(_PolarJoint):
         super().__init__(G0)
         self.radii = check_radii(radii, 3)
         self.radii.flags.writeable = False
-        if orientation not in ELLIPSOID_ORIENTATIONS:
-            raise JointError(f"orientation must be one of {ELLIPSOID_ORIENTATIONS}; got "
-                             f"{orientation!r}.")
-        self.orientation = orientation
+        self.orientation = check_choice(orientation, ELLIPSOID_ORIENTATIONS)
 
     def _params(self):
         return f"radii={self.radii.tolist()!r}, orientation={self.orientation!r}"
 
     def _local(self, q):
-        u, du, du_t = _polar(q)
-        p, dp = self.radii * u, self.radii * du
-        if self.orientation == "paper":
-            R, dR = self._paper_frame(q)
-        elif self.orientation == "sphere":
-            R, dR = _sphere_frame(q)
-        else:
-            M = self.radii if self.orientation == "radial" else 1.0 / self.radii
-            # tangent t = ∂p/∂θ = M u_θ, whose derivatives are M ∂u_θ/∂(θ, φ)
-            R, dR = frame_from_axis(M * u, M * du, self.radii * du[..., 0, :],
-                                    self.radii * du_t)
-        return R, p, dR, dp
-
-    def _paper_frame(self, q):
-        """Eq. (23)'s rotation, literally: the same (a, b) and ``atan`` in both factors."""
-        a, b = self.radii[0], self.radii[1]
-        th, ph = q[..., 0], q[..., 1]
-        A = axis_rotation(_X, _scaled_point_angle_as_printed(th, a, b))
-        B = axis_rotation(_Z, _scaled_point_angle_as_printed(ph, a, b))
-        dA = axis_hat(_X) @ A * _angle_rate(th, a, b)[..., None, None]
-        dB = B @ axis_hat(_Z) * _angle_rate(ph, a, b)[..., None, None]
-        return A @ B, np.stack([dA @ B, A @ dB], axis=-3)
+        return _ellipsoid(q, self.radii, self.orientation)
 
     def _normal_local(self, q):
         n = _polar(q)[0] / self.radii

@@ -55,7 +55,7 @@ def rotation_about(axis: int, angle) -> sp.Matrix:
     # A Python index would take -1 as z silently and 3 as an IndexError.
     if isinstance(axis, bool) or axis not in (0, 1, 2) or not float(axis).is_integer():
         raise SymbolicError(f"axis must be 0, 1 or 2 (x, y or z); got {axis!r}.")
-    return sp.simplify(slie.rodrigues(_col(int(axis)), angle))
+    return sp.simplify(slie.exp_so3(_col(int(axis)), angle))
 
 
 def hinge(q) -> sp.Matrix:
@@ -65,7 +65,7 @@ def hinge(q) -> sp.Matrix:
 
 def hinge_as_printed() -> sp.Matrix:
     """Eq. (13) as printed, ``e^{ω̂}`` with ω = e_z: a constant turn by 1 rad, no variable."""
-    return slie.se3(slie.rodrigues(_col(2)), sp.zeros(3, 1))
+    return slie.se3(slie.exp_so3(_col(2)), sp.zeros(3, 1))
 
 
 def circle_translation(q, r) -> sp.Matrix:
@@ -80,7 +80,7 @@ def circle(q, r) -> sp.Matrix:
 
 def circle_as_printed(q, r) -> sp.Matrix:
     """Eq. (14) as printed: the rotation ``e^{ω̂}`` lacks q, only the translation moves."""
-    return slie.se3(slie.rodrigues(_col(2)), circle_translation(q, r))
+    return slie.se3(slie.exp_so3(_col(2)), circle_translation(q, r))
 
 
 def scale_matrix(a, b, c=1) -> sp.Matrix:
@@ -131,10 +131,10 @@ def ellipse_normal_angle(theta, a, b):
 def ellipse(q, a, b, orientation: str = "normal") -> sp.Matrix:
     """The ellipse joint of eqs. (15)–(18): ``[[Rz(ψ), (a cos q, b sin q, 0)], [0, 1]]``.
 
-    ``orientation`` chooses ψ as :class:`wristlib.joints.EllipseJoint` does: ``"paper"``
+    ``orientation`` chooses ψ as :class:`wristlib.joints.EllipseJoint` does: ``"as_printed"``
     (eq. 17 with atan), ``"radial"`` (atan2), ``"normal"`` (the normal's angle).
     """
-    angle = {"paper": scaled_point_angle_as_printed, "radial": scaled_point_angle,
+    angle = {"as_printed": scaled_point_angle_as_printed, "radial": scaled_point_angle,
              "normal": ellipse_normal_angle}
     if orientation not in angle:
         raise SymbolicError(f"orientation must be one of {tuple(angle)}; got {orientation!r}.")
@@ -157,9 +157,13 @@ def sphere_rotation(theta, phi) -> sp.Matrix:
 
 
 def sphere(theta, phi, r, orientation: str = "radial") -> sp.Matrix:
-    """The sphere joint, eq. (22) (eq. (21) for ``r = 0``); ``"paper"`` or ``"radial"`` rotation."""
-    if orientation not in ("radial", "paper"):
-        raise SymbolicError(f"orientation must be 'radial' or 'paper'; got {orientation!r}.")
+    """The sphere joints of eqs. (21)–(22) (``r = 0`` is eq. 21); rotation by ``orientation``.
+
+    ``"radial"``: the book's ``Rz(φ) Ry(θ)``; ``"as_printed"``: eq. (20) as printed.
+    """
+    if orientation not in ("radial", "as_printed"):
+        raise SymbolicError(f"orientation must be 'radial' or 'as_printed'; got "
+                            f"{orientation!r}.")
     R = (sphere_rotation if orientation == "radial" else sphere_rotation_as_printed)(theta, phi)
     return slie.se3(R, r * polar_direction(theta, phi))
 
@@ -206,7 +210,7 @@ def _frame(n: sp.Matrix, t: sp.Matrix) -> sp.Matrix:
 def ellipsoid(theta, phi, radii, orientation: str = "normal") -> sp.Matrix:
     """The ellipsoid joint, eq. (23), in one of the four conventions of the numeric module.
 
-    ``"paper"``: eq. (23) as printed. ``"sphere"``: ``Rz(φ) Ry(θ)`` kept, translation scaled.
+    ``"as_printed"``: eq. (23) as printed. ``"sphere"``: ``Rz(φ) Ry(θ)`` kept, translation scaled.
     ``"radial"`` / ``"normal"``: z axis along ``M u`` / ``M⁻¹ u``, x axis the meridian tangent
     ``∂p/∂θ`` made orthogonal to it (eq. 23*). The translation is ``M u`` in all four.
     """
@@ -214,7 +218,7 @@ def ellipsoid(theta, phi, radii, orientation: str = "normal") -> sp.Matrix:
     M = sp.diag(*radii)
     u = polar_direction(theta, phi)
     p = M * u
-    if orientation == "paper":
+    if orientation == "as_printed":
         R = ellipsoid_rotation_as_printed(theta, phi, radii[0], radii[1])
     elif orientation == "sphere":
         R = sphere_rotation(theta, phi)
@@ -226,8 +230,8 @@ def ellipsoid(theta, phi, radii, orientation: str = "normal") -> sp.Matrix:
         n = p if orientation == "radial" else M.inv() * u
         R = _frame(n, p.diff(theta))
     else:
-        raise SymbolicError(f"orientation must be 'normal', 'radial', 'sphere' or 'paper'; got "
-                            f"{orientation!r}.")
+        raise SymbolicError(f"orientation must be 'normal', 'radial', 'sphere' or "
+                            f"'as_printed'; got {orientation!r}.")
     return slie.se3(R, p)
 
 

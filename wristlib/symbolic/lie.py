@@ -14,8 +14,8 @@ from ._errors import SymbolicError
 __all__ = [
     "hat",
     "vee",
-    "rodrigues",
-    "exp_series",
+    "exp_so3",
+    "exp_so3_series",
     "series_coefficients",
     "se3",
     "twist_hat",
@@ -103,7 +103,7 @@ def vee(Omega) -> sp.Matrix:
     return sp.Matrix([W[2, 1] - W[1, 2], W[0, 2] - W[2, 0], W[1, 0] - W[0, 1]]) / 2
 
 
-def rodrigues(omega, theta=None) -> sp.Matrix:
+def exp_so3(omega, theta=None) -> sp.Matrix:
     """Rodrigues' formula, eq. (12): ``e^{ω̂}`` (or ``e^{ω̂θ}`` when ``theta`` is given).
 
     Without ``theta`` it is written exactly as the paper does,
@@ -118,7 +118,7 @@ def rodrigues(omega, theta=None) -> sp.Matrix:
     return sp.eye(3) + W * sp.sin(n * t) / n + W * W * (1 - sp.cos(n * t)) / n**2
 
 
-def exp_series(omega, terms: int, theta=1) -> sp.Matrix:
+def exp_so3_series(omega, terms: int, theta=1) -> sp.Matrix:
     """The partial sum of eq. (10) with ``terms`` terms: ``Σ_{k<terms} (ω̂θ)^k / k!``."""
     if not isinstance(terms, int) or isinstance(terms, bool) or terms < 1:
         raise SymbolicError(f"terms must be an integer >= 1, got {terms!r}.")
@@ -186,7 +186,7 @@ def exp_se3(xi, theta=1) -> sp.Matrix:
     n = sp.sqrt(w.dot(w))
     t = n * theta
     p = v * theta + W * v * (1 - sp.cos(t)) / n**2 + W * W * v * (t - sp.sin(t)) / n**3
-    return se3(rodrigues(w, theta), p)
+    return se3(exp_so3(w, theta), p)
 
 
 def inv_se3(G) -> sp.Matrix:

@@ -39,7 +39,7 @@ def check_sphere_point(p_sphere, *, radius: float, theta: float, phi: float) -> 
     swapped = SphereJoint(radius).position([phi, theta])
     if _close(p, swapped, atol=1e-12):
         raise ExerciseWrong("`p_sphere` swaps θ and φ. Hint: " + hint)
-    if _close(p, radius * SphereJoint(1.0, "paper").rotation([theta, phi])[:, 1], atol=1e-12):
+    if _close(p, radius * SphereJoint(1.0, "as_printed").rotation([theta, phi])[:, 1], atol=1e-12):
         raise ExerciseWrong("`p_sphere` follows eq. (20)'s rotation (the child on its y axis), "
                             "not eq. (22)'s polar formula. Hint: " + hint)
     raise ExerciseWrong("`p_sphere` is on the sphere but at the wrong point. Hint: " + hint)
@@ -58,7 +58,7 @@ def check_max_deviation(max_deviation_deg, *, radii, q_grid) -> None:
         return
     if np.isclose(d, np.radians(expected), atol=1e-8):
         raise ExerciseWrong("`max_deviation_deg` is in radians; the exercise asks for degrees.")
-    for other in ("radial", "normal", "paper"):
+    for other in ("radial", "normal", "as_printed"):
         value = np.degrees(np.max(EllipsoidJoint(radii, other).normal_deviation(q_grid)))
         if np.isclose(d, value, atol=1e-6):
             raise ExerciseWrong(f"`max_deviation_deg` is that of the {other!r} convention. "

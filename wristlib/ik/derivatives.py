@@ -1,0 +1,133 @@
+"""The position Jacobian of eq. (29), its derivatives, and what the solver knows at a point."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._inputs import _as_q, _check_joint
+
+# Step of the central differences of the Jacobian (rad): truncation ~h² ≈ 1e-10, rounding
+# ~ε/h ≈ 1e-11, both relative.
+_CURVATURE_STEP = 1e-5
+
+
+def _jacobian_from_S(joint, q: np.ndarray) -> np.ndarray:
+    """``∂p/∂q`` (..., 3, dof) from ``G`` and the ``S`` of eq. (29)."""
+    G = np.asarray(joint.G(q), dtype=float)
+    S = np.asarray(joint.S(q), dtype=float)
+    # ∂G/∂q_k = G (G⁻¹ ∂G/∂q_k): its translation column is R v_k (the last row of the
+    # twist matrix is zero, so p does not enter).
+    return G[..., :3, :3] @ S[..., 3:, :]
+
+
+def _jacobian_from_dG(joint, q: np.ndarray) -> np.ndarray:
+    """``∂p/∂q`` (..., 3, dof): the translation columns of ``∂G/∂q_k``.
+
+    The same numbers as :func:`_jacobian_from_S` (``R v_k`` is that column), read straight
+    from the analytic ``dG`` so that the solver skips forming ``G⁻¹ ∂G/∂q_k``. A joint
+    without ``dG`` gets them from ``S``.
+    """
+    if not hasattr(joint, "dG"):
+        return _jacobian_from_S(joint, q)
+    dG = np.asarray(joint.dG(q), dtype=float)
+    return np.swapaxes(dG[..., :3, 3], -1, -2)
+
+
+def position_jacobian(joint, q) -> np.ndarray:
+    """The position rows of the joint Jacobian, from eq. (29): ``∂p/∂q_k = R(q) v_k(q)``.
+
+    ``S(q)`` of eq. (29) holds body twists ``(ω_k, v_k)`` in the child frame; rotating their
+    linear parts into the parent frame gives the derivative of the child origin ``p(q)``.
+
+    Parameters
+    ----------
+    joint : Joint
+        Any joint of :mod:`wristlib.joints`.
+    q : array_like, shape (..., dof)
+        Joint coordinates (radians).
+
+    Returns
+    -------
+    ndarray, shape (..., 3, dof)
+        Column ``k`` is ``∂p/∂q_k`` in metres per radian, in the parent frame.
+    """
+    dof = _check_joint(joint)
+    q = np.asarray(q, dtype=float)
+    qa = _as_q(q, dof, q.shape[:-1] if q.ndim else (), "q")
+    return _jacobian_from_S(joint, qa)
+
+
+def _derivatives(joint, q: np.ndarray, second: bool):
+    """``J = ∂p/∂q`` (m, 3, dof) and, with ``second``, ``D2 = ∂J/∂q_k`` (m, dof, 3, dof).
+
+    ``D2[:, k, i, l] = ∂²p_i / ∂q_k ∂q_l`` comes from central differences of the analytic
+    Jacobian, accurate to ~1e-10 relative: plenty for a Newton matrix and for telling a minimum
+    from a saddle. ``J`` and its differences come from one call of the joint on the stacked
+    configurations ``q, q ± h e_k``.
+    """
+    if not second:
+        return _jacobian_from_dG(joint, q), None
+    dof = q.shape[-1]
+    shifts = _CURVATURE_STEP * np.eye(dof)
+    stack = np.concatenate([q[:, None, :], q[:, None, :] + shifts, q[:, None, :] - shifts],
+                           axis=1)
+    Js = _jacobian_from_dG(joint, stack)  # (m, 1 + 2 dof, 3, dof)
+    return Js[:, 0], (Js[:, 1:1 + dof] - Js[:, 1 + dof:]) / (2 * _CURVATURE_STEP)
+
+
+def _curvature_term(D2, e, held=None):
+    """``Σ_i e_i ∇²p_i`` (m, dof, dof), symmetrised; coordinates ``held`` at a limit drop out."""
+    C = np.einsum("mkil,mi->mkl", D2, e)
+    C = 0.5 * (C + np.swapaxes(C, 1, 2))
+    if held is not None:
+        C = np.where(held[:, :, None] | held[:, None, :], 0.0, C)
+    return C
+
+
+@dataclass
+class _State:
+    """What the solver knows at each point: ``q``, ``p(q)``, ``J(q)`` and ``D2`` (at ``qD2``).
+
+    ``qD2`` is where ``D2`` was taken (NaN where it was not); :func:`track` hands a frame's
+    final state to the next frame as its start, so that a warm start costs no evaluation.
+    """
+
+    q: np.ndarray
+    p: np.ndarray
+    J: np.ndarray
+    D2: np.ndarray
+    qD2: np.ndarray
+
+    @classmethod
+    def at(cls, joint, q: np.ndarray, second: bool) -> _State:
+        q = np.array(q, dtype=float)
+        m, dof = q.shape
+        J, D2 = _derivatives(joint, q, second)
+        if D2 is None:
+            D2, qD2 = np.zeros((m, dof, 3, dof)), np.full((m, dof), np.nan)
+        else:
+            qD2 = q.copy()
+        return cls(q, np.array(joint.position(q), dtype=float), np.array(J), D2, qD2)
+
+    def take(self, index) -> _State:
+        return _State(self.q[index], self.p[index], self.J[index], self.D2[index],
+                      self.qD2[index])
+
+    def put(self, index, other: _State) -> None:
+        for name in ("q", "p", "J", "D2", "qD2"):
+            getattr(self, name)[index] = getattr(other, name)
+
+    def refresh(self, joint, index, second: bool) -> None:
+        """Re-evaluate ``J`` (and ``D2`` with ``second``) at the current ``q`` of ``index``."""
+        if index.size:
+            J, D2 = _derivatives(joint, self.q[index], second)
+            self.J[index] = J
+            if second:
+                self.D2[index], self.qD2[index] = D2, self.q[index]
+
+
+def _stale(state: _State, index) -> np.ndarray:
+    """Rows of ``index`` whose ``D2`` was not taken at their present ``q``."""
+    return ~np.all(state.qD2[index] == state.q[index], axis=-1)

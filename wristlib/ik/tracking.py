@@ -1,0 +1,264 @@
+"""Following a trajectory of targets frame by frame, and the sign of the remaining error."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._inputs import _as_points, _as_q, _check_finite_targets, _options
+from ._result import _CODES, _CONVERGED, _NAMES, _RUNNING, IKError, IKResult
+from .derivatives import _State
+from .guess import grid_guess
+from .solver import _levenberg_marquardt, _start
+
+# Frames per vectorised solve in track: bounds the memory of a long capture (the joint's
+# arrays for 1 + 2 dof configurations per frame) without costing speed.
+_TRACK_BATCH = 16384
+# A frame whose start differs from the answer of the frame before it by at most this (rad)
+# counts as started from it: converged answers are determined to ~1e-12 rad.
+_SAME_START = 1e-10
+# A re-solved frame whose answer moved by more than this (rad) has changed branch or minimum:
+# the frames after it are guessed again from it.
+_JUMP = 0.1
+
+
+class _Tracker:
+    """The frames of one :func:`track` call: their answers, states and where each started."""
+
+    def __init__(self, joint, targets, options, warm_state: bool):
+        # warm_state: a frame starts from the whole final state of its source frame (p, J,
+        # D2), not only its q, which saves evaluating the joint there again.
+        self.joint, self.targets, self.options = joint, targets, options
+        self.warm_state = warm_state
+        n = len(targets)
+        self.state = None
+        self.iterations = np.zeros(n, dtype=int)
+        self.code = np.full(n, _RUNNING)
+        self.source = np.full(n, -2)  # the frame whose answer started each frame (-1: q0)
+        self.start_q = np.full((n, options[-1]), np.nan)  # ... and that answer
+
+    def run(self, index, q_start=None, source=None):
+        """Solve frames ``index``, each from the present answer of frame ``source``."""
+        *opts, curvature, _ = self.options
+        for lo in range(0, len(index), _TRACK_BATCH):  # bounded memory on long captures
+            part = index[lo:lo + _TRACK_BATCH]
+            start_state = None
+            if source is None:
+                q = q_start[lo:lo + _TRACK_BATCH]
+            elif self.warm_state:
+                start_state = self.state.take(source[lo:lo + _TRACK_BATCH])
+                q = start_state.q
+            else:
+                q = self.state.q[source[lo:lo + _TRACK_BATCH]]
+            state, it, code = _levenberg_marquardt(self.joint, self.targets[part], q, *opts,
+                                                   curvature, state=start_state)
+            if self.state is None:
+                n, dof = len(self.targets), q.shape[-1]
+                self.state = _State(np.zeros((n, dof)), np.zeros((n, 3)),
+                                    np.zeros((n, 3, dof)), np.zeros((n, dof, 3, dof)),
+                                    np.full((n, dof), np.nan))
+            self.state.put(part, state)
+            self.iterations[part], self.code[part] = it, code
+            self.start_q[part] = q
+            self.source[part] = -1 if source is None else source[lo:lo + _TRACK_BATCH]
+
+    def seed(self, first: int, stop: int) -> None:
+        """Answers for frames ``first + 1 .. stop - 1`` from frame ``first``'s, by halving.
+
+        Frames at odd multiples of ``s`` past ``first`` start from the frame ``s`` before them,
+        for ``s`` = the largest power of two down to 1: ``log2`` vectorised solves, and half the
+        frames start from the frame right before them.
+        """
+        span = stop - first
+        s = 1 << max(span - 1, 1).bit_length() - 1
+        while s >= 1:
+            index = first + np.arange(s, span, 2 * s)
+            if index.size:
+                self.run(index, source=index - s)
+            s //= 2
+
+    def pending(self) -> np.ndarray:
+        """Frames not (yet) started from the present answer of the frame before them."""
+        q = self.state.q
+        same = (self.source[1:] == np.arange(len(q) - 1)) & np.all(
+            np.abs(self.start_q[1:] - q[:-1]) <= _SAME_START, axis=-1)
+        return np.flatnonzero(~same) + 1
+
+
+def _track_frames(joint, targets, start, options) -> _Tracker:
+    """Every frame warm-started from the answer of the frame before it, all frames at once.
+
+    The frame-by-frame loop, ``q_j = solve(t_j, from q_{j−1})``, is a fixed point: the answers
+    ``a`` are the loop's exactly when every ``a_j`` is what ``solve`` returns from ``a_{j−1}``
+    (by induction from the first frame). So: guess every frame (:meth:`_Tracker.seed`), then
+    re-solve, all at once, the frames whose start was not the present answer of the frame
+    before them, until there are none. Each round makes at least one more frame final (the
+    first pending one starts from a final answer), so this ends; on a smooth trajectory it
+    ends after one or two rounds. A frame whose answer jumps (another branch of the
+    parametrisation, another local minimum) re-seeds the frames after it from there, so that
+    a wrong guess does not take one round per frame to undo.
+    """
+    tracker = _Tracker(joint, targets, options, warm_state=True)
+    n = len(targets)
+    tracker.run(np.array([0]), q_start=start[None, :])
+    tracker.seed(0, n)
+    for _ in range(n):
+        pending = tracker.pending()
+        if pending.size == 0:
+            break
+        before = tracker.state.q[pending].copy()
+        tracker.run(pending, source=pending - 1)
+        jumped = pending[np.max(np.abs(tracker.state.q[pending] - before), axis=-1) > _JUMP]
+        if jumped.size:
+            ends = np.append(jumped[1:], n)
+            for first, stop in zip(jumped, ends, strict=True):
+                tracker.seed(int(first), int(stop))
+    return tracker
+
+
+def _track_blocks(joint, targets, start, options, chunk: int) -> _Tracker:
+    """The blocked scheme of ``track(..., chunk=...)``; ``chunk=n`` is the plain loop."""
+    tracker = _Tracker(joint, targets, options, warm_state=False)
+    n = len(targets)
+    heads = np.arange(0, n, chunk)
+    tracker.run(heads[:1], q_start=start[None, :])
+    for h in heads[1:]:  # the first frame of each block, in order
+        tracker.run(np.array([h]), source=np.array([h - chunk]))
+    for j in range(1, chunk):  # then every block one frame further, together
+        index = heads + j
+        index = index[index < n]
+        if index.size == 0:
+            break
+        tracker.run(index, source=index - 1)
+    return tracker
+
+
+def track(joint, targets, q0=None, *, chunk: int | None = None, nan_policy: str = "raise",
+          damping: float = 1e-3, tol: float = 1e-10, normal_tol: float = 1e-10,
+          max_iterations: int = 200, limits=None, curvature: bool = True) -> IKResult:
+    """Follow a trajectory of targets with :func:`solve`, each frame warm-started, Section 5.
+
+    Each frame starts from the solution of the frame before it, so the joint moves a short,
+    nearly straight way from its current pose to the next target, as in the paper, and the
+    coordinates stay continuous (no jumps between equivalent parametrisations).
+
+    By default the answers are those of that frame-by-frame loop, computed for all frames at
+    once: every frame gets a first answer from a frame a power of two before it, then the
+    frames whose start was not the answer of the frame right before them are solved again
+    from it, together, until none is left (the loop's answers are the fixed point of that
+    rest; see :func:`_track_frames`). That takes a few dozen vectorised solves whatever
+    ``n``. The reported ``iterations`` of a frame are those of its last solve, from the frame
+    before it.
+
+    With ``chunk``, the trajectory is instead cut into consecutive blocks of ``chunk`` frames:
+    the first frames of the blocks are tracked in order, each warm-started from the first frame
+    of the block before (the first from ``q0``); then all blocks advance together, frame ``j``
+    of every block warm-started from frame ``j − 1`` of the same block. ``chunk=n`` is the
+    plain frame-by-frame loop, one frame per solve. A block's first frame, started a block
+    away, may settle on another closest point than the loop where a target has several.
+
+    Parameters
+    ----------
+    joint : Joint
+    targets : array_like, shape (n, 3)
+        Target points (m), in time order.
+    q0 : array_like, shape (dof,), optional
+        Start of the first frame; default :func:`grid_guess` of the first target.
+    chunk : int, optional
+        Block length (frames) of the blocked scheme, see above; default: all frames at once.
+    nan_policy : {"raise", "omit"}
+        ``"raise"``: NaN targets raise :class:`IKError`. ``"omit"``: NaN frames are skipped
+        (warm starts bridge them) and get NaN ``q``, ``position`` and ``error``,
+        ``converged=False`` and reason ``"nan_target"``.
+    damping, tol, normal_tol, max_iterations, limits, curvature
+        As in :func:`solve`.
+
+    Returns
+    -------
+    IKResult
+        Fields with leading shape ``(n,)``.
+    """
+    dof, damping, tol, normal_tol, max_iterations, lower, upper = _options(
+        joint, damping, tol, normal_tol, max_iterations, limits)
+    t = _as_points(targets, "targets")
+    if t.ndim != 2:
+        raise IKError(f"targets must have shape (n, 3), one point per frame; got {t.shape}.")
+    if nan_policy not in ("raise", "omit"):
+        raise IKError(f"nan_policy must be 'raise' or 'omit'; got {nan_policy!r}.")
+    valid = np.all(np.isfinite(t), axis=-1)
+    if nan_policy == "raise":
+        _check_finite_targets(t, "targets")
+    n_all = len(t)
+    q_out = np.full((n_all, dof), np.nan)
+    p_out = np.full((n_all, 3), np.nan)
+    it_out = np.zeros(n_all, dtype=int)
+    code_out = np.full(n_all, _CODES["nan_target"])
+    tv = t[valid]
+    n = len(tv)
+    if chunk is not None and (isinstance(chunk, bool) or not isinstance(chunk, int | np.integer)
+                              or chunk < 1):
+        raise IKError(f"chunk must be a positive integer (frames per block); got {chunk!r}.")
+    if q0 is not None and not n:
+        _as_q(q0, dof, (), "q0")
+    if n:
+        if q0 is None:
+            start = grid_guess(joint, tv[0], limits=np.stack([lower, upper], axis=-1))
+        else:
+            start = _start(q0, joint, tv[:1], dof, lower, upper, ())[0]
+        options = (lower, upper, damping, tol, normal_tol, max_iterations, bool(curvature),
+                   dof)
+        if chunk is None:
+            tracker = _track_frames(joint, tv, start, options)
+        else:
+            tracker = _track_blocks(joint, tv, start, options, int(chunk))
+        q_out[valid], p_out[valid] = tracker.state.q, tracker.state.p
+        it_out[valid], code_out[valid] = tracker.iterations, tracker.code
+    r_error = np.linalg.norm(p_out - t, axis=-1)
+    reason = _NAMES[code_out]
+    return IKResult(q=q_out, position=p_out, error=r_error, iterations=it_out,
+                    converged=np.isin(reason, _CONVERGED), reason=reason.astype(str))
+
+
+def signed_error(joint, result: IKResult, targets) -> np.ndarray:
+    """The error of :func:`solve` / :func:`track` with a sign: negative for a target inside.
+
+    The sign is that of the residual along the joint surface's outward normal at the point
+    reached, ``(target − p(q)) · n(q)``; at a closest point the residual is along the normal, so
+    the magnitude is ``result.error``. Figure 9 uses it to show which frames lie inside the
+    joint surface.
+
+    Parameters
+    ----------
+    joint : Joint
+        The joint that was solved; it must have ``surface_normal(q)``.
+    result : IKResult
+    targets : array_like, shape (..., 3)
+        The targets that were solved for.
+
+    Returns
+    -------
+    ndarray, shape (...)
+        Metres; NaN where the result is NaN (omitted frames) and where the solve did not end
+        with the residual along the normal (reasons other than ``"reached"`` and
+        ``"closest"``: at a limit, at a pole, at a saddle, out of iterations), since the side
+        of the surface is not defined by such a residual.
+    """
+    if not isinstance(result, IKResult):
+        raise IKError(f"result must be the IKResult of solve() or track(); got "
+                      f"{type(result).__name__}.")
+    t = _as_points(targets, "targets")
+    if t.shape != np.shape(result.position):
+        raise IKError(f"targets of shape {t.shape} do not match the result's positions of shape "
+                      f"{np.shape(result.position)}.")
+    if not hasattr(joint, "surface_normal"):
+        raise IKError(f"{type(joint).__name__} has no surface_normal(q), so inside and outside "
+                      f"are undefined.")
+    q = np.asarray(result.q, dtype=float)
+    # Only where the residual is along the normal does its side tell inside from outside.
+    normal_residual = np.isin(np.asarray(result.reason), ("reached", "closest"))
+    ok = np.all(np.isfinite(q), axis=-1) & normal_residual & np.all(np.isfinite(t), axis=-1)
+    out = np.full(np.shape(result.error), np.nan)
+    if np.any(ok):
+        n = np.asarray(joint.surface_normal(q[ok]), dtype=float)
+        side = np.sign(np.einsum("...i,...i->...", t[ok] - np.asarray(result.position)[ok], n))
+        out[ok] = np.where(side < 0, -1.0, 1.0) * np.asarray(result.error)[ok]
+    return out
