@@ -46,7 +46,7 @@ lint: $(STAMP_TEST)
 	$(BIN)/ruff format --check --line-length 79 book/*.ipynb
 
 unit: $(STAMP_TEST)
-	$(BIN)/python -m pytest tests -q --ignore=tests/rendered
+	$(BIN)/python -m pytest tests -q --ignore=tests/rendered --doctest-modules wristlib
 
 notebooks: $(STAMP_TEST)
 	$(BIN)/python -m pytest --nbval-lax --nbval-current-env -q book

@@ -537,7 +537,7 @@ def test_track_does_not_depend_on_how_the_frames_are_batched(monkeypatch):
     SIMD paths through the joint's arithmetic, and must give the same answers."""
     targets, _ = flexion_targets(300)
     whole = track(WRIST, targets)
-    monkeypatch.setattr(ik, "_TRACK_BATCH", 7)
+    monkeypatch.setattr(ik.tracking, "_TRACK_BATCH", 7)  # the batch size of track
     batched = track(WRIST, targets)
     assert np.all(whole.converged) and np.all(batched.converged)
     np.testing.assert_allclose(batched.q, whole.q, atol=1e-10)

@@ -1,14 +1,16 @@
 """The ledger of equations (book/equations.md) says the truth about every equation.
 
-Each of the paper's 29 equations has a row naming the section that derives it, the wristlib
-function that computes it and the test that checks it; this test makes sure that the label is
-displayed in that chapter, the function can be imported and the test exists.
+Each of the paper's 29 equations has a row naming the section that derives it, the one public
+wristlib function that computes it and the test that checks it; this test makes sure that the
+label is displayed in that chapter, the function can be imported and names the equation in the
+first line of its docstring, and the test exists.
 """
 
 from __future__ import annotations
 
 import ast
 import importlib
+import inspect
 import json
 import re
 from pathlib import Path
@@ -84,6 +86,30 @@ def test_resolve_finds_class_attributes_and_refuses_misspellings():
     assert resolve("wristlib.no_such_module.f") is None
 
 
+#: "eq. (12)", "eqs. (15)–(18)", "eq. 8", "eqs. (24) and (26)": the numbers after "eq." / "eqs.".
+EQ_LIST = re.compile(r"\beqs?\.\s*((?:\(?\d+\*?\)?(?:\s*(?:–|-|,|and)\s*)?)+)", re.I)
+
+
+def equations_named(line: str) -> set[int]:
+    """The paper's equation numbers a line names, ranges ``(15)–(18)`` expanded."""
+    found: set[int] = set()
+    for match in EQ_LIST.finditer(line):
+        text = match[1]
+        for low, high in re.findall(r"(\d+)\*?\)?\s*[–-]\s*\(?(\d+)", text):
+            found |= set(range(int(low), int(high) + 1))
+        found |= {int(x) for x in re.findall(r"\d+", text)}
+    return found
+
+
+def test_equations_named_reads_single_numbers_ranges_and_lists():
+    assert equations_named("Rodrigues' formula, eq. (12): the rotation") == {12}
+    assert equations_named("The ellipse joint of eqs. (15)–(18): ...") == {15, 16, 17, 18}
+    assert equations_named("Poses (eq. 8) and body twists (eq. 26) of a chain") == {8, 26}
+    assert equations_named("The vee of eqs. (24) and (26): the twist") == {24, 26}
+    assert equations_named("Eq. (16): the angle of the normal") == {16}
+    assert equations_named("The rotation of (22*), no equation named") == set()
+
+
 ROWS = ledger_rows()
 
 
@@ -122,6 +148,21 @@ def test_row_points_at_real_things(number):
     assert re.match(r"(reproduced|corrected)", status), f"eq. ({number}): status {status!r}"
     if status.startswith("corrected"):
         assert "erratum" in status, f"eq. ({number}) is corrected but names no erratum"
+
+
+@pytest.mark.parametrize("number", sorted(ROWS))
+def test_row_names_one_public_function_that_names_its_equation(number):
+    names = re.findall(r"`(wristlib\.[A-Za-z0-9_.]+)`", ROWS[number][3])
+    assert len(names) == 1, f"eq. ({number}): name one wristlib function, not {names}"
+    dotted = names[0]
+    assert not any(part.startswith("_") for part in dotted.split(".")), (
+        f"eq. ({number}): {dotted} is private; the ledger names the public function")
+    function = resolve(dotted)
+    assert inspect.isfunction(function), (
+        f"eq. ({number}): {dotted} is a {type(function).__name__}, not a function")
+    first = (inspect.getdoc(function) or "").splitlines()[:1]
+    assert first and number in equations_named(first[0]), (
+        f"eq. ({number}): the first line of {dotted}'s docstring does not name it: {first}")
 
 
 # --------------------------------------------------------------------------------------------

@@ -400,6 +400,14 @@ def quadric_matrices(coefficients) -> tuple[np.ndarray, np.ndarray, float]:
     A : ndarray, shape (3, 3)
     b : ndarray, shape (3,)
     d : float
+
+    Examples
+    --------
+    The sphere of radius 2 about (1, 0, 0), ``x² + y² + z² − 2x − 3``:
+
+    >>> A, b, d = quadric_matrices([1, 1, 1, 0, 0, 0, -1, 0, 0, -3])
+    >>> A.tolist(), b.tolist(), d
+    ([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], [-1.0, 0.0, 0.0], -3.0)
     """
     a, b, c, f, g, h, p, q, r, d = coefficient_vector(coefficients, 10, "quadric")
     A = np.array([[a, h, g], [h, b, f], [g, f, c]])

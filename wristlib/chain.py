@@ -109,11 +109,22 @@ def body_twist(T, T_dot) -> np.ndarray:
     ------
     ChainError
         If ``T⁻¹Ṫ`` is not in se(3), i.e. ``T_dot`` is not the derivative of a rigid motion.
+
+    Examples
+    --------
+    A link at x = 1 m turning about the parent's z axis at 1 rad/s: in its own frame it turns
+    about z and moves along y at 1 m/s.
+
+    >>> import numpy as np
+    >>> T = np.eye(4); T[0, 3] = 1.0
+    >>> T_dot = np.zeros((4, 4)); T_dot[0, 1], T_dot[1, 0], T_dot[1, 3] = -1.0, 1.0, 1.0
+    >>> body_twist(T, T_dot)
+    array([0., 0., 1., 0., 1., 0.])
     """
     T = _pose(T, "T")
     Td = _array(T_dot, "T_dot", (4, 4), "pose derivatives")
     _broadcast(T=T.shape[:-2], T_dot=Td.shape[:-2])
-    X = lie.inv_se3(T) @ Td
+    X = lie._inv_se3(T) @ Td
     try:
         return lie.twist_vee(X, atol=1e-6)
     except lie.LieInputError as err:
@@ -154,12 +165,12 @@ def body_twist_trajectory(T, time) -> np.ndarray:
     if np.any(dt <= 0):
         raise ChainError(f"time must increase strictly; it does not at sample "
                          f"{int(np.argmax(dt <= 0)) + 1}.")
-    inv = lie.inv_se3(T)
+    inv = lie._inv_se3(T)
     out = np.empty((len(T), 6))
-    out[0] = lie.log_se3(inv[0] @ T[1]) / dt[0]
-    out[-1] = -lie.log_se3(inv[-1] @ T[-2]) / dt[-1]
+    out[0] = lie._log_se3(inv[0] @ T[1]) / dt[0]
+    out[-1] = -lie._log_se3(inv[-1] @ T[-2]) / dt[-1]
     if len(T) > 2:
-        out[1:-1] = lie.log_se3(inv[:-2] @ T[2:]) / (t[2:] - t[:-2])[:, None]
+        out[1:-1] = lie._log_se3(inv[:-2] @ T[2:]) / (t[2:] - t[:-2])[:, None]
     return out
 
 
@@ -180,11 +191,25 @@ def transport(G, twist) -> np.ndarray:
     -------
     ndarray, shape (..., 6)
         The same motion as a twist in the child's frame, ``ⁱv_{i-1}`` of eq. (26).
+
+    Examples
+    --------
+    The parent turning about its z axis at 1 rad/s, seen from a child 1 m along x:
+
+    >>> import numpy as np
+    >>> G = np.eye(4); G[0, 3] = 1.0
+    >>> transport(G, [0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
+    array([0., 0., 1., 0., 1., 0.])
     """
     G = _pose(G, "G")
     v = _array(twist, "twist", (6,), "twists (ω, v)")
     _broadcast(G=G.shape[:-2], twist=v.shape[:-1])
-    return (lie.adjoint(lie.inv_se3(G)) @ v[..., None])[..., 0]
+    return _transport(G, v)
+
+
+def _transport(G: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The kernel of :func:`transport`: ``Ad_{G⁻¹} v`` for checked poses and twists."""
+    return (lie._adjoint(lie._inv_se3(G)) @ v[..., None])[..., 0]
 
 
 def joint_twist(joint, q, q_dot) -> np.ndarray:
@@ -203,6 +228,14 @@ def joint_twist(joint, q, q_dot) -> np.ndarray:
     -------
     ndarray, shape (..., 6)
         The child's body twist relative to the parent, in the child's frame.
+
+    Examples
+    --------
+    A hinge turning at 2 rad/s turns its child about z at 2 rad/s:
+
+    >>> from wristlib.joints import HingeJoint
+    >>> joint_twist(HingeJoint(), [0.3], [2.0]) + 0.0
+    array([0., 0., 2., 0., 0., 0.])
     """
     dof = _check_joint(joint, "joint")
     qd = _array(q_dot, "q_dot", (dof,), f"rates of the {dof} joint variable(s)")
@@ -228,6 +261,15 @@ def child_twist(parent_twist, joint, q, q_dot) -> np.ndarray:
     -------
     ndarray, shape (..., 6)
         The child link's body twist.
+
+    Examples
+    --------
+    A still forearm and a circle joint of radius 0.1 m turning at 1 rad/s: the child turns
+    about z and its origin moves along its y axis at 0.1 m/s.
+
+    >>> from wristlib.joints import CircleJoint
+    >>> child_twist([0.0] * 6, CircleJoint(0.1), [0.0], [1.0]).round(12) + 0.0
+    array([0. , 0. , 1. , 0. , 0.1, 0. ])
     """
     return transport(joint.G(q), parent_twist) + joint_twist(joint, q, q_dot)
 
@@ -321,6 +363,18 @@ def chain_kinematics(base_pose, base_twist, joints: Sequence, q: Sequence,
         If the leading shapes of ``base_pose``, ``base_twist``, the ``q`` and the ``q_dot``
         differ. Each must have the chain's frame shape or none (a single pose, twist or
         joint state, used for every frame).
+
+    Examples
+    --------
+    A forearm at rest at the origin and a hinge at a quarter turn: the hand's pose is
+    ``T_1 = T_0 G_1`` (eq. 8).
+
+    >>> import numpy as np
+    >>> from wristlib.joints import HingeJoint
+    >>> state = chain_kinematics(np.eye(4), np.zeros(6), [HingeJoint()], [[np.pi / 2]],
+    ...                          [[1.0]])
+    >>> state.poses[1][:3, 0].round(12) + 0.0, state.twists[1] + 0.0
+    (array([0., 1., 0.]), array([0., 0., 1., 0., 0., 0.]))
     """
     joints, q, q_dot = _entries(joints, "joints"), _entries(q, "q"), _entries(q_dot, "q_dot")
     if not (len(joints) == len(q) == len(q_dot)):
@@ -355,7 +409,7 @@ def chain_kinematics(base_pose, base_twist, joints: Sequence, q: Sequence,
     poses, twists = [T], [v]
     for G, S, qd in links:
         T = T @ G
-        v = transport(G, v) + (S @ qd[..., None])[..., 0]  # eq. (26) with u = S q̇, eq. (28)
+        v = _transport(G, v) + (S @ qd[..., None])[..., 0]  # eq. (26), u = S q̇ of eq. (28)
         poses.append(T)
         twists.append(v)
     return ChainState(poses=tuple(_frames(T, lead + (4, 4)) for T in poses),

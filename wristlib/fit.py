@@ -23,6 +23,7 @@ import numpy as np
 from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
+from . import lie
 from ._conic import (
     conic_design_matrix,
     conic_type,
@@ -80,7 +81,7 @@ K_SEARCH_MAX = 2.0**20
 
 
 def design_matrix(points) -> np.ndarray:
-    """The design vectors of eq. (3), one row per point: ``D^T`` in the paper's notation.
+    """The design vectors of eqs. (3)–(4), one row per point: ``D^T`` in the paper's notation.
 
     Parameters
     ----------
@@ -89,12 +90,26 @@ def design_matrix(points) -> np.ndarray:
     Returns
     -------
     ndarray, shape (n, 10)
-        Rows ``(x^2, y^2, z^2, 2yz, 2xz, 2xy, 2x, 2y, 2z, 1)``, so that ``D @ a`` are the
-        values of the quadric of eq. (2) at the points (eq. (4)).
+        Rows ``x = (x^2, y^2, z^2, 2yz, 2xz, 2xy, 2x, 2y, 2z, 1)`` of eq. (3), so that
+        ``D @ a`` are the values ``x · a`` of the quadric of eq. (2) at the points (eq. (4)).
+
+    Examples
+    --------
+    The unit sphere ``x² + y² + z² − 1`` vanishes at its points:
+
+    >>> import numpy as np
+    >>> a = np.array([1, 1, 1, 0, 0, 0, 0, 0, 0, -1.0])
+    >>> design_matrix([[1.0, 0, 0], [0, 0.6, 0.8], [0, 0, 0]]) @ a
+    array([ 0.,  0., -1.])
     """
     points = np.asarray(points, dtype=float)
     if points.ndim != 2 or points.shape[1] != 3:
         raise FitError(f"points must have shape (n, 3), got {points.shape}")
+    return _design_matrix(points)
+
+
+def _design_matrix(points: np.ndarray) -> np.ndarray:
+    """The kernel of :func:`design_matrix`: ``points`` (n, 3) checked floats."""
     x, y, z = points.T
     return np.column_stack([x * x, y * y, z * z, 2 * y * z, 2 * x * z, 2 * x * y,
                             2 * x, 2 * y, 2 * z, np.ones_like(x)])
@@ -114,6 +129,18 @@ def constraint_matrix(k: float = 4.0) -> np.ndarray:
     Returns
     -------
     ndarray, shape (10, 10)
+
+    Examples
+    --------
+    The block ``C1`` of eq. (7):
+
+    >>> constraint_matrix()[:6, :6] + 0.0  # + 0.0 prints -0.0 as 0
+    array([[-1.,  1.,  1.,  0.,  0.,  0.],
+           [ 1., -1.,  1.,  0.,  0.,  0.],
+           [ 1.,  1., -1.,  0.,  0.,  0.],
+           [ 0.,  0.,  0., -4.,  0.,  0.],
+           [ 0.,  0.,  0.,  0., -4.,  0.],
+           [ 0.,  0.,  0.,  0.,  0., -4.]])
     """
     k = _check_k(k)
     constraint = np.zeros((10, 10))
@@ -155,7 +182,7 @@ def _residual_stats(residuals: np.ndarray) -> dict:
 
 
 def _fit_unit(unit: np.ndarray, k: float) -> tuple[np.ndarray, float]:
-    return constrained_fit(design_matrix(unit), 6, constraint_matrix(k)[:6, :6], "ellipsoid")
+    return constrained_fit(_design_matrix(unit), 6, constraint_matrix(k)[:6, :6], "ellipsoid")
 
 
 @dataclass(frozen=True)
@@ -206,7 +233,7 @@ def reduced_eigensystem(points, k: float = 4.0, *, nan_policy: str = "raise"):
     """
     prepared = prepare(points, 3, 9, "ellipsoid", nan_policy)
     constraint = constraint_matrix(k)[:6, :6]
-    schur, _ = reduce_linear_block(design_matrix(prepared.unit), 6, "ellipsoid")
+    schur, _ = reduce_linear_block(_design_matrix(prepared.unit), 6, "ellipsoid")
     eigenvalues, vectors, constraint_values, objectives = eigensystem(schur, constraint)
     return ReducedEigensystem(eigenvalues=eigenvalues, vectors=vectors,
                               constraint_values=constraint_values, objectives=objectives,
@@ -290,8 +317,25 @@ def fit_ellipsoid(points, k: float | str = 4.0, *, nan_policy: str = "raise",
     FitError
         Wrong shape, NaN, fewer than 9 points, points on a line, a plane or a single curve,
         or a fitted quadric that is not a real ellipsoid.
+
+    Examples
+    --------
+    Exact points on a cap of the paper's ellipsoid (radii 11.0, 7.73, 6.14 cm):
+
+    >>> import numpy as np
+    >>> rng = np.random.default_rng(0)
+    >>> theta, phi = rng.uniform(0.3, 1.5, 200), rng.uniform(-1.0, 1.0, 200)
+    >>> u = np.stack([np.sin(theta) * np.cos(phi), np.sin(theta) * np.sin(phi),
+    ...               np.cos(theta)], axis=-1)
+    >>> fit = fit_ellipsoid(u * [0.110, 0.0773, 0.0614])
+    >>> fit.radii.round(6), bool(abs(fit.center).max() < 1e-9)
+    (array([0.11  , 0.0773, 0.0614]), True)
     """
-    prepared = prepare(points, 3, 9, "ellipsoid", nan_policy)
+    return _fit_ellipsoid(prepare(points, 3, 9, "ellipsoid", nan_policy), k, k_max)
+
+
+def _fit_ellipsoid(prepared, k, k_max) -> Ellipsoid:
+    """The kernel of :func:`fit_ellipsoid` on checked, centred and scaled points."""
     if isinstance(k, str):
         if k != "search":
             raise FitError(f"k must be a number > 3 or 'search', got {k!r}")
@@ -310,13 +354,19 @@ def fit_ellipsoid(points, k: float | str = 4.0, *, nan_policy: str = "raise",
     ellipsoid = Ellipsoid(center=center, radii=radii, axes=unit.axes,
                           n_points=len(prepared.points), n_dropped=prepared.n_dropped,
                           method=f"li-griffiths k={k_used:g}", k=k_used)
+    return _fitted(ellipsoid, prepared)
+
+
+def _fitted(ellipsoid: Ellipsoid, prepared) -> Ellipsoid:
+    """``ellipsoid`` remembering the prepared points it was fitted to, for the refinement."""
+    ellipsoid.__dict__["_prepared"] = prepared
     return pending_residuals(ellipsoid, prepared.points)
 
 
 def _left_jacobian_so3(w: np.ndarray) -> np.ndarray:
     """``d exp(hat(w + e)) / de = hat(J_l(w) e) exp(hat w)``: the left Jacobian of SO(3)."""
     theta = float(np.linalg.norm(w))
-    W = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+    W = lie._hat(w)
     if theta < 1e-8:
         return np.eye(3) + W / 2
     return (np.eye(3) + (1 - np.cos(theta)) / theta**2 * W
@@ -339,7 +389,7 @@ class _OrthogonalDistance:
         if key == self._key:
             return self._value
         center, radii = params[:3], np.exp(params[3:6])
-        rotation = Rotation.from_rotvec(params[6:]).as_matrix() @ self.axes0
+        rotation = lie._exp_so3(params[6:]) @ self.axes0
         local = (self.unit - center) @ rotation
         signed, closest = _closest_in_frame(local, radii)
         normal = closest / radii**2
@@ -359,8 +409,8 @@ class _OrthogonalDistance:
         return self._evaluate(params)[1]
 
 
-def refine_ellipsoid(points, initial: Ellipsoid | None = None, *, nan_policy: str = "raise",
-                     max_nfev: int = 200) -> Ellipsoid:
+def refine_ellipsoid(points=None, initial: Ellipsoid | None = None, *,
+                     nan_policy: str = "raise", max_nfev: int = 200) -> Ellipsoid:
     """Orthogonal-distance least squares: ``min sum_i dist(p_i, E)^2`` from an initial fit.
 
     The algebraic fit of eq. (5) minimises a quantity that is not a distance, and on a
@@ -371,7 +421,10 @@ def refine_ellipsoid(points, initial: Ellipsoid | None = None, *, nan_policy: st
 
     Parameters
     ----------
-    points : array_like, shape (n, 3), n >= 9
+    points : array_like, shape (n, 3), n >= 9, optional
+        The points to fit. Omitted, the points ``initial`` was fitted to by
+        :func:`fit_ellipsoid` are used as that fit prepared them (checked, NaN rows dropped
+        as its ``nan_policy`` said), without checking them again.
     initial : Ellipsoid, optional
         Starting point; by default :func:`fit_ellipsoid` of the points (k = 4).
     nan_policy : {"raise", "omit"}
@@ -393,11 +446,22 @@ def refine_ellipsoid(points, initial: Ellipsoid | None = None, *, nan_policy: st
     if isinstance(max_nfev, bool) or not isinstance(max_nfev, int | np.integer) or max_nfev < 1:
         raise FitError(f"max_nfev must be a positive integer (evaluations of the distances); "
                        f"got {max_nfev!r}")
-    prepared = prepare(points, 3, 9, "ellipsoid", nan_policy)
-    if initial is None:
-        initial = fit_ellipsoid(prepared.points)
-    elif not isinstance(initial, Ellipsoid):
+    if initial is not None and not isinstance(initial, Ellipsoid):
         raise FitError(f"initial must be an Ellipsoid, got {type(initial).__name__}")
+    if points is not None:
+        prepared = prepare(points, 3, 9, "ellipsoid", nan_policy)
+    elif initial is not None and "_prepared" in initial.__dict__:
+        prepared = initial.__dict__["_prepared"]
+    else:
+        raise FitError("refine_ellipsoid needs the points, or an initial Ellipsoid returned by "
+                       "fit_ellipsoid (whose points it then refines)")
+    if initial is None:
+        initial = _fit_ellipsoid(prepared, 4.0, K_SEARCH_MAX)
+    return _refine(prepared, initial, max_nfev)
+
+
+def _refine(prepared, initial: Ellipsoid, max_nfev: int) -> Ellipsoid:
+    """The kernel of :func:`refine_ellipsoid`: orthogonal distances from ``initial``."""
     center0 = (initial.center - prepared.mean) / prepared.scale
     radii0 = initial.radii / prepared.scale
     problem = _OrthogonalDistance(prepared.unit, np.array(initial.axes))
@@ -422,7 +486,7 @@ def refine_ellipsoid(points, initial: Ellipsoid | None = None, *, nan_policy: st
             f"largest radius had reached {largest:.3g} m, {largest / extent:.3g} times the "
             f"extent of the points ({extent:.3g} m): the points do not pin down an ellipsoid. "
             f"Keep the algebraic fit, or pass a larger max_nfev to see where it goes")
-    rotation = Rotation.from_rotvec(params[6:]).as_matrix() @ initial.axes
+    rotation = lie._exp_so3(params[6:]) @ initial.axes
     order = np.argsort(-radii, kind="stable")
     axes = rotation[:, order]
     if np.linalg.det(axes) < 0:
@@ -431,7 +495,7 @@ def refine_ellipsoid(points, initial: Ellipsoid | None = None, *, nan_policy: st
                           radii=prepared.scale * radii[order], axes=_canonical_axes(axes),
                           n_points=len(prepared.points), n_dropped=prepared.n_dropped,
                           method="orthogonal distance")
-    return pending_residuals(ellipsoid, prepared.points)
+    return _fitted(ellipsoid, prepared)
 
 
 @dataclass(frozen=True)

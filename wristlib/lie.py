@@ -163,6 +163,15 @@ def hat(omega) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> hat([1.0, 2.0, 3.0])
+    array([[ 0., -3.,  2.],
+           [ 3.,  0., -1.],
+           [-2.,  1.,  0.]])
+    >>> hat([1.0, 2.0, 3.0]) @ [4.0, 5.0, 6.0]  # the cross product (1, 2, 3) × (4, 5, 6)
+    array([-3.,  6., -3.])
     """
     return _hat(_as_array(omega, "omega", (3,), "a 3-vector"))
 
@@ -263,6 +272,15 @@ def exp_so3(omega, theta=None) -> np.ndarray:
     LieInputError
         For NaN, infinite, complex or non-numeric input, or a rotation vector longer than
         1e150 (its square overflows).
+
+    Examples
+    --------
+    A quarter turn about z takes x to y:
+
+    >>> import numpy as np
+    >>> R = exp_so3([0.0, 0.0, 1.0], np.pi / 2)
+    >>> (R @ [1.0, 0.0, 0.0]).round(12) + 0.0
+    array([0., 1., 0.])
     """
     w = _rotation_vector(omega, theta)
     with np.errstate(over="ignore"):  # ‖ω‖ overflowing to inf is refused just below
@@ -303,6 +321,19 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
     LieInputError
         For a bad ``terms``, bad input as in :func:`exp_so3`, or an angle so large (above
         about 700 rad) that the terms overflow before they shrink.
+
+    Examples
+    --------
+    Two terms are ``I + ω̂θ``; twenty reach Rodrigues' formula to rounding for θ = 1:
+
+    >>> import numpy as np
+    >>> exp_so3_series([0.0, 0.0, 1.0], 2, 1.0)
+    array([[ 1., -1.,  0.],
+           [ 1.,  1.,  0.],
+           [ 0.,  0.,  1.]])
+    >>> bool(np.allclose(exp_so3_series([0.0, 0.0, 1.0], 20, 1.0),
+    ...                  exp_so3([0.0, 0.0, 1.0], 1.0), atol=1e-15))
+    True
     """
     if isinstance(terms, bool) or not isinstance(terms, int | np.integer) or terms < 1:
         raise LieInputError(f"terms must be an integer >= 1 (the number of series terms kept, "
@@ -396,6 +427,15 @@ def se3(R, p, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> se3(np.eye(3), [0.1, 0.0, 0.0])
+    array([[1. , 0. , 0. , 0.1],
+           [0. , 1. , 0. , 0. ],
+           [0. , 0. , 1. , 0. ],
+           [0. , 0. , 0. , 1. ]])
     """
     atol = _tolerance(atol)
     R = _as_array(R, "R", (3, 3), "a rotation matrix")
@@ -548,6 +588,11 @@ def log_se3(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     atol = _tolerance(atol)
     G = _as_array(G, "G", (4, 4), "a 4x4 SE(3) matrix")
     _check_pose(G, "G", atol)
+    return _log_se3(G)
+
+
+def _log_se3(G: np.ndarray) -> np.ndarray:
+    """The kernel of :func:`log_se3`: ``G`` (..., 4, 4) checked rigid transforms."""
     w = _log_so3(G[..., :3, :3])
     t = np.linalg.norm(w, axis=-1)[..., None, None]
     W = _hat(w)

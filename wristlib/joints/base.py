@@ -196,6 +196,19 @@ class Joint:
         Returns
         -------
         ndarray, shape (..., 4, 4)
+
+        Examples
+        --------
+        A hinge whose initial pose ``G0`` puts it 0.2 m along x:
+
+        >>> import numpy as np
+        >>> from wristlib.joints import HingeJoint
+        >>> G0 = np.eye(4); G0[0, 3] = 0.2
+        >>> HingeJoint(G0=G0).G(np.pi / 2).round(12) + 0.0
+        array([[ 0. , -1. ,  0. ,  0.2],
+               [ 1. ,  0. ,  0. ,  0. ],
+               [ 0. ,  0. ,  1. ,  0. ],
+               [ 0. ,  0. ,  0. ,  1. ]])
         """
         R, p, _, _ = self._local(self._q(q))
         return self._G0 @ local_pose(R, p)
@@ -235,6 +248,20 @@ class Joint:
         Returns
         -------
         ndarray, shape (..., 6, dof)
+
+        Examples
+        --------
+        The circle joint turns its child about z and moves it along the child's y axis, at
+        ``r`` metres per radian:
+
+        >>> from wristlib.joints import CircleJoint
+        >>> CircleJoint(0.1).S([0.4]).round(12) + 0.0
+        array([[0. ],
+               [0. ],
+               [1. ],
+               [0. ],
+               [0.1],
+               [0. ]])
         """
         a = self._q(q)
         R, _, dR, dp = self._local(a)
