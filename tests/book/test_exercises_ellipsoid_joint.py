@@ -36,7 +36,8 @@ def test_sphere_point_wrong_answers_explain():
     right = SphereJoint(R).position([TH, PH])
     for wrong, match in [(SphereJoint(R).position([PH, TH]), "swaps"),
                          (2 * right, "not on the sphere"),
-                         (R * SphereJoint(1.0, "as_printed").rotation([TH, PH])[:, 1], "eq. \\(20\\)"),
+                         (R * SphereJoint(1.0, "as_printed").rotation([TH, PH])[:, 1],
+                          "eq. \\(20\\)"),
                          (SphereJoint(R).position([TH + 0.2, PH]), "wrong point")]:
         with pytest.raises(ExerciseWrong, match=match) as err:
             check_sphere_point(wrong, radius=R, theta=TH, phi=PH)
