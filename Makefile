@@ -46,7 +46,10 @@ lint: $(STAMP_TEST)
 	$(BIN)/ruff format --check --line-length 79 book/*.ipynb
 
 unit: $(STAMP_TEST)
-	$(BIN)/python -m pytest tests -q --ignore=tests/rendered --doctest-modules wristlib
+	$(BIN)/python -m pytest tests -q --ignore=tests/rendered
+	# The docstrings' examples; a run of their own, since doctest collection of tests/ would
+	# import its two conftest.py files as one module.
+	$(BIN)/python -m pytest -q --doctest-modules wristlib
 
 notebooks: $(STAMP_TEST)
 	$(BIN)/python -m pytest --nbval-lax --nbval-current-env -q book

@@ -8,7 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from wristlib import chain, lie
-from wristlib.chain import ChainError
+from wristlib.errors import WristlibError
 from wristlib.joints import EllipsoidJoint, SimbodyEllipsoidJoint, SphereJoint, wrist_q
 
 RADII = (0.110, 0.0773, 0.0614)
@@ -136,25 +136,25 @@ def test_two_joint_chain():
 
 def test_bad_input():
     T = np.eye(4)
-    with pytest.raises(ChainError, match="not the derivative"):
+    with pytest.raises(WristlibError, match="not the derivative"):
         chain.body_twist(T, np.eye(4))  # last row not zero
-    with pytest.raises(ChainError, match="rigid"):
+    with pytest.raises(WristlibError, match="rigid"):
         chain.body_twist(2 * T, np.zeros((4, 4)))
-    with pytest.raises(ChainError, match="NaN"):
+    with pytest.raises(WristlibError, match="NaN"):
         chain.transport(T, [np.nan, 0, 0, 0, 0, 0])
-    with pytest.raises(ChainError, match=r"\(\.\.\., 6\)"):
+    with pytest.raises(WristlibError, match=r"\(\.\.\., 6\)"):
         chain.transport(T, [0, 0, 0])
-    with pytest.raises(ChainError, match="increase"):
+    with pytest.raises(WristlibError, match="increase"):
         chain.body_twist_trajectory(np.stack([T, T, T]), [0.0, 1.0, 1.0])
-    with pytest.raises(ChainError, match="one time per pose"):
+    with pytest.raises(WristlibError, match="one time per pose"):
         chain.body_twist_trajectory(np.stack([T, T]), [0.0])
-    with pytest.raises(ChainError, match="n >= 2"):
+    with pytest.raises(WristlibError, match="n >= 2"):
         chain.body_twist_trajectory(T[None], [0.0])
-    with pytest.raises(ChainError, match="one entry per joint"):
+    with pytest.raises(WristlibError, match="one entry per joint"):
         chain.chain_kinematics(T, np.zeros(6), [WRIST], [], [])
-    with pytest.raises(ChainError, match="rates"):
+    with pytest.raises(WristlibError, match="rates"):
         chain.joint_twist(WRIST, [1.0, 0.0], [1.0])
-    assert issubclass(ChainError, ValueError)
+    assert issubclass(WristlibError, ValueError)
 
 
 @given(axis=st.lists(st.floats(-1, 1), min_size=3, max_size=3),
@@ -196,7 +196,7 @@ def test_screw_axes_of_the_wrist():
 
 def test_chain_kinematics_refuses_base_pose_and_twist_with_different_frame_counts():
     """3 base poses with 2 base twists gave 3-frame poses and 2-frame twists."""
-    with pytest.raises(ChainError, match=r"base_pose \(3,\), base_twist \(2,\)"):
+    with pytest.raises(WristlibError, match=r"base_pose \(3,\), base_twist \(2,\)"):
         chain.chain_kinematics(np.stack([np.eye(4)] * 3), np.zeros((2, 6)), [WRIST],
                                [[1.5, 0.0]], [[0.0, 0.0]])
 
@@ -204,9 +204,9 @@ def test_chain_kinematics_refuses_base_pose_and_twist_with_different_frame_count
 def test_chain_kinematics_refuses_q_dot_broadcast_against_q():
     """A q_dot of 1 frame against a q of 5 was broadcast silently."""
     q = np.zeros((5, 2)) + [1.5, 0.0]
-    with pytest.raises(ChainError, match=r"q\[0\] \(5,\), q_dot\[0\] \(1,\)"):
+    with pytest.raises(WristlibError, match=r"q\[0\] \(5,\), q_dot\[0\] \(1,\)"):
         chain.chain_kinematics(np.eye(4), np.zeros(6), [WRIST], [q], [np.zeros((1, 2))])
-    with pytest.raises(ChainError, match=r"base_pose \(3,\).*q\[0\] \(4,\)"):
+    with pytest.raises(WristlibError, match=r"base_pose \(3,\).*q\[0\] \(4,\)"):
         chain.chain_kinematics(np.stack([np.eye(4)] * 3), np.zeros((3, 6)), [WRIST],
                                [np.zeros((4, 2))], [np.zeros((4, 2))])
 
@@ -227,9 +227,9 @@ def test_chain_kinematics_repeats_an_input_given_once_for_every_frame():
 
 
 def test_body_twist_and_transport_refuse_frames_that_do_not_broadcast():
-    with pytest.raises(ChainError, match=r"T \(3,\), T_dot \(2,\)"):
+    with pytest.raises(WristlibError, match=r"T \(3,\), T_dot \(2,\)"):
         chain.body_twist(np.stack([np.eye(4)] * 3), np.zeros((2, 4, 4)))
-    with pytest.raises(ChainError, match=r"G \(3,\), twist \(2,\)"):
+    with pytest.raises(WristlibError, match=r"G \(3,\), twist \(2,\)"):
         chain.transport(np.stack([np.eye(4)] * 3), np.zeros((2, 6)))
 
 
@@ -239,17 +239,17 @@ def test_body_twist_and_transport_refuse_frames_that_do_not_broadcast():
     (EllipsoidJoint, "the class EllipsoidJoint"),
 ])
 def test_joint_twist_refuses_what_is_not_a_joint(joint, match):
-    with pytest.raises(ChainError, match=match):
+    with pytest.raises(WristlibError, match=match):
         chain.joint_twist(joint, [0.0, 0.0], [0.0, 0.0])
 
 
 def test_chain_kinematics_refuses_bad_joint_lists():
     T, v = np.eye(4), np.zeros(6)
-    with pytest.raises(ChainError, match="joints must be a sequence"):
+    with pytest.raises(WristlibError, match="joints must be a sequence"):
         chain.chain_kinematics(T, v, None, None, None)
-    with pytest.raises(ChainError, match=r"joints\[0\] must be a joint.*str"):
+    with pytest.raises(WristlibError, match=r"joints\[0\] must be a joint.*str"):
         chain.chain_kinematics(T, v, ["x"], [[0, 0]], [[0, 0]])
-    with pytest.raises(ChainError, match=r"q\[0\] does not suit joints\[0\]"):
+    with pytest.raises(WristlibError, match=r"q\[0\] does not suit joints\[0\]"):
         chain.chain_kinematics(T, v, [WRIST], [[0, 0, 0]], [[0, 0]])
     # a generator of joints is read once, like a list
     state = chain.chain_kinematics(T, v, (j for j in [WRIST]), [[1.5, 0]], [[0, 0]])
@@ -258,5 +258,5 @@ def test_chain_kinematics_refuses_bad_joint_lists():
 
 @pytest.mark.parametrize("tiny", [np.nan, -1.0, np.inf, "a", None])
 def test_screw_axis_tiny_must_be_finite_and_non_negative(tiny):
-    with pytest.raises(ChainError, match="tiny"):
+    with pytest.raises(WristlibError, match="tiny"):
         chain.screw_axis(np.ones(6), tiny=tiny)

@@ -10,7 +10,8 @@ from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
 from wristlib.distance import distance_to_ellipse, distance_to_ellipsoid, distance_to_sphere
-from wristlib.fit import Ellipse, Ellipsoid, ShapeError, Sphere
+from wristlib.errors import WristlibError
+from wristlib.fit import Ellipse, Ellipsoid, Sphere
 
 PAPER = Ellipsoid(center=[0.135, 0.018, 0.004], radii=[0.110, 0.0773, 0.0614],
                   axes=Rotation.from_rotvec([0.05, 0.04, 0.15]).as_matrix())
@@ -250,7 +251,7 @@ def test_sphere_distance_of_a_non_finite_point_is_nan_like_the_ellipsoids():
 def test_a_shape_of_the_wrong_kind_is_a_shape_error(function, shape, match):
     """These were AttributeErrors ('Ellipsoid' object has no attribute 'radius')."""
     point = [0.3, 0.0] if function is distance_to_ellipse else [0.3, 0.0, 0.0]
-    with pytest.raises(ShapeError, match=match):
+    with pytest.raises(WristlibError, match=match):
         function(point, shape)
 
 
@@ -267,7 +268,7 @@ class _Duck:
     (_Duck(center=[0, 0, 0], radii="abc", axes=np.eye(3)), "must be numbers"),
 ])
 def test_duck_typed_ellipsoids_are_checked(duck, match):
-    with pytest.raises(ShapeError, match=match):
+    with pytest.raises(WristlibError, match=match):
         distance_to_ellipsoid([[2.0, 0.0, 0.0]], duck)
 
 
@@ -277,5 +278,5 @@ def test_duck_typed_shapes_that_are_valid_still_work():
     assert d[0] == pytest.approx(1.0)
     d, _ = distance_to_sphere([2.0, 0, 0], _Duck(center=[0, 0, 0], radius=1.0))
     assert d == pytest.approx(1.0)
-    with pytest.raises(ShapeError, match="positive"):
+    with pytest.raises(WristlibError, match="positive"):
         distance_to_sphere([2.0, 0, 0], _Duck(center=[0, 0, 0], radius=-1.0))

@@ -16,11 +16,11 @@ from scipy.spatial.transform import Rotation
 
 from wristlib._shapes import conic_matrices
 from wristlib.distance import distance_to_ellipsoid
+from wristlib.errors import WristlibError
 from wristlib.fit import (
     Ellipse,
     Ellipsoid,
     FitError,
-    ShapeError,
     Sphere,
     conic_type,
     constraint_matrix,
@@ -351,6 +351,35 @@ def test_refine_refuses_a_start_that_is_not_an_ellipsoid():
         refine_ellipsoid(sample_surface(PAPER, 50), initial=(0, 0, 0))
 
 
+def test_a_fit_hands_its_prepared_points_to_the_refinement(monkeypatch):
+    """Points are checked, centred and scaled once: the refinement takes them from the fit."""
+    import wristlib.fit as fit_module
+
+    points = sample_surface(PAPER, 600, cap_half_angle=np.radians(70), noise=0.3e-3, seed=5)
+    points[::50] = np.nan
+    algebraic = fit_ellipsoid(points, nan_policy="omit")
+    calls = []
+    real = fit_module.prepare
+    monkeypatch.setattr(fit_module, "prepare",
+                        lambda *args, **kwargs: calls.append(args) or real(*args, **kwargs))
+    handed = refine_ellipsoid(initial=algebraic)
+    assert calls == []
+    again = refine_ellipsoid(points, algebraic, nan_policy="omit")
+    assert len(calls) == 1
+    for name in ("center", "radii", "axes"):
+        np.testing.assert_array_equal(getattr(handed, name), getattr(again, name))
+    assert handed.n_dropped == again.n_dropped == 12
+    refine_ellipsoid(points, nan_policy="omit")  # its own algebraic start: still one check
+    assert len(calls) == 2
+
+
+def test_refine_needs_points_or_a_start_that_a_fit_returned():
+    with pytest.raises(FitError, match="needs the points"):
+        refine_ellipsoid()
+    with pytest.raises(FitError, match="needs the points"):
+        refine_ellipsoid(initial=PAPER)  # built by hand: it has no points
+
+
 # --- the sphere of Section 5 ----------------------------------------------------------------
 
 
@@ -408,7 +437,7 @@ def test_ellipsoid_sorts_radii_longest_first_and_keeps_the_surface():
 ])
 def test_ellipsoid_refuses_parameters_that_are_not_an_ellipsoid(kwargs, message):
     values = {"center": [0, 0, 0], "radii": [0.1, 0.05, 0.02], "axes": np.eye(3)} | kwargs
-    with pytest.raises(ShapeError, match=message):
+    with pytest.raises(WristlibError, match=message):
         Ellipsoid(**values)
 
 

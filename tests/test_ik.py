@@ -11,8 +11,9 @@ from hypothesis import strategies as st
 
 from wristlib import ik, lie
 from wristlib.distance import distance_to_ellipsoid, distance_to_sphere
+from wristlib.errors import WristlibError
 from wristlib.fit import Ellipsoid, Sphere
-from wristlib.ik import IKError, grid_guess, solve, track
+from wristlib.ik import grid_guess, solve, track
 from wristlib.joints import (
     NEUTRAL_Q,
     CircleJoint,
@@ -333,7 +334,7 @@ def test_warm_starts_take_few_iterations():
 def test_track_with_nan_frames():
     targets, _ = flexion_targets(100)
     targets[[10, 11, 50]] = np.nan
-    with pytest.raises(IKError, match="NaN"):
+    with pytest.raises(WristlibError, match="NaN"):
         track(WRIST, targets)
     r = track(WRIST, targets, nan_policy="omit")
     assert list(np.flatnonzero(~r.converged)) == [10, 11, 50]
@@ -359,7 +360,7 @@ def test_track_q0_starts_the_first_frame():
     ("abc", "numbers"),
 ])
 def test_bad_targets(target, match):
-    with pytest.raises(IKError, match=match):
+    with pytest.raises(WristlibError, match=match):
         solve(WRIST, target)
 
 
@@ -377,24 +378,24 @@ def test_bad_targets(target, match):
     ({"max_iterations": -1}, "max_iterations"),
 ])
 def test_bad_options(kwargs, match):
-    with pytest.raises(IKError, match=match):
+    with pytest.raises(WristlibError, match=match):
         solve(WRIST, WRIST.position(NEUTRAL_Q), **kwargs)
 
 
 def test_bad_joint_and_track_options():
-    with pytest.raises(IKError, match="position"):
+    with pytest.raises(WristlibError, match="position"):
         solve(object(), np.zeros(3))
     targets, _ = flexion_targets(10)
-    with pytest.raises(IKError, match="nan_policy"):
+    with pytest.raises(WristlibError, match="nan_policy"):
         track(WRIST, targets, nan_policy="drop")
-    with pytest.raises(IKError, match="chunk"):
+    with pytest.raises(WristlibError, match="chunk"):
         track(WRIST, targets, chunk=0)
-    with pytest.raises(IKError, match=r"\(n, 3\)"):
+    with pytest.raises(WristlibError, match=r"\(n, 3\)"):
         track(WRIST, targets[0])
 
 
 def test_errors_are_value_errors():
-    assert issubclass(IKError, ValueError)
+    assert issubclass(WristlibError, ValueError)
     assert set(ik.REASONS) == {"reached", "closest", "at_limit", "singular", "saddle",
                                "max_iterations", "nan_target"}
 
@@ -411,7 +412,7 @@ def test_signed_error_is_negative_inside():
     rt = track(WRIST, targets, nan_policy="omit")
     s = ik.signed_error(WRIST, rt, targets)
     assert np.isnan(s[3]) and np.all(np.isfinite(np.delete(s, 3)))
-    with pytest.raises(IKError, match="do not match"):
+    with pytest.raises(WristlibError, match="do not match"):
         ik.signed_error(WRIST, r, targets[:3])
 
 
@@ -511,18 +512,18 @@ def test_track_in_blocks_keeps_the_coordinates_of_the_frame_by_frame_loop():
 
 def test_options_that_would_certify_anything_are_refused():
     target = surface_targets(WRIST, np.array([1.3, 0.2]), 0.0)
-    with pytest.raises(IKError, match="normal_tol is the sine"):
+    with pytest.raises(WristlibError, match="normal_tol is the sine"):
         solve(WRIST, target, normal_tol=10.0)
-    with pytest.raises(IKError, match="at most 1000000"):
+    with pytest.raises(WristlibError, match="at most 1000000"):
         grid_guess(WRIST, target, samples=3000)
-    with pytest.raises(IKError, match="a joint object, e.g. EllipsoidJoint"):
+    with pytest.raises(WristlibError, match="a joint object, e.g. EllipsoidJoint"):
         solve(EllipsoidJoint, target)
-    with pytest.raises(IKError, match="IKResult"):
+    with pytest.raises(WristlibError, match="IKResult"):
         ik.signed_error(WRIST, None, target)
     all_missing = np.full((4, 3), np.nan)
-    with pytest.raises(IKError, match="chunk"):
+    with pytest.raises(WristlibError, match="chunk"):
         track(WRIST, all_missing, nan_policy="omit", chunk=-3)
-    with pytest.raises(IKError, match="q0"):
+    with pytest.raises(WristlibError, match="q0"):
         track(WRIST, all_missing, nan_policy="omit", q0="abc")
 
 

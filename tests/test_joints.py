@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from wristlib import lie
+from wristlib.errors import WristlibError
 from wristlib.joints import (
     ELLIPSE_ORIENTATIONS,
     ELLIPSOID_ORIENTATIONS,
@@ -19,7 +20,6 @@ from wristlib.joints import (
     EllipseJoint,
     EllipsoidJoint,
     HingeJoint,
-    JointError,
     SimbodyEllipsoidJoint,
     SphereJoint,
     ellipse_normal_angle,
@@ -141,11 +141,11 @@ def test_vectorised_over_leading_axes(joint):
 
 @pytest.mark.parametrize("joint", JOINTS, ids=IDS)
 def test_wrong_q_shapes_raise(joint):
-    with pytest.raises(JointError, match=rf"\(\.\.\., {joint.dof}\)"):
+    with pytest.raises(WristlibError, match=rf"\(\.\.\., {joint.dof}\)"):
         joint.G(np.zeros(joint.dof + 1))
-    with pytest.raises(JointError, match="NaN"):
+    with pytest.raises(WristlibError, match="NaN"):
         joint.S(np.full(joint.dof, np.nan))
-    with pytest.raises(JointError):
+    with pytest.raises(WristlibError):
         joint.dG("not a number")
 
 
@@ -164,9 +164,9 @@ def test_one_variable_joints_take_a_scalar():
     assert joint.S(0.4).shape == (6, 1)
     assert joint.dG(0.4).shape == (1, 4, 4)
     assert np.array_equal(joint.G(0.4), joint.G([0.4]))
-    with pytest.raises(JointError, match=r"q\[\.\.\., None\]"):
+    with pytest.raises(WristlibError, match=r"q\[\.\.\., None\]"):
         joint.G(np.zeros(5))
-    with pytest.raises(JointError, match="2 joint variables"):
+    with pytest.raises(WristlibError, match="2 joint variables"):
         SphereJoint(0.1).G(0.3)
 
 
@@ -176,44 +176,44 @@ def test_one_variable_joints_take_a_scalar():
 
 @pytest.mark.parametrize("bad", [0.0, -0.01, np.nan, np.inf, "r", None])
 def test_bad_radius_raises(bad):
-    with pytest.raises(JointError):
+    with pytest.raises(WristlibError):
         CircleJoint(bad)
-    with pytest.raises(JointError):
+    with pytest.raises(WristlibError):
         EllipseJoint(0.1, bad)
-    with pytest.raises(JointError):
+    with pytest.raises(WristlibError):
         EllipsoidJoint([0.1, bad, 0.1])
-    with pytest.raises(JointError):
+    with pytest.raises(WristlibError):
         SimbodyEllipsoidJoint([bad, 0.1, 0.1])
 
 
 def test_sphere_radius_zero_is_allowed_but_negative_is_not():
     assert np.array_equal(SphereJoint(0.0).position(rng.uniform(-3, 3, (5, 2))), np.zeros((5, 3)))
     for bad in (-1e-3, np.nan):
-        with pytest.raises(JointError):
+        with pytest.raises(WristlibError):
             SphereJoint(bad)
 
 
 @pytest.mark.parametrize("radii", [[0.1, 0.1], [0.1, 0.1, 0.1, 0.1], [[0.1, 0.1, 0.1]]])
 def test_wrong_number_of_radii_raises(radii):
-    with pytest.raises(JointError, match=r"shape \(3,\)"):
+    with pytest.raises(WristlibError, match=r"shape \(3,\)"):
         EllipsoidJoint(radii)
 
 
 def test_bad_orientation_and_G0_raise():
-    with pytest.raises(JointError, match="orientation"):
+    with pytest.raises(WristlibError, match="orientation"):
         EllipsoidJoint(RADII, "tangent")
-    with pytest.raises(JointError, match="orientation"):
+    with pytest.raises(WristlibError, match="orientation"):
         EllipseJoint(0.1, 0.05, "sphere")
-    with pytest.raises(JointError, match="SE\\(3\\)"):
+    with pytest.raises(WristlibError, match="SE\\(3\\)"):
         HingeJoint(G0=np.diag([2.0, 1.0, 1.0, 1.0]))  # a scaling, like M R of Section 4.1
-    with pytest.raises(JointError, match="4x4"):
+    with pytest.raises(WristlibError, match="4x4"):
         HingeJoint(G0=np.eye(3))
 
 
 def test_no_surface_no_normal():
-    with pytest.raises(JointError, match="no curve or surface"):
+    with pytest.raises(WristlibError, match="no curve or surface"):
         HingeJoint().surface_normal(0.1)
-    with pytest.raises(JointError, match="eq. 21"):
+    with pytest.raises(WristlibError, match="eq. 21"):
         SphereJoint(0.0).surface_normal([0.1, 0.2])
 
 
@@ -402,11 +402,11 @@ def test_q_from_position_inverts_position(radii, q):
 
 def test_q_from_position_rejects_bad_points():
     joint = EllipsoidJoint(RADII)
-    with pytest.raises(JointError, match="centre"):
+    with pytest.raises(WristlibError, match="centre"):
         joint.q_from_position([0.0, 0.0, 0.0])
-    with pytest.raises(JointError, match=r"\(\.\.\., 3\)"):
+    with pytest.raises(WristlibError, match=r"\(\.\.\., 3\)"):
         joint.q_from_position([1.0, 2.0])
-    with pytest.raises(JointError, match="zero-radius"):
+    with pytest.raises(WristlibError, match="zero-radius"):
         SphereJoint(0.0).q_from_position([1.0, 0.0, 0.0])
 
 
@@ -504,24 +504,24 @@ def test_repr_names_the_parameters_and_a_placed_joint():
 @pytest.mark.parametrize("q", [[1.0, 2.0, 3.0], 0.5, [0.5], np.zeros((4, 3)), np.zeros((2, 0))])
 def test_polar_direction_needs_theta_phi_pairs(q):
     """[1, 2, 3] used θ = 1, φ = 2 and dropped the 3; 0.5 and [0.5] gave an IndexError."""
-    with pytest.raises(JointError, match=r"shape \(\.\.\., 2\)"):
+    with pytest.raises(WristlibError, match=r"shape \(\.\.\., 2\)"):
         polar_direction(q)
 
 
 def test_polar_direction_and_wrist_functions_refuse_what_is_not_numbers():
-    with pytest.raises(JointError, match="q must be an array of numbers"):
+    with pytest.raises(WristlibError, match="q must be an array of numbers"):
         polar_direction("ab")
-    with pytest.raises(JointError, match="flexion must be an array of numbers"):
+    with pytest.raises(WristlibError, match="flexion must be an array of numbers"):
         wrist_q("a", 0.0)
-    with pytest.raises(JointError, match="do not broadcast"):
+    with pytest.raises(WristlibError, match="do not broadcast"):
         wrist_q(np.zeros(3), np.zeros(4))
-    with pytest.raises(JointError, match="q must be an array of numbers"):
+    with pytest.raises(WristlibError, match="q must be an array of numbers"):
         wrist_angles("ab")
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no ComplexWarning: complex is refused, not cast
-        with pytest.raises(JointError, match="real"):
+        with pytest.raises(WristlibError, match="real"):
             polar_direction(np.array([1.0, 0.5]) + 0j)
-        with pytest.raises(JointError, match="real"):
+        with pytest.raises(WristlibError, match="real"):
             EllipsoidJoint(RADII).G(np.array([1.0 + 1j, 0.0]))
 
 
@@ -539,14 +539,14 @@ def test_polar_direction_and_wrist_functions_refuse_what_is_not_numbers():
 ])
 def test_angle_functions_need_positive_semi_axes(f, a, b, match):
     """a = 0 or a < 0 gave an angle (±π/2, or the mirrored quadrant) of no ellipse."""
-    with pytest.raises(JointError, match=match):
+    with pytest.raises(WristlibError, match=match):
         f(0.5, a, b)
 
 
 def test_angle_functions_refuse_a_theta_that_is_not_numbers():
-    with pytest.raises(JointError, match="theta must be an array of numbers"):
+    with pytest.raises(WristlibError, match="theta must be an array of numbers"):
         scaled_point_angle("x", 2.0, 1.0)
-    with pytest.raises(JointError, match="theta must be real"):
+    with pytest.raises(WristlibError, match="theta must be real"):
         ellipse_normal_angle(np.array([0.5 + 1j]), 2.0, 1.0)
 
 

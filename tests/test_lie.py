@@ -13,8 +13,8 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from wristlib import lie
+from wristlib.errors import WristlibError
 from wristlib.lie import (
-    LieInputError,
     adjoint,
     exp_se3,
     exp_so3,
@@ -94,7 +94,7 @@ def test_vee_averages_rounding_noise():
 
 
 def test_vee_rejects_a_symmetric_matrix():
-    with pytest.raises(LieInputError, match="skew"):
+    with pytest.raises(WristlibError, match="skew"):
         vee(np.eye(3))
 
 
@@ -108,7 +108,7 @@ def test_twist_hat_and_vee_are_inverse(xi):
 
 
 def test_twist_vee_rejects_a_pose():
-    with pytest.raises(LieInputError, match="zero last row"):
+    with pytest.raises(WristlibError, match="zero last row"):
         twist_vee(np.eye(4))
 
 
@@ -209,7 +209,7 @@ def test_series_first_terms_are_those_of_eq_10():
 
 @pytest.mark.parametrize("terms", [0, -1, 2.5, True, "3"])
 def test_series_rejects_bad_terms(terms):
-    with pytest.raises(LieInputError, match="terms must be an integer"):
+    with pytest.raises(WristlibError, match="terms must be an integer"):
         exp_so3_series([0, 0, 1], terms)
 
 
@@ -238,7 +238,7 @@ def test_se3_broadcasts_rotation_against_translations():
 def test_se3_rejects_a_scaled_rotation():
     # the M R of the paper's §4.1: scaling a rotation takes it out of SO(3)
     M = np.diag([1.0, 0.8, 1.0])
-    with pytest.raises(LieInputError, match="not a rotation"):
+    with pytest.raises(WristlibError, match="not a rotation"):
         se3(M @ exp_so3([0, 0, 0.4]), [0, 0, 0])
 
 
@@ -395,7 +395,7 @@ def test_integer_input_is_accepted():
         (hat, [1.0, 2.0], r"shape \(\.\.\., 3\)"),
         (hat, np.zeros((3, 2)), r"shape \(\.\.\., 3\)"),
         (exp_so3, [np.nan, 0, 0], "NaN"),
-        (exp_so3, [np.inf, 0, 0], "NaN or infinite"),
+        (exp_so3, [np.inf, 0, 0], "NaN or infinit"),
         (exp_so3, "abc", "array of numbers"),
         (vee, np.zeros(3), r"shape \(\.\.\., 3, 3\)"),
         (log_so3, np.eye(4), r"shape \(\.\.\., 3, 3\)"),
@@ -411,33 +411,33 @@ def test_integer_input_is_accepted():
 def test_bad_input_raises_a_clear_value_error(f, x, match):
     with pytest.raises(ValueError, match=match) as info:
         f(x)
-    assert isinstance(info.value, LieInputError)
+    assert isinstance(info.value, WristlibError)
 
 
 def test_non_rotation_in_a_batch_reports_its_index():
     R = np.stack([np.eye(3)] * 3)
     R[1] *= 1.1
-    with pytest.raises(LieInputError, match=r"index \(1,\)"):
+    with pytest.raises(WristlibError, match=r"index \(1,\)"):
         log_so3(R)
 
 
 def test_pose_with_a_reflection_is_rejected():
     G = np.eye(4)
     G[0, 0] = -1.0
-    with pytest.raises(LieInputError, match="not a rotation"):
+    with pytest.raises(WristlibError, match="not a rotation"):
         inv_se3(G)
 
 
 def test_theta_must_broadcast():
-    with pytest.raises(LieInputError, match="broadcast"):
+    with pytest.raises(WristlibError, match="broadcast"):
         exp_so3(np.zeros((4, 3)), np.zeros(3))
-    with pytest.raises(LieInputError, match="NaN"):
+    with pytest.raises(WristlibError, match="NaN"):
         exp_se3(np.zeros(6), np.nan)
 
 
 def test_atol_is_the_rotation_tolerance():
     R = exp_so3([0.1, 0.2, 0.3]) * (1 + 1e-5)
-    with pytest.raises(LieInputError):
+    with pytest.raises(WristlibError):
         log_so3(R)
     assert np.all(np.isfinite(log_so3(R, atol=1e-4)))
     assert lie.ROTATION_ATOL == pytest.approx(1e-6)
@@ -458,7 +458,7 @@ WITH_ATOL = [
 @pytest.mark.parametrize(("f", "x"), WITH_ATOL)
 @pytest.mark.parametrize("atol", [np.nan, -1.0, np.inf, None, "x", [1e-6], True, 1e-6 + 0j])
 def test_atol_must_be_a_finite_non_negative_number(f, x, atol):
-    with pytest.raises(LieInputError, match="atol"):
+    with pytest.raises(WristlibError, match="atol"):
         f(x, atol=atol)
 
 
@@ -470,9 +470,9 @@ def test_atol_zero_and_numpy_scalars_are_accepted(f, x):
 
 def test_nan_atol_no_longer_accepts_a_scaled_matrix():
     """NaN > atol is False, so a NaN tolerance used to pass 2 I as a rotation (log = 0)."""
-    with pytest.raises(LieInputError, match="atol must be finite"):
+    with pytest.raises(WristlibError, match="atol must be finite"):
         log_so3(2 * np.eye(3), atol=float("nan"))
-    with pytest.raises(LieInputError, match="atol must be finite"):
+    with pytest.raises(WristlibError, match="atol must be finite"):
         inv_se3(np.diag([2.0, 2.0, 2.0, 1.0]), atol=float("nan"))
 
 
@@ -490,10 +490,10 @@ def test_nan_atol_no_longer_accepts_a_scaled_matrix():
     ],
 )
 def test_exponentials_refuse_rotation_vectors_too_long_for_float64(call):
-    """These gave all-NaN matrices with only RuntimeWarnings; now a LieInputError, no warning."""
+    """These gave all-NaN matrices with only RuntimeWarnings; now a WristlibError, no warning."""
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        with pytest.raises(LieInputError, match="rotation angle"):
+        with pytest.raises(WristlibError, match="rotation angle"):
             call()
 
 
@@ -507,9 +507,9 @@ def test_exponentials_accept_the_largest_angle_allowed():
 def test_exp_se3_refuses_a_translation_that_overflows():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        with pytest.raises(LieInputError, match="translation"):
+        with pytest.raises(WristlibError, match="translation"):
             exp_se3([0, 0, 1, 1.7e308, 1.7e308, 0])  # |V v| up to 1.3 |v| here
-        with pytest.raises(LieInputError, match="translation"):
+        with pytest.raises(WristlibError, match="translation"):
             exp_se3([0, 0, 1, 1e300, 0, 0], 1e10)
 
 
@@ -517,14 +517,14 @@ def test_series_refuses_an_angle_whose_terms_overflow():
     """θ^k / k! reaches ~e^θ before it shrinks: past θ ≈ 700 that is inf, then NaN."""
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        with pytest.raises(LieInputError, match="overflows"):
+        with pytest.raises(WristlibError, match="overflows"):
             exp_so3_series([800.0, 0, 0], 1000)
     assert np.all(np.isfinite(exp_so3_series([600.0, 0, 0], 1000)))
 
 
 def test_series_refuses_absurd_term_counts_at_once():
     start = time.perf_counter()
-    with pytest.raises(LieInputError, match="more than 10000"):
+    with pytest.raises(WristlibError, match="more than 10000"):
         exp_so3_series([0, 0, 1], 10**7)
     assert time.perf_counter() - start < 1.0
     np.testing.assert_allclose(exp_so3_series([0, 0, 1], 10_000), exp_so3([0, 0, 1]),
@@ -547,12 +547,12 @@ def test_complex_input_is_refused(call):
     """Casting to float would drop the imaginary part with only a ComplexWarning."""
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        with pytest.raises(LieInputError, match="real"):
+        with pytest.raises(WristlibError, match="real"):
             call()
 
 
 def test_theta_that_is_not_a_number_is_a_lie_input_error():
-    with pytest.raises(LieInputError, match="theta must be an array of numbers"):
+    with pytest.raises(WristlibError, match="theta must be an array of numbers"):
         exp_so3([0, 0, 1], "a")
-    with pytest.raises(LieInputError, match="theta must be an array of numbers"):
+    with pytest.raises(WristlibError, match="theta must be an array of numbers"):
         exp_se3(np.zeros(6), [None, "x"])

@@ -9,7 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from wristlib import fit
-from wristlib.symbolic import SymbolicError
+from wristlib.errors import WristlibError
 from wristlib.symbolic import conics as sc
 
 
@@ -124,12 +124,12 @@ def test_ellipsoid_coefficients_vanish_symbolically_on_its_surface():
 
 @pytest.mark.parametrize("k", [2, 3, -1, sp.I, "abc"])
 def test_constraint_matrix_refuses_the_k_the_numeric_one_refuses(k):
-    with pytest.raises(SymbolicError, match="k must be"):
+    with pytest.raises(WristlibError, match="k must be"):
         sc.constraint_matrix(k)
 
 
 def test_the_constraint_in_radii_and_eigenvalues_needs_three_values():
-    with pytest.raises(SymbolicError, match="radii must be three"):
+    with pytest.raises(WristlibError, match="radii must be three"):
         sc.constraint_in_radii([1, 2])
-    with pytest.raises(SymbolicError, match="eigenvalues must be three"):
+    with pytest.raises(WristlibError, match="eigenvalues must be three"):
         sc.constraint_in_eigenvalues(4, [1, 2])

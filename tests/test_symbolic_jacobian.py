@@ -7,8 +7,8 @@ import pytest
 import sympy as sp
 
 from wristlib import chain
+from wristlib.errors import WristlibError
 from wristlib.joints import EllipseJoint, SphereJoint
-from wristlib.symbolic import SymbolicError
 from wristlib.symbolic import joints as sj
 from wristlib.symbolic import lie as slie
 from wristlib.symbolic.jacobian import (
@@ -123,7 +123,7 @@ def test_bad_input():
 
 def test_lambdify_jacobian_params_must_be_symbols():
     """A number in params gave a SyntaxError from inside lambdify."""
-    with pytest.raises(SymbolicError, match="params must be SymPy symbols"):
+    with pytest.raises(WristlibError, match="params must be SymPy symbols"):
         lambdify_jacobian(sj.hinge(q), q, params=[1])
     r = sp.Symbol("r", positive=True)
     f = lambdify_jacobian(sj.circle(q, r), q, params=[r])
@@ -131,7 +131,7 @@ def test_lambdify_jacobian_params_must_be_symbols():
 
 
 def test_body_twist_needs_a_time_symbol():
-    with pytest.raises(SymbolicError, match="t must be the SymPy symbol of time"):
+    with pytest.raises(WristlibError, match="t must be the SymPy symbol of time"):
         body_twist(sj.hinge(t), 1)
 
 

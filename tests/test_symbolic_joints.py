@@ -7,7 +7,7 @@ import pytest
 import sympy as sp
 
 from wristlib import joints as nj
-from wristlib.symbolic import SymbolicError
+from wristlib.errors import WristlibError
 from wristlib.symbolic import joints as sj
 
 th, ph, q1, q2, q3 = sp.symbols("theta phi q1 q2 q3", real=True)
@@ -136,17 +136,17 @@ def test_bad_orientation_names_raise():
 def test_rotation_about_needs_an_axis_0_1_or_2(axis):
     """-1 was silently the z rotation (a Python index) and 3 an IndexError."""
     q = sp.Symbol("q")
-    with pytest.raises(SymbolicError, match="axis must be 0, 1 or 2"):
+    with pytest.raises(WristlibError, match="axis must be 0, 1 or 2"):
         sj.rotation_about(axis, q)
 
 
 def test_ellipsoid_radii_must_be_three_positive_semi_axes_not_a_string():
     th, ph = sp.symbols("theta phi")
-    with pytest.raises(SymbolicError, match="not the string 'abc'"):
+    with pytest.raises(WristlibError, match="not the string 'abc'"):
         sj.ellipsoid(th, ph, "abc")  # iterated per character: the symbols a, b, c
-    with pytest.raises(SymbolicError, match=r"radii\[1\] must be positive"):
+    with pytest.raises(WristlibError, match=r"radii\[1\] must be positive"):
         sj.ellipsoid(th, ph, [1, -1, 1])
-    with pytest.raises(SymbolicError, match=r"radii\[1\] must be positive"):
+    with pytest.raises(WristlibError, match=r"radii\[1\] must be positive"):
         sj.ellipsoid(th, ph, [1, 0, 1])
     assert sj.ellipsoid(th, ph, [a, b, c]).shape == (4, 4)
 
@@ -154,7 +154,7 @@ def test_ellipsoid_radii_must_be_three_positive_semi_axes_not_a_string():
 def test_the_normal_and_radial_frames_need_a_symbolic_theta():
     """Their x axis is ∂p/∂θ; a number gave SymPy's "Can't calculate derivative wrt 0.3"."""
     ph = sp.Symbol("phi")
-    with pytest.raises(SymbolicError, match="theta must be a SymPy symbol"):
+    with pytest.raises(WristlibError, match="theta must be a SymPy symbol"):
         sj.ellipsoid(0.3, ph, [a, b, c], "normal")
     assert sj.ellipsoid(0.3, ph, [a, b, c], "sphere").shape == (4, 4)
 

@@ -7,7 +7,7 @@ import pytest
 import sympy as sp
 
 from wristlib import lie
-from wristlib.symbolic import SymbolicError
+from wristlib.errors import WristlibError
 from wristlib.symbolic import lie as slie
 
 w1, w2, w3, v1, v2, v3 = sp.symbols("omega1:4 v1:4", real=True)
@@ -148,27 +148,27 @@ def test_exp_se3_is_the_matrix_exponential_of_the_twist():
 
 
 # --------------------------------------------------------------------------------------------
-# bad input: a SymbolicError (a ValueError) that names the argument
+# bad input: a WristlibError (a ValueError) that names the argument
 
 
 @pytest.mark.parametrize("omega", ["abc", None, object()])
 def test_hat_refuses_what_is_not_a_vector(omega):
     """These gave SymPy's TypeError 'Data type not understood'."""
-    with pytest.raises(SymbolicError, match="omega must be a 3-vector"):
+    with pytest.raises(WristlibError, match="omega must be a 3-vector"):
         slie.hat(omega)
 
 
 @pytest.mark.parametrize("R", [2 * sp.eye(3), sp.diag(1, 1, -1), sp.ones(3, 3),
                                sp.Matrix(lie.exp_so3([0.1, 0.2, 0.3]) * 1.01)])
 def test_se3_refuses_a_numeric_matrix_that_is_not_a_rotation(R):
-    with pytest.raises(SymbolicError, match="not a rotation"):
+    with pytest.raises(WristlibError, match="not a rotation"):
         slie.se3(R, [0, 0, 0])
 
 
 def test_inv_se3_and_adjoint_refuse_what_is_not_a_rigid_transform():
-    with pytest.raises(SymbolicError, match="last row"):
+    with pytest.raises(WristlibError, match="last row"):
         slie.inv_se3(sp.ones(4, 4))
-    with pytest.raises(SymbolicError, match="not a rotation"):
+    with pytest.raises(WristlibError, match="not a rotation"):
         slie.adjoint(sp.diag(2, 2, 2, 1))
 
 

@@ -127,6 +127,6 @@ def prepare(points, dim: int, min_points: int, what: str, nan_policy: str = "rai
 def as_query_points(points, dim: int) -> np.ndarray:
     """Points for a distance query: shape (..., dim), any number of leading axes; NaN allowed.
 
-    The same check as a shape's own evaluation points (a :class:`ShapeError`, a ValueError).
+    The same check as a shape's own evaluation points (a :class:`WristlibError`, a ValueError).
     """
     return _query(points, dim)

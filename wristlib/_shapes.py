@@ -14,7 +14,11 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from .errors import FitError
+from . import _checks
+from .errors import FitError, WristlibError
+
+#: The name ``mesh`` (not yet on ``wristlib.errors``) still raises; wristlib's one error class.
+ShapeError = WristlibError
 
 __all__ = [
     "FitError",
@@ -29,20 +33,18 @@ __all__ = [
 ]
 
 
-class ShapeError(ValueError):
-    """The parameters do not describe the shape (negative radius, axes not a rotation...)."""
 
 
 def _query(points, dim: int) -> np.ndarray:
     """Points at which to evaluate a shape: shape (..., dim) of real numbers; NaN allowed."""
     if np.iscomplexobj(points):
-        raise ShapeError("points must be real numbers, got complex ones")
+        raise WristlibError("points must be real numbers, got complex ones")
     try:
         array = np.asarray(points, dtype=float)
     except (TypeError, ValueError) as err:
-        raise ShapeError(f"points must be numbers: {err}") from None
+        raise WristlibError(f"points must be numbers: {err}") from None
     if array.ndim == 0 or array.shape[-1] != dim:
-        raise ShapeError(f"points must have shape (..., {dim}), got {array.shape}")
+        raise WristlibError(f"points must have shape (..., {dim}), got {array.shape}")
     return array
 
 
@@ -67,39 +69,27 @@ def _canonical_axes(axes: np.ndarray) -> np.ndarray:
     return axes
 
 
-def _check_rotation(axes: np.ndarray, dim: int, name: str) -> np.ndarray:
-    axes = np.asarray(axes, dtype=float)
-    if axes.shape != (dim, dim):
-        raise ShapeError(f"{name} must have shape ({dim}, {dim}) (columns are unit axis "
-                         f"directions), got {axes.shape}")
-    if not np.all(np.isfinite(axes)):
-        raise ShapeError(f"{name} contains NaN or infinity")
-    # 1e-9 lets through axes computed in float64 from an eigen-decomposition but not a
-    # matrix that merely looks like a rotation.
-    # (np.allclose's test with its default rtol, written out: it is on every fit's path)
-    identity = np.eye(dim)
-    if not np.all(np.abs(axes.T @ axes - identity) <= 1e-9 + 1e-5 * identity):
-        raise ShapeError(f"the columns of {name} must be orthonormal (a rotation matrix)")
-    if np.linalg.det(axes) < 0:
-        raise ShapeError(f"{name} must be right-handed (determinant +1); flip one column")
-    return axes
+def _axes_rotation(axes, dim: int, name: str) -> np.ndarray:
+    """``axes`` as one right-handed rotation, shape (3, 3): columns are unit axis directions."""
+    what = "columns are unit axis directions"
+    return _checks.rotation(_checks.shaped(axes, (dim, dim), name, what, leading=0), name, what)
 
 
-def _check_positive(values, shape: tuple[int, ...], name: str) -> np.ndarray:
+def _positive_values(values, shape: tuple[int, ...], name: str) -> np.ndarray:
     values = np.asarray(values, dtype=float)
     if values.shape != shape:
-        raise ShapeError(f"{name} must have shape {shape}, got {values.shape}")
+        raise WristlibError(f"{name} must have shape {shape}, got {values.shape}")
     if not np.all(np.isfinite(values)) or np.any(values <= 0):
-        raise ShapeError(f"{name} must be finite and positive, got {values}")
+        raise WristlibError(f"{name} must be finite and positive, got {values}")
     return values
 
 
 def _check_vector(values, dim: int, name: str) -> np.ndarray:
     values = np.asarray(values, dtype=float)
     if values.shape != (dim,):
-        raise ShapeError(f"{name} must have shape ({dim},), got {values.shape}")
+        raise WristlibError(f"{name} must have shape ({dim},), got {values.shape}")
     if not np.all(np.isfinite(values)):
-        raise ShapeError(f"{name} must be finite, got {values}")
+        raise WristlibError(f"{name} must be finite, got {values}")
     return values
 
 
@@ -200,8 +190,8 @@ class Ellipsoid:
 
     def __post_init__(self):
         center = _check_vector(self.center, 3, "center")
-        radii = _check_positive(self.radii, (3,), "radii")
-        axes = _check_rotation(self.axes, 3, "axes")
+        radii = _positive_values(self.radii, (3,), "radii")
+        axes = _axes_rotation(self.axes, 3, "axes")
         order = np.argsort(-radii, kind="stable")
         if np.any(order != np.arange(3)):
             # Keep the documented order (longest first) whatever the caller passed.
@@ -286,10 +276,10 @@ class Ellipse:
 
     def __post_init__(self):
         center = _check_vector(self.center, 2, "center")
-        semi = _check_positive(self.semi_axes, (2,), "semi_axes")
+        semi = _positive_values(self.semi_axes, (2,), "semi_axes")
         angle = float(self.angle)
         if not np.isfinite(angle):
-            raise ShapeError("angle must be finite")
+            raise WristlibError("angle must be finite")
         if semi[1] > semi[0]:
             semi = semi[::-1]
             angle += np.pi / 2
@@ -348,7 +338,7 @@ class Sphere:
 
     def __post_init__(self):
         center = _check_vector(self.center, 3, "center")
-        radius = float(_check_positive(np.asarray(self.radius, dtype=float), (), "radius"))
+        radius = float(_positive_values(np.asarray(self.radius, dtype=float), (), "radius"))
         object.__setattr__(self, "center", _frozen(center))
         object.__setattr__(self, "radius", radius)
 

@@ -22,11 +22,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wristlib import lie
-from wristlib._joint_like import joint_dof
+from wristlib import _checks, lie
+from wristlib.errors import WristlibError
 
 __all__ = [
-    "ChainError",
     "ChainState",
     "body_twist",
     "body_twist_trajectory",
@@ -38,54 +37,37 @@ __all__ = [
 ]
 
 
-class ChainError(ValueError):
-    """Bad input to the velocity functions (shapes, NaN, times that do not increase)."""
-
-
-def _array(x, name: str, tail: tuple[int, ...], what: str) -> np.ndarray:
-    try:
-        a = np.asarray(x, dtype=float)
-    except (TypeError, ValueError) as err:
-        raise ChainError(f"{name} must be an array of numbers ({what}); got "
-                         f"{type(x).__name__}: {err}") from None
-    n = len(tail)
-    if a.ndim < n or a.shape[a.ndim - n:] != tail:
-        shape = "(..., " + ", ".join(map(str, tail)) + ")"
-        raise ChainError(f"{name} must have shape {shape} ({what}); got {a.shape}.")
-    if not np.all(np.isfinite(a)):
-        raise ChainError(f"{name} contains NaN or infinity; fill or drop missing frames first.")
-    return a
 
 
 def _broadcast(**leading: tuple[int, ...]) -> tuple[int, ...]:
-    """The broadcast of the leading (frame) shapes of the named arguments, or a ChainError."""
+    """The broadcast of the leading (frame) shapes of the named arguments, or a WristlibError."""
     try:
         return np.broadcast_shapes(*leading.values())
     except ValueError:
         shapes = ", ".join(f"{name} {shape}" for name, shape in leading.items())
-        raise ChainError(f"the leading (frame) shapes do not broadcast: {shapes}. Give one "
-                         f"entry per frame in each, or a single one for all frames.") from None
+        raise WristlibError(f"the leading (frame) shapes do not broadcast: {shapes}. Give one "
+                            f"entry per frame in each, or a single one for all frames.") from None
 
 
-def _check_joint(joint, name: str) -> int:
+def _joint_dof(joint, name: str) -> int:
     """Raise unless ``joint`` looks like a joint of :mod:`wristlib.joints`; return its dof."""
-    return joint_dof(joint, name, ("dof", "G", "S"), ChainError)
+    return _checks.joint(joint, name, ("dof", "G", "S"))
 
 
 def _entries(x, name: str) -> tuple:
     """``x`` (one entry per joint) as a tuple; a generator is read once."""
     if isinstance(x, str | bytes | dict) or not hasattr(x, "__iter__"):
-        raise ChainError(f"{name} must be a sequence with one entry per joint (a list of one "
-                         f"for a single joint); got {type(x).__name__}.")
+        raise WristlibError(f"{name} must be a sequence with one entry per joint (a list of one "
+                            f"for a single joint); got {type(x).__name__}.")
     return tuple(x)
 
 
-def _pose(T, name: str) -> np.ndarray:
-    a = _array(T, name, (4, 4), "SE(3) poses, eq. (9)")
+def _poses(T, name: str) -> np.ndarray:
+    a = _checks.shaped(T, (4, 4), name, "SE(3) poses, eq. (9)")
     try:
         lie.inv_se3(a)  # checks the rotation block and the last row
-    except lie.LieInputError as err:
-        raise ChainError(f"{name} is not a rigid transform: {err}") from None
+    except lie.WristlibError as err:
+        raise WristlibError(f"{name} is not a rigid transform: {err}") from None
     return a
 
 
@@ -107,7 +89,7 @@ def body_twist(T, T_dot) -> np.ndarray:
 
     Raises
     ------
-    ChainError
+    WristlibError
         If ``T⁻¹Ṫ`` is not in se(3), i.e. ``T_dot`` is not the derivative of a rigid motion.
 
     Examples
@@ -121,15 +103,15 @@ def body_twist(T, T_dot) -> np.ndarray:
     >>> body_twist(T, T_dot)
     array([0., 0., 1., 0., 1., 0.])
     """
-    T = _pose(T, "T")
-    Td = _array(T_dot, "T_dot", (4, 4), "pose derivatives")
+    T = _poses(T, "T")
+    Td = _checks.shaped(T_dot, (4, 4), "T_dot", "pose derivatives")
     _broadcast(T=T.shape[:-2], T_dot=Td.shape[:-2])
     X = lie._inv_se3(T) @ Td
     try:
         return lie.twist_vee(X, atol=1e-6)
-    except lie.LieInputError as err:
-        raise ChainError(f"T⁻¹ Ṫ is not a twist, so T_dot is not the derivative of a rigid "
-                         f"motion T: {err}") from None
+    except lie.WristlibError as err:
+        raise WristlibError(f"T⁻¹ Ṫ is not a twist, so T_dot is not the derivative of a rigid "
+                            f"motion T: {err}") from None
 
 
 def body_twist_trajectory(T, time) -> np.ndarray:
@@ -154,17 +136,18 @@ def body_twist_trajectory(T, time) -> np.ndarray:
     ndarray, shape (n, 6)
         Body twists (ω, v) in rad/s and m/s.
     """
-    T = _pose(T, "T")
+    T = _poses(T, "T")
     if T.ndim != 3 or len(T) < 2:
-        raise ChainError(f"T must be a trajectory of shape (n, 4, 4) with n >= 2; got {T.shape}.")
+        raise WristlibError(f"T must be a trajectory of shape (n, 4, 4) with n >= 2; got "
+                            f"{T.shape}.")
     if np.shape(time) != (len(T),):
-        raise ChainError(f"time must have shape ({len(T)},), one time per pose; got shape "
-                         f"{np.shape(time)}.")
-    t = _array(time, "time", (len(T),), "sample times")
+        raise WristlibError(f"time must have shape ({len(T)},), one time per pose; got shape "
+                            f"{np.shape(time)}.")
+    t = _checks.shaped(time, (len(T),), "time", "sample times")
     dt = np.diff(t)
     if np.any(dt <= 0):
-        raise ChainError(f"time must increase strictly; it does not at sample "
-                         f"{int(np.argmax(dt <= 0)) + 1}.")
+        raise WristlibError(f"time must increase strictly; it does not at sample "
+                            f"{int(np.argmax(dt <= 0)) + 1}.")
     inv = lie._inv_se3(T)
     out = np.empty((len(T), 6))
     out[0] = lie._log_se3(inv[0] @ T[1]) / dt[0]
@@ -201,8 +184,8 @@ def transport(G, twist) -> np.ndarray:
     >>> transport(G, [0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
     array([0., 0., 1., 0., 1., 0.])
     """
-    G = _pose(G, "G")
-    v = _array(twist, "twist", (6,), "twists (ω, v)")
+    G = _poses(G, "G")
+    v = _checks.shaped(twist, (6,), "twist", "twists (ω, v)")
     _broadcast(G=G.shape[:-2], twist=v.shape[:-1])
     return _transport(G, v)
 
@@ -237,14 +220,14 @@ def joint_twist(joint, q, q_dot) -> np.ndarray:
     >>> joint_twist(HingeJoint(), [0.3], [2.0]) + 0.0
     array([0., 0., 2., 0., 0., 0.])
     """
-    dof = _check_joint(joint, "joint")
-    qd = _array(q_dot, "q_dot", (dof,), f"rates of the {dof} joint variable(s)")
+    dof = _joint_dof(joint, "joint")
+    qd = _checks.shaped(q_dot, (dof,), "q_dot", f"rates of the {dof} joint variable(s)")
     S = np.asarray(joint.S(q), dtype=float)
     try:
         return (S @ qd[..., None])[..., 0]
     except ValueError:
-        raise ChainError(f"q_dot of shape {qd.shape} does not broadcast against S(q) of shape "
-                         f"{S.shape}.") from None
+        raise WristlibError(f"q_dot of shape {qd.shape} does not broadcast against S(q) of shape "
+                            f"{S.shape}.") from None
 
 
 def child_twist(parent_twist, joint, q, q_dot) -> np.ndarray:
@@ -299,14 +282,14 @@ def screw_axis(twist, *, tiny: float = 1e-12):
     pitch : ndarray, shape (...)
         Metres per radian (``inf`` for a pure translation).
     """
-    x = _array(twist, "twist", (6,), "twists (ω, v)")
+    x = _checks.shaped(twist, (6,), "twist", "twists (ω, v)")
     try:
         tiny = float(tiny)
     except (TypeError, ValueError):
-        raise ChainError(f"tiny must be a number (rad/s); got {tiny!r}.") from None
+        raise WristlibError(f"tiny must be a number (rad/s); got {tiny!r}.") from None
     if not 0.0 <= tiny < np.inf:  # NaN would make every twist a pure translation
-        raise ChainError(f"tiny must be finite and >= 0 (the |ω| below which a twist counts as "
-                         f"a pure translation); got {tiny}.")
+        raise WristlibError(f"tiny must be finite and >= 0 (the |ω| below which a twist counts as "
+                            f"a pure translation); got {tiny}.")
     w, v = x[..., :3], x[..., 3:]
     w2 = np.sum(w * w, axis=-1)
     turning = w2 > tiny**2
@@ -359,7 +342,7 @@ def chain_kinematics(base_pose, base_twist, joints: Sequence, q: Sequence,
 
     Raises
     ------
-    ChainError
+    WristlibError
         If the leading shapes of ``base_pose``, ``base_twist``, the ``q`` and the ``q_dot``
         differ. Each must have the chain's frame shape or none (a single pose, twist or
         joint state, used for every frame).
@@ -378,21 +361,22 @@ def chain_kinematics(base_pose, base_twist, joints: Sequence, q: Sequence,
     """
     joints, q, q_dot = _entries(joints, "joints"), _entries(q, "q"), _entries(q_dot, "q_dot")
     if not (len(joints) == len(q) == len(q_dot)):
-        raise ChainError(f"joints, q and q_dot must have one entry per joint; got "
-                         f"{len(joints)}, {len(q)} and {len(q_dot)}. For one joint pass lists "
-                         f"of one: [joint], [q], [q_dot].")
-    T = _pose(base_pose, "base_pose")
-    v = _array(base_twist, "base_twist", (6,), "the base link's body twist (ω, v)")
+        raise WristlibError(f"joints, q and q_dot must have one entry per joint; got "
+                            f"{len(joints)}, {len(q)} and {len(q_dot)}. For one joint pass lists "
+                            f"of one: [joint], [q], [q_dot].")
+    T = _poses(base_pose, "base_pose")
+    v = _checks.shaped(base_twist, (6,), "base_twist", "the base link's body twist (ω, v)")
     frames = {"base_pose": T.shape[:-2], "base_twist": v.shape[:-1]}
     links = []
     for i, (joint, qi, qdi) in enumerate(zip(joints, q, q_dot, strict=True)):
-        dof = _check_joint(joint, f"joints[{i}]")
+        dof = _joint_dof(joint, f"joints[{i}]")
         try:
             G, S = joint.G(qi), np.asarray(joint.S(qi), dtype=float)
         except ValueError as err:
-            raise ChainError(f"q[{i}] does not suit joints[{i}] ({type(joint).__name__}): "
-                             f"{err}") from None
-        qd = _array(qdi, f"q_dot[{i}]", (dof,), f"rates of joints[{i}]'s {dof} variable(s)")
+            raise WristlibError(f"q[{i}] does not suit joints[{i}] ({type(joint).__name__}): "
+                                f"{err}") from None
+        qd = _checks.shaped(qdi, (dof,), f"q_dot[{i}]",
+                            f"rates of joints[{i}]'s {dof} variable(s)")
         frames[f"q[{i}]"] = G.shape[:-2]
         frames[f"q_dot[{i}]"] = qd.shape[:-1]
         links.append((G, S, qd))
@@ -402,9 +386,9 @@ def chain_kinematics(base_pose, base_twist, joints: Sequence, q: Sequence,
     shapes = {shape for shape in frames.values() if shape != ()}
     if len(shapes) > 1:
         listed = ", ".join(f"{name} {shape}" for name, shape in frames.items())
-        raise ChainError(f"the leading (frame) shapes of the chain's inputs must agree; got "
-                         f"{listed}. Give each one entry per frame (or a single one, with no "
-                         f"leading axes, for every frame).")
+        raise WristlibError(f"the leading (frame) shapes of the chain's inputs must agree; got "
+                            f"{listed}. Give each one entry per frame (or a single one, with no "
+                            f"leading axes, for every frame).")
     lead = shapes.pop() if shapes else ()
     poses, twists = [T], [v]
     for G, S, qd in links:

@@ -28,7 +28,8 @@ from __future__ import annotations
 import numpy as np
 
 from ._points import as_query_points
-from ._shapes import Ellipse, Ellipsoid, ShapeError, Sphere
+from ._shapes import Ellipse, Ellipsoid, Sphere
+from .errors import WristlibError
 
 __all__ = ["distance_to_ellipse", "distance_to_ellipsoid", "distance_to_sphere"]
 
@@ -235,28 +236,29 @@ def _shape_fields(shape, kind: str, dim: int) -> list[np.ndarray]:
         wanted = _an(kind.capitalize())
         hint = (f"; for {_an(type(shape).__name__)} call {other}" if other else
                 f"; pass {wanted} (or an object with {', '.join(needs)})")
-        raise ShapeError(f"{kind} must be {wanted}, got {type(shape).__name__} without "
-                         f"{', '.join(missing)}{hint}")
+        raise WristlibError(f"{kind} must be {wanted}, got {type(shape).__name__} without "
+                            f"{', '.join(missing)}{hint}")
     try:
         values = [np.asarray(getattr(shape, name), dtype=float) for name in needs]
     except (TypeError, ValueError) as err:
-        raise ShapeError(f"the {', '.join(needs)} of the {kind} must be numbers: {err}") from None
+        raise WristlibError(f"the {', '.join(needs)} of the {kind} must be numbers: "
+                            f"{err}") from None
     if isinstance(shape, Ellipsoid | Ellipse | Sphere):
         return values
     center, size = values[0], values[1]
     wanted = (dim,) if kind != "sphere" else ()
     if center.shape != (dim,) or size.shape != wanted:
-        raise ShapeError(f"the {kind}'s center must have shape ({dim},) and its {needs[1]} "
-                         f"shape {wanted}; got {center.shape} and {size.shape}")
+        raise WristlibError(f"the {kind}'s center must have shape ({dim},) and its {needs[1]} "
+                            f"shape {wanted}; got {center.shape} and {size.shape}")
     if not (np.all(np.isfinite(center)) and np.all(np.isfinite(size)) and np.all(size > 0)):
-        raise ShapeError(f"the {kind}'s center must be finite and its {needs[1]} finite and "
-                         f"positive; got center {center} and {needs[1]} {size}")
+        raise WristlibError(f"the {kind}'s center must be finite and its {needs[1]} finite and "
+                            f"positive; got center {center} and {needs[1]} {size}")
     if kind != "sphere":
         axes = values[2]
         if (axes.shape != (dim, dim) or not np.all(np.isfinite(axes))
                 or not np.allclose(axes.T @ axes, np.eye(dim), atol=1e-9)):
-            raise ShapeError(f"the {kind}'s axes must be a {dim}x{dim} matrix with orthonormal "
-                             f"columns (the unit axis directions); got {axes.tolist()}")
+            raise WristlibError(f"the {kind}'s axes must be a {dim}x{dim} matrix with orthonormal "
+                                f"columns (the unit axis directions); got {axes.tolist()}")
     return values
 
 
@@ -296,7 +298,7 @@ def distance_to_ellipsoid(points, ellipsoid: Ellipsoid) -> tuple[np.ndarray, np.
 
     Raises
     ------
-    ShapeError
+    WristlibError
         If ``ellipsoid`` is not an ellipsoid (for instance a Sphere's function was meant, or
         ``None``), or a duck-typed one has a bad centre, radii or axes.
     """
@@ -321,7 +323,7 @@ def distance_to_ellipse(points, ellipse: Ellipse) -> tuple[np.ndarray, np.ndarra
 
     Raises
     ------
-    ShapeError
+    WristlibError
         If ``ellipse`` is not an ellipse, as for :func:`distance_to_ellipsoid`.
     """
     return _distance_to_quadric(points, *_shape_fields(ellipse, "ellipse", 2), 2)
@@ -346,7 +348,7 @@ def distance_to_sphere(points, sphere: Sphere) -> tuple[np.ndarray, np.ndarray]:
 
     Raises
     ------
-    ShapeError
+    WristlibError
         If ``sphere`` is not a sphere (an Ellipsoid belongs to :func:`distance_to_ellipsoid`),
         or a duck-typed one has a bad centre or radius.
     """

@@ -41,8 +41,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import least_squares
-from scipy.spatial.transform import Rotation
 
+from . import lie
 from .distance import distance_to_ellipsoid
 from .fit import Ellipsoid, FitError, Sphere, _left_jacobian_so3, fit_sphere
 
@@ -142,7 +142,7 @@ def _patch_frame(directions: np.ndarray) -> np.ndarray:
     return np.column_stack([t1, np.cross(normal, t1), normal])
 
 
-def _coverage(directions: np.ndarray) -> float:
+def _direction_coverage(directions: np.ndarray) -> float:
     """Share of equal-area cells (a Fibonacci lattice's nearest points) holding a direction."""
     k = np.arange(_CELLS) + 0.5
     z = 1 - 2 * k / _CELLS
@@ -194,7 +194,7 @@ def diagnose(points) -> Identifiability:
         gradient = np.zeros(9)
         gradient[3:] = [e[i] * e[j] * (1 if i == j else 2) for i, j in _PAIRS]
         z.append((1 / radius**2) / np.sqrt(gradient @ covariance @ gradient))
-    return Identifiability(sphere, float(sphere.rms), frame, _coverage(directions), spans,
+    return Identifiability(sphere, float(sphere.rms), frame, _direction_coverage(directions), spans,
                            singular, np.array(z), len(points))
 
 
@@ -214,11 +214,11 @@ class _Problem:
     def ellipsoid(self, x) -> Ellipsoid:
         center, radii, rotvec = self.unpack(x)
         return Ellipsoid(center=center, radii=radii,
-                         axes=Rotation.from_rotvec(rotvec).as_matrix() @ self.axes0)
+                         axes=lie._exp_so3(rotvec) @ self.axes0)
 
     def _terms(self, x):
         center, radii, rotvec = self.unpack(x)
-        axes = Rotation.from_rotvec(rotvec).as_matrix() @ self.axes0
+        axes = lie._exp_so3(rotvec) @ self.axes0
         local = (self.points - center) @ axes
         e = Ellipsoid(center=np.zeros(3), radii=radii, axes=np.eye(3))
         signed, closest = distance_to_ellipsoid(local, e)
@@ -250,7 +250,7 @@ class _Problem:
         return jac
 
 
-def _solve(problem: _Problem, x0: np.ndarray, method: str, max_nfev: int) -> Ellipsoid:
+def _solve_problem(problem: _Problem, x0: np.ndarray, method: str, max_nfev: int) -> Ellipsoid:
     result = least_squares(problem.residuals, x0, jac=problem.jacobian, method="lm",
                            max_nfev=max_nfev)
     ellipsoid = problem.ellipsoid(result.x)
@@ -262,7 +262,7 @@ def _solve(problem: _Problem, x0: np.ndarray, method: str, max_nfev: int) -> Ell
                              n_points=len(problem.points), method=method)
 
 
-def _start(points):
+def _initial_fit(points):
     report = diagnose(points)
     sphere = report.sphere
     return report, sphere.center, np.log(sphere.radius), report.frame
@@ -276,7 +276,7 @@ def fit_radius_held(points, radius_m: float | None = None, *, max_nfev: int = 20
     estimated, and the result's ``method`` says so.
     """
     points = _points(points)
-    report, center, log_r, frame = _start(points)
+    report, center, log_r, frame = _initial_fit(points)
     held = report.sphere.radius if radius_m is None else float(radius_m)
     if not np.isfinite(held) or held <= 0:
         raise FitError(f"radius_m must be a positive number of metres, got {radius_m!r}")
@@ -286,7 +286,7 @@ def fit_radius_held(points, radius_m: float | None = None, *, max_nfev: int = 20
     x0 = np.concatenate([center, [log_r + _NUDGE, log_r - _NUDGE], np.zeros(3)])
     method = (f"orthogonal distance, radius along the patch normal held at "
               f"{1000 * held:.1f} mm (not estimated)")
-    return _solve(problem, x0, method, max_nfev)
+    return _solve_problem(problem, x0, method, max_nfev)
 
 
 def fit_with_prior(points, radius_m: float, log_sd: float = 0.5, *,
@@ -301,10 +301,10 @@ def fit_with_prior(points, radius_m: float, log_sd: float = 0.5, *,
     if not (np.isfinite(radius_m) and radius_m > 0 and np.isfinite(log_sd) and log_sd > 0):
         raise FitError(f"radius_m and log_sd must be positive numbers, got {radius_m!r}, "
                        f"{log_sd!r}")
-    report, center, log_r, frame = _start(points)
+    report, center, log_r, frame = _initial_fit(points)
     problem = _Problem(points, frame, report.noise_m, prior=(np.log(radius_m), log_sd))
     x0 = np.concatenate([center, [log_r + _NUDGE, log_r - _NUDGE, log_r], np.zeros(3)])
     method = (f"MAP: orthogonal distance with a log-normal prior on each radius (median "
               f"{1000 * radius_m:.1f} mm, log sd {log_sd:g}); the prior sets what the data "
               "leave free")
-    return _solve(problem, x0, method, max_nfev)
+    return _solve_problem(problem, x0, method, max_nfev)

@@ -14,10 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._arrays import real_array
+from . import _checks
+from .errors import WristlibError
 
 __all__ = [
-    "LieInputError",
     "ROTATION_ATOL",
     "hat",
     "vee",
@@ -53,28 +53,21 @@ _MAX_ANGLE = 1e150
 _MAX_TERMS = 10_000
 
 
-class LieInputError(ValueError):
-    """An input to :mod:`wristlib.lie` has the wrong shape, is not finite or is not in the group."""
 
 
 # --------------------------------------------------------------------------------------------
 # input checks
 
 
-def _real(x, name: str, what: str) -> np.ndarray:
-    """``x`` as a float array; complex and non-numeric input raise :class:`LieInputError`."""
-    return real_array(x, name, what, LieInputError)
-
-
 def _tolerance(atol) -> float:
     """``atol`` as a finite float ≥ 0; NaN would switch every check it takes part in off."""
     a = np.asarray(atol) if not isinstance(atol, float) else None
     if a is not None and (a.ndim != 0 or a.dtype.kind not in "iuf"):
-        raise LieInputError(f"atol must be a single real number >= 0 (a tolerance); got "
+        raise WristlibError(f"atol must be a single real number >= 0 (a tolerance); got "
                             f"{atol!r}.")
     value = float(atol)
     if not (0.0 <= value < np.inf):  # also false for NaN
-        raise LieInputError(f"atol must be finite and >= 0; got {value}. A NaN tolerance "
+        raise WristlibError(f"atol must be finite and >= 0; got {value}. A NaN tolerance "
                             f"would accept any matrix and a negative one would reject "
                             f"every matrix; the default is {ROTATION_ATOL:g}.")
     return value
@@ -85,26 +78,10 @@ def _check_angle(length: np.ndarray, name: str) -> None:
     if length.size and not length.max() <= _MAX_ANGLE:  # also catches an overflowed inf
         biggest = float(length.max())
         size = f"{biggest:.3g} rad" if np.isfinite(biggest) else "beyond the float64 range"
-        raise LieInputError(f"{name} has a rotation angle ‖ω‖ of {size}; above "
+        raise WristlibError(f"{name} has a rotation angle ‖ω‖ of {size}; above "
                             f"{_MAX_ANGLE:.0e} rad the exponential's products overflow "
                             f"floating point. Reduce the angle mod 2π first (is it in the unit "
                             f"you meant?).")
-
-
-def _as_array(x, name: str, tail: tuple[int, ...], what: str) -> np.ndarray:
-    """``x`` as a finite float array whose trailing axes are ``tail``."""
-    a = _real(x, name, what)
-    n = len(tail)
-    if a.ndim < n or a.shape[a.ndim - n:] != tail:
-        shape = "(..., " + ", ".join(str(t) for t in tail) + ")"
-        raise LieInputError(f"{name} must have shape {shape} ({what}); got shape {a.shape}. "
-                            f"Stack several along leading axes, not trailing ones.")
-    if not np.all(np.isfinite(a)):
-        bad = int(np.count_nonzero(~np.isfinite(a)))
-        raise LieInputError(f"{name} contains {bad} NaN or infinite entr"
-                            f"{'y' if bad == 1 else 'ies'}; remove or interpolate the missing "
-                            f"samples before calling this function.")
-    return a
 
 
 def _check_rotation(R: np.ndarray, name: str, atol: float) -> None:
@@ -118,7 +95,7 @@ def _check_rotation(R: np.ndarray, name: str, atol: float) -> None:
     if np.any(bad):
         first = np.unravel_index(int(np.argmax(bad)), bad.shape) if bad.ndim else ()
         where = f" (first at index {tuple(int(i) for i in first)})" if bad.ndim else ""
-        raise LieInputError(
+        raise WristlibError(
             f"{name} is not a rotation matrix{where}: max |R^T R - I| = "
             f"{float(np.max(off)):.3g} (allowed {atol:g}), det = "
             f"{float(det[first] if bad.ndim else det):.6g}. A rotation must be orthonormal "
@@ -130,7 +107,7 @@ def _check_pose(G: np.ndarray, name: str, atol: float) -> None:
     """Raise unless every ``G`` is a homogeneous rigid transform (eq. 9)."""
     bottom = G[..., 3, :]
     if bottom.size and np.max(np.abs(bottom - np.array([0.0, 0.0, 0.0, 1.0]))) > atol:
-        raise LieInputError(f"{name} must have the last row [0, 0, 0, 1] of an SE(3) matrix "
+        raise WristlibError(f"{name} must have the last row [0, 0, 0, 1] of an SE(3) matrix "
                             f"(eq. 9); got a row up to "
                             f"{float(np.max(np.abs(bottom - [0, 0, 0, 1]))):.3g} away from it.")
     _check_rotation(G[..., :3, :3], f"the rotation block of {name}", atol)
@@ -143,7 +120,7 @@ def _skew_part(W: np.ndarray, name: str, atol: float) -> np.ndarray:
         scale = 1.0 + np.max(np.abs(W), axis=(-2, -1))
         err = np.max(np.abs(sym), axis=(-2, -1)) / scale
         if np.any(err > atol):
-            raise LieInputError(f"{name} is not skew-symmetric: max |W + W^T| relative to "
+            raise WristlibError(f"{name} is not skew-symmetric: max |W + W^T| relative to "
                                 f"|W| is {float(np.max(err)):.3g} (allowed {atol:g}). Only "
                                 f"elements of so(3) have a vee.")
     return W
@@ -173,7 +150,7 @@ def hat(omega) -> np.ndarray:
     >>> hat([1.0, 2.0, 3.0]) @ [4.0, 5.0, 6.0]  # the cross product (1, 2, 3) × (4, 5, 6)
     array([-3.,  6., -3.])
     """
-    return _hat(_as_array(omega, "omega", (3,), "a 3-vector"))
+    return _hat(_checks.shaped(omega, (3,), "omega", "a 3-vector"))
 
 
 def _hat(w: np.ndarray) -> np.ndarray:
@@ -204,7 +181,7 @@ def vee(Omega, *, atol: float = 1e-8) -> np.ndarray:
         Taken from the skew part ``(Ω - Ωᵀ)/2``, so rounding in ``Ω`` averages out.
     """
     atol = _tolerance(atol)
-    return _vee(_skew_part(_as_array(Omega, "Omega", (3, 3), "a 3x3 skew matrix"), "Omega",
+    return _vee(_skew_part(_checks.shaped(Omega, (3, 3), "Omega", "a 3x3 skew matrix"), "Omega",
                            atol))
 
 
@@ -220,7 +197,7 @@ def _vee(W: np.ndarray) -> np.ndarray:
 
 
 def _rotation_vector(omega, theta, name: str = "omega") -> np.ndarray:
-    w = _as_array(omega, name, (3,), "a rotation axis or rotation vector")
+    w = _checks.shaped(omega, (3,), name, "a rotation axis or rotation vector")
     if theta is None:
         return w
     return _scaled(w, theta, name)
@@ -228,14 +205,14 @@ def _rotation_vector(omega, theta, name: str = "omega") -> np.ndarray:
 
 def _scaled(x: np.ndarray, theta, name: str) -> np.ndarray:
     """``x θ`` for vectors ``x`` (..., k) and angles ``θ`` (...), checked."""
-    t = _real(theta, "theta", "angles in radians")
+    t = _checks.real_array(theta, "theta", "angles in radians")
     if not np.all(np.isfinite(t)):
-        raise LieInputError("theta contains NaN or infinity.")
+        raise WristlibError("theta contains NaN or infinity.")
     try:
         with np.errstate(over="ignore"):  # an overflow becomes inf, refused by the caller
             return x * t[..., None]
     except ValueError:
-        raise LieInputError(f"theta of shape {t.shape} does not broadcast against {name} of "
+        raise WristlibError(f"theta of shape {t.shape} does not broadcast against {name} of "
                             f"shape {x.shape[:-1]} (leading axes).") from None
 
 
@@ -269,7 +246,7 @@ def exp_so3(omega, theta=None) -> np.ndarray:
 
     Raises
     ------
-    LieInputError
+    WristlibError
         For NaN, infinite, complex or non-numeric input, or a rotation vector longer than
         1e150 (its square overflows).
 
@@ -318,7 +295,7 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
 
     Raises
     ------
-    LieInputError
+    WristlibError
         For a bad ``terms``, bad input as in :func:`exp_so3`, or an angle so large (above
         about 700 rad) that the terms overflow before they shrink.
 
@@ -336,10 +313,10 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
     True
     """
     if isinstance(terms, bool) or not isinstance(terms, int | np.integer) or terms < 1:
-        raise LieInputError(f"terms must be an integer >= 1 (the number of series terms kept, "
+        raise WristlibError(f"terms must be an integer >= 1 (the number of series terms kept, "
                             f"1 meaning just I); got {terms!r}.")
     if terms > _MAX_TERMS:
-        raise LieInputError(f"terms={terms} is more than {_MAX_TERMS}: the series reaches "
+        raise WristlibError(f"terms={terms} is more than {_MAX_TERMS}: the series reaches "
                             f"double precision after about e·θ + 40 terms, so the rest would "
                             f"only take time. Ask for fewer, or use exp_so3 for the limit.")
     w = _rotation_vector(omega, theta)
@@ -356,7 +333,7 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
             term = term @ W / k  # (ω̂θ)^k / k! from the previous term, no factorial overflow
             total = total + term
     if not np.all(np.isfinite(total)):
-        raise LieInputError(f"the series overflows for a rotation angle of "
+        raise WristlibError(f"the series overflows for a rotation angle of "
                             f"{float(np.max(length)):.3g} rad: its terms grow to about e^θ "
                             f"before they shrink. Use exp_so3, or reduce the angle mod 2π.")
     return total
@@ -381,7 +358,7 @@ def log_so3(R, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     ndarray, shape (..., 3)
     """
     atol = _tolerance(atol)
-    R = _as_array(R, "R", (3, 3), "a rotation matrix")
+    R = _checks.shaped(R, (3, 3), "R", "a rotation matrix")
     _check_rotation(R, "R", atol)
     return _log_so3(R)
 
@@ -438,13 +415,13 @@ def se3(R, p, *, atol: float = ROTATION_ATOL) -> np.ndarray:
            [0. , 0. , 0. , 1. ]])
     """
     atol = _tolerance(atol)
-    R = _as_array(R, "R", (3, 3), "a rotation matrix")
-    p = _as_array(p, "p", (3,), "a translation vector")
+    R = _checks.shaped(R, (3, 3), "R", "a rotation matrix")
+    p = _checks.shaped(p, (3,), "p", "a translation vector")
     _check_rotation(R, "R", atol)
     try:
         lead = np.broadcast_shapes(R.shape[:-2], p.shape[:-1])
     except ValueError:
-        raise LieInputError(f"R with leading axes {R.shape[:-2]} and p with leading axes "
+        raise WristlibError(f"R with leading axes {R.shape[:-2]} and p with leading axes "
                             f"{p.shape[:-1]} do not broadcast.") from None
     return _se3(R, p, lead)
 
@@ -470,7 +447,7 @@ def twist_hat(xi) -> np.ndarray:
     -------
     ndarray, shape (..., 4, 4)
     """
-    x = _as_array(xi, "xi", (6,), "a twist (ω, v)")
+    x = _checks.shaped(xi, (6,), "xi", "a twist (ω, v)")
     out = np.zeros(x.shape[:-1] + (4, 4))
     out[..., :3, :3] = _hat(x[..., :3])
     out[..., :3, 3] = x[..., 3:]
@@ -491,12 +468,12 @@ def twist_vee(Xi, *, atol: float = 1e-8) -> np.ndarray:
     ndarray, shape (..., 6)
     """
     atol = _tolerance(atol)
-    X = _as_array(Xi, "Xi", (4, 4), "a 4x4 se(3) matrix")
+    X = _checks.shaped(Xi, (4, 4), "Xi", "a 4x4 se(3) matrix")
     if X.size:
         scale = 1.0 + np.max(np.abs(X), axis=(-2, -1))
         row = np.max(np.abs(X[..., 3, :]), axis=-1) / scale
         if np.any(row > atol):
-            raise LieInputError(f"Xi must have a zero last row to be in se(3); it is up to "
+            raise WristlibError(f"Xi must have a zero last row to be in se(3); it is up to "
                                 f"{float(np.max(row)):.3g} (relative) away. Did you pass a "
                                 f"pose G instead of G⁻¹ dG?")
     w = _vee(_skew_part(X[..., :3, :3], "the rotation block of Xi", atol))
@@ -539,11 +516,11 @@ def exp_se3(xi, theta=None) -> np.ndarray:
 
     Raises
     ------
-    LieInputError
+    WristlibError
         For NaN, infinite, complex or non-numeric input, ``‖ω θ‖ > 1e150``, or a translation
         that overflows.
     """
-    x = _as_array(xi, "xi", (6,), "a twist (ω, v)")
+    x = _checks.shaped(xi, (6,), "xi", "a twist (ω, v)")
     if theta is not None:
         x = _scaled(x, theta, "xi")
     w, v = x[..., :3], x[..., 3:]
@@ -561,7 +538,7 @@ def exp_se3(xi, theta=None) -> np.ndarray:
     # The rotation block is bounded by the angle check; the translation V v can still
     # overflow for |v| near the float64 limit, or v θ can have overflowed already.
     if not np.all(np.isfinite(G[..., :3, 3])):
-        raise LieInputError("the translation of exp_se3 overflows floating point: the v part "
+        raise WristlibError("the translation of exp_se3 overflows floating point: the v part "
                             "of xi (times theta) is near 1e308. Is it in metres?")
     G[..., 3, 3] = 1.0
     return G
@@ -586,7 +563,7 @@ def log_se3(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     ndarray, shape (..., 6)
     """
     atol = _tolerance(atol)
-    G = _as_array(G, "G", (4, 4), "a 4x4 SE(3) matrix")
+    G = _checks.shaped(G, (4, 4), "G", "a 4x4 SE(3) matrix")
     _check_pose(G, "G", atol)
     return _log_se3(G)
 
@@ -620,7 +597,7 @@ def inv_se3(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     ndarray, shape (..., 4, 4)
     """
     atol = _tolerance(atol)
-    G = _as_array(G, "G", (4, 4), "a 4x4 SE(3) matrix")
+    G = _checks.shaped(G, (4, 4), "G", "a 4x4 SE(3) matrix")
     _check_pose(G, "G", atol)
     return _inv_se3(G)
 
@@ -650,7 +627,7 @@ def adjoint(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     ndarray, shape (..., 6, 6)
     """
     atol = _tolerance(atol)
-    G = _as_array(G, "G", (4, 4), "a 4x4 SE(3) matrix")
+    G = _checks.shaped(G, (4, 4), "G", "a 4x4 SE(3) matrix")
     _check_pose(G, "G", atol)
     return _adjoint(G)
 

@@ -21,6 +21,7 @@ import numpy as np
 from . import ik, lie
 from .capture import Capture, hand_in_forearm
 from .distance import distance_to_ellipsoid, distance_to_sphere
+from .errors import WristlibError
 from .fit import Ellipsoid, Sphere, fit_ellipsoid, fit_sphere, refine_ellipsoid
 from .joints import EllipsoidJoint, SphereJoint
 from .synth import CaptureTruth, segment_mask
@@ -70,8 +71,8 @@ def joints_from_fits(ellipsoid: Ellipsoid, sphere: Sphere) -> tuple[EllipsoidJoi
     (EllipsoidJoint, SphereJoint)
     """
     if not isinstance(ellipsoid, Ellipsoid) or not isinstance(sphere, Sphere):
-        raise ValueError(f"joints_from_fits needs an Ellipsoid and a Sphere; got "
-                        f"{type(ellipsoid).__name__} and {type(sphere).__name__}.")
+        raise WristlibError(f"joints_from_fits needs an Ellipsoid and a Sphere; got "
+                            f"{type(ellipsoid).__name__} and {type(sphere).__name__}.")
     wrist = EllipsoidJoint(ellipsoid.radii, G0=lie.se3(ellipsoid.axes, ellipsoid.center))
     ball = SphereJoint(sphere.radius, G0=lie.se3(ellipsoid.axes, sphere.center))
     return wrist, ball
@@ -101,7 +102,7 @@ def reproduce(capture: Capture, truth: CaptureTruth, *, segment: str = "flexion_
     Section5
     """
     if method not in ("ik", "distance"):
-        raise ValueError(f"method must be 'ik' or 'distance'; got {method!r}.")
+        raise WristlibError(f"method must be 'ik' or 'distance'; got {method!r}.")
     points, valid = hand_in_forearm(capture)
     ellipsoid = refine_ellipsoid(points[valid], fit_ellipsoid(points[valid]))
     sphere = fit_sphere(points[valid])

@@ -1,4 +1,4 @@
-"""What a solve returns: :class:`IKResult`, the reasons a solve stops, and :class:`IKError`."""
+"""What a solve returns: :class:`IKResult` and the reasons a solve stops."""
 
 from __future__ import annotations
 
@@ -29,8 +29,6 @@ _NAMES = np.array(list(REASONS), dtype=object)
 _RUNNING = -1
 
 
-class IKError(ValueError):
-    """Bad input to the inverse kinematics (shape, NaN, limits, tolerances)."""
 
 
 @dataclass(frozen=True)

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import _checks
+from ..errors import WristlibError
 from ._inputs import _as_limits, _as_points, _check_finite_targets, _check_joint
-from ._result import IKError
 
 # Largest number of grid_guess configurations (samples ** dof): a million positions cost a
 # second; beyond that a finer grid buys nothing that the solver does not do better.
@@ -52,12 +53,12 @@ def grid_guess(joint, targets, *, limits=None, samples: int | None = None) -> np
     lower, upper = _as_limits(limits, dof)
     if samples is None:
         samples = 12 if dof <= 2 else 8
-    if isinstance(samples, bool) or not isinstance(samples, int | np.integer) or samples < 1:
-        raise IKError(f"samples must be a positive integer; got {samples!r}.")
-    if int(samples) ** dof > _GRID_MAX:
-        raise IKError(f"samples={samples} makes a grid of {int(samples)}^{dof} configurations; "
-                      f"at most {_GRID_MAX} are allowed (the solver refines the start anyway).")
-    mesh = np.meshgrid(*_grid_axes(lower, upper, int(samples)), indexing="ij")
+    samples = _checks.count(samples, "samples", "grid points per coordinate", minimum=1)
+    if samples ** dof > _GRID_MAX:
+        raise WristlibError(f"samples={samples} makes a grid of {samples}^{dof} "
+                            f"configurations; at most {_GRID_MAX} are allowed (the solver "
+                            f"refines the start anyway).")
+    mesh = np.meshgrid(*_grid_axes(lower, upper, samples), indexing="ij")
     grid_q = np.stack([m.ravel() for m in mesh], axis=-1)
     grid_p = np.asarray(joint.position(grid_q), dtype=float)
     flat = t.reshape(-1, 3)

@@ -17,8 +17,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import WristlibError
 from ._inputs import _as_points, _as_q, _check_finite_targets, _options
-from ._result import _CODES, _RUNNING, IKError, IKResult, _result
+from ._result import _CODES, _RUNNING, IKResult, _result
 from .derivatives import _curvature_term, _State
 from .guess import grid_guess
 from .saddle import _second_order
@@ -226,7 +227,7 @@ def _try_step(run: _Run, active, Ja, ea, g, held) -> None:
         state.refresh(run.joint, moved[far], True)
 
 
-def _start(q0, joint, targets, dof, lower, upper, lead):
+def _first_q(q0, joint, targets, dof, lower, upper, lead):
     if q0 is None:
         return grid_guess(joint, targets.reshape(lead + (3,)),
                           limits=np.stack([lower, upper], axis=-1)).reshape(-1, dof)
@@ -234,8 +235,8 @@ def _start(q0, joint, targets, dof, lower, upper, lead):
     outside = np.any((q < lower) | (q > upper), axis=-1)
     if np.any(outside):
         i = int(np.argmax(outside))
-        raise IKError(f"q0 lies outside the joint limits (first at index {i}: {q[i].tolist()}"
-                      f", limits {np.stack([lower, upper], axis=-1).tolist()}).")
+        raise WristlibError(f"q0 lies outside the joint limits (first at index {i}: {q[i].tolist()}"
+                            f", limits {np.stack([lower, upper], axis=-1).tolist()}).")
     return q
 
 
@@ -282,7 +283,7 @@ def solve(joint, target, q0=None, *, damping: float = 1e-3, tol: float = 1e-10,
 
     Raises
     ------
-    IKError
+    WristlibError
         NaN or wrongly shaped targets, ``q0`` outside the limits, bad options.
     """
     dof, damping, tol, normal_tol, max_iterations, lower, upper = _options(
@@ -291,7 +292,7 @@ def solve(joint, target, q0=None, *, damping: float = 1e-3, tol: float = 1e-10,
     _check_finite_targets(t, "target")
     lead = t.shape[:-1]
     flat = t.reshape(-1, 3)
-    q = _start(q0, joint, flat, dof, lower, upper, lead)
+    q = _first_q(q0, joint, flat, dof, lower, upper, lead)
     state, it, code = _levenberg_marquardt(joint, flat, q, lower, upper, damping, tol,
                                            normal_tol, max_iterations, bool(curvature))
     r = _result(state.q, state.p, flat, it, code)

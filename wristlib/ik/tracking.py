@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import _checks
+from ..errors import WristlibError
 from ._inputs import _as_points, _as_q, _check_finite_targets, _options
-from ._result import _CODES, _CONVERGED, _NAMES, _RUNNING, IKError, IKResult
+from ._result import _CODES, _CONVERGED, _NAMES, _RUNNING, IKResult
 from .derivatives import _State
 from .guess import grid_guess
-from .solver import _levenberg_marquardt, _start
+from .solver import _first_q, _levenberg_marquardt
 
 # Frames per vectorised solve in track: bounds the memory of a long capture (the joint's
 # arrays for 1 + 2 dof configurations per frame) without costing speed.
@@ -166,7 +168,7 @@ def track(joint, targets, q0=None, *, chunk: int | None = None, nan_policy: str 
     chunk : int, optional
         Block length (frames) of the blocked scheme, see above; default: all frames at once.
     nan_policy : {"raise", "omit"}
-        ``"raise"``: NaN targets raise :class:`IKError`. ``"omit"``: NaN frames are skipped
+        ``"raise"``: NaN targets raise :class:`WristlibError`. ``"omit"``: NaN frames are skipped
         (warm starts bridge them) and get NaN ``q``, ``position`` and ``error``,
         ``converged=False`` and reason ``"nan_target"``.
     damping, tol, normal_tol, max_iterations, limits, curvature
@@ -181,9 +183,10 @@ def track(joint, targets, q0=None, *, chunk: int | None = None, nan_policy: str 
         joint, damping, tol, normal_tol, max_iterations, limits)
     t = _as_points(targets, "targets")
     if t.ndim != 2:
-        raise IKError(f"targets must have shape (n, 3), one point per frame; got {t.shape}.")
+        raise WristlibError(f"targets must have shape (n, 3), one point per frame; got "
+                            f"{t.shape}.")
     if nan_policy not in ("raise", "omit"):
-        raise IKError(f"nan_policy must be 'raise' or 'omit'; got {nan_policy!r}.")
+        raise WristlibError(f"nan_policy must be 'raise' or 'omit'; got {nan_policy!r}.")
     valid = np.all(np.isfinite(t), axis=-1)
     if nan_policy == "raise":
         _check_finite_targets(t, "targets")
@@ -194,16 +197,15 @@ def track(joint, targets, q0=None, *, chunk: int | None = None, nan_policy: str 
     code_out = np.full(n_all, _CODES["nan_target"])
     tv = t[valid]
     n = len(tv)
-    if chunk is not None and (isinstance(chunk, bool) or not isinstance(chunk, int | np.integer)
-                              or chunk < 1):
-        raise IKError(f"chunk must be a positive integer (frames per block); got {chunk!r}.")
+    if chunk is not None:
+        chunk = _checks.count(chunk, "chunk", "frames per block", minimum=1)
     if q0 is not None and not n:
         _as_q(q0, dof, (), "q0")
     if n:
         if q0 is None:
             start = grid_guess(joint, tv[0], limits=np.stack([lower, upper], axis=-1))
         else:
-            start = _start(q0, joint, tv[:1], dof, lower, upper, ())[0]
+            start = _first_q(q0, joint, tv[:1], dof, lower, upper, ())[0]
         options = (lower, upper, damping, tol, normal_tol, max_iterations, bool(curvature),
                    dof)
         if chunk is None:
@@ -243,15 +245,15 @@ def signed_error(joint, result: IKResult, targets) -> np.ndarray:
         of the surface is not defined by such a residual.
     """
     if not isinstance(result, IKResult):
-        raise IKError(f"result must be the IKResult of solve() or track(); got "
-                      f"{type(result).__name__}.")
+        raise WristlibError(f"result must be the IKResult of solve() or track(); got "
+                            f"{type(result).__name__}.")
     t = _as_points(targets, "targets")
     if t.shape != np.shape(result.position):
-        raise IKError(f"targets of shape {t.shape} do not match the result's positions of shape "
-                      f"{np.shape(result.position)}.")
+        raise WristlibError(f"targets of shape {t.shape} do not match the result's positions "
+                            f"of shape {np.shape(result.position)}.")
     if not hasattr(joint, "surface_normal"):
-        raise IKError(f"{type(joint).__name__} has no surface_normal(q), so inside and outside "
-                      f"are undefined.")
+        raise WristlibError(f"{type(joint).__name__} has no surface_normal(q), so inside and "
+                            f"outside are undefined.")
     q = np.asarray(result.q, dtype=float)
     # Only where the residual is along the normal does its side tell inside from outside.
     normal_residual = np.isin(np.asarray(result.reason), ("reached", "closest"))

@@ -18,7 +18,7 @@ kernel, which the joint classes call with the parameters they checked when they 
 - :mod:`.two_axis`: :class:`TwoAxisJoint`, two offset revolute axes (the biomechanical wrist).
 """
 
-from .base import Joint, JointError
+from .base import Joint, JointError  # noqa: F401 - JointError kept for two_axis and its tests
 from .planar import (
     ELLIPSE_ORIENTATIONS,
     CircleJoint,
@@ -49,7 +49,6 @@ from .two_axis import TwoAxisJoint
 
 __all__ = [
     "Joint",
-    "JointError",
     "HingeJoint",
     "CircleJoint",
     "EllipseJoint",

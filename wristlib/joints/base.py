@@ -13,18 +13,16 @@ import numpy as np
 
 from wristlib import lie
 
-from .._arrays import real_array as _real_array
+from .._checks import real_array
+from ..errors import WristlibError
 
-__all__ = ["Joint", "JointError"]
+__all__ = ["Joint"]
+
+#: The name the joints not yet on ``wristlib.errors`` (``two_axis``) still import; the one
+#: error class of wristlib.
+JointError = WristlibError
 
 
-class JointError(ValueError):
-    """A joint was given a bad parameter (radius, semi-axis, ``G0``) or a badly shaped ``q``."""
-
-
-def real_array(x, name: str, what: str) -> np.ndarray:
-    """``x`` as a float array, or a :class:`JointError` naming ``name`` if it is not numbers."""
-    return _real_array(x, name, what, JointError)
 
 
 def check_length(value, name: str, *, allow_zero: bool = False) -> float:
@@ -34,15 +32,15 @@ def check_length(value, name: str, *, allow_zero: bool = False) -> float:
             raise TypeError
         x = float(value)
     except (TypeError, ValueError):
-        raise JointError(f"{name} must be a single number (a length in metres); got "
-                         f"{value!r}.") from None
+        raise WristlibError(f"{name} must be a single number (a length in metres); got "
+                            f"{value!r}.") from None
     if not np.isfinite(x):
-        raise JointError(f"{name} must be finite; got {x}. A NaN radius usually comes from a "
-                         f"failed fit: check the fit's result before building the joint.")
+        raise WristlibError(f"{name} must be finite; got {x}. A NaN radius usually comes from a "
+                            f"failed fit: check the fit's result before building the joint.")
     if x < 0 or (x == 0 and not allow_zero):
         need = "non-negative" if allow_zero else "positive"
-        raise JointError(f"{name} must be {need} (a length in metres); got {x}. A zero or "
-                         f"negative semi-axis does not describe a curve the child can move on.")
+        raise WristlibError(f"{name} must be {need} (a length in metres); got {x}. A zero or "
+                            f"negative semi-axis does not describe a curve the child can move on.")
     return x
 
 
@@ -50,8 +48,8 @@ def check_radii(radii, count: int, name: str = "radii") -> np.ndarray:
     """``radii`` as ``count`` positive finite lengths, shape ``(count,)``."""
     r = real_array(radii, name, f"{count} lengths in metres")
     if r.shape != (count,):
-        raise JointError(f"{name} must have shape ({count},), one semi-axis per axis; got "
-                         f"shape {r.shape}.")
+        raise WristlibError(f"{name} must have shape ({count},), one semi-axis per axis; got "
+                            f"shape {r.shape}.")
     for i, ri in enumerate(r):
         check_length(ri, f"{name}[{i}]")
     return r
@@ -85,26 +83,19 @@ def check_q(q, dof: int, owner: str) -> np.ndarray:
     a = real_array(q, "q", f"joint variables in radians, shape (..., {dof})")
     if a.ndim == 0:
         if dof != 1:
-            raise JointError(f"{owner} has {dof} joint variables, so q must have shape "
-                             f"(..., {dof}); got a single number.")
+            raise WristlibError(f"{owner} has {dof} joint variables, so q must have shape "
+                                f"(..., {dof}); got a single number.")
         a = a[None]
     if a.shape[-1] != dof:
         extra = ""
         if dof == 1:
             extra = (f" For {a.shape[-1]} values of a one-variable joint, pass "
                      f"q[..., None] (shape {a.shape + (1,)}).")
-        raise JointError(f"q must have shape (..., {dof}), one column per joint variable of "
-                         f"{owner}; got shape {a.shape}.{extra}")
+        raise WristlibError(f"q must have shape (..., {dof}), one column per joint variable of "
+                            f"{owner}; got shape {a.shape}.{extra}")
     if not np.all(np.isfinite(a)):
-        raise JointError("q contains NaN or infinity; joint variables must be finite.")
+        raise WristlibError("q contains NaN or infinity; joint variables must be finite.")
     return a
-
-
-def check_choice(value, choices: tuple[str, ...], name: str = "orientation") -> str:
-    """``value`` if it is one of ``choices``, else a :class:`JointError` listing them."""
-    if not isinstance(value, str) or value not in choices:
-        raise JointError(f"{name} must be one of {choices}; got {value!r}.")
-    return value
 
 
 def local_pose(R: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -149,11 +140,11 @@ class Joint:
             G0 = np.eye(4)
         G0 = np.array(real_array(G0, "G0", "a 4x4 SE(3) matrix"), dtype=float)  # own copy
         if G0.shape != (4, 4):
-            raise JointError(f"G0 must be one 4x4 SE(3) matrix (eq. 19); got shape {G0.shape}.")
+            raise WristlibError(f"G0 must be one 4x4 SE(3) matrix (eq. 19); got shape {G0.shape}.")
         try:
             self._G0_inv = lie.inv_se3(G0)
-        except lie.LieInputError as err:
-            raise JointError(f"G0 must be an SE(3) matrix (eq. 19): {err}") from None
+        except lie.WristlibError as err:
+            raise WristlibError(f"G0 must be an SE(3) matrix (eq. 19): {err}") from None
         G0.flags.writeable = False
         self._G0 = G0
 
@@ -173,8 +164,8 @@ class Joint:
 
     def _normal_local(self, q: np.ndarray) -> np.ndarray:
         """Unit outward normal of the joint's curve or surface at ``p(q)``, before ``G0``."""
-        raise JointError(f"{type(self).__name__} moves its child on no curve or surface, so it "
-                         f"has no surface normal.")
+        raise WristlibError(f"{type(self).__name__} moves its child on no curve or surface, so it "
+                            f"has no surface normal.")
 
     # ---------------------------------------------------------------------------------------
     # input

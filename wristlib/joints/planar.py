@@ -25,11 +25,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import _checks
 from .base import (
     Joint,
     axis_hat,
     axis_rotation,
-    check_choice,
     check_length,
     check_q,
     local_pose,
@@ -72,7 +72,7 @@ def scaled_point_angle(theta, a, b) -> np.ndarray:
 
     Raises
     ------
-    JointError
+    WristlibError
         If ``theta`` is not numbers, or ``a`` or ``b`` is not a single positive finite number.
 
     Examples
@@ -131,7 +131,7 @@ def scaled_point_angle_as_printed(theta, a, b) -> np.ndarray:
 
     Raises
     ------
-    JointError
+    WristlibError
         As :func:`scaled_point_angle`.
     """
     return _scaled_point_angle_as_printed(*_angle_arguments(theta, a, b))
@@ -156,7 +156,7 @@ def ellipse_normal_angle(theta, a, b) -> np.ndarray:
 
     Raises
     ------
-    JointError
+    WristlibError
         As :func:`scaled_point_angle`.
 
     Examples
@@ -300,7 +300,8 @@ def ellipse(q, a, b, orientation: str = "normal") -> np.ndarray:
     """
     t = check_q(q, 1, "the ellipse joint")[..., 0]
     a, b = check_length(a, "a"), check_length(b, "b")
-    R, p, _, _ = _ellipse(t, a, b, check_choice(orientation, ELLIPSE_ORIENTATIONS))
+    orientation = _checks.choice(orientation, "orientation", ELLIPSE_ORIENTATIONS)
+    R, p, _, _ = _ellipse(t, a, b, orientation)
     return local_pose(R, p)
 
 
@@ -376,7 +377,7 @@ class EllipseJoint(Joint):
         super().__init__(G0)
         self.a = check_length(a, "a")
         self.b = check_length(b, "b")
-        self.orientation = check_choice(orientation, ELLIPSE_ORIENTATIONS)
+        self.orientation = _checks.choice(orientation, "orientation", ELLIPSE_ORIENTATIONS)
 
     def _params(self):
         return f"a={self.a!r}, b={self.b!r}, orientation={self.orientation!r}"

@@ -43,12 +43,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import _checks
 from .base import (
     Joint,
-    JointError,
+    WristlibError,
     axis_hat,
     axis_rotation,
-    check_choice,
     check_length,
     check_q,
     check_radii,
@@ -97,7 +97,7 @@ def polar_direction(q) -> np.ndarray:
 
     Raises
     ------
-    JointError
+    WristlibError
         If ``q`` is not numbers or its last axis is not of length 2.
     """
     return _polar(_polar_q(q, "q"))[0]
@@ -108,8 +108,8 @@ def _polar_q(q, name: str) -> np.ndarray:
     a = real_array(q, name, "polar angles (θ, φ) in radians")
     if a.ndim == 0 or a.shape[-1] != 2:
         # Without this a third column would be ignored and a single number indexed past.
-        raise JointError(f"{name} must have shape (..., 2), one (θ, φ) pair per row; got shape "
-                         f"{a.shape}. Stack several along leading axes.")
+        raise WristlibError(f"{name} must have shape (..., 2), one (θ, φ) pair per row; got shape "
+                            f"{a.shape}. Stack several along leading axes.")
     return a
 
 
@@ -131,9 +131,9 @@ def wrist_q(flexion, deviation) -> np.ndarray:
     try:
         f, d = np.broadcast_arrays(f, d)
     except ValueError:
-        raise JointError(f"flexion of shape {f.shape} and deviation of shape {d.shape} do not "
-                         f"broadcast; give one deviation per flexion angle (or a single "
-                         f"one).") from None
+        raise WristlibError(f"flexion of shape {f.shape} and deviation of shape {d.shape} do not "
+                            f"broadcast; give one deviation per flexion angle (or a single "
+                            f"one).") from None
     return np.stack([np.pi / 2 - d, f], axis=-1)
 
 
@@ -271,7 +271,8 @@ def sphere(q, radius=0.0, orientation: str = "radial") -> np.ndarray:
     """
     q = check_q(q, 2, "the sphere joint")
     radius = check_length(radius, "radius", allow_zero=True)
-    R, p, _, _ = _sphere(q, radius, check_choice(orientation, SPHERE_ORIENTATIONS))
+    orientation = _checks.choice(orientation, "orientation", SPHERE_ORIENTATIONS)
+    R, p, _, _ = _sphere(q, radius, orientation)
     return local_pose(R, p)
 
 
@@ -309,7 +310,8 @@ def ellipsoid(q, radii, orientation: str = "normal") -> np.ndarray:
     """
     q = check_q(q, 2, "the ellipsoid joint")
     radii = check_radii(radii, 3)
-    R, p, _, _ = _ellipsoid(q, radii, check_choice(orientation, ELLIPSOID_ORIENTATIONS))
+    orientation = _checks.choice(orientation, "orientation", ELLIPSOID_ORIENTATIONS)
+    R, p, _, _ = _ellipsoid(q, radii, orientation)
     return local_pose(R, p)
 
 
@@ -346,14 +348,14 @@ class _PolarJoint(Joint):
         """
         x = real_array(points, "points", "positions in metres, shape (..., 3)")
         if x.ndim == 0 or x.shape[-1] != 3:
-            raise JointError(f"points must have shape (..., 3); got shape {x.shape}.")
+            raise WristlibError(f"points must have shape (..., 3); got shape {x.shape}.")
         if not np.all(np.isfinite(x)):
-            raise JointError("points contain NaN or infinity.")
+            raise WristlibError("points contain NaN or infinity.")
         local = x @ self._G0_inv[:3, :3].T + self._G0_inv[:3, 3]
         d = local / self.radii
         if np.any(np.linalg.norm(d, axis=-1) < 1e-12):
-            raise JointError("a point lies at the joint's centre, where every direction is the "
-                             "same distance away; its q is undefined.")
+            raise WristlibError("a point lies at the joint's centre, where every direction is the "
+                                "same distance away; its q is undefined.")
         return _from_direction(d)
 
 
@@ -377,7 +379,7 @@ class SphereJoint(_PolarJoint):
     def __init__(self, radius=0.0, orientation: str = "radial", G0=None):
         super().__init__(G0)
         self.radius = check_length(radius, "radius", allow_zero=True)
-        self.orientation = check_choice(orientation, SPHERE_ORIENTATIONS)
+        self.orientation = _checks.choice(orientation, "orientation", SPHERE_ORIENTATIONS)
         self.radii = np.full(3, self.radius)
 
     def _params(self):
@@ -388,14 +390,14 @@ class SphereJoint(_PolarJoint):
 
     def _normal_local(self, q):
         if self.radius == 0:
-            raise JointError("a zero-radius sphere joint (eq. 21) keeps its child at the centre: "
-                             "there is no surface, so no surface normal.")
+            raise WristlibError("a zero-radius sphere joint (eq. 21) keeps its child at the "
+                                "centre: there is no surface, so no surface normal.")
         return _polar(q)[0]
 
     def q_from_position(self, points) -> np.ndarray:  # noqa: D102 - documented in the base
         if self.radius == 0:
-            raise JointError("a zero-radius sphere joint (eq. 21) maps every q to the centre; "
-                             "q cannot be recovered from a position.")
+            raise WristlibError("a zero-radius sphere joint (eq. 21) maps every q to the centre; "
+                                "q cannot be recovered from a position.")
         return super().q_from_position(points)
 
     q_from_position.__doc__ = _PolarJoint.q_from_position.__doc__
@@ -420,7 +422,7 @@ class EllipsoidJoint(_PolarJoint):
         super().__init__(G0)
         self.radii = check_radii(radii, 3)
         self.radii.flags.writeable = False
-        self.orientation = check_choice(orientation, ELLIPSOID_ORIENTATIONS)
+        self.orientation = _checks.choice(orientation, "orientation", ELLIPSOID_ORIENTATIONS)
 
     def _params(self):
         return f"radii={self.radii.tolist()!r}, orientation={self.orientation!r}"

@@ -2,10 +2,8 @@
 
 One submodule per numeric module: :mod:`wristlib.symbolic.lie`, :mod:`wristlib.symbolic.conics`,
 :mod:`wristlib.symbolic.joints`, :mod:`wristlib.symbolic.jacobian`. Import from the submodule:
-``from wristlib.symbolic.lie import hat``. Bad input raises :class:`SymbolicError`, a
-``ValueError``.
+``from wristlib.symbolic.lie import hat``. Bad input raises
+:class:`~wristlib.errors.WristlibError`, a ``ValueError``.
 """
 
-from ._errors import SymbolicError
-
-__all__ = ["SymbolicError"]
+__all__: list[str] = []

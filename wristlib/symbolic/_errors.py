@@ -1,9 +1,7 @@
-"""The error of the symbolic twins (no SymPy needed to import it)."""
+"""The error of the symbolic twins (no SymPy needed to import it): wristlib's one error."""
 
 from __future__ import annotations
 
-__all__ = ["SymbolicError"]
+from ..errors import WristlibError
 
-
-class SymbolicError(ValueError):
-    """A symbolic twin was given something it cannot build a matrix or expression from."""
+__all__ = ["WristlibError"]

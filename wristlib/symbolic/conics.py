@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ._errors import SymbolicError
+from ._errors import WristlibError
 
 __all__ = [
     "QUADRIC_SYMBOLS",
@@ -41,18 +41,18 @@ def _coefficients(coefficients, n: int, default) -> sp.Matrix:
     values = default if coefficients is None else coefficients
     column = sp.Matrix(list(values))
     if column.shape != (n, 1):
-        raise SymbolicError(f"expected {n} coefficients, got {column.shape[0]}")
+        raise WristlibError(f"expected {n} coefficients, got {column.shape[0]}")
     return column
 
 
 def _three(values, name: str) -> list:
     """Three numbers or expressions (the three eigenvalues, the three radii)."""
     if isinstance(values, str | bytes) or not hasattr(values, "__iter__"):
-        raise SymbolicError(f"{name} must be three numbers or SymPy expressions; got "
+        raise WristlibError(f"{name} must be three numbers or SymPy expressions; got "
                             f"{values!r}.")
     values = list(values)
     if len(values) != 3:
-        raise SymbolicError(f"{name} must be three numbers or SymPy expressions; got "
+        raise WristlibError(f"{name} must be three numbers or SymPy expressions; got "
                             f"{len(values)}.")
     return values
 
@@ -92,9 +92,9 @@ def constraint_matrix(k=4) -> sp.Matrix:
     try:
         k = sp.sympify(k, strict=True)
     except sp.SympifyError:
-        raise SymbolicError(f"k must be a number or a SymPy expression; got {k!r}.") from None
+        raise WristlibError(f"k must be a number or a SymPy expression; got {k!r}.") from None
     if k.is_number and not (k.is_real and k > 3):
-        raise SymbolicError(f"k must be a real number > 3, as in wristlib.fit.constraint_matrix; "
+        raise WristlibError(f"k must be a real number > 3, as in wristlib.fit.constraint_matrix; "
                             f"got {k}. Pass a symbol to study every k.")
     C1 = sp.zeros(6, 6)
     for i in range(3):

@@ -14,7 +14,7 @@ import sympy as sp
 
 from wristlib.symbolic.lie import _check_pose, _matrix, inv_se3, twist_hat, twist_vee
 
-from ._errors import SymbolicError
+from ._errors import WristlibError
 
 __all__ = [
     "simplify_matrix",
@@ -31,7 +31,7 @@ __all__ = [
 def _pose(G, name: str) -> sp.Matrix:
     M = _matrix(G, name, "a 4x4 SE(3) matrix")
     if M.shape != (4, 4):
-        raise SymbolicError(f"{name} must be a 4x4 SE(3) matrix (eq. 9); got shape {M.shape}.")
+        raise WristlibError(f"{name} must be a 4x4 SE(3) matrix (eq. 9); got shape {M.shape}.")
     _check_pose(M, name)
     return M
 
@@ -39,14 +39,14 @@ def _pose(G, name: str) -> sp.Matrix:
 def _symbols(q) -> list[sp.Symbol]:
     qs = [q] if isinstance(q, sp.Symbol) else list(q)
     if not qs or not all(isinstance(s, sp.Symbol) for s in qs):
-        raise SymbolicError(f"q must be a SymPy symbol or a sequence of symbols (the joint "
+        raise WristlibError(f"q must be a SymPy symbol or a sequence of symbols (the joint "
                             f"variables); got {q!r}.")
     return qs
 
 
 def _time(t) -> sp.Symbol:
     if not isinstance(t, sp.Symbol):  # SymPy's diff says only "First variable cannot be..."
-        raise SymbolicError(f"t must be the SymPy symbol of time the poses depend on; got "
+        raise WristlibError(f"t must be the SymPy symbol of time the poses depend on; got "
                             f"{t!r}.")
     return t
 
@@ -70,7 +70,7 @@ def simplify_matrix(M, *, method: str = "trigsimp") -> sp.Matrix:
         return M.applyfunc(lambda e: sp.trigsimp(sp.cancel(e)) if e.has(sp.Symbol) else e)
     if method == "simplify":
         return M.applyfunc(sp.simplify)
-    raise SymbolicError(f"method must be 'trigsimp', 'simplify' or 'none'; got {method!r}.")
+    raise WristlibError(f"method must be 'trigsimp', 'simplify' or 'none'; got {method!r}.")
 
 
 def body_twist(T, t: sp.Symbol, *, simplify: str = "trigsimp") -> sp.Matrix:
@@ -181,7 +181,7 @@ def lambdify_jacobian(G, q: Sequence[sp.Symbol] | sp.Symbol, params: Sequence = 
     # Anything but symbols here ends up in the generated function's signature: a number gave
     # a SyntaxError from inside lambdify.
     if not all(isinstance(p, sp.Symbol) for p in parameters):
-        raise SymbolicError(f"params must be SymPy symbols (the parameters left in G, such as "
+        raise WristlibError(f"params must be SymPy symbols (the parameters left in G, such as "
                             f"radii); got {params!r}. Substitute numbers into G with G.subs "
                             f"instead.")
     S = joint_jacobian(G, q, simplify=simplify)

@@ -13,7 +13,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import lie as slie
-from ._errors import SymbolicError
+from ._errors import WristlibError
 from .jacobian import joint_jacobian  # eq. (29), re-exported beside the joints it differentiates
 
 __all__ = [
@@ -54,7 +54,7 @@ def rotation_about(axis: int, angle) -> sp.Matrix:
     """``e^{ê_axis angle}`` by Rodrigues' formula (eq. 12); ``axis`` 0, 1, 2 for x, y, z."""
     # A Python index would take -1 as z silently and 3 as an IndexError.
     if isinstance(axis, bool) or axis not in (0, 1, 2) or not float(axis).is_integer():
-        raise SymbolicError(f"axis must be 0, 1 or 2 (x, y or z); got {axis!r}.")
+        raise WristlibError(f"axis must be 0, 1 or 2 (x, y or z); got {axis!r}.")
     return sp.simplify(slie.exp_so3(_col(int(axis)), angle))
 
 
@@ -137,7 +137,7 @@ def ellipse(q, a, b, orientation: str = "normal") -> sp.Matrix:
     angle = {"as_printed": scaled_point_angle_as_printed, "radial": scaled_point_angle,
              "normal": ellipse_normal_angle}
     if orientation not in angle:
-        raise SymbolicError(f"orientation must be one of {tuple(angle)}; got {orientation!r}.")
+        raise WristlibError(f"orientation must be one of {tuple(angle)}; got {orientation!r}.")
     return slie.se3(rotation_about(2, angle[orientation](q, a, b)), ellipse_translation(q, a, b))
 
 
@@ -162,7 +162,7 @@ def sphere(theta, phi, r, orientation: str = "radial") -> sp.Matrix:
     ``"radial"``: the book's ``Rz(φ) Ry(θ)``; ``"as_printed"``: eq. (20) as printed.
     """
     if orientation not in ("radial", "as_printed"):
-        raise SymbolicError(f"orientation must be 'radial' or 'as_printed'; got "
+        raise WristlibError(f"orientation must be 'radial' or 'as_printed'; got "
                             f"{orientation!r}.")
     R = (sphere_rotation if orientation == "radial" else sphere_rotation_as_printed)(theta, phi)
     return slie.se3(R, r * polar_direction(theta, phi))
@@ -182,20 +182,20 @@ def ellipsoid_normal(theta, phi, radii) -> sp.Matrix:
 def _radii(radii) -> list:
     """Three semi-axes as SymPy objects (NumPy scalars carry a ``shape`` SymPy would misread)."""
     if isinstance(radii, str | bytes):  # iterated per character, "abc" became a, b, c
-        raise SymbolicError(f"radii must be three semi-axes (numbers or symbols), not the string "
+        raise WristlibError(f"radii must be three semi-axes (numbers or symbols), not the string "
                             f"{radii!r}; for symbols use sp.symbols('a b c').")
     try:
         values = [sp.sympify(float(x)) if hasattr(x, "dtype") else sp.sympify(x) for x in radii]
     except (TypeError, ValueError, sp.SympifyError) as err:
-        raise SymbolicError(f"radii must be three semi-axes (numbers or symbols); got "
+        raise WristlibError(f"radii must be three semi-axes (numbers or symbols); got "
                             f"{radii!r}: {err}") from None
     if len(values) != 3:
-        raise SymbolicError(f"radii must be three semi-axes; got {len(values)}.")
+        raise WristlibError(f"radii must be three semi-axes; got {len(values)}.")
     # Symbols are taken as given; a number must be a positive length, as in the numeric joint
     # (a zero radius has no M⁻¹, a negative one mirrors the surface).
     for i, value in enumerate(values):
         if value.is_number and value.is_positive is not True:
-            raise SymbolicError(f"radii[{i}] must be positive, as in wristlib.joints; got "
+            raise WristlibError(f"radii[{i}] must be positive, as in wristlib.joints; got "
                                 f"{value}.")
     return values
 
@@ -224,13 +224,13 @@ def ellipsoid(theta, phi, radii, orientation: str = "normal") -> sp.Matrix:
         R = sphere_rotation(theta, phi)
     elif orientation in ("radial", "normal"):
         if not isinstance(theta, sp.Symbol):  # the frame needs ∂p/∂θ
-            raise SymbolicError(f"theta must be a SymPy symbol for the {orientation!r} frame, "
+            raise WristlibError(f"theta must be a SymPy symbol for the {orientation!r} frame, "
                                 f"which differentiates p by θ; got {theta!r}. Substitute "
                                 f"numbers afterwards with .subs(theta, value).")
         n = p if orientation == "radial" else M.inv() * u
         R = _frame(n, p.diff(theta))
     else:
-        raise SymbolicError(f"orientation must be 'normal', 'radial', 'sphere' or "
+        raise WristlibError(f"orientation must be 'normal', 'radial', 'sphere' or "
                             f"'as_printed'; got {orientation!r}.")
     return slie.se3(R, p)
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ._errors import SymbolicError
+from ._errors import WristlibError
 
 __all__ = [
     "hat",
@@ -29,12 +29,12 @@ __all__ = [
 def _matrix(x, name: str, what: str) -> sp.Matrix:
     """``sp.Matrix(x)``, with SymPy's TypeError for a string or ``None`` turned into ours."""
     if isinstance(x, str | bytes):  # sp.Matrix("abc") is a TypeError, not three symbols
-        raise SymbolicError(f"{name} must be {what} of numbers or SymPy expressions, not the "
+        raise WristlibError(f"{name} must be {what} of numbers or SymPy expressions, not the "
                             f"string {x!r}; for symbols use sp.symbols(...).")
     try:
         return sp.Matrix(x)
     except (TypeError, ValueError, sp.SympifyError) as err:
-        raise SymbolicError(f"{name} must be {what} of numbers or SymPy expressions; got "
+        raise WristlibError(f"{name} must be {what} of numbers or SymPy expressions; got "
                             f"{type(x).__name__}: {str(err).strip()}") from None
 
 
@@ -43,14 +43,14 @@ def _vector(v, n: int, name: str) -> sp.Matrix:
     if m.shape == (1, n):
         m = m.T
     if m.shape != (n, 1):
-        raise SymbolicError(f"{name} must be a {n}-vector, got a matrix of shape {m.shape}.")
+        raise WristlibError(f"{name} must be a {n}-vector, got a matrix of shape {m.shape}.")
     return m
 
 
 def _square(M, n: int, name: str) -> sp.Matrix:
     m = _matrix(M, name, f"a {n}x{n} matrix")
     if m.shape != (n, n):
-        raise SymbolicError(f"{name} must be {n}x{n}, got shape {m.shape}.")
+        raise WristlibError(f"{name} must be {n}x{n}, got shape {m.shape}.")
     return m
 
 
@@ -76,7 +76,7 @@ def _check_rotation(R: sp.Matrix, name: str) -> None:
         return
     det = complex(sp.N(R.det()))
     if off > 1e-9 or det.real <= 0:
-        raise SymbolicError(f"{name} is not a rotation matrix: max |R^T R - I| = {off:.3g}, "
+        raise WristlibError(f"{name} is not a rotation matrix: max |R^T R - I| = {off:.3g}, "
                             f"det = {det.real:.6g}. A rotation is orthonormal with det +1.")
 
 
@@ -86,7 +86,7 @@ def _check_pose(G: sp.Matrix, name: str) -> None:
     # pose converted from NumPy would fail that. Floats may be off by rounding.
     gap = G[3, :] - sp.Matrix([[0, 0, 0, 1]])
     if not all(e.is_zero or (e.is_number and abs(complex(sp.N(e))) <= 1e-12) for e in gap):
-        raise SymbolicError(f"{name} must have the last row [0, 0, 0, 1] of eq. (9); got "
+        raise WristlibError(f"{name} must have the last row [0, 0, 0, 1] of eq. (9); got "
                             f"{list(G[3, :])}.")
     _check_rotation(G[:3, :3], f"the rotation block of {name}")
 
@@ -121,7 +121,7 @@ def exp_so3(omega, theta=None) -> sp.Matrix:
 def exp_so3_series(omega, terms: int, theta=1) -> sp.Matrix:
     """The partial sum of eq. (10) with ``terms`` terms: ``Σ_{k<terms} (ω̂θ)^k / k!``."""
     if not isinstance(terms, int) or isinstance(terms, bool) or terms < 1:
-        raise SymbolicError(f"terms must be an integer >= 1, got {terms!r}.")
+        raise WristlibError(f"terms must be an integer >= 1, got {terms!r}.")
     W = hat(omega) * theta
     term = sp.eye(3)
     total = sp.eye(3)
@@ -139,7 +139,7 @@ def series_coefficients(terms: int, theta):
     ``sin θ`` and ``1 - cos θ`` up to degree ``terms - 1``; their limits give eq. (12).
     """
     if not isinstance(terms, int) or isinstance(terms, bool) or terms < 1:
-        raise SymbolicError(f"terms must be an integer >= 1, got {terms!r}.")
+        raise WristlibError(f"terms must be an integer >= 1, got {terms!r}.")
     b = sp.Integer(0)
     c = sp.Integer(0)
     for k in range(1, terms):
@@ -193,7 +193,7 @@ def inv_se3(G) -> sp.Matrix:
     """``[[Rᵀ, -Rᵀ p], [0, 1]]``, the inverse of an SE(3) matrix.
 
     A ``G`` whose last row is not [0, 0, 0, 1], or whose rotation block is numeric and not a
-    rotation, raises :class:`~wristlib.symbolic.SymbolicError`: the formula is the inverse
+    rotation, raises :class:`~wristlib.symbolic.WristlibError`: the formula is the inverse
     of rigid transforms only.
     """
     G = _square(G, 4, "G")
