@@ -16,16 +16,23 @@ from wristlib.joints import (
     ELLIPSE_ORIENTATIONS,
     ELLIPSOID_ORIENTATIONS,
     NEUTRAL_Q,
+    SPHERE_ORIENTATIONS,
     CircleJoint,
     EllipseJoint,
     EllipsoidJoint,
     HingeJoint,
     SimbodyEllipsoidJoint,
     SphereJoint,
+    circle,
+    ellipse,
     ellipse_normal_angle,
+    ellipsoid,
+    hinge,
     polar_direction,
     scaled_point_angle,
     scaled_point_angle_as_printed,
+    sphere,
+    sphere_rotation_as_printed,
     wrist_angles,
     wrist_q,
 )
@@ -559,3 +566,63 @@ def test_axis_deviations_find_the_axis_along_the_normal():
     np.testing.assert_allclose(angles[:, 5], np.pi, atol=1e-7)
     np.testing.assert_allclose(angles[:, :4], np.pi / 2, atol=1e-7)
     np.testing.assert_allclose(angles[:, 4], normal_joint.normal_deviation(q), atol=1e-7)
+
+
+# --- the functions of the equations --------------------------------------------------------
+
+
+def equation_functions():
+    """Each public function of eqs. (13)–(23) beside the joint that applies ``G0`` to it."""
+    pairs = [(hinge, HingeJoint()), (lambda q: circle(q, 0.05), CircleJoint(0.05))]
+    pairs += [(lambda q, o=o: ellipse(q, 0.11, 0.06, o), EllipseJoint(0.11, 0.06, o))
+              for o in ELLIPSE_ORIENTATIONS]
+    pairs += [(lambda q, o=o: sphere(q, 0.07, o), SphereJoint(0.07, o))
+              for o in SPHERE_ORIENTATIONS]
+    pairs += [(lambda q, o=o: ellipsoid(q, RADII, o), EllipsoidJoint(RADII, o))
+              for o in ELLIPSOID_ORIENTATIONS]
+    return pairs
+
+
+@pytest.mark.parametrize("index", range(len(equation_functions())))
+def test_each_equation_function_is_its_joint_before_G0(index):
+    function, joint = equation_functions()[index]
+    q = rng.uniform(0.2, 1.3, size=(7, joint.dof))
+    # The same kernel: bit for bit, and G0 moves it rigidly (eq. 19).
+    np.testing.assert_array_equal(function(q), joint.G(q))
+    moved = type(joint)(*_params(joint), G0=G0)
+    np.testing.assert_allclose(moved.G(q), G0 @ function(q), atol=1e-15)
+
+
+def _params(joint):
+    if isinstance(joint, CircleJoint):
+        return (joint.radius,)
+    if isinstance(joint, EllipseJoint):
+        return (joint.a, joint.b, joint.orientation)
+    if isinstance(joint, SphereJoint):
+        return (joint.radius, joint.orientation)
+    if isinstance(joint, EllipsoidJoint):
+        return (joint.radii, joint.orientation)
+    return ()
+
+
+def test_eq_20_is_the_rotation_of_the_as_printed_sphere_joint():
+    q = rng.uniform(-1.0, 1.0, size=(5, 2))
+    np.testing.assert_array_equal(sphere_rotation_as_printed(q),
+                                  SphereJoint(0.0, "as_printed").rotation(q))
+    expected = lie.exp_so3([1.0, 0, 0], q[:, 0]) @ lie.exp_so3([0, 0, 1.0], q[:, 1])
+    np.testing.assert_allclose(sphere_rotation_as_printed(q), expected, atol=1e-15)
+
+
+@pytest.mark.parametrize(("call", "match"), [
+    (lambda: hinge([0.1, 0.2]), r"shape \(\.\.\., 1\)"),
+    (lambda: circle(0.1, -1.0), "radius must be positive"),
+    (lambda: ellipse(0.1, 0.1, 0.05, "paper"), "orientation must be one of"),
+    (lambda: sphere([0.1, 0.2], -0.01), "radius must be non-negative"),
+    (lambda: sphere([0.1, 0.2], 0.05, "normal"), "orientation must be one of"),
+    (lambda: ellipsoid([0.1, np.nan], RADII), "NaN"),
+    (lambda: ellipsoid([0.1, 0.2], RADII[:2]), r"shape \(3,\)"),
+    (lambda: sphere_rotation_as_printed(0.3), "2 joint variables"),
+])
+def test_equation_functions_check_their_arguments(call, match):
+    with pytest.raises(WristlibError, match=match):
+        call()
