@@ -63,11 +63,10 @@ _AXIS_HATS.flags.writeable = False
 def axis_rotation(axis: int, angle: np.ndarray) -> np.ndarray:
     """``e^{ê_axis angle}`` (..., 3, 3): Rodrigues' formula (eq. 12) about a coordinate axis.
 
-    The kernel of :func:`wristlib.lie.exp_so3` on the rotation vectors ``angle e_axis``; the
-    joints have checked their ``q``, so nothing is checked again here.
+    The kernel of :func:`wristlib.lie.exp_so3` for a coordinate axis; the joints have checked
+    their ``q``, so nothing is checked again here.
     """
-    angle = np.asarray(angle, dtype=float)
-    return lie._exp_so3(angle[..., None] * np.eye(3)[axis])
+    return lie._exp_so3_axis(axis, np.asarray(angle, dtype=float))
 
 
 def axis_hat(axis: int) -> np.ndarray:
