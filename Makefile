@@ -47,6 +47,9 @@ lint: $(STAMP_TEST)
 
 unit: $(STAMP_TEST)
 	$(BIN)/python -m pytest tests -q --ignore=tests/rendered
+	# The docstrings' examples; a run of their own, since doctest collection of tests/ would
+	# import its two conftest.py files as one module.
+	$(BIN)/python -m pytest -q --doctest-modules wristlib
 
 notebooks: $(STAMP_TEST)
 	$(BIN)/python -m pytest --nbval-lax --nbval-current-env -q book

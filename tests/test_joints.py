@@ -11,21 +11,28 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from wristlib import lie
+from wristlib.errors import WristlibError
 from wristlib.joints import (
     ELLIPSE_ORIENTATIONS,
     ELLIPSOID_ORIENTATIONS,
     NEUTRAL_Q,
+    SPHERE_ORIENTATIONS,
     CircleJoint,
     EllipseJoint,
     EllipsoidJoint,
     HingeJoint,
-    JointError,
     SimbodyEllipsoidJoint,
     SphereJoint,
+    circle,
+    ellipse,
     ellipse_normal_angle,
+    ellipsoid,
+    hinge,
     polar_direction,
     scaled_point_angle,
     scaled_point_angle_as_printed,
+    sphere,
+    sphere_rotation_as_printed,
     wrist_angles,
     wrist_q,
 )
@@ -39,7 +46,7 @@ G0 = lie.exp_se3(np.array([0.3, -0.5, 0.8, 0.02, -0.01, 0.05]))
 def all_joints(G0=None):
     """One of every joint and convention, with the wrist's radii where radii are needed."""
     joints = [HingeJoint(G0=G0), CircleJoint(0.05, G0=G0), SphereJoint(0.0, G0=G0),
-              SphereJoint(0.07, G0=G0), SphereJoint(0.07, "paper", G0=G0),
+              SphereJoint(0.07, G0=G0), SphereJoint(0.07, "as_printed", G0=G0),
               SimbodyEllipsoidJoint(RADII, G0=G0)]
     joints += [EllipseJoint(0.11, 0.06, o, G0=G0) for o in ELLIPSE_ORIENTATIONS]
     joints += [EllipsoidJoint(RADII, o, G0=G0) for o in ELLIPSOID_ORIENTATIONS]
@@ -141,11 +148,11 @@ def test_vectorised_over_leading_axes(joint):
 
 @pytest.mark.parametrize("joint", JOINTS, ids=IDS)
 def test_wrong_q_shapes_raise(joint):
-    with pytest.raises(JointError, match=rf"\(\.\.\., {joint.dof}\)"):
+    with pytest.raises(WristlibError, match=rf"\(\.\.\., {joint.dof}\)"):
         joint.G(np.zeros(joint.dof + 1))
-    with pytest.raises(JointError, match="NaN"):
+    with pytest.raises(WristlibError, match="NaN"):
         joint.S(np.full(joint.dof, np.nan))
-    with pytest.raises(JointError):
+    with pytest.raises(WristlibError):
         joint.dG("not a number")
 
 
@@ -164,9 +171,9 @@ def test_one_variable_joints_take_a_scalar():
     assert joint.S(0.4).shape == (6, 1)
     assert joint.dG(0.4).shape == (1, 4, 4)
     assert np.array_equal(joint.G(0.4), joint.G([0.4]))
-    with pytest.raises(JointError, match=r"q\[\.\.\., None\]"):
+    with pytest.raises(WristlibError, match=r"q\[\.\.\., None\]"):
         joint.G(np.zeros(5))
-    with pytest.raises(JointError, match="2 joint variables"):
+    with pytest.raises(WristlibError, match="2 joint variables"):
         SphereJoint(0.1).G(0.3)
 
 
@@ -176,44 +183,44 @@ def test_one_variable_joints_take_a_scalar():
 
 @pytest.mark.parametrize("bad", [0.0, -0.01, np.nan, np.inf, "r", None])
 def test_bad_radius_raises(bad):
-    with pytest.raises(JointError):
+    with pytest.raises(WristlibError):
         CircleJoint(bad)
-    with pytest.raises(JointError):
+    with pytest.raises(WristlibError):
         EllipseJoint(0.1, bad)
-    with pytest.raises(JointError):
+    with pytest.raises(WristlibError):
         EllipsoidJoint([0.1, bad, 0.1])
-    with pytest.raises(JointError):
+    with pytest.raises(WristlibError):
         SimbodyEllipsoidJoint([bad, 0.1, 0.1])
 
 
 def test_sphere_radius_zero_is_allowed_but_negative_is_not():
     assert np.array_equal(SphereJoint(0.0).position(rng.uniform(-3, 3, (5, 2))), np.zeros((5, 3)))
     for bad in (-1e-3, np.nan):
-        with pytest.raises(JointError):
+        with pytest.raises(WristlibError):
             SphereJoint(bad)
 
 
 @pytest.mark.parametrize("radii", [[0.1, 0.1], [0.1, 0.1, 0.1, 0.1], [[0.1, 0.1, 0.1]]])
 def test_wrong_number_of_radii_raises(radii):
-    with pytest.raises(JointError, match=r"shape \(3,\)"):
+    with pytest.raises(WristlibError, match=r"shape \(3,\)"):
         EllipsoidJoint(radii)
 
 
 def test_bad_orientation_and_G0_raise():
-    with pytest.raises(JointError, match="orientation"):
+    with pytest.raises(WristlibError, match="orientation"):
         EllipsoidJoint(RADII, "tangent")
-    with pytest.raises(JointError, match="orientation"):
+    with pytest.raises(WristlibError, match="orientation"):
         EllipseJoint(0.1, 0.05, "sphere")
-    with pytest.raises(JointError, match="SE\\(3\\)"):
+    with pytest.raises(WristlibError, match="SE\\(3\\)"):
         HingeJoint(G0=np.diag([2.0, 1.0, 1.0, 1.0]))  # a scaling, like M R of Section 4.1
-    with pytest.raises(JointError, match="4x4"):
+    with pytest.raises(WristlibError, match="4x4"):
         HingeJoint(G0=np.eye(3))
 
 
 def test_no_surface_no_normal():
-    with pytest.raises(JointError, match="no curve or surface"):
+    with pytest.raises(WristlibError, match="no curve or surface"):
         HingeJoint().surface_normal(0.1)
-    with pytest.raises(JointError, match="eq. 21"):
+    with pytest.raises(WristlibError, match="eq. 21"):
         SphereJoint(0.0).surface_normal([0.1, 0.2])
 
 
@@ -263,10 +270,10 @@ def test_ellipse_orientations_do_what_they_promise(a, b, q):
     assert np.allclose(np.sum(normal.surface_normal(q) * tangent, axis=-1), 0.0, atol=1e-14)
 
 
-def test_ellipse_paper_orientation_is_eq_17_as_printed():
+def test_ellipse_as_printed_orientation_turns_by_eq_17_with_atan():
     a, b = 0.11, 0.06
     q = np.linspace(-3, 3, 61)[:, None]
-    paper = EllipseJoint(a, b, "paper")
+    paper = EllipseJoint(a, b, "as_printed")
     expected = np.arctan(b * np.sin(q[:, 0]) / (a * np.cos(q[:, 0])))
     assert np.allclose(paper.angle(q), expected)
     # where cos q < 0, atan puts the child's axis into the ellipse: off the radial one by π
@@ -302,7 +309,7 @@ def test_ellipse_normal_equals_scaled_angle_only_at_vertices():
 
 @given(r=radius, q=angles2)
 def test_sphere_child_on_sphere(r, q):
-    for orientation in ("radial", "paper"):
+    for orientation in ("radial", "as_printed"):
         joint = SphereJoint(r, orientation, G0=G0)
         local = lie.inv_se3(G0) @ joint.G(q)  # undo G0 (eq. 19) to get G_local
         assert np.allclose(np.linalg.norm(local[..., :3, 3], axis=-1), r, rtol=1e-12)
@@ -318,7 +325,7 @@ def test_sphere_radial_axis_is_along_the_translation(r, q):
 def test_sphere_as_printed_axis_does_not_follow_the_translation():
     """Eqs. (20)–(22): no column of Rx(θ) Rz(φ) stays along p^sphere (erratum)."""
     q = rng.uniform([0.2, -1.0], [1.4, 1.0], (50, 2))
-    joint = SphereJoint(1.0, "paper")
+    joint = SphereJoint(1.0, "as_printed")
     R, p = joint.rotation(q), joint.position(q)
     along = np.abs(np.einsum("nij,ni->nj", R, p))  # |cos| of each child axis with p
     assert np.all(along.max(axis=-1) < 1 - 1e-3)
@@ -367,9 +374,9 @@ def test_normal_convention_x_axis_is_tangent():
     assert np.allclose(x, meridian / np.linalg.norm(meridian, axis=-1, keepdims=True))
 
 
-def test_paper_convention_flips_at_the_wrist_rest_pose():
+def test_as_printed_convention_flips_at_the_wrist_rest_pose():
     """atan in eq. (23): the child frame turns by π between θ = π/2 - ε and π/2 + ε."""
-    joint = EllipsoidJoint(RADII, "paper")
+    joint = EllipsoidJoint(RADII, "as_printed")
     eps = 1e-6
     below = joint.child_axis(NEUTRAL_Q - [eps, 0])
     above = joint.child_axis(NEUTRAL_Q + [eps, 0])
@@ -402,11 +409,11 @@ def test_q_from_position_inverts_position(radii, q):
 
 def test_q_from_position_rejects_bad_points():
     joint = EllipsoidJoint(RADII)
-    with pytest.raises(JointError, match="centre"):
+    with pytest.raises(WristlibError, match="centre"):
         joint.q_from_position([0.0, 0.0, 0.0])
-    with pytest.raises(JointError, match=r"\(\.\.\., 3\)"):
+    with pytest.raises(WristlibError, match=r"\(\.\.\., 3\)"):
         joint.q_from_position([1.0, 2.0])
-    with pytest.raises(JointError, match="zero-radius"):
+    with pytest.raises(WristlibError, match="zero-radius"):
         SphereJoint(0.0).q_from_position([1.0, 0.0, 0.0])
 
 
@@ -504,24 +511,24 @@ def test_repr_names_the_parameters_and_a_placed_joint():
 @pytest.mark.parametrize("q", [[1.0, 2.0, 3.0], 0.5, [0.5], np.zeros((4, 3)), np.zeros((2, 0))])
 def test_polar_direction_needs_theta_phi_pairs(q):
     """[1, 2, 3] used θ = 1, φ = 2 and dropped the 3; 0.5 and [0.5] gave an IndexError."""
-    with pytest.raises(JointError, match=r"shape \(\.\.\., 2\)"):
+    with pytest.raises(WristlibError, match=r"shape \(\.\.\., 2\)"):
         polar_direction(q)
 
 
 def test_polar_direction_and_wrist_functions_refuse_what_is_not_numbers():
-    with pytest.raises(JointError, match="q must be an array of numbers"):
+    with pytest.raises(WristlibError, match="q must be an array of numbers"):
         polar_direction("ab")
-    with pytest.raises(JointError, match="flexion must be an array of numbers"):
+    with pytest.raises(WristlibError, match="flexion must be an array of numbers"):
         wrist_q("a", 0.0)
-    with pytest.raises(JointError, match="do not broadcast"):
+    with pytest.raises(WristlibError, match="do not broadcast"):
         wrist_q(np.zeros(3), np.zeros(4))
-    with pytest.raises(JointError, match="q must be an array of numbers"):
+    with pytest.raises(WristlibError, match="q must be an array of numbers"):
         wrist_angles("ab")
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no ComplexWarning: complex is refused, not cast
-        with pytest.raises(JointError, match="real"):
+        with pytest.raises(WristlibError, match="real"):
             polar_direction(np.array([1.0, 0.5]) + 0j)
-        with pytest.raises(JointError, match="real"):
+        with pytest.raises(WristlibError, match="real"):
             EllipsoidJoint(RADII).G(np.array([1.0 + 1j, 0.0]))
 
 
@@ -539,14 +546,14 @@ def test_polar_direction_and_wrist_functions_refuse_what_is_not_numbers():
 ])
 def test_angle_functions_need_positive_semi_axes(f, a, b, match):
     """a = 0 or a < 0 gave an angle (±π/2, or the mirrored quadrant) of no ellipse."""
-    with pytest.raises(JointError, match=match):
+    with pytest.raises(WristlibError, match=match):
         f(0.5, a, b)
 
 
 def test_angle_functions_refuse_a_theta_that_is_not_numbers():
-    with pytest.raises(JointError, match="theta must be an array of numbers"):
+    with pytest.raises(WristlibError, match="theta must be an array of numbers"):
         scaled_point_angle("x", 2.0, 1.0)
-    with pytest.raises(JointError, match="theta must be real"):
+    with pytest.raises(WristlibError, match="theta must be real"):
         ellipse_normal_angle(np.array([0.5 + 1j]), 2.0, 1.0)
 
 
@@ -559,3 +566,63 @@ def test_axis_deviations_find_the_axis_along_the_normal():
     np.testing.assert_allclose(angles[:, 5], np.pi, atol=1e-7)
     np.testing.assert_allclose(angles[:, :4], np.pi / 2, atol=1e-7)
     np.testing.assert_allclose(angles[:, 4], normal_joint.normal_deviation(q), atol=1e-7)
+
+
+# --- the functions of the equations --------------------------------------------------------
+
+
+def equation_functions():
+    """Each public function of eqs. (13)–(23) beside the joint that applies ``G0`` to it."""
+    pairs = [(hinge, HingeJoint()), (lambda q: circle(q, 0.05), CircleJoint(0.05))]
+    pairs += [(lambda q, o=o: ellipse(q, 0.11, 0.06, o), EllipseJoint(0.11, 0.06, o))
+              for o in ELLIPSE_ORIENTATIONS]
+    pairs += [(lambda q, o=o: sphere(q, 0.07, o), SphereJoint(0.07, o))
+              for o in SPHERE_ORIENTATIONS]
+    pairs += [(lambda q, o=o: ellipsoid(q, RADII, o), EllipsoidJoint(RADII, o))
+              for o in ELLIPSOID_ORIENTATIONS]
+    return pairs
+
+
+@pytest.mark.parametrize("index", range(len(equation_functions())))
+def test_each_equation_function_is_its_joint_before_G0(index):
+    function, joint = equation_functions()[index]
+    q = rng.uniform(0.2, 1.3, size=(7, joint.dof))
+    # The same kernel: bit for bit, and G0 moves it rigidly (eq. 19).
+    np.testing.assert_array_equal(function(q), joint.G(q))
+    moved = type(joint)(*_params(joint), G0=G0)
+    np.testing.assert_allclose(moved.G(q), G0 @ function(q), atol=1e-15)
+
+
+def _params(joint):
+    if isinstance(joint, CircleJoint):
+        return (joint.radius,)
+    if isinstance(joint, EllipseJoint):
+        return (joint.a, joint.b, joint.orientation)
+    if isinstance(joint, SphereJoint):
+        return (joint.radius, joint.orientation)
+    if isinstance(joint, EllipsoidJoint):
+        return (joint.radii, joint.orientation)
+    return ()
+
+
+def test_eq_20_is_the_rotation_of_the_as_printed_sphere_joint():
+    q = rng.uniform(-1.0, 1.0, size=(5, 2))
+    np.testing.assert_array_equal(sphere_rotation_as_printed(q),
+                                  SphereJoint(0.0, "as_printed").rotation(q))
+    expected = lie.exp_so3([1.0, 0, 0], q[:, 0]) @ lie.exp_so3([0, 0, 1.0], q[:, 1])
+    np.testing.assert_allclose(sphere_rotation_as_printed(q), expected, atol=1e-15)
+
+
+@pytest.mark.parametrize(("call", "match"), [
+    (lambda: hinge([0.1, 0.2]), r"shape \(\.\.\., 1\)"),
+    (lambda: circle(0.1, -1.0), "radius must be positive"),
+    (lambda: ellipse(0.1, 0.1, 0.05, "paper"), "orientation must be one of"),
+    (lambda: sphere([0.1, 0.2], -0.01), "radius must be non-negative"),
+    (lambda: sphere([0.1, 0.2], 0.05, "normal"), "orientation must be one of"),
+    (lambda: ellipsoid([0.1, np.nan], RADII), "NaN"),
+    (lambda: ellipsoid([0.1, 0.2], RADII[:2]), r"shape \(3,\)"),
+    (lambda: sphere_rotation_as_printed(0.3), "2 joint variables"),
+])
+def test_equation_functions_check_their_arguments(call, match):
+    with pytest.raises(WristlibError, match=match):
+        call()

@@ -8,7 +8,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wristlib import ik, lie
-from wristlib.joints import TwoAxisJoint, WristlibError
+from wristlib.errors import WristlibError
+from wristlib.joints import TwoAxisJoint
 from wristlib.synth import TWO_AXIS_OFFSET_M, TWO_AXIS_SKEW_RAD, simulate_capture
 
 

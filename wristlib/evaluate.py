@@ -566,7 +566,7 @@ def _fit_k4(points):
 
 
 def _fit_refined(points):
-    return refine_ellipsoid(points, fit_ellipsoid(points))
+    return refine_ellipsoid(initial=fit_ellipsoid(points))
 
 
 def _ellipsoid_distance(points, ellipsoid):

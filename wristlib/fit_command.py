@@ -165,7 +165,7 @@ def fit_capture(path, forearm=None, hand=None, k=4.0, *, markerset=None, side=No
               "dropouts": dropouts, "warnings": messages, "algebraic": algebraic,
               "refined": None, "refine_error": None, "diagnosis": None}
     try:
-        result["refined"] = refine_ellipsoid(points, algebraic, nan_policy="omit")
+        result["refined"] = refine_ellipsoid(initial=algebraic)
     except FitError as err:
         result["refine_error"] = str(err)
         result["diagnosis"] = diagnose(points)

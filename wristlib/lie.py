@@ -14,10 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._arrays import real_array
+from . import _checks
+from .errors import WristlibError
 
 __all__ = [
-    "LieInputError",
     "ROTATION_ATOL",
     "hat",
     "vee",
@@ -53,28 +53,21 @@ _MAX_ANGLE = 1e150
 _MAX_TERMS = 10_000
 
 
-class LieInputError(ValueError):
-    """An input to :mod:`wristlib.lie` has the wrong shape, is not finite or is not in the group."""
 
 
 # --------------------------------------------------------------------------------------------
 # input checks
 
 
-def _real(x, name: str, what: str) -> np.ndarray:
-    """``x`` as a float array; complex and non-numeric input raise :class:`LieInputError`."""
-    return real_array(x, name, what, LieInputError)
-
-
 def _tolerance(atol) -> float:
     """``atol`` as a finite float ≥ 0; NaN would switch every check it takes part in off."""
     a = np.asarray(atol) if not isinstance(atol, float) else None
     if a is not None and (a.ndim != 0 or a.dtype.kind not in "iuf"):
-        raise LieInputError(f"atol must be a single real number >= 0 (a tolerance); got "
+        raise WristlibError(f"atol must be a single real number >= 0 (a tolerance); got "
                             f"{atol!r}.")
     value = float(atol)
     if not (0.0 <= value < np.inf):  # also false for NaN
-        raise LieInputError(f"atol must be finite and >= 0; got {value}. A NaN tolerance "
+        raise WristlibError(f"atol must be finite and >= 0; got {value}. A NaN tolerance "
                             f"would accept any matrix and a negative one would reject "
                             f"every matrix; the default is {ROTATION_ATOL:g}.")
     return value
@@ -85,26 +78,10 @@ def _check_angle(length: np.ndarray, name: str) -> None:
     if length.size and not length.max() <= _MAX_ANGLE:  # also catches an overflowed inf
         biggest = float(length.max())
         size = f"{biggest:.3g} rad" if np.isfinite(biggest) else "beyond the float64 range"
-        raise LieInputError(f"{name} has a rotation angle ‖ω‖ of {size}; above "
+        raise WristlibError(f"{name} has a rotation angle ‖ω‖ of {size}; above "
                             f"{_MAX_ANGLE:.0e} rad the exponential's products overflow "
                             f"floating point. Reduce the angle mod 2π first (is it in the unit "
                             f"you meant?).")
-
-
-def _as_array(x, name: str, tail: tuple[int, ...], what: str) -> np.ndarray:
-    """``x`` as a finite float array whose trailing axes are ``tail``."""
-    a = _real(x, name, what)
-    n = len(tail)
-    if a.ndim < n or a.shape[a.ndim - n:] != tail:
-        shape = "(..., " + ", ".join(str(t) for t in tail) + ")"
-        raise LieInputError(f"{name} must have shape {shape} ({what}); got shape {a.shape}. "
-                            f"Stack several along leading axes, not trailing ones.")
-    if not np.all(np.isfinite(a)):
-        bad = int(np.count_nonzero(~np.isfinite(a)))
-        raise LieInputError(f"{name} contains {bad} NaN or infinite entr"
-                            f"{'y' if bad == 1 else 'ies'}; remove or interpolate the missing "
-                            f"samples before calling this function.")
-    return a
 
 
 def _check_rotation(R: np.ndarray, name: str, atol: float) -> None:
@@ -118,7 +95,7 @@ def _check_rotation(R: np.ndarray, name: str, atol: float) -> None:
     if np.any(bad):
         first = np.unravel_index(int(np.argmax(bad)), bad.shape) if bad.ndim else ()
         where = f" (first at index {tuple(int(i) for i in first)})" if bad.ndim else ""
-        raise LieInputError(
+        raise WristlibError(
             f"{name} is not a rotation matrix{where}: max |R^T R - I| = "
             f"{float(np.max(off)):.3g} (allowed {atol:g}), det = "
             f"{float(det[first] if bad.ndim else det):.6g}. A rotation must be orthonormal "
@@ -130,7 +107,7 @@ def _check_pose(G: np.ndarray, name: str, atol: float) -> None:
     """Raise unless every ``G`` is a homogeneous rigid transform (eq. 9)."""
     bottom = G[..., 3, :]
     if bottom.size and np.max(np.abs(bottom - np.array([0.0, 0.0, 0.0, 1.0]))) > atol:
-        raise LieInputError(f"{name} must have the last row [0, 0, 0, 1] of an SE(3) matrix "
+        raise WristlibError(f"{name} must have the last row [0, 0, 0, 1] of an SE(3) matrix "
                             f"(eq. 9); got a row up to "
                             f"{float(np.max(np.abs(bottom - [0, 0, 0, 1]))):.3g} away from it.")
     _check_rotation(G[..., :3, :3], f"the rotation block of {name}", atol)
@@ -143,7 +120,7 @@ def _skew_part(W: np.ndarray, name: str, atol: float) -> np.ndarray:
         scale = 1.0 + np.max(np.abs(W), axis=(-2, -1))
         err = np.max(np.abs(sym), axis=(-2, -1)) / scale
         if np.any(err > atol):
-            raise LieInputError(f"{name} is not skew-symmetric: max |W + W^T| relative to "
+            raise WristlibError(f"{name} is not skew-symmetric: max |W + W^T| relative to "
                                 f"|W| is {float(np.max(err)):.3g} (allowed {atol:g}). Only "
                                 f"elements of so(3) have a vee.")
     return W
@@ -163,8 +140,21 @@ def hat(omega) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> hat([1.0, 2.0, 3.0])
+    array([[ 0., -3.,  2.],
+           [ 3.,  0., -1.],
+           [-2.,  1.,  0.]])
+    >>> hat([1.0, 2.0, 3.0]) @ [4.0, 5.0, 6.0]  # the cross product (1, 2, 3) × (4, 5, 6)
+    array([-3.,  6., -3.])
     """
-    w = _as_array(omega, "omega", (3,), "a 3-vector")
+    return _hat(_checks.shaped(omega, (3,), "omega", "a 3-vector"))
+
+
+def _hat(w: np.ndarray) -> np.ndarray:
+    """The kernel of :func:`hat`: ``w`` (..., 3) is a checked float array."""
     out = np.zeros(w.shape[:-1] + (3, 3))
     out[..., 0, 1] = -w[..., 2]
     out[..., 0, 2] = w[..., 1]
@@ -191,7 +181,12 @@ def vee(Omega, *, atol: float = 1e-8) -> np.ndarray:
         Taken from the skew part ``(Ω - Ωᵀ)/2``, so rounding in ``Ω`` averages out.
     """
     atol = _tolerance(atol)
-    W = _skew_part(_as_array(Omega, "Omega", (3, 3), "a 3x3 skew matrix"), "Omega", atol)
+    return _vee(_skew_part(_checks.shaped(Omega, (3, 3), "Omega", "a 3x3 skew matrix"), "Omega",
+                           atol))
+
+
+def _vee(W: np.ndarray) -> np.ndarray:
+    """The kernel of :func:`vee`: the vector of the skew part of ``W`` (..., 3, 3), unchecked."""
     return 0.5 * np.stack([W[..., 2, 1] - W[..., 1, 2],
                            W[..., 0, 2] - W[..., 2, 0],
                            W[..., 1, 0] - W[..., 0, 1]], axis=-1)
@@ -202,7 +197,7 @@ def vee(Omega, *, atol: float = 1e-8) -> np.ndarray:
 
 
 def _rotation_vector(omega, theta, name: str = "omega") -> np.ndarray:
-    w = _as_array(omega, name, (3,), "a rotation axis or rotation vector")
+    w = _checks.shaped(omega, (3,), name, "a rotation axis or rotation vector")
     if theta is None:
         return w
     return _scaled(w, theta, name)
@@ -210,14 +205,14 @@ def _rotation_vector(omega, theta, name: str = "omega") -> np.ndarray:
 
 def _scaled(x: np.ndarray, theta, name: str) -> np.ndarray:
     """``x θ`` for vectors ``x`` (..., k) and angles ``θ`` (...), checked."""
-    t = _real(theta, "theta", "angles in radians")
+    t = _checks.real_array(theta, "theta", "angles in radians")
     if not np.all(np.isfinite(t)):
-        raise LieInputError("theta contains NaN or infinity.")
+        raise WristlibError("theta contains NaN or infinity.")
     try:
         with np.errstate(over="ignore"):  # an overflow becomes inf, refused by the caller
             return x * t[..., None]
     except ValueError:
-        raise LieInputError(f"theta of shape {t.shape} does not broadcast against {name} of "
+        raise WristlibError(f"theta of shape {t.shape} does not broadcast against {name} of "
                             f"shape {x.shape[:-1]} (leading axes).") from None
 
 
@@ -251,16 +246,52 @@ def exp_so3(omega, theta=None) -> np.ndarray:
 
     Raises
     ------
-    LieInputError
+    WristlibError
         For NaN, infinite, complex or non-numeric input, or a rotation vector longer than
         1e150 (its square overflows).
+
+    Examples
+    --------
+    A quarter turn about z takes x to y:
+
+    >>> import numpy as np
+    >>> R = exp_so3([0.0, 0.0, 1.0], np.pi / 2)
+    >>> (R @ [1.0, 0.0, 0.0]).round(12) + 0.0
+    array([0., 1., 0.])
     """
     w = _rotation_vector(omega, theta)
     with np.errstate(over="ignore"):  # ‖ω‖ overflowing to inf is refused just below
         t = np.linalg.norm(w, axis=-1)[..., None, None]
     _check_angle(t, "omega" if theta is None else "omega * theta")
-    W = hat(w)
+    return _exp_so3(w, t)
+
+
+def _exp_so3(w: np.ndarray, t: np.ndarray | None = None) -> np.ndarray:
+    """The kernel of :func:`exp_so3`: ``w`` (..., 3) checked; ``t`` its norm (..., 1, 1)."""
+    if t is None:
+        t = np.linalg.norm(w, axis=-1)[..., None, None]
+    W = _hat(w)
     return np.eye(3) + _sin_over(t) * W + _one_minus_cos_over_sq(t) * (W @ W)
+
+
+def _exp_so3_axis(axis: int, angle: np.ndarray) -> np.ndarray:
+    """The kernel of :func:`exp_so3` for ``ω = e_axis`` and angles ``angle`` (...), (..., 3, 3).
+
+    For a coordinate axis ``ê²`` is ``−1`` on the two other diagonal entries and zero
+    elsewhere, so ``I + sin θ ê + (1 − cos θ) ê²`` has four entries besides the 1: ``cos θ``
+    twice and ``±sin θ``. The joints turn about coordinate axes inside solver loops, where
+    the general kernel (a hat, a matrix product, two ``sinc``) takes 1.3–1.8 times as long
+    per inverse-kinematics track (measured on the ball joint of the book's capture).
+    """
+    c, s = np.cos(angle), np.sin(angle)
+    j, k = (axis + 1) % 3, (axis + 2) % 3  # the plane the rotation turns, in cyclic order
+    R = np.zeros(angle.shape + (3, 3))
+    R[..., axis, axis] = 1.0
+    R[..., j, j] = c
+    R[..., k, k] = c
+    R[..., k, j] = s
+    R[..., j, k] = -s
+    return R
 
 
 def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
@@ -284,22 +315,35 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
 
     Raises
     ------
-    LieInputError
+    WristlibError
         For a bad ``terms``, bad input as in :func:`exp_so3`, or an angle so large (above
         about 700 rad) that the terms overflow before they shrink.
+
+    Examples
+    --------
+    Two terms are ``I + ω̂θ``; twenty reach Rodrigues' formula to rounding for θ = 1:
+
+    >>> import numpy as np
+    >>> exp_so3_series([0.0, 0.0, 1.0], 2, 1.0)
+    array([[ 1., -1.,  0.],
+           [ 1.,  1.,  0.],
+           [ 0.,  0.,  1.]])
+    >>> bool(np.allclose(exp_so3_series([0.0, 0.0, 1.0], 20, 1.0),
+    ...                  exp_so3([0.0, 0.0, 1.0], 1.0), atol=1e-15))
+    True
     """
     if isinstance(terms, bool) or not isinstance(terms, int | np.integer) or terms < 1:
-        raise LieInputError(f"terms must be an integer >= 1 (the number of series terms kept, "
+        raise WristlibError(f"terms must be an integer >= 1 (the number of series terms kept, "
                             f"1 meaning just I); got {terms!r}.")
     if terms > _MAX_TERMS:
-        raise LieInputError(f"terms={terms} is more than {_MAX_TERMS}: the series reaches "
+        raise WristlibError(f"terms={terms} is more than {_MAX_TERMS}: the series reaches "
                             f"double precision after about e·θ + 40 terms, so the rest would "
                             f"only take time. Ask for fewer, or use exp_so3 for the limit.")
     w = _rotation_vector(omega, theta)
     with np.errstate(over="ignore"):
         length = np.linalg.norm(w, axis=-1)
     _check_angle(length, "omega" if theta is None else "omega * theta")
-    W = hat(w)
+    W = _hat(w)
     term = np.broadcast_to(np.eye(3), W.shape).copy()
     total = term.copy()
     # θ^k / k! grows up to k ≈ θ, to about e^θ, before it shrinks: beyond θ ≈ 700 it overflows.
@@ -309,7 +353,7 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
             term = term @ W / k  # (ω̂θ)^k / k! from the previous term, no factorial overflow
             total = total + term
     if not np.all(np.isfinite(total)):
-        raise LieInputError(f"the series overflows for a rotation angle of "
+        raise WristlibError(f"the series overflows for a rotation angle of "
                             f"{float(np.max(length)):.3g} rad: its terms grow to about e^θ "
                             f"before they shrink. Use exp_so3, or reduce the angle mod 2π.")
     return total
@@ -334,12 +378,14 @@ def log_so3(R, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     ndarray, shape (..., 3)
     """
     atol = _tolerance(atol)
-    R = _as_array(R, "R", (3, 3), "a rotation matrix")
+    R = _checks.shaped(R, (3, 3), "R", "a rotation matrix")
     _check_rotation(R, "R", atol)
-    # s = sin θ · axis, c = cos θ
-    s = 0.5 * np.stack([R[..., 2, 1] - R[..., 1, 2],
-                        R[..., 0, 2] - R[..., 2, 0],
-                        R[..., 1, 0] - R[..., 0, 1]], axis=-1)
+    return _log_so3(R)
+
+
+def _log_so3(R: np.ndarray) -> np.ndarray:
+    """The kernel of :func:`log_so3`: ``R`` (..., 3, 3) checked rotations."""
+    s = _vee(R)  # sin θ · axis; and c = cos θ
     c = np.clip(0.5 * (np.trace(R, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0)
     sin_t = np.linalg.norm(s, axis=-1)
     theta = np.arctan2(sin_t, c)
@@ -378,17 +424,31 @@ def se3(R, p, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     Returns
     -------
     ndarray, shape (..., 4, 4)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> se3(np.eye(3), [0.1, 0.0, 0.0])
+    array([[1. , 0. , 0. , 0.1],
+           [0. , 1. , 0. , 0. ],
+           [0. , 0. , 1. , 0. ],
+           [0. , 0. , 0. , 1. ]])
     """
     atol = _tolerance(atol)
-    R = _as_array(R, "R", (3, 3), "a rotation matrix")
-    p = _as_array(p, "p", (3,), "a translation vector")
+    R = _checks.shaped(R, (3, 3), "R", "a rotation matrix")
+    p = _checks.shaped(p, (3,), "p", "a translation vector")
     _check_rotation(R, "R", atol)
     try:
         lead = np.broadcast_shapes(R.shape[:-2], p.shape[:-1])
     except ValueError:
-        raise LieInputError(f"R with leading axes {R.shape[:-2]} and p with leading axes "
+        raise WristlibError(f"R with leading axes {R.shape[:-2]} and p with leading axes "
                             f"{p.shape[:-1]} do not broadcast.") from None
-    G = np.zeros(lead + (4, 4))
+    return _se3(R, p, lead)
+
+
+def _se3(R: np.ndarray, p: np.ndarray, lead: tuple[int, ...] | None = None) -> np.ndarray:
+    """The kernel of :func:`se3`; ``lead`` the leading shape (default that of ``R``)."""
+    G = np.zeros((R.shape[:-2] if lead is None else lead) + (4, 4))
     G[..., :3, :3] = R
     G[..., :3, 3] = p
     G[..., 3, 3] = 1.0
@@ -407,9 +467,9 @@ def twist_hat(xi) -> np.ndarray:
     -------
     ndarray, shape (..., 4, 4)
     """
-    x = _as_array(xi, "xi", (6,), "a twist (ω, v)")
+    x = _checks.shaped(xi, (6,), "xi", "a twist (ω, v)")
     out = np.zeros(x.shape[:-1] + (4, 4))
-    out[..., :3, :3] = hat(x[..., :3])
+    out[..., :3, :3] = _hat(x[..., :3])
     out[..., :3, 3] = x[..., 3:]
     return out
 
@@ -428,15 +488,15 @@ def twist_vee(Xi, *, atol: float = 1e-8) -> np.ndarray:
     ndarray, shape (..., 6)
     """
     atol = _tolerance(atol)
-    X = _as_array(Xi, "Xi", (4, 4), "a 4x4 se(3) matrix")
+    X = _checks.shaped(Xi, (4, 4), "Xi", "a 4x4 se(3) matrix")
     if X.size:
         scale = 1.0 + np.max(np.abs(X), axis=(-2, -1))
         row = np.max(np.abs(X[..., 3, :]), axis=-1) / scale
         if np.any(row > atol):
-            raise LieInputError(f"Xi must have a zero last row to be in se(3); it is up to "
+            raise WristlibError(f"Xi must have a zero last row to be in se(3); it is up to "
                                 f"{float(np.max(row)):.3g} (relative) away. Did you pass a "
                                 f"pose G instead of G⁻¹ dG?")
-    w = vee(X[..., :3, :3], atol=atol)
+    w = _vee(_skew_part(X[..., :3, :3], "the rotation block of Xi", atol))
     return np.concatenate([w, X[..., :3, 3]], axis=-1)
 
 
@@ -476,18 +536,18 @@ def exp_se3(xi, theta=None) -> np.ndarray:
 
     Raises
     ------
-    LieInputError
+    WristlibError
         For NaN, infinite, complex or non-numeric input, ``‖ω θ‖ > 1e150``, or a translation
         that overflows.
     """
-    x = _as_array(xi, "xi", (6,), "a twist (ω, v)")
+    x = _checks.shaped(xi, (6,), "xi", "a twist (ω, v)")
     if theta is not None:
         x = _scaled(x, theta, "xi")
     w, v = x[..., :3], x[..., 3:]
     with np.errstate(over="ignore"):  # ‖ω‖ overflowing to inf is refused just below
         t = np.linalg.norm(w, axis=-1)[..., None, None]
     _check_angle(t, "the ω part of xi" if theta is None else "the ω part of xi * theta")
-    W = hat(w)
+    W = _hat(w)
     W2 = W @ W
     a, b, c = _exp_se3_coefficients(t)
     eye = np.eye(3)
@@ -498,7 +558,7 @@ def exp_se3(xi, theta=None) -> np.ndarray:
     # The rotation block is bounded by the angle check; the translation V v can still
     # overflow for |v| near the float64 limit, or v θ can have overflowed already.
     if not np.all(np.isfinite(G[..., :3, 3])):
-        raise LieInputError("the translation of exp_se3 overflows floating point: the v part "
+        raise WristlibError("the translation of exp_se3 overflows floating point: the v part "
                             "of xi (times theta) is near 1e308. Is it in metres?")
     G[..., 3, 3] = 1.0
     return G
@@ -523,11 +583,16 @@ def log_se3(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     ndarray, shape (..., 6)
     """
     atol = _tolerance(atol)
-    G = _as_array(G, "G", (4, 4), "a 4x4 SE(3) matrix")
+    G = _checks.shaped(G, (4, 4), "G", "a 4x4 SE(3) matrix")
     _check_pose(G, "G", atol)
-    w = log_so3(G[..., :3, :3], atol=atol)
+    return _log_se3(G)
+
+
+def _log_se3(G: np.ndarray) -> np.ndarray:
+    """The kernel of :func:`log_se3`: ``G`` (..., 4, 4) checked rigid transforms."""
+    w = _log_so3(G[..., :3, :3])
     t = np.linalg.norm(w, axis=-1)[..., None, None]
-    W = hat(w)
+    W = _hat(w)
     half = np.where(t < _SMALL_ANGLE, 1.0, t / 2)  # discarded branch kept finite
     t2 = t * t
     d = np.where(t < _SMALL_ANGLE,
@@ -552,8 +617,13 @@ def inv_se3(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     ndarray, shape (..., 4, 4)
     """
     atol = _tolerance(atol)
-    G = _as_array(G, "G", (4, 4), "a 4x4 SE(3) matrix")
+    G = _checks.shaped(G, (4, 4), "G", "a 4x4 SE(3) matrix")
     _check_pose(G, "G", atol)
+    return _inv_se3(G)
+
+
+def _inv_se3(G: np.ndarray) -> np.ndarray:
+    """The kernel of :func:`inv_se3`: ``G`` (..., 4, 4) checked rigid transforms."""
     Rt = np.swapaxes(G[..., :3, :3], -1, -2)
     out = np.zeros_like(G)
     out[..., :3, :3] = Rt
@@ -577,11 +647,16 @@ def adjoint(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     ndarray, shape (..., 6, 6)
     """
     atol = _tolerance(atol)
-    G = _as_array(G, "G", (4, 4), "a 4x4 SE(3) matrix")
+    G = _checks.shaped(G, (4, 4), "G", "a 4x4 SE(3) matrix")
     _check_pose(G, "G", atol)
+    return _adjoint(G)
+
+
+def _adjoint(G: np.ndarray) -> np.ndarray:
+    """The kernel of :func:`adjoint`: ``G`` (..., 4, 4) checked rigid transforms."""
     R = G[..., :3, :3]
     out = np.zeros(G.shape[:-2] + (6, 6))
     out[..., :3, :3] = R
     out[..., 3:, 3:] = R
-    out[..., 3:, :3] = hat(G[..., :3, 3]) @ R
+    out[..., 3:, :3] = _hat(G[..., :3, 3]) @ R
     return out

@@ -99,7 +99,7 @@ MISTAKES = [
     wrong(check_sphere_point, "swaps θ and φ", SphereJoint(R).position([PH, TH]),
           right=P_RIGHT, **SPHERE),
     wrong(check_sphere_point, "eq. (20) as printed",
-          R * SphereJoint(1.0, "paper").rotation([TH, PH])[:, 1], right=P_RIGHT, **SPHERE),
+          R * SphereJoint(1.0, "as_printed").rotation([TH, PH])[:, 1], right=P_RIGHT, **SPHERE),
     wrong(check_sphere_point, "latitude", R * np.array([np.cos(TH) * np.cos(PH),
                                                           np.cos(TH) * np.sin(PH), np.sin(TH)]),
           right=P_RIGHT, **SPHERE),

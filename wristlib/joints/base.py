@@ -13,18 +13,12 @@ import numpy as np
 
 from wristlib import lie
 
-from .._arrays import real_array as _real_array
+from .._checks import real_array
+from ..errors import WristlibError
 
-__all__ = ["Joint", "JointError"]
-
-
-class JointError(ValueError):
-    """A joint was given a bad parameter (radius, semi-axis, ``G0``) or a badly shaped ``q``."""
+__all__ = ["Joint"]
 
 
-def real_array(x, name: str, what: str) -> np.ndarray:
-    """``x`` as a float array, or a :class:`JointError` naming ``name`` if it is not numbers."""
-    return _real_array(x, name, what, JointError)
 
 
 def check_length(value, name: str, *, allow_zero: bool = False) -> float:
@@ -34,15 +28,15 @@ def check_length(value, name: str, *, allow_zero: bool = False) -> float:
             raise TypeError
         x = float(value)
     except (TypeError, ValueError):
-        raise JointError(f"{name} must be a single number (a length in metres); got "
-                         f"{value!r}.") from None
+        raise WristlibError(f"{name} must be a single number (a length in metres); got "
+                            f"{value!r}.") from None
     if not np.isfinite(x):
-        raise JointError(f"{name} must be finite; got {x}. A NaN radius usually comes from a "
-                         f"failed fit: check the fit's result before building the joint.")
+        raise WristlibError(f"{name} must be finite; got {x}. A NaN radius usually comes from a "
+                            f"failed fit: check the fit's result before building the joint.")
     if x < 0 or (x == 0 and not allow_zero):
         need = "non-negative" if allow_zero else "positive"
-        raise JointError(f"{name} must be {need} (a length in metres); got {x}. A zero or "
-                         f"negative semi-axis does not describe a curve the child can move on.")
+        raise WristlibError(f"{name} must be {need} (a length in metres); got {x}. A zero or "
+                            f"negative semi-axis does not describe a curve the child can move on.")
     return x
 
 
@@ -50,35 +44,58 @@ def check_radii(radii, count: int, name: str = "radii") -> np.ndarray:
     """``radii`` as ``count`` positive finite lengths, shape ``(count,)``."""
     r = real_array(radii, name, f"{count} lengths in metres")
     if r.shape != (count,):
-        raise JointError(f"{name} must have shape ({count},), one semi-axis per axis; got "
-                         f"shape {r.shape}.")
+        raise WristlibError(f"{name} must have shape ({count},), one semi-axis per axis; got "
+                            f"shape {r.shape}.")
     for i, ri in enumerate(r):
         check_length(ri, f"{name}[{i}]")
     return r
 
 
-def axis_rotation(axis: int, angle: np.ndarray) -> np.ndarray:
-    """``e^{ê_axis angle}``, Rodrigues' formula (eq. 12) about a coordinate axis, (..., 3, 3).
+#: ``ê_x, ê_y, ê_z``, the skew matrices of eq. (11) of the coordinate axes.
+_AXIS_HATS = lie._hat(np.eye(3))
+_AXIS_HATS.flags.writeable = False
 
-    Written out (``I + sin θ ê + (1 - cos θ) ê²`` has only four non-trivial entries) because
-    joints are evaluated inside solver loops, where :func:`wristlib.lie.exp_so3`'s input checks
-    would dominate; ``tests/test_joints.py`` checks it against ``exp_so3``.
+
+def axis_rotation(axis: int, angle: np.ndarray) -> np.ndarray:
+    """``e^{ê_axis angle}`` (..., 3, 3): Rodrigues' formula (eq. 12) about a coordinate axis.
+
+    The kernel of :func:`wristlib.lie.exp_so3` for a coordinate axis; the joints have checked
+    their ``q``, so nothing is checked again here.
     """
-    angle = np.asarray(angle, dtype=float)
-    c, s = np.cos(angle), np.sin(angle)
-    j, k = (axis + 1) % 3, (axis + 2) % 3  # the plane the rotation turns, in cyclic order
-    R = np.zeros(angle.shape + (3, 3))
-    R[..., axis, axis] = 1.0
-    R[..., j, j] = c
-    R[..., k, k] = c
-    R[..., k, j] = s
-    R[..., j, k] = -s
-    return R
+    return lie._exp_so3_axis(axis, np.asarray(angle, dtype=float))
 
 
 def axis_hat(axis: int) -> np.ndarray:
     """The skew matrix ``ê_axis`` of eq. (11); ``d/dq e^{ê q} = ê e^{ê q} = e^{ê q} ê``."""
-    return lie.hat(np.eye(3)[axis])
+    return _AXIS_HATS[axis]
+
+
+def check_q(q, dof: int, owner: str) -> np.ndarray:
+    """``q`` as a finite float array of shape (..., dof); a scalar becomes shape (1,) for dof 1.
+
+    ``owner`` names the joint in the messages.
+    """
+    a = real_array(q, "q", f"joint variables in radians, shape (..., {dof})")
+    if a.ndim == 0:
+        if dof != 1:
+            raise WristlibError(f"{owner} has {dof} joint variables, so q must have shape "
+                                f"(..., {dof}); got a single number.")
+        a = a[None]
+    if a.shape[-1] != dof:
+        extra = ""
+        if dof == 1:
+            extra = (f" For {a.shape[-1]} values of a one-variable joint, pass "
+                     f"q[..., None] (shape {a.shape + (1,)}).")
+        raise WristlibError(f"q must have shape (..., {dof}), one column per joint variable of "
+                            f"{owner}; got shape {a.shape}.{extra}")
+    if not np.all(np.isfinite(a)):
+        raise WristlibError("q contains NaN or infinity; joint variables must be finite.")
+    return a
+
+
+def local_pose(R: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """``[[R, p], [0, 1]]`` of eq. (9) for the kernels' ``R`` (..., 3, 3) and ``p`` (..., 3)."""
+    return lie._se3(R, p)
 
 
 def unit(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -118,11 +135,11 @@ class Joint:
             G0 = np.eye(4)
         G0 = np.array(real_array(G0, "G0", "a 4x4 SE(3) matrix"), dtype=float)  # own copy
         if G0.shape != (4, 4):
-            raise JointError(f"G0 must be one 4x4 SE(3) matrix (eq. 19); got shape {G0.shape}.")
+            raise WristlibError(f"G0 must be one 4x4 SE(3) matrix (eq. 19); got shape {G0.shape}.")
         try:
             self._G0_inv = lie.inv_se3(G0)
-        except lie.LieInputError as err:
-            raise JointError(f"G0 must be an SE(3) matrix (eq. 19): {err}") from None
+        except lie.WristlibError as err:
+            raise WristlibError(f"G0 must be an SE(3) matrix (eq. 19): {err}") from None
         G0.flags.writeable = False
         self._G0 = G0
 
@@ -142,30 +159,15 @@ class Joint:
 
     def _normal_local(self, q: np.ndarray) -> np.ndarray:
         """Unit outward normal of the joint's curve or surface at ``p(q)``, before ``G0``."""
-        raise JointError(f"{type(self).__name__} moves its child on no curve or surface, so it "
-                         f"has no surface normal.")
+        raise WristlibError(f"{type(self).__name__} moves its child on no curve or surface, so it "
+                            f"has no surface normal.")
 
     # ---------------------------------------------------------------------------------------
     # input
 
     def _q(self, q) -> np.ndarray:
         """``q`` as a float array of shape (..., dof); a scalar becomes shape (1,)."""
-        a = real_array(q, "q", f"joint variables in radians, shape (..., {self.dof})")
-        if a.ndim == 0:
-            if self.dof != 1:
-                raise JointError(f"{type(self).__name__} has {self.dof} joint variables, so q "
-                                 f"must have shape (..., {self.dof}); got a single number.")
-            a = a[None]
-        if a.shape[-1] != self.dof:
-            extra = ""
-            if self.dof == 1:
-                extra = (f" For {a.shape[-1]} values of a one-variable joint, pass "
-                         f"q[..., None] (shape {a.shape + (1,)}).")
-            raise JointError(f"q must have shape (..., {self.dof}), one column per joint "
-                             f"variable of {type(self).__name__}; got shape {a.shape}.{extra}")
-        if not np.all(np.isfinite(a)):
-            raise JointError("q contains NaN or infinity; joint variables must be finite.")
-        return a
+        return check_q(q, self.dof, type(self).__name__)
 
     # ---------------------------------------------------------------------------------------
     # the joint
@@ -180,15 +182,22 @@ class Joint:
         Returns
         -------
         ndarray, shape (..., 4, 4)
+
+        Examples
+        --------
+        A hinge whose initial pose ``G0`` puts it 0.2 m along x:
+
+        >>> import numpy as np
+        >>> from wristlib.joints import HingeJoint
+        >>> G0 = np.eye(4); G0[0, 3] = 0.2
+        >>> HingeJoint(G0=G0).G(np.pi / 2).round(12) + 0.0
+        array([[ 0. , -1. ,  0. ,  0.2],
+               [ 1. ,  0. ,  0. ,  0. ],
+               [ 0. ,  0. ,  1. ,  0. ],
+               [ 0. ,  0. ,  0. ,  1. ]])
         """
-        a = self._q(q)
-        R, p, _, _ = self._local(a)
-        G = np.zeros(a.shape[:-1] + (4, 4))
-        G[..., :3, :3] = R
-        G[..., :3, 3] = p
-        G[..., 3, 3] = 1.0
-        G = self._G0 @ G
-        return G
+        R, p, _, _ = self._local(self._q(q))
+        return self._G0 @ local_pose(R, p)
 
     def dG(self, q) -> np.ndarray:
         """The partial derivatives ``∂G/∂q_k`` (analytic), the terms of eq. (27).
@@ -225,13 +234,26 @@ class Joint:
         Returns
         -------
         ndarray, shape (..., 6, dof)
+
+        Examples
+        --------
+        The circle joint turns its child about z and moves it along the child's y axis, at
+        ``r`` metres per radian:
+
+        >>> from wristlib.joints import CircleJoint
+        >>> CircleJoint(0.1).S([0.4]).round(12) + 0.0
+        array([[0. ],
+               [0. ],
+               [1. ],
+               [0. ],
+               [0.1],
+               [0. ]])
         """
         a = self._q(q)
         R, _, dR, dp = self._local(a)
         Rt = np.swapaxes(R, -1, -2)[..., None, :, :]  # broadcast over the dof axis
-        W = Rt @ dR  # skew to rounding: Rᵀ ∂R is in so(3) because RᵀR = I
-        omega = 0.5 * np.stack([W[..., 2, 1] - W[..., 1, 2], W[..., 0, 2] - W[..., 2, 0],
-                                W[..., 1, 0] - W[..., 0, 1]], axis=-1)  # vee, (..., dof, 3)
+        # Rᵀ ∂R is in so(3) because RᵀR = I (skew to rounding): its vee is ω, (..., dof, 3)
+        omega = lie._vee(Rt @ dR)
         v = (Rt @ dp[..., None])[..., 0]
         out = np.swapaxes(np.concatenate([omega, v], axis=-1), -1, -2)
         return out

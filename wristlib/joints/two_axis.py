@@ -24,7 +24,8 @@ import numpy as np
 
 from wristlib import lie
 
-from .base import Joint, WristlibError, real_array
+from ..errors import WristlibError
+from .base import Joint, real_array
 
 __all__ = ["TwoAxisJoint"]
 

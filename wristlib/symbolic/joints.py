@@ -13,7 +13,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import lie as slie
-from ._errors import SymbolicError
+from ._errors import WristlibError
 from .jacobian import joint_jacobian  # eq. (29), re-exported beside the joints it differentiates
 
 __all__ = [
@@ -54,8 +54,8 @@ def rotation_about(axis: int, angle) -> sp.Matrix:
     """``e^{ê_axis angle}`` by Rodrigues' formula (eq. 12); ``axis`` 0, 1, 2 for x, y, z."""
     # A Python index would take -1 as z silently and 3 as an IndexError.
     if isinstance(axis, bool) or axis not in (0, 1, 2) or not float(axis).is_integer():
-        raise SymbolicError(f"axis must be 0, 1 or 2 (x, y or z); got {axis!r}.")
-    return sp.simplify(slie.rodrigues(_col(int(axis)), angle))
+        raise WristlibError(f"axis must be 0, 1 or 2 (x, y or z); got {axis!r}.")
+    return sp.simplify(slie.exp_so3(_col(int(axis)), angle))
 
 
 def hinge(q) -> sp.Matrix:
@@ -65,7 +65,7 @@ def hinge(q) -> sp.Matrix:
 
 def hinge_as_printed() -> sp.Matrix:
     """Eq. (13) as printed, ``e^{ω̂}`` with ω = e_z: a constant turn by 1 rad, no variable."""
-    return slie.se3(slie.rodrigues(_col(2)), sp.zeros(3, 1))
+    return slie.se3(slie.exp_so3(_col(2)), sp.zeros(3, 1))
 
 
 def circle_translation(q, r) -> sp.Matrix:
@@ -80,7 +80,7 @@ def circle(q, r) -> sp.Matrix:
 
 def circle_as_printed(q, r) -> sp.Matrix:
     """Eq. (14) as printed: the rotation ``e^{ω̂}`` lacks q, only the translation moves."""
-    return slie.se3(slie.rodrigues(_col(2)), circle_translation(q, r))
+    return slie.se3(slie.exp_so3(_col(2)), circle_translation(q, r))
 
 
 def scale_matrix(a, b, c=1) -> sp.Matrix:
@@ -131,13 +131,13 @@ def ellipse_normal_angle(theta, a, b):
 def ellipse(q, a, b, orientation: str = "normal") -> sp.Matrix:
     """The ellipse joint of eqs. (15)–(18): ``[[Rz(ψ), (a cos q, b sin q, 0)], [0, 1]]``.
 
-    ``orientation`` chooses ψ as :class:`wristlib.joints.EllipseJoint` does: ``"paper"``
+    ``orientation`` chooses ψ as :class:`wristlib.joints.EllipseJoint` does: ``"as_printed"``
     (eq. 17 with atan), ``"radial"`` (atan2), ``"normal"`` (the normal's angle).
     """
-    angle = {"paper": scaled_point_angle_as_printed, "radial": scaled_point_angle,
+    angle = {"as_printed": scaled_point_angle_as_printed, "radial": scaled_point_angle,
              "normal": ellipse_normal_angle}
     if orientation not in angle:
-        raise SymbolicError(f"orientation must be one of {tuple(angle)}; got {orientation!r}.")
+        raise WristlibError(f"orientation must be one of {tuple(angle)}; got {orientation!r}.")
     return slie.se3(rotation_about(2, angle[orientation](q, a, b)), ellipse_translation(q, a, b))
 
 
@@ -157,9 +157,13 @@ def sphere_rotation(theta, phi) -> sp.Matrix:
 
 
 def sphere(theta, phi, r, orientation: str = "radial") -> sp.Matrix:
-    """The sphere joint, eq. (22) (eq. (21) for ``r = 0``); ``"paper"`` or ``"radial"`` rotation."""
-    if orientation not in ("radial", "paper"):
-        raise SymbolicError(f"orientation must be 'radial' or 'paper'; got {orientation!r}.")
+    """The sphere joints of eqs. (21)–(22) (``r = 0`` is eq. 21); rotation by ``orientation``.
+
+    ``"radial"``: the book's ``Rz(φ) Ry(θ)``; ``"as_printed"``: eq. (20) as printed.
+    """
+    if orientation not in ("radial", "as_printed"):
+        raise WristlibError(f"orientation must be 'radial' or 'as_printed'; got "
+                            f"{orientation!r}.")
     R = (sphere_rotation if orientation == "radial" else sphere_rotation_as_printed)(theta, phi)
     return slie.se3(R, r * polar_direction(theta, phi))
 
@@ -178,20 +182,20 @@ def ellipsoid_normal(theta, phi, radii) -> sp.Matrix:
 def _radii(radii) -> list:
     """Three semi-axes as SymPy objects (NumPy scalars carry a ``shape`` SymPy would misread)."""
     if isinstance(radii, str | bytes):  # iterated per character, "abc" became a, b, c
-        raise SymbolicError(f"radii must be three semi-axes (numbers or symbols), not the string "
+        raise WristlibError(f"radii must be three semi-axes (numbers or symbols), not the string "
                             f"{radii!r}; for symbols use sp.symbols('a b c').")
     try:
         values = [sp.sympify(float(x)) if hasattr(x, "dtype") else sp.sympify(x) for x in radii]
     except (TypeError, ValueError, sp.SympifyError) as err:
-        raise SymbolicError(f"radii must be three semi-axes (numbers or symbols); got "
+        raise WristlibError(f"radii must be three semi-axes (numbers or symbols); got "
                             f"{radii!r}: {err}") from None
     if len(values) != 3:
-        raise SymbolicError(f"radii must be three semi-axes; got {len(values)}.")
+        raise WristlibError(f"radii must be three semi-axes; got {len(values)}.")
     # Symbols are taken as given; a number must be a positive length, as in the numeric joint
     # (a zero radius has no M⁻¹, a negative one mirrors the surface).
     for i, value in enumerate(values):
         if value.is_number and value.is_positive is not True:
-            raise SymbolicError(f"radii[{i}] must be positive, as in wristlib.joints; got "
+            raise WristlibError(f"radii[{i}] must be positive, as in wristlib.joints; got "
                                 f"{value}.")
     return values
 
@@ -206,7 +210,7 @@ def _frame(n: sp.Matrix, t: sp.Matrix) -> sp.Matrix:
 def ellipsoid(theta, phi, radii, orientation: str = "normal") -> sp.Matrix:
     """The ellipsoid joint, eq. (23), in one of the four conventions of the numeric module.
 
-    ``"paper"``: eq. (23) as printed. ``"sphere"``: ``Rz(φ) Ry(θ)`` kept, translation scaled.
+    ``"as_printed"``: eq. (23) as printed. ``"sphere"``: ``Rz(φ) Ry(θ)`` kept, translation scaled.
     ``"radial"`` / ``"normal"``: z axis along ``M u`` / ``M⁻¹ u``, x axis the meridian tangent
     ``∂p/∂θ`` made orthogonal to it (eq. 23*). The translation is ``M u`` in all four.
     """
@@ -214,20 +218,20 @@ def ellipsoid(theta, phi, radii, orientation: str = "normal") -> sp.Matrix:
     M = sp.diag(*radii)
     u = polar_direction(theta, phi)
     p = M * u
-    if orientation == "paper":
+    if orientation == "as_printed":
         R = ellipsoid_rotation_as_printed(theta, phi, radii[0], radii[1])
     elif orientation == "sphere":
         R = sphere_rotation(theta, phi)
     elif orientation in ("radial", "normal"):
         if not isinstance(theta, sp.Symbol):  # the frame needs ∂p/∂θ
-            raise SymbolicError(f"theta must be a SymPy symbol for the {orientation!r} frame, "
+            raise WristlibError(f"theta must be a SymPy symbol for the {orientation!r} frame, "
                                 f"which differentiates p by θ; got {theta!r}. Substitute "
                                 f"numbers afterwards with .subs(theta, value).")
         n = p if orientation == "radial" else M.inv() * u
         R = _frame(n, p.diff(theta))
     else:
-        raise SymbolicError(f"orientation must be 'normal', 'radial', 'sphere' or 'paper'; got "
-                            f"{orientation!r}.")
+        raise WristlibError(f"orientation must be 'normal', 'radial', 'sphere' or "
+                            f"'as_printed'; got {orientation!r}.")
     return slie.se3(R, p)
 
 

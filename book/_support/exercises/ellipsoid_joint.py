@@ -37,7 +37,8 @@ def check_sphere_point(p_sphere, *, radius: float, theta: float, phi: float) -> 
     mistakes = [
         Mistake("swapped", joint.position([phi, theta]), "`p_sphere` swaps θ and φ: θ is "
                 "measured from the z axis, φ about it."),
-        Mistake("printed form", radius * SphereJoint(1.0, "paper").rotation([theta, phi])[:, 1],
+        Mistake("printed form",
+                radius * SphereJoint(1.0, "as_printed").rotation([theta, phi])[:, 1],
                 "`p_sphere` follows the rotation of eq. (20) as printed (the child on its y "
                 "axis), not eq. (22)'s polar formula."),
         Mistake("latitude", radius * np.array([np.cos(theta) * np.cos(phi),
@@ -72,7 +73,7 @@ def check_max_deviation(max_deviation_deg, *, radii, q_grid) -> None:
                         "radians; the exercise asks for degrees."),
                 Mistake("mean", float(np.degrees(np.mean(deviation))), "`max_deviation_deg` "
                         "is the mean over the grid; the exercise asks for the largest.")]
-    for other in ("radial", "normal", "paper"):
+    for other in ("radial", "normal", "as_printed"):
         value = np.degrees(np.max(EllipsoidJoint(radii, other).normal_deviation(q_grid)))
         mistakes.append(Mistake("convention", value, f"`max_deviation_deg` is that of the "
                                 f"{other!r} convention; the exercise asks for OpenSim's."))
