@@ -56,6 +56,8 @@ sphinx:
   local_extensions:
     paper_equations: book/_ext
     offline_assets: book/_ext
+    # the instructors' table of run times, in words (see book/_ext/run_times.py)
+    run_times: book/_ext
     # plotly.js from the plotly wheel, served from _static on the pages with a 3-D figure
     _support.interactive: book
   config:

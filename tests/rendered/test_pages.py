@@ -2,8 +2,9 @@
 
 Each page is opened in headless Chromium from a loopback server: every formula must be typeset
 by MathJax (no raw ``$$``, ``\\tag`` or ``\\begin`` left in the visible text), every image must
-load, no table may be wider than the page, and no request may leave the build. A full-page
-screenshot of each page is kept under ``_build/screenshots``.
+load, no table may be wider than the page, no code block, output or displayed equation may be
+wider than its column (a reader at 1280 px would find it cut off), and no request may leave the
+build. A full-page screenshot of each page is kept under ``_build/screenshots``.
 """
 
 from __future__ import annotations
@@ -59,6 +60,36 @@ OVERFLOWING_TABLES = """() => Array.from(document.querySelectorAll('article tabl
   .map(table => (table.querySelector('th, td') || table).innerText.slice(0, 40))"""
 
 
+# Code blocks, outputs and displayed equations a reader would find cut off at the right: wider
+# than their own box (the theme lets them scroll, with no sign that they do) or reaching past the
+# text column. Folded parts (solutions, hidden inputs) are unfolded first, as a reader would.
+OVERFLOWING_BLOCKS = """() => {
+  document.querySelectorAll('details').forEach(d => { d.open = true; });
+  document.querySelectorAll('.toggle-hidden').forEach(el => el.classList.remove('toggle-hidden'));
+  const article = document.querySelector('article.bd-article') || document.querySelector('main');
+  const column = article.getBoundingClientRect().right;
+  const selector = 'div.highlight pre, .cell_output pre, .output pre, div.math, '
+      + 'mjx-container[display="true"]';
+  const blocks = Array.from(article.querySelectorAll(selector));
+  const described = el => {
+    const kind = el.matches('div.math, mjx-container') ? 'equation'
+        : el.closest('.cell_output, .output') ? 'output' : 'code';
+    const id = (el.closest('[id]') || {}).id || '';
+    const text = (el.matches('mjx-container') ? el.closest('div.math') || el : el)
+        .textContent.replace(/\\s+/g, ' ').trim().slice(0, 60);
+    return `${kind} #${id}: ${text}`;
+  };
+  return blocks
+    .filter(el => el.getClientRects().length > 0)
+    .filter(el => el.scrollWidth > el.clientWidth + 1
+                  || el.getBoundingClientRect().right > column + 1)
+    .map(el => {
+      const width = Math.max(el.scrollWidth, el.getBoundingClientRect().width);
+      return `${described(el)} (${Math.round(width)} px)`;
+    });
+}"""
+
+
 def open_page(browser, url: str):
     """A new page whose requests are watched: anything not on the loopback server is refused."""
     page = browser.new_page(viewport={"width": 1280, "height": 900})
@@ -86,6 +117,7 @@ def test_page_renders_offline(browser, book_url, screenshots, name):
         broken = page.evaluate(BROKEN_IMAGES)
         unfolded = page.evaluate(UNFOLDED_SOLUTIONS)
         overflowing = page.evaluate(OVERFLOWING_TABLES)
+        cut_off = page.evaluate(OVERFLOWING_BLOCKS)
     finally:
         page.close()
 
@@ -104,6 +136,9 @@ def test_page_renders_offline(browser, book_url, screenshots, name):
     assert not broken, f"{name} has images that do not load: {broken}"
     assert unfolded == 0, f"{name} shows {unfolded} solutions unfolded (use :class: dropdown)"
     assert not overflowing, f"{name} has tables wider than the page: {overflowing}"
+    assert not cut_off, (
+        f"{name}: {len(cut_off)} code blocks, outputs or equations are wider than the column "
+        "at 1280 px:\n" + "\n".join(cut_off))
 
 
 def test_search_works_offline(browser, book_url):
