@@ -25,6 +25,7 @@ from ._checks import (
     check_number,
     check_points,
 )
+from ._style import COLUMN_WIDTH_IN, LEGEND_PT
 
 __all__ = [
     "PAPER_RADII_CM",
@@ -155,7 +156,7 @@ def figure3(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *, unit:
                         max_points=max_points, seed=seed)
     elev = check_number(elev, "elev", "the viewing elevation in degrees")
     azim = check_number(azim, "azim", "the viewing azimuth in degrees")
-    fig = Figure(figsize=(7.0, 6.0), layout="constrained")
+    fig = Figure(figsize=(COLUMN_WIDTH_IN, 6.0), layout="constrained")
     ax = fig.add_subplot(projection="3d")
     # Draw in the order given (surfaces, then points and axes) rather than by depth: the
     # trajectory lies on the surface and would otherwise vanish behind the facets.
@@ -185,7 +186,7 @@ def figure3(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *, unit:
     ax.set_ylabel(f"y' ({unit})")
     ax.set_zlabel(f"z' ({unit})")
     ax.set_title(title or "Figure 3: hand trajectory and fitted ellipsoid (forearm frame)")
-    ax.legend(loc="upper left", fontsize="small")
+    ax.legend(loc="upper left", fontsize=LEGEND_PT)
     return fig
 
 
@@ -262,7 +263,7 @@ def residuals_figure(residuals: Mapping[str, np.ndarray], *, unit: str = "mm",
         r = check_array(r, f"residuals[{name!r}]", "signed distances in metres").ravel()
         finite.append(r[np.isfinite(r)] * scale)
     edges = np.histogram_bin_edges(np.concatenate(finite), bins=bins)
-    fig = Figure(figsize=(7.0, 3.5), layout="constrained")
+    fig = Figure(figsize=(COLUMN_WIDTH_IN, 3.5), layout="constrained")
     ax = fig.add_subplot()
     for (name, _), values in zip(residuals.items(), finite, strict=True):
         rms = np.sqrt(np.mean(values**2))
@@ -270,7 +271,7 @@ def residuals_figure(residuals: Mapping[str, np.ndarray], *, unit: str = "mm",
                 label=f"{name} (RMS {rms:.3g} {unit})")
     ax.set_xlabel(f"signed distance to the surface ({unit}), negative inside")
     ax.set_ylabel("frames")
-    ax.legend(fontsize="small")
+    ax.legend(fontsize=LEGEND_PT)
     return fig
 
 
@@ -310,7 +311,7 @@ def bias_figure(cap_angles_deg, noises_mm, errors_mm, *, refined_mm=None,
         if refined_mm.shape != expected:
             raise FigureError(f"refined_mm must have the shape of errors_mm, {expected}; got "
                               f"shape {refined_mm.shape}.")
-    fig = Figure(figsize=(7.0, 4.0), layout="constrained")
+    fig = Figure(figsize=(COLUMN_WIDTH_IN, 4.0), layout="constrained")
     ax = fig.add_subplot()
     for i, noise in enumerate(noises_mm):
         line, = ax.plot(cap_angles_deg, errors_mm[i], marker="o",
@@ -321,7 +322,7 @@ def bias_figure(cap_angles_deg, noises_mm, errors_mm, *, refined_mm=None,
     ax.axhline(0.0, color="black", linewidth=0.8)
     ax.set_xlabel("half-angle of the captured cap (degrees)")
     ax.set_ylabel(f"{what} (mm)")
-    ax.legend(fontsize="small", ncol=2)
+    ax.legend(fontsize=LEGEND_PT, ncol=2)
     return fig
 
 
@@ -382,5 +383,5 @@ def conic_figure(xy, *, ellipse: Ellipse | None = None, conic=None, truth: Ellip
     ax.set_ylabel("y")
     if title:
         ax.set_title(title)
-    ax.legend(fontsize="small")
+    ax.legend(fontsize=LEGEND_PT)
     return fig

@@ -28,6 +28,7 @@ from ..joints import (
     wrist_q,
 )
 from ._checks import FigureError, check_count, check_number
+from ._style import COLUMN_WIDTH_IN, LEGEND_PT
 
 __all__ = [
     "PAPER_RADII",
@@ -114,31 +115,32 @@ def _unit_rows(v):
 # Figure 5
 
 
-def figure5(a: float = 0.11, b: float = 0.06, n: int = 12) -> Figure:
+def figure5(a: float = 0.11, b: float = 0.06, n: int = 12, r: float | None = None) -> Figure:
     """Figure 5: the circle joint scaled by ``M`` into an ellipse joint, eqs. (14)–(16).
 
     Left, the circle of radius 1 (in units of the semi-axes) with its normals. Right, the
     ellipse ``M p^circle`` with, at the same joint variables, the scaled radius ``M n``
     (where eq. (17)'s angle points) and the true normal ``(M⁻¹)ᵀ n`` of eq. (16).
 
-    ``a`` and ``b`` are positive semi-axes (metres) and ``n`` the number of normals drawn,
-    at least 1; anything else raises :class:`~wristlib.figures.FigureError`.
+    ``a`` and ``b`` are positive semi-axes (metres), ``n`` the number of normals drawn, at
+    least 1, and ``r`` the circle's radius (metres; by default the smaller semi-axis), which
+    the left panel's title gives; anything else raises :class:`~wristlib.figures.FigureError`.
     """
     a, b = _semi_axis(a, "a"), _semi_axis(b, "b")
     n = check_count(n, "n", 1, meaning="the number of normals drawn")
     q = np.linspace(0, 2 * np.pi, n, endpoint=False)[:, None]
-    r = min(a, b)
+    r = min(a, b) if r is None else _semi_axis(r, "r")
     circle, ellipse = CircleJoint(r), EllipseJoint(a, b, "normal")
     radial = EllipseJoint(a, b, "radial")
     t = np.linspace(0, 2 * np.pi, 200)[:, None]
-    fig = Figure(figsize=(9, 4.2), layout="constrained")
+    fig = Figure(figsize=(COLUMN_WIDTH_IN, 3.9), layout="constrained")
     ax1, ax2 = fig.subplots(1, 2, sharex=True, sharey=True)
     arrow = 0.35 * r * _CM
     p = circle.position(q) * _CM
     ax1.plot(*(circle.position(t) * _CM)[:, :2].T, "k-", lw=1)
     ax1.quiver(*p[:, :2].T, *(arrow * circle.child_axis(q))[:, :2].T, color="tab:green",
                angles="xy", scale_units="xy", scale=1, width=0.006, label="normal = child x")
-    ax1.set_title(f"circle joint, eq. (14), r = {r * _CM:.0f} cm")
+    ax1.set_title(f"circle joint, eq. (14),\nr = {r * _CM:.3g} cm")
     pe = ellipse.position(q) * _CM
     ax2.plot(*(ellipse.position(t) * _CM)[:, :2].T, "k-", lw=1)
     ax2.quiver(*pe[:, :2].T, *(arrow * radial.child_axis(q))[:, :2].T, color="tab:purple",
@@ -147,15 +149,15 @@ def figure5(a: float = 0.11, b: float = 0.06, n: int = 12) -> Figure:
     ax2.quiver(*pe[:, :2].T, *(arrow * ellipse.surface_normal(q))[:, :2].T, color="tab:green",
                angles="xy", scale_units="xy", scale=1, width=0.006,
                label="$(M^{-1})^T\\mathbf{n}$: normal, eq. (16)")
-    ax2.set_title(f"ellipse joint, eq. (15): a = {a * _CM:.0f} cm, b = {b * _CM:.0f} cm")
+    ax2.set_title(f"ellipse joint, eq. (15),\na = {a * _CM:.3g} cm, b = {b * _CM:.3g} cm")
     for ax in (ax1, ax2):
         ax.set_aspect("equal")
         ax.set_xlabel("x (cm)")
-        ax.legend(loc="lower left", fontsize=8)
+        ax.legend(loc="lower center", fontsize=LEGEND_PT)
         ax.plot(0, 0, "k+")
     ax1.set_ylabel("y (cm)")
     ax1.set_xlim(-1.45 * a * _CM, 1.45 * a * _CM)
-    ax1.set_ylim(-1.9 * b * _CM, 1.9 * b * _CM)
+    ax1.set_ylim(-2.7 * b * _CM, 1.9 * b * _CM)  # room for the legends below
     fig.suptitle("Figure 5: scaling a circle joint into an ellipse joint")
     return fig
 
@@ -176,7 +178,7 @@ def figure6(a: float = 2.0, b: float = 1.0, theta: float = np.radians(50.0)) -> 
     """
     a, b = _semi_axis(a, "a"), _semi_axis(b, "b")
     theta = check_number(theta, "theta", "an angle in radians")
-    fig = Figure(figsize=(9.5, 4.2), layout="constrained")
+    fig = Figure(figsize=(COLUMN_WIDTH_IN, 4.6), layout="constrained")
     ax1, ax2 = fig.subplots(1, 2, width_ratios=(1.2, 1))
     t = np.linspace(0, 2 * np.pi, 300)
     ax1.plot(np.cos(t), np.sin(t), color="0.6", lw=1, label="circle")
@@ -205,7 +207,7 @@ def figure6(a: float = 2.0, b: float = 1.0, theta: float = np.radians(50.0)) -> 
     ax1.set_aspect("equal")
     ax1.set_xlim(-a - 0.3, a + 1.2)
     ax1.set_ylim(-b - 0.3, b + 1.3)
-    ax1.legend(loc="lower left", fontsize=8)
+    ax1.legend(loc="upper left", fontsize=LEGEND_PT)
     th = np.linspace(-np.pi, np.pi, 721)
     ax2.plot(np.degrees(th), np.degrees(th), color="0.6", label="θ (circle's normal)")
     ax2.plot(np.degrees(th), np.degrees(scaled_point_angle(th, a, b)), color="tab:purple",
@@ -220,7 +222,8 @@ def figure6(a: float = 2.0, b: float = 1.0, theta: float = np.radians(50.0)) -> 
     ax2.set_xticks(np.arange(-180, 181, 90))
     ax2.set_yticks(np.arange(-180, 181, 90))
     ax2.grid(alpha=0.3)
-    ax2.legend(fontsize=8)
+    fig.legend(*ax2.get_legend_handles_labels(), loc="outside lower center", ncols=2,
+               fontsize=LEGEND_PT)
     ax2.set_title(f"a/b = {a / b:g}")
     fig.suptitle("Figure 6: the angle under scaling, eq. (17)")
     return fig
@@ -413,7 +416,7 @@ def conventions_figure(radii: Sequence[float] = PAPER_RADII,
     q_fe = wrist_q(flexion, 0.0)
     q_c = circumduction_q(n, flexion_range, deviation_range)
     s = np.linspace(0, 360, n, endpoint=False)
-    fig = Figure(figsize=(9.5, 4.2), layout="constrained")
+    fig = Figure(figsize=(COLUMN_WIDTH_IN, 4.6), layout="constrained")
     ax1, ax2 = fig.subplots(1, 2, sharey=True)
     for name, joint in joints.items():
         style = dict(color=_CONVENTION_COLOURS[name], lw=2 if name == "normal" else 1.5)
@@ -429,7 +432,7 @@ def conventions_figure(radii: Sequence[float] = PAPER_RADII,
     ax1.set_yticklabels(["0", "1", "2", "5", "10", "20", "50", "90", "180"])
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3)
-    fig.legend(loc="outside lower center", ncols=4, fontsize=8)
+    fig.legend(loc="outside lower center", ncols=2, fontsize=LEGEND_PT)
     r = np.asarray(radii) * _CM
     fig.suptitle(f"Orientation conventions of the ellipsoid joint, radii ({r[0]:.2f}, "
                  f"{r[1]:.2f}, {r[2]:.2f}) cm")

@@ -21,6 +21,7 @@ from ._checks import (
     check_points,
     series_style,
 )
+from ._style import COLUMN_WIDTH_IN, LEGEND_PT
 
 __all__ = ["figure9", "straight_path_figure", "convergence_figure"]
 
@@ -100,7 +101,7 @@ def figure9(flexion_rad, errors: Mapping[str, np.ndarray], *, signed: bool = Tru
         raise FigureError(f"bin_deg={bin_deg:g} cuts the {span:.3g}° of flexion into "
                           f"{span / bin_deg:.3g} bins, more than {_MAX_BINS}; use a width of at "
                           f"least {span / _MAX_BINS:.3g}° (the default is 5°).")
-    fig = Figure(figsize=(7.0, 4.0), layout="constrained")
+    fig = Figure(figsize=(COLUMN_WIDTH_IN, 4.0), layout="constrained")
     ax = fig.add_subplot()
     for i, (label, err) in enumerate(errors.items()):
         colour, style = series_style(i, _COLOURS)
@@ -124,7 +125,7 @@ def figure9(flexion_rad, errors: Mapping[str, np.ndarray], *, signed: bool = Tru
     else:
         ax.set_ylabel("distance at convergence (mm)")
     ax.set_xlabel("flexion–extension angle (°)")
-    ax.legend(loc="best", fontsize=9)
+    ax.legend(loc="best", fontsize=LEGEND_PT)
     ax.grid(alpha=0.3)
     ax.set_title(title or "Figure 9: error of the inverse kinematics over flexion–extension")
     return fig
@@ -188,7 +189,7 @@ def straight_path_figure(targets, reached, *, start=None, surface=None,
     ax.set_xlabel(f"{names[i]} (cm)")
     ax.set_ylabel(f"{names[j]} (cm)")
     ax.set_aspect("equal", adjustable="datalim")
-    ax.legend(fontsize=9)
+    ax.legend(fontsize=LEGEND_PT)
     ax.grid(alpha=0.3)
     ax.set_title(title or "Moving to a target along a straight line")
     return fig
@@ -223,6 +224,6 @@ def convergence_figure(histories: Mapping[str, np.ndarray], *, ylabel: str = "er
     ax.set_xlabel("iterations")
     ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=9)
+    ax.legend(fontsize=LEGEND_PT)
     ax.set_title(title or "Convergence")
     return fig

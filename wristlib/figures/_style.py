@@ -1,0 +1,20 @@
+"""Sizes that keep a figure's text legible in the book's text column.
+
+The book's column is 688 px wide at a 1280 px window, and the notebooks' inline backend draws
+at 100 dpi: a figure up to :data:`COLUMN_WIDTH_IN` wide is shown at its own size, a wider one is
+scaled down and its text with it. :data:`LEGEND_PT` at that size is 14.6 px, no smaller than the
+body's smallest text (code and outputs, 14 px).
+"""
+
+from __future__ import annotations
+
+#: The widest figure (inches) that the book's column shows unscaled at 100 dpi.
+COLUMN_WIDTH_IN = 6.8
+#: The legends' font size (points).
+LEGEND_PT = 10.5
+
+
+def shown_size_px(size_pt: float, width_in: float, dpi: float = 100.0,
+                  column_px: float = 688.0) -> float:
+    """The height in CSS px of ``size_pt`` text in a figure ``width_in`` wide, in the column."""
+    return size_pt * dpi / 72 * min(1.0, column_px / (width_in * dpi))
