@@ -11,8 +11,8 @@ from __future__ import annotations
 import posixpath
 
 from docutils import nodes
-from myst_nb.core.render import NbMetadataCollector
 from myst_nb.ext.execution_tables import ExecutionStatsNode
+from myst_nb.sphinx_ import NbMetadataCollector
 from sphinx.addnodes import pending_xref
 from sphinx.application import Sphinx
 from sphinx.transforms.post_transforms import SphinxPostTransform

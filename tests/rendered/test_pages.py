@@ -47,6 +47,12 @@ MATH_STATE = """async () => {
   return {sources, typeset, errors, mathjax: !!window.MathJax};
 }"""
 
+# Search fields a reader can see (the header's; the sidebar's copy sat under the header).
+VISIBLE_SEARCH_BOXES = """() => Array.from(
+    document.querySelectorAll('.search-button-field, form.bd-search'))
+  .filter(el => el.getClientRects().length > 0 && getComputedStyle(el).visibility !== 'hidden')
+  .length"""
+
 UNFOLDED_SOLUTIONS = """() => document.querySelectorAll('.solution:not(.dropdown)').length"""
 
 BROKEN_IMAGES = """() => Array.from(document.images)
@@ -116,6 +122,7 @@ def test_page_renders_offline(browser, book_url, screenshots, name):
         text = page.evaluate(VISIBLE_TEXT)
         broken = page.evaluate(BROKEN_IMAGES)
         unfolded = page.evaluate(UNFOLDED_SOLUTIONS)
+        search_boxes = page.evaluate(VISIBLE_SEARCH_BOXES)
         overflowing = page.evaluate(OVERFLOWING_TABLES)
         cut_off = page.evaluate(OVERFLOWING_BLOCKS)
     finally:
@@ -136,6 +143,7 @@ def test_page_renders_offline(browser, book_url, screenshots, name):
     assert not broken, f"{name} has images that do not load: {broken}"
     assert unfolded == 0, f"{name} shows {unfolded} solutions unfolded (use :class: dropdown)"
     assert not overflowing, f"{name} has tables wider than the page: {overflowing}"
+    assert search_boxes == 1, f"{name} shows {search_boxes} search boxes, not one"
     assert not cut_off, (
         f"{name}: {len(cut_off)} code blocks, outputs or equations are wider than the column "
         "at 1280 px:\n" + "\n".join(cut_off))
