@@ -18,6 +18,7 @@ parts:
     chapters:
       - file: book/jacobian
       - file: book/inverse_kinematics
+      - file: book/fair_test
       - file: book/real_captures
   - caption: Reference
     chapters:
