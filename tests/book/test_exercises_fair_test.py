@@ -69,7 +69,7 @@ def test_long_radius_halfwidth_right_and_wrong(capsys):
     half = 500 * (radii[:, 1] - radii[:, 0])
     check_long_radius_halfwidth(half[0], fraction=fraction, seed=seed)
     out = capsys.readouterr().out
-    assert "Correct" in out and "less precisely" in out
+    assert "Correct" in out and "shorter arc" in out
     with pytest.raises(ExerciseNotDone):
         check_long_radius_halfwidth(None, fraction=fraction, seed=seed)
     with pytest.raises(ExerciseWrong, match="full width"):

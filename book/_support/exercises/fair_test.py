@@ -60,8 +60,8 @@ def check_heldout_sphere(heldout_sphere_m, *, points, fold: int, k: int) -> None
     close = lambda x: np.isclose(value, x, rtol=1e-6, atol=0)  # noqa: E731
     if close(errors["right"]):
         ratio = errors["right"] / errors["training"]
-        passed(f"held out, the sphere misses its block by {ratio:.2f} times the RMS it reaches "
-               "on the frames it was fitted to.")
+        passed(f"held out, the sphere's RMS on this block is {ratio:.2f} times its RMS on the "
+               "frames it was fitted to.")
         return
     if close(errors["right"] * 1000):
         raise ExerciseWrong("`heldout_sphere_m` is in millimetres; give it in metres.")
@@ -91,15 +91,12 @@ def narrow_flexion_range(fraction: float) -> tuple[float, float]:
 
 
 @lru_cache(maxsize=8)
-def _halfwidths(fraction: float, seed: int) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    """Half-widths of the radii's 95 % intervals (mm), on the narrowed and the paper's range."""
-    out = []
-    for flexion in (narrow_flexion_range(fraction), FLEXION_RANGE_RAD):
-        capture, _ = simulate_capture(seed=seed, flexion_range_rad=flexion)
-        points, valid = hand_in_forearm(capture)
-        ci = ellipsoid_intervals(points[valid])
-        out.append(tuple(500 * float(hi - lo) for lo, hi in ci.radii))
-    return out[0], out[1]
+def _halfwidths(flexion: tuple[float, float], seed: int) -> tuple[float, ...]:
+    """Half-widths of the radii's 95 % intervals (mm) for a capture with this flexion range."""
+    capture, _ = simulate_capture(seed=seed, flexion_range_rad=flexion)
+    points, valid = hand_in_forearm(capture)
+    ci = ellipsoid_intervals(points[valid])
+    return tuple(500 * float(hi - lo) for lo, hi in ci.radii)
 
 
 def check_long_radius_halfwidth(halfwidth_mm, *, fraction: float, seed: int) -> None:
@@ -108,11 +105,12 @@ def check_long_radius_halfwidth(halfwidth_mm, *, fraction: float, seed: int) -> 
             "hand_in_forearm's valid points, call ellipsoid_intervals on them and take half of "
             "high - low of the first row of .radii (the longest radius), in millimetres.")
     value = require_number(halfwidth_mm, "halfwidth_mm", hint, "mm")
-    narrow, paper = _halfwidths(float(fraction), int(seed))
+    narrow = _halfwidths(narrow_flexion_range(float(fraction)), int(seed))
     close = lambda x: np.isclose(value, x, rtol=1e-4, atol=0)  # noqa: E731
     if close(narrow[0]):
-        passed(f"with {100 * fraction:.0f} % of the paper's flexion the long radius is known "
-               f"{narrow[0] / paper[0]:.1f} times less precisely than with all of it.")
+        passed("with less flexion every radius is known over a shorter arc; compare the "
+               "half-width with the paper's protocol in the chapter's table, and with the "
+               "design chart.")
         return
     if close(2 * narrow[0]):
         raise ExerciseWrong("`halfwidth_mm` is the interval's full width (high - low); the "
@@ -122,7 +120,7 @@ def check_long_radius_halfwidth(halfwidth_mm, *, fraction: float, seed: int) -> 
     if close(narrow[2]) or close(narrow[1]):
         raise ExerciseWrong("`halfwidth_mm` is the interval of a shorter radius: .radii lists "
                             "the radii longest first, so the long radius is row 0. Hint: " + hint)
-    if close(paper[0]):
+    if close(_halfwidths(FLEXION_RANGE_RAD, int(seed))[0]):
         raise ExerciseWrong("`halfwidth_mm` is the long radius's half-width on the paper's full "
                             "flexion range; simulate with the narrowed range. Hint: " + hint)
     raise ExerciseWrong(f"`halfwidth_mm` is not the long radius's half-width. Hint: {hint}")
