@@ -29,6 +29,21 @@ def test_notebook_is_stored_without_outputs(path):
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_chapter_code_fits_the_column_a_reader_sees(path):
+    """79 columns fit the rendered code box at 1280 px; ``ruff format`` leaves long strings and
+    comments as they are, so this reads every line (the page check sees the rendered boxes)."""
+    notebook = json.loads(path.read_text(encoding="utf-8"))
+    wide = [
+        (index, len(line))
+        for index, cell in enumerate(notebook["cells"])
+        if cell["cell_type"] == "code"
+        for line in "".join(cell["source"]).splitlines()
+        if len(line) > 79
+    ]
+    assert not wide, f"{path.name}: (cell, columns) of code lines over 79: {wide}"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
 def test_notebook_uses_the_book_kernel(path):
     notebook = json.loads(path.read_text(encoding="utf-8"))
     assert notebook["metadata"]["kernelspec"]["name"] == "python3"
