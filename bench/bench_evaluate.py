@@ -28,7 +28,8 @@ from pathlib import Path
 
 from bench import best_time
 from wristlib.capture import hand_in_forearm, read_capture
-from wristlib.evaluate import TwoAxisUndetermined, block_folds, cross_validate, fit_two_axis
+from wristlib.errors import WristlibWarning
+from wristlib.evaluate import block_folds, cross_validate, fit_two_axis
 from wristlib.fit import ellipsoid_intervals, fit_ellipsoid, refine_ellipsoid
 from wristlib.synth import simulate_capture
 
@@ -53,7 +54,7 @@ def run() -> dict:
     two_axis_points, valid = hand_in_forearm(read_capture(
         Path(__file__).resolve().parents[1] / "data" / "wrist_capture_two_axis.csv"))
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", TwoAxisUndetermined)  # it stalls, as documented
+        warnings.simplefilter("ignore", WristlibWarning)  # it stalls, as documented
         one_two_axis = best_time(lambda: fit_two_axis(two_axis_points[valid]), repeats=1)
     bootstrap = best_time(lambda: ellipsoid_intervals(points, refined, method="bootstrap",
                                                   n_resamples=200))

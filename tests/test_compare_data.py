@@ -32,7 +32,12 @@ def test_readme_documents_one_command_per_stored_comparison(repo):
 
 
 def _close(made, shipped, where):
-    """Equal structure, floats equal to 12 digits (another libm may round a last digit)."""
+    """Equal structure, and floats equal to a picometre or nine digits.
+
+    The fits converge to the rounding of their own arithmetic (``xtol=1e-14``); another
+    machine's BLAS rounds differently and moves a fitted surface by about 1e-14 m, which is
+    already 1e-10 of a held-out RMS of 0.3 mm, so twelve digits would be a machine's digits.
+    """
     if isinstance(shipped, dict):
         assert made.keys() == shipped.keys(), where
         for key in shipped:
@@ -42,7 +47,7 @@ def _close(made, shipped, where):
         for i, (a, b) in enumerate(zip(made, shipped, strict=True)):
             _close(a, b, f"{where}[{i}]")
     elif isinstance(shipped, float):
-        assert made == pytest.approx(shipped, rel=1e-12, abs=0), where
+        assert made == pytest.approx(shipped, rel=1e-9, abs=1e-12), where
     else:
         assert made == shipped, where
 
