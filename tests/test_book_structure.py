@@ -44,6 +44,30 @@ def test_chapter_code_fits_the_column_a_reader_sees(path):
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_chapter_figures_fit_the_column_with_legible_legends(path):
+    """A figure wider than the column is shown scaled down, its legend with it; the legends'
+    size comes from ``book/matplotlibrc`` (the chapters run in ``book/``)."""
+    from wristlib.figures._style import COLUMN_WIDTH_IN, LEGEND_PT
+
+    notebook = json.loads(path.read_text(encoding="utf-8"))
+    code = "\n".join("".join(c["source"]) for c in notebook["cells"] if c["cell_type"] == "code")
+    widths = [float(w) for w in re.findall(r"figsize=\(\s*([0-9.]+)\s*,", code)]
+    assert all(w <= COLUMN_WIDTH_IN for w in widths), f"{path.name}: figure widths {widths}"
+    sizes = [float(x) for x in re.findall(r"legend\([^)]*fontsize=([0-9.]+)", code)]
+    assert all(x >= LEGEND_PT for x in sizes), f"{path.name}: legend sizes {sizes}"
+
+
+def test_the_chapters_legends_are_as_large_as_the_body_text():
+    from wristlib.figures._style import LEGEND_PT
+
+    settings = dict(
+        line.split(":", 1) for line in (BOOK / "matplotlibrc").read_text().splitlines()
+        if line.strip() and not line.startswith("#")
+    )
+    assert float(settings["legend.fontsize"]) == LEGEND_PT
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
 def test_notebook_uses_the_book_kernel(path):
     notebook = json.loads(path.read_text(encoding="utf-8"))
     assert notebook["metadata"]["kernelspec"]["name"] == "python3"

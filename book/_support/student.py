@@ -205,6 +205,9 @@ def write_student_edition(book: Path, out: Path, data: Path | None = None) -> li
     if support.is_dir():
         shutil.copytree(support, out / "_support", dirs_exist_ok=True,
                         ignore=shutil.ignore_patterns("__pycache__"))
+    # the chapters' figure style, which matplotlib reads from the working directory
+    if (book / "matplotlibrc").is_file():
+        shutil.copy2(book / "matplotlibrc", out / "matplotlibrc")
     return written
 
 
