@@ -58,6 +58,8 @@ sphinx:
     offline_assets: book/_ext
     # the instructors' table of run times, in words (see book/_ext/run_times.py)
     run_times: book/_ext
+    # MyST-NB's folded inputs in the single-page build of the PDF edition
+    singlehtml_nodes: book/_ext
     # plotly.js from the plotly wheel, served from _static on the pages with a 3-D figure
     _support.interactive: book
     # Exercises numbered chapter.exercise (5.2), the chapter's place in _toc.yml

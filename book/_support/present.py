@@ -33,12 +33,19 @@ PAPER_RADII = np.array(PAPER_RADII_M)
 PAPER_RADII.setflags(write=False)
 
 
-def show(expression, prefix: str = ""):
-    """Typeset a SymPy expression (a matrix, an equation) in the page, after ``prefix`` (TeX)."""
+def show(expression, prefix: str = "", *, below: bool = False):
+    """Typeset a SymPy expression (a matrix, an equation) in the page, after ``prefix`` (TeX).
+
+    With ``below`` the expression starts a line of its own under ``prefix``, for one that
+    needs the column's whole width.
+    """
     import sympy as sp
     from IPython.display import Math, display
 
-    display(Math(prefix + sp.latex(expression)))
+    if below:
+        display(Math(rf"\begin{{aligned}}&{prefix}\\ &{sp.latex(expression)}\end{{aligned}}"))
+    else:
+        display(Math(prefix + sp.latex(expression)))
 
 
 def _cell(value) -> str:

@@ -17,10 +17,10 @@ import yaml
 REPO = Path(__file__).resolve().parents[2]
 PDF = REPO / "_build" / "pdf" / "wrist-ellipsoid-joint.pdf"
 SINGLE = REPO / "_build" / "singlehtml" / "book" / "intro.html"
-# 252 pages when measured (A4, 18 mm margins): every chapter executed, solutions folded. A
-# chapter is 15-40 pages, so a missing one falls out of the range below, and unfolded solutions
-# or a print stylesheet that lost its margins would push the count past it.
-PAGES = range(200, 320)
+# 386 pages when measured (A4, 18 mm margins): eleven chapters executed, with their worked
+# solutions, code at 79 columns. A chapter is 15-50 pages, so a missing one falls out of the
+# range below, and a print stylesheet that lost its margins would push the count past it.
+PAGES = range(330, 450)
 
 pytestmark = pytest.mark.classroom
 

@@ -10,6 +10,7 @@ from _support.present import (
     difference_jacobian,
     markdown_table,
     number,
+    show,
 )
 from hypothesis import given
 from hypothesis import strategies as st
@@ -81,3 +82,15 @@ def test_difference_jacobian_works_on_a_batch_of_points():
     J = difference_jacobian(lambda q: np.stack([q[..., 0] * q[..., 1], q[..., 0]], -1), q)
     assert J.shape == (3, 2, 2)
     assert np.allclose(J[:, 0, 0], q[:, 1]) and np.allclose(J[:, 1], [[1, 0]] * 3)
+
+
+def test_show_typesets_after_the_prefix_or_below_it(monkeypatch):
+    import IPython.display
+    import sympy as sp
+
+    shown = []
+    monkeypatch.setattr(IPython.display, "display", lambda item: shown.append(item.data))
+    x = sp.Symbol("x")
+    show(x**2, "y = ")
+    show(x**2, "y =", below=True)
+    assert shown == ["y = x^{2}", r"\begin{aligned}&y =\\ &x^{2}\end{aligned}"]
