@@ -175,11 +175,12 @@ def test_trc_frame_count_disagreement_warns_or_refuses_never_invents(tmp_path):
 @pytest.mark.parametrize(
     ("text", "message"),
     [
-        (_trc(["1\t0.00\t1\t2\t3\t4\t5"]), r"line 7: 7 fields, expected 8.*columns are missing"),
+        (_trc(["1\t0.00\t1\t2\t3\t4\t5"]),
+         r"line 7: 7 field\(s\), expected 8.*columns are missing"),
         (_trc(GOOD_ROWS, units="inch"),
          r"line 3: Units: unknown length unit 'inch'.*--units mm on the command line"),
         (_trc(["1\t0.00\t1\t2\t3\t4\t5\tsix"], frames=1), "'six' is not a number"),
-        (_trc(["1\t0.00\t1\t2\t3\t4\t5\t6\t7"], frames=1), "more than the 8"),
+        (_trc(["1\t0.00\t1\t2\t3\t4\t5\t6\t7"], frames=1), r"9 field\(s\), expected 8"),
         (_trc([]), "no data rows"),
         ("PathFileType\t4\n", "five header lines"),
         ("Hello\n" * 6, "starts with 'PathFileType'"),

@@ -41,14 +41,20 @@ refuses a capture whose time is not uniform at ``rate_hz``, rather than drop its
 
 from __future__ import annotations
 
-import warnings
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import FileFormatError, FileFormatWarning
+from ..errors import FileFormatError
 from ._c3d_layout import BLOCK, Layout, layout
-from ._common import Recording, check_names, file_units, metres_per_unit, warn_dropouts
+from ._common import (
+    Recording,
+    file_units,
+    refuse_or_warn,
+    require,
+    warn_dropouts,
+    writer_setup,
+)
 
 __all__ = ["read", "write", "READ_OPTIONS", "WRITE_OPTIONS"]
 
@@ -57,6 +63,10 @@ WRITE_OPTIONS = ("units",)
 
 _NOT_POSITIONS = ("ANGLES", "FORCES", "MOMENTS", "POWERS", "SCALARS", "REACTIONS")
 _LAST_FRAME_MAX = 0xFFFF  # header frame numbers are 16-bit; longer files saturate here
+# A time axis is uniform when every time is within 1 % of a frame (or 1 µs, the printing
+# precision of the text formats) of first/rate + k/rate: C3D can then hold it exactly enough.
+_TIME_TOLERANCE_FRAMES = 0.01
+_TIME_TOLERANCE_S = 1e-6
 
 
 def _first_value(group: dict, name: str):
@@ -68,16 +78,12 @@ def _first_value(group: dict, name: str):
 def _expected_frames(layout: Layout) -> int | None:
     """Frames the raw header (or POINT:FRAMES, for a long file) says the file holds."""
     first, last = layout.first_frame, layout.last_frame
-    if last < first:
-        return None
-    if last == _LAST_FRAME_MAX:
-        # Past 65535 frames the header saturates; POINT:FRAMES then holds the count, unless it
-        # too overflowed (ezc3d writes -1, i.e. 0xFFFF).
-        frames = layout.integer("POINT", "FRAMES")
-        if frames is None or frames == 0xFFFF:
-            return None
-        return max(frames, last - first + 1)
-    return last - first + 1
+    if last != _LAST_FRAME_MAX:
+        return last - first + 1 if last >= first else None
+    # Past 65535 frames the header saturates; POINT:FRAMES then holds the count, unless it too
+    # overflowed (ezc3d writes -1, i.e. 0xFFFF).
+    frames = layout.first("POINT", "FRAMES")
+    return None if frames in (None, 0xFFFF) else max(frames, last - first + 1)
 
 
 def _frame_bytes(parameters: dict, points: int) -> int | None:
@@ -90,19 +96,14 @@ def _frame_bytes(parameters: dict, points: int) -> int | None:
     if _first_value(parameters.get("ROTATION", {}), "USED"):
         return None  # rotations follow the points in a layout not counted here
     scale = _first_value(point, "SCALE")
-    size = 4 if scale is None or scale < 0 else 2
     channels = int(_first_value(analog, "USED") or 0)
-    samples = 0
-    if channels:
-        point_rate, analog_rate = _first_value(point, "RATE"), _first_value(analog, "RATE")
-        if not point_rate or not analog_rate or point_rate <= 0 or analog_rate <= 0:
-            return None
-        ratio = analog_rate / point_rate
-        # The format requires a whole number of analog samples per frame.
-        if abs(ratio - round(ratio)) > 1e-6 * ratio:
-            return None
-        samples = channels * round(ratio)
-    per_frame = (4 * points + samples) * size
+    point_rate, analog_rate = _first_value(point, "RATE"), _first_value(analog, "RATE")
+    ratio = analog_rate / point_rate if channels and (point_rate or 0) > 0 and (
+        analog_rate or 0) > 0 else 0
+    # The format requires a whole number of analog samples per frame.
+    if channels and (not ratio or abs(ratio - round(ratio)) > 1e-6 * ratio):
+        return None
+    per_frame = (4 * points + channels * round(ratio)) * (4 if scale is None or scale < 0 else 2)
     return per_frame or None
 
 
@@ -114,117 +115,78 @@ def _check_frame_count(path: Path, layout: Layout, frames: int, c3d, strict: boo
     """
     expected = _expected_frames(layout)
     if expected is not None and frames < expected:
-        message = (f"{path}: the header says frames {layout.first_frame} to "
-                   f"{layout.last_frame} ({expected} frames) but the file holds only {frames}: "
-                   f"it was cut short, {expected - frames} frame(s) at the end are missing")
-        if strict:
-            raise FileFormatError(message + "; get a complete copy of the file")
-        warnings.warn(message + f"; read the {frames} frames present, none invented",
-                      FileFormatWarning, stacklevel=5)
-        return
+        return refuse_or_warn(
+            strict, f"{path}: the header says frames {layout.first_frame} to "
+            f"{layout.last_frame} ({expected} frames) but the file holds only {frames}: it was "
+            f"cut short, {expected - frames} frame(s) at the end are missing",
+            f"; read the {frames} frames present, none invented", "; get a complete copy of "
+            "the file")
     per_frame = _frame_bytes(c3d["parameters"], c3d["data"]["points"].shape[1])
     if per_frame is None or layout.data_start < 2:
         return
-    data_bytes = max(layout.size - (layout.data_start - 1) * BLOCK, 0)
     # Up to a block less one of the data section may be the padding of its last block, so
     # only the frames beyond that are surely there.
+    data_bytes = max(layout.size - (layout.data_start - 1) * BLOCK, 0)
     at_least = (data_bytes - (BLOCK - 1)) // per_frame
     if at_least <= frames:
         return
     if frames == _LAST_FRAME_MAX:
-        why = "ezc3d reads at most 65535 frames of a file"
-        fix = "split the file or export it as TRC"
+        why, fix = ("ezc3d reads at most 65535 frames of a file",
+                    "split the file or export it as TRC")
     else:
         why = (f"the header says frames {layout.first_frame} to {layout.last_frame} and "
-               f"POINT:FRAMES = {layout.integer('POINT', 'FRAMES')}; ezc3d reads no more")
+               f"POINT:FRAMES = {layout.first('POINT', 'FRAMES')}; ezc3d reads no more")
         fix = ("check the frame count (header word 5, POINT:FRAMES) against the capture "
                "software's export")
-    message = (f"{path}: the data section holds at least {at_least} frames of {per_frame} bytes "
-               f"but only {frames} were read ({why})")
-    if strict:
-        raise FileFormatError(f"{message}; {fix}")
-    warnings.warn(message + f"; at least {at_least - frames} frame(s) at the end are left out",
-                  FileFormatWarning, stacklevel=5)
-
-
-def _labels(point: dict) -> list[str]:
-    labels: list[str] = []
-    for key in ["LABELS"] + [f"LABELS{i}" for i in range(2, 10)]:
-        if key in point:
-            labels.extend(str(v).strip() for v in point[key]["value"])
-    return labels
-
-
-def _unique(labels: list[str]) -> list[str]:
-    seen: dict[str, int] = {}
-    out = []
-    for i, label in enumerate(labels):
-        label = label or f"point{i + 1}"
-        if label in seen:
-            seen[label] += 1
-            label = f"{label}_{seen[label]}"
-        else:
-            seen[label] = 1
-        out.append(label)
-    return out
-
-
-def _rate(path: Path, layout: Layout, point: dict, c3d) -> float:
-    """POINT:RATE, or the header's rate for a file without it; a positive number of hertz."""
-    rate = _first_value(point, "RATE")
-    if ("POINT", "RATE") in layout.parameters and rate is not None:
-        rate, source = float(rate), "POINT:RATE"
-    else:
-        # ezc3d fills in POINT:RATE = 0 when a file has none; the header has a rate too.
-        rate = float(c3d["header"]["points"]["frame_rate"])
-        source = "the header's frame rate (the file has no POINT:RATE)"
-    if not np.isfinite(rate) or rate <= 0:
-        raise FileFormatError(f"{path}: {source} is {rate:g}; a C3D file needs a positive "
-                              "frame rate in hertz there, so its time axis is unknown")
-    return rate
-
-
-def _decode(path: Path, layout: Layout):
-    """ezc3d's reading of a file whose structure has been checked."""
-    import ezc3d
-
-    raw_rate = layout.float32("POINT", "RATE")
-    if raw_rate is not None and not np.isfinite(raw_rate):
-        # An IEEE float (Intel files; DEC floats differ): NaN here makes ezc3d fail obscurely.
-        raise FileFormatError(f"{path}: POINT:RATE is {raw_rate}; a C3D file needs a "
-                              "positive frame rate in hertz there, so its time axis is "
-                              "unknown")
-    try:
-        return ezc3d.c3d(str(path))
-    except Exception as err:  # ezc3d raises bare RuntimeError/IOError on what it cannot read
-        raise FileFormatError(f"{path}: the C3D decoder (ezc3d) could not read this file: "
-                              f"{err}") from None
-
-
-def _positions(c3d, scale: float) -> tuple[np.ndarray, np.ndarray]:
-    """(markers, frames, 3) positions in metres and the (markers, frames) drop-out mask."""
-    data = np.asarray(c3d["data"]["points"], dtype=float)
-    xyz = data[:3].transpose(1, 2, 0)
-    missing = ~np.isfinite(xyz).all(axis=-1) | np.all(xyz == 0, axis=-1)
-    residuals = c3d["data"].get("meta_points", {}).get("residuals")
-    if residuals is not None and np.size(residuals):
-        missing |= np.asarray(residuals, dtype=float)[0] < 0
-    xyz = xyz * scale
-    xyz[missing] = np.nan
-    return xyz, missing
+    refuse_or_warn(strict, f"{path}: the data section holds at least {at_least} frames of "
+                   f"{per_frame} bytes but only {frames} were read ({why})",
+                   f"; at least {at_least - frames} frame(s) at the end are left out",
+                   f"; {fix}")
 
 
 def _marker_names(point: dict, count: int) -> tuple[list[str], set[str]]:
-    """The names of the ``count`` points, and those of points that are not positions."""
-    labels = _labels(point)
-    if len(labels) < count:
-        labels += [""] * (count - len(labels))
-    labels = _unique(labels[:count])
-    excluded = set()
-    for key in _NOT_POSITIONS:
-        if key in point:
-            excluded |= {str(v).strip() for v in point[key]["value"]}
-    return labels, excluded
+    """The names of the ``count`` points, and those of points that are not positions.
+
+    A label given twice gets ``_2``, ``_3`` ... after its later uses, an empty one ``point<i>``.
+    """
+    labels = [str(v).strip() for key in ["LABELS"] + [f"LABELS{i}" for i in range(2, 10)]
+              if key in point for v in point[key]["value"]]
+    names, seen = [], {}
+    for i, label in enumerate((labels + [""] * count)[:count]):
+        label = label or f"point{i + 1}"
+        seen[label] = seen.get(label, 0) + 1
+        names.append(label if seen[label] == 1 else f"{label}_{seen[label]}")
+    excluded = {str(v).strip() for key in _NOT_POSITIONS if key in point
+                for v in point[key]["value"]}
+    return names, excluded
+
+
+def _decode(path: Path, structure: Layout):
+    """ezc3d's reading of a file whose structure has been checked, and its frame rate.
+
+    The rate is POINT:RATE, or the header's for a file without it; a positive number of hertz.
+    """
+    import ezc3d
+
+    # An IEEE float (Intel files; DEC floats differ): NaN here makes ezc3d fail obscurely.
+    raw_rate = structure.first("POINT", "RATE", kind=4)
+    require(raw_rate is None or np.isfinite(raw_rate), f"{path}: POINT:RATE is {raw_rate}; a "
+            "C3D file needs a positive frame rate in hertz there, so its time axis is unknown")
+    try:
+        c3d = ezc3d.c3d(str(path))
+    except Exception as err:  # ezc3d raises bare RuntimeError/IOError on what it cannot read
+        raise FileFormatError(f"{path}: the C3D decoder (ezc3d) could not read this file: "
+                              f"{err}") from None
+    rate = _first_value(c3d["parameters"].get("POINT", {}), "RATE")
+    source = "POINT:RATE"
+    if ("POINT", "RATE") not in structure.parameters or rate is None:
+        # ezc3d fills in POINT:RATE = 0 when a file has none; the header has a rate too.
+        rate = c3d["header"]["points"]["frame_rate"]
+        source = "the header's frame rate (the file has no POINT:RATE)"
+    rate = float(rate)
+    require(np.isfinite(rate) and rate > 0, f"{path}: {source} is {rate:g}; a C3D file needs "
+            "a positive frame rate in hertz there, so its time axis is unknown")
+    return c3d, rate
 
 
 def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
@@ -248,64 +210,54 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
     """
     path = Path(path)
     structure = layout(path)
-    c3d = _decode(path, structure)
+    c3d, rate = _decode(path, structure)
     point = c3d["parameters"].get("POINT", {})
-    data = np.asarray(c3d["data"]["points"])
-    if data.ndim != 3 or data.shape[1] == 0 or data.shape[2] == 0:
-        used = _first_value(point, "USED")
-        raise FileFormatError(f"{path}: the C3D file holds no marker data (POINT:USED = "
-                                 f"{used}, {data.shape[-1] if data.ndim == 3 else 0} frames)")
+    data = np.asarray(c3d["data"]["points"], dtype=float)
+    require(data.ndim == 3 and data.shape[1] and data.shape[2], f"{path}: the C3D file holds "
+            f"no marker data (POINT:USED = {_first_value(point, 'USED')}, "
+            f"{data.shape[-1] if data.ndim == 3 else 0} frames)")
     stated = [str(u) for u in point.get("UNITS", {}).get("value", [])]
     scale, unit = file_units(path, stated[0] if stated else None, units, ": POINT:UNITS")
-    rate = _rate(path, structure, point, c3d)
-    names, excluded = _marker_names(point, data.shape[1])
-    xyz, _ = _positions(c3d, scale)
-    frames = xyz.shape[1]
-    _check_frame_count(path, structure, frames, c3d, strict)
+    # A missing sample: NaN from ezc3d, a negative residual (the C3D convention for an invalid
+    # point), or exactly (0, 0, 0) (what many systems write for a gap).
+    xyz = data[:3].transpose(1, 2, 0) * scale
+    missing = ~np.isfinite(xyz).all(axis=-1) | np.all(xyz == 0, axis=-1)
+    residuals = c3d["data"].get("meta_points", {}).get("residuals")
+    if residuals is not None and np.size(residuals):
+        missing |= np.asarray(residuals, dtype=float)[0] < 0
+    xyz[missing] = np.nan
+    _check_frame_count(path, structure, xyz.shape[1], c3d, strict)
     first = int(c3d["header"]["points"].get("first_frame", 0))
-    time = (first + np.arange(frames)) / rate
+    names, excluded = _marker_names(point, data.shape[1])
     markers = {name: xyz[i] for i, name in enumerate(names) if name not in excluded}
-    if not markers:
-        raise FileFormatError(f"{path}: no marker positions: its {len(names)} points are "
-                              "all model outputs (angles, forces, moments, powers, scalars)")
+    require(markers, f"{path}: no marker positions: its {len(names)} points are all model "
+            "outputs (angles, forces, moments, powers, scalars)")
     warn_dropouts(path, markers)
+    time = (first + np.arange(xyz.shape[1])) / rate
     return Recording(time, markers, rate, unit, f"C3D file {path.name}")
-
-
-# A time axis is uniform when every time is within 1 % of a frame (or 1 µs, the printing
-# precision of the text formats) of first/rate + k/rate: C3D can then hold it exactly enough.
-_TIME_TOLERANCE_FRAMES = 0.01
-_TIME_TOLERANCE_S = 1e-6
 
 
 def _first_frame(path: Path, capture) -> int:
     """The 0-based first frame number whose uniform axis is ``capture.time``; or refuse."""
     rate, time = capture.rate_hz, capture.time
-    if time.size > _LAST_FRAME_MAX:
-        # ezc3d writes such a file but reads back only its first 65535 frames.
-        raise FileFormatError(f"cannot write {path}: {time.size} frames, more than the "
-                              f"{_LAST_FRAME_MAX} a C3D file can give back through ezc3d; "
-                              "write CSV or TRC, or split the capture")
+    # ezc3d writes a longer file but reads back only its first 65535 frames.
+    require(time.size <= _LAST_FRAME_MAX, f"cannot write {path}: {time.size} frames, more than "
+            f"the {_LAST_FRAME_MAX} a C3D file can give back through ezc3d; write CSV or TRC, "
+            "or split the capture")
     stored = float(np.float32(rate))
-    if not np.isfinite(stored) or stored <= 0:
-        raise FileFormatError(f"cannot write {path}: rate_hz = {rate:g} Hz does not fit the "
-                              "32-bit float of POINT:RATE")
+    require(np.isfinite(stored) and stored > 0, f"cannot write {path}: rate_hz = {rate:g} Hz "
+            "does not fit the 32-bit float of POINT:RATE")
     prefix = (f"cannot write {path}: C3D stores the time axis as a first frame number and "
               f"POINT:RATE only, so time must be uniform at rate_hz = {rate:g} Hz")
     first = round(float(time[0]) * rate)
-    if first < 0:
-        raise FileFormatError(f"{prefix}, and frames are numbered from 1 (time 0 s); this "
-                              f"capture starts at {time[0]:g} s: shift its time to start at "
-                              "0 s or later")
-    if first + 1 > _LAST_FRAME_MAX:
-        raise FileFormatError(f"{prefix}; this capture starts at {time[0]:g} s, frame "
-                              f"{first + 1}, past the largest first frame number C3D holds "
-                              f"({_LAST_FRAME_MAX}); shift its time to start earlier")
-    grid = (first + np.arange(time.size)) / rate
-    off = np.abs(time - grid)
-    tolerance = max(_TIME_TOLERANCE_FRAMES / rate, _TIME_TOLERANCE_S)
+    require(first >= 0, f"{prefix}, and frames are numbered from 1 (time 0 s); this capture "
+            f"starts at {time[0]:g} s: shift its time to start at 0 s or later")
+    require(first + 1 <= _LAST_FRAME_MAX, f"{prefix}; this capture starts at {time[0]:g} s, "
+            f"frame {first + 1}, past the largest first frame number C3D holds "
+            f"({_LAST_FRAME_MAX}); shift its time to start earlier")
+    off = np.abs(time - (first + np.arange(time.size)) / rate)
     worst = int(np.argmax(off))
-    if off[worst] > tolerance:
+    if off[worst] > max(_TIME_TOLERANCE_FRAMES / rate, _TIME_TOLERANCE_S):
         step = float(np.median(np.diff(time))) if time.size > 1 else 1 / rate
         if abs(step * rate - 1) > _TIME_TOLERANCE_FRAMES:
             why = (f"its time advances by {step:.6g} s per frame ({1 / step:.6g} Hz), which "
@@ -334,16 +286,14 @@ def write(path, capture, *, units: str = "mm") -> None:
     import ezc3d
 
     path = Path(path)
-    scale = metres_per_unit(units)
-    check_names(capture, "C3D", "")
+    _, _, table = writer_setup(capture, units, 0, "C3D", "")
     first = _first_frame(path, capture)
     c3d = ezc3d.c3d()
     c3d["header"]["points"]["first_frame"] = first
     c3d["parameters"]["POINT"]["RATE"]["value"] = np.array([capture.rate_hz])
     c3d["parameters"]["POINT"]["LABELS"]["value"] = tuple(capture.names)
     points = np.ones((4, len(capture.names), capture.n_frames))
-    points[:3] = np.stack([capture.markers[name] / scale for name in capture.names]).transpose(
-        2, 0, 1)
+    points[:3] = table.reshape(capture.n_frames, -1, 3).transpose(2, 1, 0)
     c3d["data"]["points"] = points
     c3d.add_parameter("POINT", "UNITS", [units])
     c3d.write(str(path))

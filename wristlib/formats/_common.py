@@ -1,11 +1,13 @@
 """What the readers and writers share: length units, what a reader returns, and the checks.
 
 Kept apart from the format modules so that CSV, TRC and C3D say the same thing for the same
-fault.
+fault: :func:`require` refuses, :func:`refuse_or_warn` refuses when ``strict`` and warns
+otherwise, :func:`warn` shows a warning at the caller's line (outside wristlib).
 """
 
 from __future__ import annotations
 
+import sys
 import warnings
 from collections.abc import Mapping
 from pathlib import Path
@@ -17,14 +19,18 @@ import numpy as np
 from .. import _checks
 from ..errors import DropoutWarning, FileFormatError, FileFormatWarning, WristlibError
 
-__all__ = ["LENGTH_UNITS", "metres_per_unit", "Recording", "read_text", "check_rate",
-           "check_decimals", "check_names", "time_decimals", "file_units", "is_number",
-           "warn_dropouts"]
+__all__ = ["LENGTH_UNITS", "metres_per_unit", "Recording", "require", "warn", "refuse_or_warn",
+           "read_text", "numbers", "check_rate", "writer_setup", "file_units", "is_number",
+           "time_decimals", "warn_dropouts"]
 
 # Factors to metres for the length units that capture files use.
 LENGTH_UNITS: Mapping[str, float] = MappingProxyType(
     {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "um": 1e-6, "µm": 1e-6}
 )
+# The header rate and the time column agree when the time step is within this relative
+# tolerance of 1 / rate: 1 % is far above the rounding of printed times (6 decimals) and far
+# below any real mismatch (a 120 Hz header over 60 Hz times is 100 % off).
+RATE_TOLERANCE = 0.01
 
 
 def metres_per_unit(units: str) -> float:
@@ -63,6 +69,26 @@ class Recording(NamedTuple):
     description: str
 
 
+def require(condition, message: str) -> None:
+    """A FileFormatError with ``message`` (the file, the field, what to do) unless ``condition``."""
+    if not condition:
+        raise FileFormatError(message)
+
+
+def warn(message: str, category=FileFormatWarning) -> None:
+    """Warn at the first line outside wristlib: where the user called it, whatever the depth."""
+    frame, level = sys._getframe(1), 2
+    while frame is not None and frame.f_globals.get("__name__", "").startswith("wristlib."):
+        frame, level = frame.f_back, level + 1
+    warnings.warn(message, category, stacklevel=level)
+
+
+def refuse_or_warn(strict: bool, message: str, read_as: str, fix: str = "") -> None:
+    """Refuse ``message`` (with ``fix``) when ``strict``; else warn it with how it was read."""
+    require(not strict, message + fix)
+    warn(message + read_as)
+
+
 def is_number(text: str) -> bool:
     """Whether ``text`` reads as a float (to name the field that does not)."""
     try:
@@ -72,26 +98,40 @@ def is_number(text: str) -> bool:
     return True
 
 
-def warn_dropouts(path: Path, markers: Mapping[str, np.ndarray],
-                  stacklevel: int = 5) -> None:
+def numbers(path: Path, rows: list[tuple[int, list[str]]], width: int, expected: str,
+            fix: str) -> np.ndarray:
+    """The ``(line number, fields)`` rows as a (rows, ``width``) float array, empty fields NaN.
+
+    A row with fewer than ``width`` fields, or more that are not empty, is refused naming its
+    line, what it should hold (``expected``) and ``fix``; so is a field that is not a number.
+    """
+    require(rows, f"{path}: no data rows after the header")
+    for number, fields in rows:
+        if len(fields) < width or any(f.strip() for f in fields[width:]):
+            count = len(fields) if len(fields) < width else max(
+                i + 1 for i, f in enumerate(fields) if f.strip())
+            raise FileFormatError(f"{path}, line {number}: {count} field(s), expected {width} "
+                                  f"({expected}); {fix}")
+    cells = [[v if v.strip() else "nan" for v in fields[:width]] for _, fields in rows]
+    try:
+        return np.array(cells, dtype=float)
+    except ValueError:
+        line, bad = next((n, v) for (n, _), row in zip(rows, cells, strict=True) for v in row
+                         if not is_number(v))
+        raise FileFormatError(f"{path}, line {line}: {bad!r} is not a number") from None
+
+
+def warn_dropouts(path: Path, markers: Mapping[str, np.ndarray]) -> None:
     """A DropoutWarning counting the frames where a marker is missing, if any is."""
-    missing = {name: int(np.isnan(xyz).any(axis=1).sum()) for name, xyz in markers.items()}
-    dropouts = {k: v for k, v in missing.items() if v}
-    if dropouts:
-        total = sum(dropouts.values())
-        cells = sum(len(xyz) for xyz in markers.values())
-        warnings.warn(f"{path}: {total} of {cells} marker-frames missing "
-                      f"({100 * total / cells:.1f} %) in {len(dropouts)} marker(s), kept as NaN",
-                      DropoutWarning, stacklevel=stacklevel)
-
-# The header rate and the time column agree when the time step is within this relative
-# tolerance of 1 / rate: 1 % is far above the rounding of printed times (6 decimals) and far
-# below any real mismatch (a 120 Hz header over 60 Hz times is 100 % off).
-RATE_TOLERANCE = 0.01
+    missing = [int(np.isnan(xyz).any(axis=1).sum()) for xyz in markers.values()]
+    total, cells = sum(missing), sum(len(xyz) for xyz in markers.values())
+    if total:
+        warn(f"{path}: {total} of {cells} marker-frames missing ({100 * total / cells:.1f} %) "
+             f"in {np.count_nonzero(missing)} marker(s), kept as NaN", DropoutWarning)
 
 
-def read_text(path: Path, format_name: str) -> str:
-    """The text of ``path`` as UTF-8, a leading byte-order mark (as Excel writes) dropped.
+def read_text(path: Path, format_name: str) -> list[str]:
+    """The lines of ``path`` as UTF-8, a leading byte-order mark (as Excel writes) dropped.
 
     Raises
     ------
@@ -100,65 +140,56 @@ def read_text(path: Path, format_name: str) -> str:
     """
     data = path.read_bytes()
     try:
-        return data.decode("utf-8-sig")
+        return data.decode("utf-8-sig").splitlines()
     except UnicodeDecodeError as err:
         line = data.count(b"\n", 0, err.start) + 1
-        byte = data[err.start]
         raise FileFormatError(
-            f"{path}, line {line}: byte 0x{byte:02x} at offset {err.start} is not UTF-8 text "
-            f"({err.reason}); a {format_name} file must be UTF-8: save it again as UTF-8 (it may "
-            "be Latin-1 / Windows-1252 text, or not a text file at all)") from None
+            f"{path}, line {line}: byte 0x{data[err.start]:02x} at offset {err.start} is not "
+            f"UTF-8 text ({err.reason}); a {format_name} file must be UTF-8: save it again as "
+            "UTF-8 (it may be Latin-1 / Windows-1252 text, or not a text file at all)") from None
 
 
-def check_rate(path: Path, time: np.ndarray, rate: float, key: str, strict: bool,
-               stacklevel: int = 5) -> None:
+def check_rate(path: Path, time: np.ndarray, rate: float, key: str, strict: bool) -> None:
     """Warn (or refuse, when ``strict``) when the header ``rate`` disagrees with ``time``.
 
     Both the median step (immune to a few gaps) and the mean step over the whole span (immune
     to coarsely printed times) must disagree with ``1 / rate`` before this speaks, so that
     neither a dropped row nor times printed with 3 decimals is mistaken for a wrong rate.
     """
-    if time.size < 2 or not np.isfinite(rate) or rate <= 0 or not np.all(np.diff(time) > 0):
-        return  # the capture refuses such a time axis or rate, saying why
     steps = np.diff(time)
-    median_step = float(np.median(steps))
+    if time.size < 2 or not np.isfinite(rate) or rate <= 0 or not np.all(steps > 0):
+        return  # the capture refuses such a time axis or rate, saying why
     mean_step = float(time[-1] - time[0]) / (time.size - 1)
-    if not (abs(median_step * rate - 1) > RATE_TOLERANCE
-            and abs(mean_step * rate - 1) > RATE_TOLERANCE):
-        return
-    # The mean step over the span is the better estimate of the rate the times were taken at.
-    message = (f"{path}: the header says {key} = {rate:g} Hz but the time column advances by "
-               f"{mean_step:.6g} s per frame, i.e. {1 / mean_step:.4g} Hz; one of them is "
-               "wrong: correct the header or the time column")
-    if strict:
-        raise FileFormatError(message)
-    warnings.warn(message + f"; read with rate_hz = {rate:g} and the times as written",
-                  FileFormatWarning, stacklevel=stacklevel)
+    if min(abs(float(np.median(steps)) * rate - 1), abs(mean_step * rate - 1)) > RATE_TOLERANCE:
+        # The mean step over the span is the better estimate of the rate the times were taken at.
+        refuse_or_warn(strict, f"{path}: the header says {key} = {rate:g} Hz but the time column "
+                       f"advances by {mean_step:.6g} s per frame, i.e. {1 / mean_step:.4g} Hz; "
+                       "one of them is wrong: correct the header or the time column",
+                       f"; read with rate_hz = {rate:g} and the times as written")
 
 
-def check_decimals(decimals, default: int) -> int:
-    """``decimals`` as a whole number of places from 0 to 17, ``default`` for None."""
-    if decimals is None:
-        return default
-    # 17 significant decimals already hold every double; more only adds noise digits.
-    return _checks.count(decimals, "decimals", "a whole number of decimal places", maximum=17)
+def writer_setup(capture, units: str, decimals, format_name: str, forbidden: str):
+    """Metres per unit, the ``{:.Nf}`` formats of coordinates and time, the table in ``units``.
 
-
-def check_names(capture, format_name: str, forbidden: str) -> None:
-    """Refuse marker names the format cannot carry, or that its reader would read differently.
-
-    Every reader strips blanks around a name, so ``" a"`` would come back as ``"a"`` (and
-    ``"a "`` next to ``"a"`` as a duplicate): such names are refused rather than changed.
+    ``decimals`` is checked (a whole number of places from 0 to 17, by default enough for
+    0.1 µm), and marker names the format cannot carry, or that its reader would read
+    differently, are refused: every reader strips blanks around a name, so ``" a"`` would
+    come back as ``"a"`` (and ``"a "`` next to ``"a"`` as a duplicate).
     """
+    scale = metres_per_unit(units)
     for name in capture.names:
-        if name != name.strip():
-            raise FileFormatError(f"marker name {name!r} has blanks around it, which the "
-                                  f"{format_name} reader strips; rename it (Capture.select "
-                                     "with rename=...)")
+        require(name == name.strip(), f"marker name {name!r} has blanks around it, which the "
+                f"{format_name} reader strips; rename it (Capture.select with rename=...)")
         bad = [c for c in forbidden if c in name]
-        if bad:
-            raise FileFormatError(f"marker name {name!r} cannot be written to "
-                                  f"{format_name}: it contains {bad}")
+        require(not bad, f"marker name {name!r} cannot be written to {format_name}: it "
+                f"contains {bad}")
+    if decimals is None:
+        decimals = max(0, int(round(-np.log10(1e-7 / scale))))
+    # 17 significant decimals already hold every double; more only adds noise digits.
+    decimals = _checks.count(decimals, "decimals", "a whole number of decimal places",
+                             maximum=17)
+    table = np.column_stack([capture.markers[name] / scale for name in capture.names])
+    return f"{{:.{decimals}f}}", f"{{:.{time_decimals(capture.rate_hz)}f}}", table
 
 
 def _how_to_give_units(message: str) -> str:
@@ -167,8 +198,8 @@ def _how_to_give_units(message: str) -> str:
             "m, cm, mm, um)")
 
 
-def file_units(path: Path, stated: str | None, given: str | None, where: str,
-               stacklevel: int = 5) -> tuple[float, str]:
+def file_units(path: Path, stated: str | None, given: str | None,
+               where: str) -> tuple[float, str]:
     """Metres per unit of a file's coordinates and the unit's name: ``given``, or ``stated``.
 
     ``stated`` is what the file says (None when it says nothing), ``given`` the reader's
@@ -179,27 +210,22 @@ def file_units(path: Path, stated: str | None, given: str | None, where: str,
     wristlib knows.
     """
     stated = stated.strip() if isinstance(stated, str) and stated.strip() else None
-    if given is not None:
-        try:
-            scale = metres_per_unit(given)
-        except ValueError as err:
-            raise FileFormatError(f"{path}: units={given!r}: {err}") from None
-        try:
-            # A stated unit wristlib does not know is what units= is for: nothing to say.
-            differs = stated is not None and metres_per_unit(stated) != scale
-        except ValueError:
-            differs = False
-        if differs:
-            warnings.warn(f"{path}{where} says {stated!r} but units={given!r} was given; read "
-                          f"as {str(given).strip()}", FileFormatWarning, stacklevel=stacklevel)
-        return scale, str(given).strip()
-    if stated is None:
-        raise FileFormatError(_how_to_give_units(
+    known = stated is not None and stated.lower() in LENGTH_UNITS
+    if given is None:
+        require(stated is not None, _how_to_give_units(
             f"{path}{where} is missing, so the length unit of the markers is unknown"))
-    try:
+        require(known, _how_to_give_units(f"{path}{where}: unknown length unit {stated!r}; "
+                                          f"expected one of {', '.join(LENGTH_UNITS)}"))
         return metres_per_unit(stated), stated
+    try:
+        scale = metres_per_unit(given)
     except ValueError as err:
-        raise FileFormatError(_how_to_give_units(f"{path}{where}: {err}")) from None
+        raise FileFormatError(f"{path}: units={given!r}: {err}") from None
+    # A stated unit wristlib does not know is what units= is for: nothing to say.
+    if known and metres_per_unit(stated) != scale:
+        warn(f"{path}{where} says {stated!r} but units={given!r} was given; read as "
+             f"{str(given).strip()}")
+    return scale, str(given).strip()
 
 
 def time_decimals(rate_hz: float) -> int:

@@ -37,14 +37,13 @@ import numpy as np
 from ..errors import FileFormatError
 from ._common import (
     Recording,
-    check_decimals,
-    check_names,
     check_rate,
     file_units,
     is_number,
-    metres_per_unit,
+    numbers,
     read_text,
-    time_decimals,
+    require,
+    writer_setup,
 )
 
 __all__ = ["read", "write", "READ_OPTIONS", "WRITE_OPTIONS"]
@@ -52,54 +51,43 @@ __all__ = ["read", "write", "READ_OPTIONS", "WRITE_OPTIONS"]
 READ_OPTIONS = ("strict", "units")
 WRITE_OPTIONS = ("units", "decimals")
 
-_AXES = ("x", "y", "z")
 
-
-def _header(path: Path, lines: list[str]):
-    meta: dict[str, str] = {}
-    where: dict[str, int] = {}
+def _header(path: Path, lines: list[str]) -> tuple[dict[str, str], int]:
+    """The ``# key: value`` pairs before the header row, and that row's 1-based line number."""
+    meta: dict[str, tuple[str, int]] = {}
     for number, line in enumerate(lines, start=1):
         stripped = line.strip()
-        if not stripped:
-            continue
-        if not stripped.startswith("#"):
-            return meta, number
-        body = stripped.lstrip("#").strip()
-        if ":" in body:
-            key, value = body.split(":", 1)
-            key, value = key.strip().lower(), value.strip()
-            if key in meta:
-                # Keeping either value could be wrong by a factor of 1000 (units) or 2 (rate).
-                if value == meta[key]:
-                    fix = f"both {value!r}; delete one"
-                else:
-                    fix = (f"{meta[key]!r} on line {where[key]}, then {value!r}; keep the one "
-                           "that is right and delete the other")
-                raise FileFormatError(f"{path}, line {number}: {key!r} given twice ({fix})")
-            meta[key] = value
-            where[key] = number
+        if stripped and not stripped.startswith("#"):
+            return {key: value for key, (value, _) in meta.items()}, number
+        key, colon, value = stripped.lstrip("#").partition(":")
+        key, value = key.strip().lower(), value.strip()
+        if colon and key in meta:
+            # Keeping either value could be wrong by a factor of 1000 (units) or 2 (rate).
+            first, where = meta[key]
+            fix = (f"both {value!r}; delete one" if value == first else f"{first!r} on line "
+                   f"{where}, then {value!r}; keep the one that is right and delete the other")
+            raise FileFormatError(f"{path}, line {number}: {key!r} given twice ({fix})")
+        if colon:
+            meta[key] = (value, number)
     raise FileFormatError(f"{path}: no header row (a line starting with 'time,') was found")
 
 
 def _marker_names(path: Path, columns: list[str], line: int) -> list[str]:
-    if not columns or columns[0].strip().lower() != "time":
-        raise FileFormatError(f"{path}, line {line}: the header row must start with 'time', "
-                              f"got {columns[:1]}")
+    """The marker names of the header row ``time,<name>_x,<name>_y,<name>_z,...``."""
+    where = f"{path}, line {line}"
+    require(columns and columns[0].strip().lower() == "time",
+            f"{where}: the header row must start with 'time', got {columns[:1]}")
     rest = [c.strip() for c in columns[1:]]
-    if not rest or len(rest) % 3:
-        raise FileFormatError(f"{path}, line {line}: after 'time' there must be three columns "
-                              f"per marker (<name>_x, <name>_y, <name>_z); got {len(rest)}")
-    names = []
-    for i in range(0, len(rest), 3):
-        triple = rest[i:i + 3]
-        name = triple[0][:-2]
-        if not name or [c[-2:] for c in triple] != ["_x", "_y", "_z"] or any(
-                c[:-2] != name for c in triple):
-            raise FileFormatError(f"{path}, line {line}: columns {triple} are not "
-                                  f"'<name>_x, <name>_y, <name>_z' of one marker")
-        if name in names:
-            raise FileFormatError(f"{path}, line {line}: marker {name!r} appears twice")
-        names.append(name)
+    require(rest and not len(rest) % 3, f"{where}: after 'time' there must be three columns "
+            f"per marker (<name>_x, <name>_y, <name>_z); got {len(rest)}")
+    names = [x[:-2] for x in rest[::3]]
+    for i, name in enumerate(names):
+        triple = rest[3 * i:3 * i + 3]
+        require(name and triple == [f"{name}_{axis}" for axis in "xyz"],
+                f"{where}: columns {triple} are not '<name>_x, <name>_y, <name>_z' of "
+                "one marker")
+    twice = sorted({name for name in names if names.count(name) > 1})
+    require(not twice, f"{where}: marker {twice[0] if twice else ''!r} appears twice")
     return names
 
 
@@ -121,55 +109,29 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
         For a file that is not UTF-8 or breaks the format; the message names the line.
     """
     path = Path(path)
-    text = read_text(path, "CSV")
-    lines = text.splitlines()
-    meta, header_line = _header(path, lines)
-    if "rate_hz" not in meta:
-        raise FileFormatError(f"{path}: the header has no '# rate_hz: ...' line; add it "
-                              "(for example '# rate_hz: 60')")
-    try:
-        rate = float(meta["rate_hz"])
-    except ValueError:
-        raise FileFormatError(f"{path}: rate_hz {meta['rate_hz']!r} is not a number") from None
+    lines = read_text(path, "CSV")
+    meta, start = _header(path, lines)
+    rate, frames = meta.get("rate_hz"), meta.get("frames")
+    require(rate is not None, f"{path}: the header has no '# rate_hz: ...' line; add it "
+            "(for example '# rate_hz: 60')")
+    require(is_number(rate), f"{path}: rate_hz {rate!r} is not a number")
+    require(frames is None or frames.lstrip("+-").isdigit(),
+            f"{path}: frames {frames!r} is not an integer")
     scale, unit = file_units(path, meta.get("units"), units, ": the '# units:' line")
     try:
-        rows = list(csv.reader(lines[header_line - 1:]))
+        rows = list(csv.reader(lines[start - 1:]))
     except csv.Error as err:  # e.g. a field over csv's size limit: binary data, not a capture
         raise FileFormatError(f"{path}: not readable as CSV ({err})") from None
-    names = _marker_names(path, rows[0], header_line)
-    width = 1 + 3 * len(names)
-    values = np.empty((len(rows) - 1, width))
-    count = 0
-    for offset, row in enumerate(rows[1:], start=1):
-        number = header_line + offset
-        if not row or not "".join(row).strip():
-            continue
-        if len(row) != width:
-            raise FileFormatError(f"{path}, line {number}: {len(row)} field(s), expected "
-                                  f"{width}; the file looks truncated or damaged")
-        try:
-            values[count] = [float(v) if v.strip() else np.nan for v in row]
-        except ValueError:
-            bad = next(v for v in row if v.strip() and not is_number(v))
-            raise FileFormatError(f"{path}, line {number}: {bad!r} is not a number") from None
-        count += 1
-    values = values[:count]
-    if "frames" in meta:
-        try:
-            declared = int(meta["frames"])
-        except ValueError:
-            raise FileFormatError(
-                                  f"{path}: frames {meta['frames']!r} is not an integer") from None
-        if declared != count:
-            raise FileFormatError(f"{path}: the header says {declared} frames but {count} rows "
-                                  "follow; the file looks truncated")
-    if count == 0:
-        raise FileFormatError(f"{path}: no data rows after the header")
-    if np.isnan(values[:, 0]).any():
-        raise FileFormatError(f"{path}: the time column has empty fields")
+    names = _marker_names(path, rows[0], start)
+    values = numbers(path, [(start + i, row) for i, row in enumerate(rows[1:], start=1)
+                            if "".join(row).strip()], 1 + 3 * len(names),
+                     "time and x, y, z of each marker", "the file looks truncated or damaged")
+    require(frames is None or int(frames) == len(values), f"{path}: the header says {frames} "
+            f"frames but {len(values)} rows follow; the file looks truncated")
+    require(not np.isnan(values[:, 0]).any(), f"{path}: the time column has empty fields")
     markers = {name: values[:, 1 + 3 * i:4 + 3 * i] * scale for i, name in enumerate(names)}
-    check_rate(path, values[:, 0], rate, "rate_hz", strict)
-    return Recording(values[:, 0], markers, rate, unit, meta.get("description", ""))
+    check_rate(path, values[:, 0], float(rate), "rate_hz", strict)
+    return Recording(values[:, 0], markers, float(rate), unit, meta.get("description", ""))
 
 
 def write(path, capture, *, units: str = "m", decimals: int | None = None) -> None:
@@ -184,21 +146,14 @@ def write(path, capture, *, units: str = "m", decimals: int | None = None) -> No
     decimals : int, optional
         Decimal places of the coordinates; by default enough for 0.1 µm in ``units``.
     """
-    path = Path(path)
-    scale = metres_per_unit(units)
-    decimals = check_decimals(decimals, max(0, int(round(-np.log10(1e-7 / scale)))))
-    check_names(capture, "CSV", ",\n\r\"")
-    header = ["time"] + [f"{name}_{axis}" for name in capture.names for axis in _AXES]
-    table = np.column_stack([capture.markers[name] / scale for name in capture.names])
+    number, clock, table = writer_setup(capture, units, decimals, "CSV", ",\n\r\"")
     description = " ".join(capture.description.split())
     rate = np.format_float_positional(capture.rate_hz, trim="-")
     lines = ["# wristlib capture", f"# rate_hz: {rate}", f"# units: {units}",
              f"# frames: {capture.n_frames}"]
-    if description:
-        lines.append(f"# description: {description}")
-    lines.append(",".join(header))
-    number = f"{{:.{decimals}f}}"
-    clock = f"{{:.{time_decimals(capture.rate_hz)}f}}"
+    lines += [f"# description: {description}"] * bool(description)
+    lines.append(",".join(["time"] + [f"{name}_{axis}" for name in capture.names
+                                      for axis in "xyz"]))
     for t, row in zip(capture.time, table, strict=True):
         lines.append(",".join([clock.format(t)] + [number.format(v) for v in row]))
-    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")

@@ -40,23 +40,21 @@ The reader
 
 from __future__ import annotations
 
-import warnings
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import FileFormatError, FileFormatWarning
 from ._common import (
     Recording,
-    check_decimals,
-    check_names,
     check_rate,
     file_units,
     is_number,
-    metres_per_unit,
+    numbers,
     read_text,
-    time_decimals,
+    refuse_or_warn,
+    require,
     warn_dropouts,
+    writer_setup,
 )
 
 __all__ = ["read", "write", "READ_OPTIONS", "WRITE_OPTIONS"]
@@ -68,8 +66,10 @@ _HEADER_KEYS = ("DataRate", "CameraRate", "NumFrames", "NumMarkers", "Units", "O
                 "OrigDataStartFrame", "OrigNumFrames")
 
 
-def _trim(fields: list[str]) -> list[str]:
-    while fields and not fields[-1].strip():
+def _fields(line: str, delimiter: str) -> list[str]:
+    """The fields of ``line``, blanks around them and empty ones at the end dropped."""
+    fields = [f.strip() for f in line.split(delimiter)]
+    while fields and not fields[-1]:
         fields.pop()
     return fields
 
@@ -94,62 +94,39 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
         For a file that is not UTF-8 or breaks the format; the message names the line.
     """
     path = Path(path)
-    lines = read_text(path, "TRC").splitlines()
-    delimiter = _delimiter(path, lines, strict)
-    header = _header(path, lines, delimiter)
-    scale, unit = file_units(path, header.get("Units") or None, units, ", line 3: Units")
-    names = _marker_names(path, lines, delimiter, int(header["NumMarkers"]), strict)
-    table = _rows(path, lines[5:], delimiter, len(names))
-    if len(table) != header["NumFrames"]:
-        message = (f"{path}: the header says NumFrames = {header['NumFrames']} but {len(table)} "
-                   "data rows follow")
-        if strict:
-            raise FileFormatError(message)
-        warnings.warn(message + f"; read the {len(table)} rows present, no frames invented",
-                      FileFormatWarning, stacklevel=4)
-    if np.isnan(table[:, 1]).any():
-        raise FileFormatError(f"{path}: the Time column has empty fields")
-    markers = {name: table[:, 2 + 3 * i:5 + 3 * i] * scale for i, name in enumerate(names)}
-    check_rate(path, table[:, 1], header["DataRate"], "DataRate", strict)
-    warn_dropouts(path, markers)
-    return Recording(table[:, 1], markers, header["DataRate"], unit, f"TRC file {path.name}")
-
-
-def _delimiter(path: Path, lines: list[str], strict: bool) -> str:
-    """Tab, or a comma with a warning (refused when ``strict``), after the first checks."""
-    if len(lines) < 5:
-        raise FileFormatError(f"{path}: a TRC file has five header lines; this one has "
-                              f"{len(lines)} lines in all")
-    if not lines[0].startswith("PathFileType"):
-        raise FileFormatError(f"{path}, line 1: a TRC file starts with 'PathFileType', "
-                              f"got {lines[0][:40]!r}")
-    if "\t" in lines[0]:
-        return "\t"
-    if "," in lines[0]:
-        message = f"{path}: comma-separated, not tab-separated as TRC is"
-        if strict:
-            raise FileFormatError(message)
-        warnings.warn(message + "; read anyway", FileFormatWarning, stacklevel=5)
-        return ","
-    raise FileFormatError(f"{path}, line 1: no tab (or comma) between the fields")
-
-
-def _header(path: Path, lines: list[str], delimiter: str) -> dict:
-    """The keys of line 2 with the values of line 3; the numbers as numbers."""
-    keys = [k.strip() for k in _trim(lines[1].split(delimiter))]
-    values = [v.strip() for v in lines[2].split(delimiter)][:len(keys)]
-    header: dict = dict(zip(keys, values, strict=False))
+    lines = read_text(path, "TRC")
+    require(len(lines) >= 5, f"{path}: a TRC file has five header lines; this one has "
+            f"{len(lines)} lines in all")
+    require(lines[0].startswith("PathFileType"), f"{path}, line 1: a TRC file starts with "
+            f"'PathFileType', got {lines[0][:40]!r}")
+    require("\t" in lines[0] or "," in lines[0],
+            f"{path}, line 1: no tab (or comma) between the fields")
+    delimiter = "\t" if "\t" in lines[0] else ","
+    if delimiter == ",":
+        refuse_or_warn(strict, f"{path}: comma-separated, not tab-separated as TRC is",
+                       "; read anyway")
+    header = dict(zip(_fields(lines[1], delimiter), _fields(lines[2], delimiter), strict=False))
     for key in ("DataRate", "NumFrames", "NumMarkers"):
-        if not header.get(key):
-            raise FileFormatError(f"{path}, lines 2-3: the header has no {key} value")
-    try:
-        header["DataRate"] = float(header["DataRate"])
-        header["NumFrames"] = int(float(header["NumFrames"]))
-        header["NumMarkers"] = int(float(header["NumMarkers"]))
-    except ValueError:
-        raise FileFormatError(f"{path}, line 3: DataRate, NumFrames and NumMarkers must be "
-                              f"numbers, got {values[:4]}") from None
-    return header
+        require(header.get(key), f"{path}, lines 2-3: the header has no {key} value")
+    values = [header[key] for key in ("DataRate", "NumFrames", "NumMarkers")]
+    require(all(is_number(v) and np.isfinite(float(v)) for v in values), f"{path}, line 3: "
+            f"DataRate, NumFrames and NumMarkers must be numbers, got {values}")
+    rate, frames, declared = float(values[0]), int(float(values[1])), int(float(values[2]))
+    scale, unit = file_units(path, header.get("Units"), units, ", line 3: Units")
+    names = _marker_names(path, lines, delimiter, declared, strict)
+    table = numbers(path, [(i, f) for i, line in enumerate(lines[5:], start=6)
+                           if "".join(f := line.split(delimiter)).strip()], 2 + 3 * len(names),
+                    f"Frame#, Time and x, y, z of {len(names)} markers",
+                    "columns are missing or extra, or the row is cut short")
+    if len(table) != frames:
+        refuse_or_warn(strict, f"{path}: the header says NumFrames = {frames} but "
+                       f"{len(table)} data rows follow",
+                       f"; read the {len(table)} rows present, no frames invented")
+    require(not np.isnan(table[:, 1]).any(), f"{path}: the Time column has empty fields")
+    markers = {name: table[:, 2 + 3 * i:5 + 3 * i] * scale for i, name in enumerate(names)}
+    check_rate(path, table[:, 1], rate, "DataRate", strict)
+    warn_dropouts(path, markers)
+    return Recording(table[:, 1], markers, rate, unit, f"TRC file {path.name}")
 
 
 def _marker_names(path: Path, lines: list[str], delimiter: str, declared: int,
@@ -160,35 +137,46 @@ def _marker_names(path: Path, lines: list[str], delimiter: str, declared: int,
     them, else that of the names; an unnamed one gets ``Unlabeled<i>``, and a NumMarkers that
     disagrees is said so. Each departure warns, or is refused when ``strict``.
     """
-    name_fields = lines[3].split(delimiter)
-    if len(name_fields) < 2 or name_fields[0].strip() != "Frame#":
-        raise FileFormatError(f"{path}, line 4: expected 'Frame#', 'Time', marker names")
-    names = [n.strip() for n in _trim(name_fields)[2::3]]
-    labelled = _coordinate_count(lines[4], delimiter)
+    raw = lines[3].split(delimiter)
+    require(len(raw) >= 2 and raw[0].strip() == "Frame#",
+            f"{path}, line 4: expected 'Frame#', 'Time', marker names")
+    labels = _fields(lines[4], delimiter)
+    require(not any(is_number(f) for f in labels[:3] if f), f"{path}, line 5: expected the "
+            f"X1/Y1/Z1 coordinate labels, got a data row ({lines[4][:40]!r}...); the label "
+            "line is missing: insert a line '<tab><tab>X1<tab>Y1<tab>Z1<tab>X2...' after the "
+            "marker names (line 4)")
+    names = _fields(lines[3], delimiter)[2::3]
     # More names than labels is left to the label check, which names the marker concerned.
-    count = max(labelled, len(names))
+    count = max(-(-len(labels[2:]) // 3), len(names))
+    require(count, f"{path}, line 4: no marker names and, on line 5, no coordinate labels: "
+            "the file holds no markers")
     names += [""] * (count - len(names))
-    if count == 0:
-        raise FileFormatError(f"{path}, line 4: no marker names and, on line 5, no "
-                              "coordinate labels: the file holds no markers")
     unnamed = [i for i, name in enumerate(names, start=1) if not name]
     for i in unnamed:
         names[i - 1] = _generated_name(i, names)
-    notes = []
     if unnamed:
-        notes.append(f"line 4: marker(s) {unnamed[:10]} have no name (their columns hold "
-                     f"data); read as {', '.join(names[i - 1] for i in unnamed[:3])}"
-                     + (", ..." if len(unnamed) > 3 else ""))
+        refuse_or_warn(strict, f"{path}, line 4: marker(s) {unnamed[:10]} have no name (their "
+                       "columns hold data)", "; read as " + ", ".join(
+                           names[i - 1] for i in unnamed[:3]) + ", ..." * (len(unnamed) > 3))
     if declared != count:
-        notes.append(f"the header says NumMarkers = {declared} but lines 4-5 give {count} "
-                     f"markers; read the {count} that lines 4-5 name")
-    for note in notes:
-        if strict:
-            raise FileFormatError(f"{path}, {note}")
-        warnings.warn(f"{path}, {note}", FileFormatWarning, stacklevel=5)
-    if len(set(names)) != len(names):
-        raise FileFormatError(f"{path}, line 4: some marker names appear twice")
-    _check_coordinate_labels(path, lines[4], delimiter, names, strict)
+        refuse_or_warn(strict, f"{path}, the header says NumMarkers = {declared} but lines 4-5 "
+                       f"give {count} markers", f"; read the {count} that lines 4-5 name")
+    require(len(set(names)) == len(names), f"{path}, line 4: some marker names appear twice")
+    if not labels:
+        refuse_or_warn(strict, f"{path}, line 5: blank where the X1/Y1/Z1 coordinate labels "
+                       "belong", "; the data are read from line 6 as x, y, z of each marker")
+        return names
+    got = [label.upper() for label in labels[2:]]
+    want = [f"{axis}{i}" for i in range(1, count + 1) for axis in "XYZ"]
+    rule = (f"the reader takes each marker's three columns as x, y, z in that order, so line 5 "
+            f"must read X1 Y1 Z1 ... Z{count} after two empty fields")
+    # Name the first marker whose labels are off: its axes would be silently swapped.
+    for i, name in enumerate(names):
+        require(got[3 * i:3 * i + 3] == want[3 * i:3 * i + 3], f"{path}, line 5: the coordinate "
+                f"labels of marker {i + 1} ({name!r}) are {got[3 * i:3 * i + 3]}, expected "
+                f"{want[3 * i:3 * i + 3]}; {rule}")
+    require(got == want, f"{path}, line 5: {len(got)} coordinate labels for {count} markers "
+            f"(expected {len(want)}); {rule}")
     return names
 
 
@@ -201,80 +189,13 @@ def _generated_name(index: int, names: list[str]) -> str:
     return name
 
 
-def _coordinate_count(line: str, delimiter: str) -> int:
-    """Markers labelled on line 5 (``X1 Y1 Z1 ... Zn`` -> n), 0 for a line without labels."""
-    fields = [f.strip() for f in _trim(line.split(delimiter))][2:]
-    if not fields or any(is_number(f) for f in fields[:3] if f):
-        return 0
-    return -(-len(fields) // 3)
-
-
-def _rows(path: Path, lines: list[str], delimiter: str, markers: int) -> np.ndarray:
-    """The data rows from line 6 as a (frames, 2 + 3 markers) array, empty fields NaN."""
-    width = 2 + 3 * markers
-    rows = []
-    for number, line in enumerate(lines, start=6):
-        fields = line.split(delimiter)
-        if not "".join(fields).strip():
-            continue  # the blank line after the header, or a trailing one
-        if len(_trim(list(fields))) > width:
-            raise FileFormatError(f"{path}, line {number}: {len(_trim(fields))} fields, more "
-                                  f"than the {width} of Frame#, Time and {markers} markers")
-        if len(fields) < width:
-            raise FileFormatError(f"{path}, line {number}: {len(fields)} fields, expected "
-                                  f"{width} (Frame#, Time and x, y, z of {markers} "
-                                     "markers); columns are missing or the row is cut short")
-        try:
-            rows.append([float(v) if v.strip() else np.nan for v in fields[:width]])
-        except ValueError:
-            bad = next(v for v in fields[:width] if v.strip() and not is_number(v))
-            raise FileFormatError(f"{path}, line {number}: {bad!r} is not a number") from None
-    if not rows:
-        raise FileFormatError(f"{path}: no data rows after the header")
-    return np.asarray(rows)
-
-
-def _check_coordinate_labels(path: Path, line: str, delimiter: str, names: list[str],
-                             strict: bool) -> None:
-    """Line 5 must be ``<empty> <empty> X1 Y1 Z1 X2 ...``: the reader takes columns in order."""
-    fields = [f.strip() for f in _trim(line.split(delimiter))]
-    if not fields:
-        message = (f"{path}, line 5: blank where the X1/Y1/Z1 coordinate labels belong; the "
-                   "data are read from line 6 as x, y, z of each marker")
-        if strict:
-            raise FileFormatError(message)
-        warnings.warn(message, FileFormatWarning, stacklevel=6)
-        return
-    if any(is_number(f) for f in fields[:3] if f):
-        raise FileFormatError(
-            f"{path}, line 5: expected the X1/Y1/Z1 coordinate labels, got a data row "
-                              f"({line[:40]!r}...); the label line is missing: insert a line "
-            "'<tab><tab>X1<tab>Y1<tab>Z1<tab>X2...' after the marker names (line 4)")
-    labels = [label.upper() for label in fields[2:]]
-    expected = [f"{axis}{i}" for i in range(1, len(names) + 1) for axis in "XYZ"]
-    if labels == expected:
-        return
-    rule = (f"the reader takes each marker's three columns as x, y, z in that order, so line 5 "
-            f"must read X1 Y1 Z1 ... Z{len(names)} after two empty fields")
-    # Name the first marker whose labels are off: its axes would be silently swapped.
-    for i, name in enumerate(names):
-        got, want = labels[3 * i:3 * i + 3], expected[3 * i:3 * i + 3]
-        if got != want:
-            raise FileFormatError(f"{path}, line 5: the coordinate labels of marker {i + 1} "
-                                  f"({name!r}) are {got}, expected {want}; {rule}")
-    raise FileFormatError(f"{path}, line 5: {len(labels)} coordinate labels for "
-                          f"{len(names)} markers (expected {len(expected)}); {rule}")
-
-
 def write(path, capture, *, units: str = "mm", decimals: int | None = None) -> None:
     """Write a tab-separated TRC file (``units`` mm by default, as OpenSim expects).
 
     Coordinates get ``decimals`` places (by default 0.1 µm); a missing marker is ``NaN``.
     """
     path = Path(path)
-    scale = metres_per_unit(units)
-    decimals = check_decimals(decimals, max(0, int(round(-np.log10(1e-7 / scale)))))
-    check_names(capture, "TRC", "\t\n\r")
+    number, clock, table = writer_setup(capture, units, decimals, "TRC", "\t\n\r")
     n, m = capture.n_frames, len(capture.names)
     rate = np.format_float_positional(capture.rate_hz, trim="-")
     lines = [
@@ -285,9 +206,6 @@ def write(path, capture, *, units: str = "mm", decimals: int | None = None) -> N
         "\t".join(["", ""] + [f"X{i}\tY{i}\tZ{i}" for i in range(1, m + 1)]),
         "",
     ]
-    table = np.column_stack([capture.markers[name] / scale for name in capture.names])
-    number = f"{{:.{decimals}f}}"
-    clock = f"{{:.{time_decimals(capture.rate_hz)}f}}"
     for frame, (t, row) in enumerate(zip(capture.time, table, strict=True), start=1):
         # A drop-out is written NaN, not left empty: OpenSim's reader drops trailing empty
         # fields and then refuses a row whose last marker is missing.
