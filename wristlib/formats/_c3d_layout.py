@@ -26,12 +26,12 @@ and it accepts what the format allows and the major readers (ezc3d, BTK) read:
 
 from __future__ import annotations
 
+import math
 import struct
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
+from ..errors import FileFormatError
 from ._common import require
 
 __all__ = ["BLOCK", "Layout", "layout"]
@@ -77,10 +77,15 @@ class Layout:
         return struct.unpack("<H" if kind == 2 else "<f", entry[2][:kind])[0]
 
 
-def _damaged(condition, path: Path, where: str, what: str) -> None:
-    """Refuse a damaged file unless ``condition``: where in the file, and what is wrong there."""
-    require(condition, f"{path}: not a readable C3D file: {where}: {what}; the file is damaged "
-            "there, or is not C3D (export it again from the capture software)")
+def _damaged(condition, path: Path, where: str, what: str, *args) -> None:
+    """Refuse a damaged file unless ``condition``: where in the file, and what is wrong there.
+
+    ``what`` is formatted with ``args`` only when it is said: the walk checks every record.
+    """
+    if not condition:
+        raise FileFormatError(f"{path}: not a readable C3D file: {where}: {what.format(*args)}; "
+                              "the file is damaged there, or is not C3D (export it again from "
+                              "the capture software)")
 
 
 def layout(path: Path) -> Layout:
@@ -135,13 +140,13 @@ def _walk(path: Path, section: bytes, offset: int) -> dict:
             break  # a zero name length ends the section
         _damaged(group != 0, path, where, "group number 0 (groups are numbered from 1)")
         name_end = pos + 2 + abs(size)
-        _damaged(name_end + 2 <= length, path, where, f"its name ({abs(size)} characters) runs "
-                 "past the end of the parameter section")
+        _damaged(name_end + 2 <= length, path, where, "its name ({} characters) runs past the "
+                 "end of the parameter section", abs(size))
         name = section[pos + 2:name_end]
         bad = [b for b in name if not 0x20 <= b < 0x7f]
-        _damaged(not bad, path, where, f"its name {name[:40]!r} holds byte "
-                 f"0x{bad[0] if bad else 0:02x}, which is not printable 7-bit ASCII text as the "
-                 "C3D format requires of names (so the lengths before it are wrong)")
+        _damaged(not bad, path, where, "its name {!r} holds byte 0x{:02x}, which is not "
+                 "printable 7-bit ASCII text as the C3D format requires of names (so the "
+                 "lengths before it are wrong)", name[:40], bad[0] if bad else 0)
         name = name.decode("ascii").upper()
         # A damaged length can make a name of hundreds of characters; show its start.
         where = (f"{'group' if group < 0 else 'parameter'} "
@@ -155,9 +160,9 @@ def _walk(path: Path, section: bytes, offset: int) -> dict:
             raw.append((group, name, body))
         if not step:
             break  # the last record points nowhere
-        _damaged(name_end + step >= end, path, where, f"it says the next record starts at "
-                 f"byte {offset + name_end + step + 1}, inside its own data (which ends at "
-                 f"byte {offset + end})")
+        _damaged(name_end + step >= end, path, where, "it says the next record starts at byte {}, "
+                 "inside its own data (which ends at byte {})", offset + name_end + step + 1,
+                 offset + end)
         pos = name_end + step
     parameters = {(groups.get(group, f"group {group}"), name): body for group, name, body in raw}
     for group, names in _SCALARS.items():
@@ -172,18 +177,18 @@ def _parameter(path: Path, where: str, section: bytes, at: int):
     """End of a parameter record from ``at`` (its data type), and (type, shape, data)."""
     _damaged(at + 2 <= len(section), path, where, "it runs past the end of the section")
     kind, dimensions = struct.unpack("bb", section[at:at + 2])
-    _damaged(kind in _TYPE_SIZES, path, where, f"data type {kind}; a C3D parameter is -1 "
-             "(text), 1 (byte), 2 (integer) or 4 (float)")
-    _damaged(0 <= dimensions <= _MAX_DIMENSIONS, path, where, f"{dimensions} dimensions; a "
-             f"C3D parameter has 0 to {_MAX_DIMENSIONS}")
+    _damaged(kind in _TYPE_SIZES, path, where, "data type {}; a C3D parameter is -1 (text), "
+             "1 (byte), 2 (integer) or 4 (float)", kind)
+    _damaged(0 <= dimensions <= _MAX_DIMENSIONS, path, where, "{} dimensions; a C3D parameter "
+             "has 0 to {}", dimensions, _MAX_DIMENSIONS)
     # ezc3d reads a text parameter's length from its first dimension.
     _damaged(kind != -1 or dimensions, path, where, "a text parameter with no dimensions")
     shape = tuple(section[at + 2:at + 2 + dimensions])
-    count = int(np.prod(shape))
+    count = math.prod(shape)
     data_start = at + 2 + dimensions
     data_end = data_start + count * _TYPE_SIZES[kind]
-    _damaged(data_end + 1 <= len(section), path, where, f"its {count} value(s) run past the "
-             "end of the parameter section")
+    _damaged(data_end + 1 <= len(section), path, where, "its {} value(s) run past the end of "
+             "the parameter section", count)
     end = _description_end(path, where, section, data_end)
     return end, (kind, shape, section[data_start:data_end])
 
@@ -192,7 +197,8 @@ def _description_end(path: Path, where: str, section: bytes, at: int) -> int:
     """End of a record whose description length byte is at ``at``."""
     _damaged(at + 1 <= len(section), path, where, "it runs past the end of the section")
     # ezc3d reads this byte as signed: a negative length would make it read past the file.
-    _damaged(section[at] <= 127, path, where, f"description length {section[at]} (at most 127)")
+    _damaged(section[at] <= 127, path, where, "description length {} (at most 127)",
+             section[at])
     _damaged(at + 1 + section[at] <= len(section), path, where, "its description runs past "
              "the end of the parameter section")
     return at + 1 + section[at]
