@@ -23,7 +23,6 @@ Everything is in metres; the readers convert from the file's units.
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from os import PathLike
@@ -32,7 +31,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from . import _checks, formats
+from . import _checks
 from .errors import (
     DegenerateFrameError,
     DropoutWarning,
@@ -40,7 +39,8 @@ from .errors import (
     MarkerNotFoundError,
     WristlibError,
 )
-from .formats import LENGTH_UNITS, metres_per_unit
+from .formats import LENGTH_UNITS, format_for, metres_per_unit
+from .formats._common import require, warn
 
 __all__ = [
     "Capture",
@@ -59,12 +59,8 @@ __all__ = [
 DEFAULT_MIN_SINE = 1e-6
 # Markers closer than this (m) are taken as coincident: 1 µm is far below any marker size.
 DEFAULT_MIN_SEPARATION_M = 1e-6
-
-
-def _frames_text(frames: np.ndarray, limit: int = 10) -> str:
-    shown = ", ".join(str(int(f)) for f in frames[:limit])
-    more = f" and {frames.size - limit} more" if frames.size > limit else ""
-    return f"{frames.size} frame(s) [{shown}{more}]"
+_FRAME_OPTIONS = MappingProxyType({"on_degenerate": "warn", "min_sine": DEFAULT_MIN_SINE,
+                                   "min_separation_m": DEFAULT_MIN_SEPARATION_M})
 
 
 def nan_runs(missing: np.ndarray) -> list[tuple[int, int]]:
@@ -84,13 +80,11 @@ def nan_runs(missing: np.ndarray) -> list[tuple[int, int]]:
     array = np.asarray(missing)
     if array.dtype != bool or array.ndim != 1:
         raise WristlibError(
-                            f"nan_runs needs a 1-D boolean mask (True = missing frame), got "
+            f"nan_runs needs a 1-D boolean mask (True = missing frame), got "
             f"{type(missing).__name__} of dtype {array.dtype} and shape {array.shape}; pass "
-                            "for example capture.missing(name) or np.isnan(xyz).any(axis=1)")
-    missing = array
-    edges = np.diff(np.concatenate(([0], missing.astype(np.int8), [0])))
-    starts = np.flatnonzero(edges == 1)
-    stops = np.flatnonzero(edges == -1)
+            "for example capture.missing(name) or np.isnan(xyz).any(axis=1)")
+    edges = np.diff(np.concatenate(([0], array.astype(np.int8), [0])))
+    starts, stops = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
     return [(int(a), int(b)) for a, b in zip(starts, stops, strict=True)]
 
 
@@ -144,27 +138,24 @@ class Capture:
     def __post_init__(self):
         # NaN or infinity refused: every frame needs a time.
         time = np.array(_checks.shaped(self.time, (), "time", "seconds", leading=1))
-        if time.size == 0:
-            # Every summary, duration and fit needs at least one frame; an empty capture is a
-            # reader or slicing mistake upstream, so say so here rather than fail later.
-            raise WristlibError("a capture needs at least one frame; time is empty")
-        if time.size > 1 and not np.all(np.diff(time) > 0):
-            bad = np.flatnonzero(np.diff(time) <= 0)
-            raise WristlibError(f"time must be strictly increasing; it is not after frame(s) "
-                                f"{bad[:10].tolist()}")
+        # Every summary, duration and fit needs at least one frame; an empty capture is a
+        # reader or slicing mistake upstream, so say so here rather than fail later.
+        _check(time.size, "a capture needs at least one frame; time is empty")
+        bad = np.flatnonzero(np.diff(time) <= 0)
+        _check(not bad.size, f"time must be strictly increasing; it is not after frame(s) "
+               f"{bad[:10].tolist()}")
         rate = _checks.positive(self.rate_hz, "rate_hz", "the sampling rate in hertz")
         metres_per_unit(self.source_units)
-        if not isinstance(self.markers, Mapping) or not self.markers:
-            raise WristlibError("markers must be a non-empty mapping of name -> (n, 3) array")
+        _check(isinstance(self.markers, Mapping) and self.markers,
+               "markers must be a non-empty mapping of name -> (n, 3) array")
         frozen = {}
         for name, value in self.markers.items():
-            if not isinstance(name, str) or not name.strip():
-                raise WristlibError(f"marker names must be non-empty strings, got {name!r}")
+            _check(isinstance(name, str) and name.strip(),
+                   f"marker names must be non-empty strings, got {name!r}")
             array = np.array(_checks.points(value, f"marker {name!r}", "x, y, z in metres",
                                             nan=True))
-            if array.shape != (time.size, 3):
-                raise WristlibError(f"marker {name!r} must have shape ({time.size}, 3) to match "
-                                    f"time, got {array.shape}")
+            _check(array.shape == (time.size, 3), f"marker {name!r} must have shape "
+                   f"({time.size}, 3) to match time, got {array.shape}")
             # A marker with one coordinate missing is missing: keep no half-known points.
             array[np.isnan(array).any(axis=1)] = np.nan
             array.flags.writeable = False
@@ -187,7 +178,7 @@ class Capture:
     @property
     def duration_s(self) -> float:
         """Time from the first to the last frame, in seconds."""
-        return float(self.time[-1] - self.time[0]) if self.time.size else 0.0
+        return float(self.time[-1] - self.time[0])
 
     def resolve(self, name: str) -> str:
         """The full name of a marker given its name or a unique suffix of it.
@@ -202,18 +193,15 @@ class Capture:
         WristlibError
             When ``name`` is not a string.
         """
-        _marker_name(name)
-        if name in self.markers:
+        if _marker_name(name) in self.markers:
             return name
         matches = [m for m in self.markers
                    if m.endswith(name) and len(m) > len(name) and m[-len(name) - 1] in ":_./ "]
         if len(matches) == 1:
             return matches[0]
-        available = ", ".join(self.markers)
-        if matches:
-            raise MarkerNotFoundError(f"marker {name!r} is ambiguous: it matches {matches}; "
-                                      f"give the full name")
-        raise MarkerNotFoundError(f"no marker {name!r} in this capture; available: {available}")
+        raise MarkerNotFoundError(
+            f"marker {name!r} is ambiguous: it matches {matches}; give the full name" if matches
+            else f"no marker {name!r} in this capture; available: {', '.join(self.markers)}")
 
     def marker(self, name: str) -> np.ndarray:
         """Positions of one marker, (n, 3) metres, looked up by name or unique suffix."""
@@ -244,76 +232,47 @@ class Capture:
             or one marker asked for twice), or when a key of ``rename`` names no selected
             marker: either would silently drop data or ignore the renaming.
         """
-        if isinstance(names, str) or not isinstance(names, Iterable):
-            raise WristlibError(f"names must be a list of marker names, got {names!r}")
-        if rename is not None and not isinstance(rename, Mapping):
-            raise WristlibError(f"rename must be a mapping of old name -> new name, got "
-                                f"{type(rename).__name__}")
+        _check(isinstance(names, Iterable) and not isinstance(names, str),
+               f"names must be a list of marker names, got {names!r}")
+        _check(rename is None or isinstance(rename, Mapping), "rename must be a mapping of old "
+               f"name -> new name, got {type(rename).__name__}")
         rename = dict(rename or {})
-        chosen: dict[str, np.ndarray] = {}
-        source: dict[str, str] = {}
-        used_keys = set()
+        source: dict[str, str] = {}  # new name -> full name
         for name in names:
             full = self.resolve(name)
             key = name if name in rename else full
-            new = rename.get(key, full)
-            if key in rename:
-                used_keys.add(key)
-                _marker_name(new, f"the new name of {name!r}")
-            if new in chosen:
-                raise WristlibError(f"marker {new!r} would appear twice in the selection (from "
-                                   f"{source[new]!r} and {full!r}); give each a different name")
-            chosen[new] = self.markers[full]
+            new = _marker_name(rename[key], f"the new name of {name!r}") if key in rename \
+                else full
+            _check(new not in source, f"marker {new!r} would appear twice in the selection "
+                   f"(from {source.get(new)!r} and {full!r}); give each a different name")
             source[new] = full
-        unused = sorted(set(rename) - used_keys, key=str)
-        if unused:
-            raise WristlibError(f"rename names marker(s) {unused} that are not selected; "
-                                f"selected: {list(source.values())}")
-        return Capture(self.time, chosen, self.rate_hz, self.source_units, self.description)
+            rename.pop(key, None)
+        _check(not rename, f"rename names marker(s) {sorted(rename, key=str)} that are not "
+               f"selected; selected: {list(source.values())}")
+        return Capture(self.time, {new: self.markers[full] for new, full in source.items()},
+                       self.rate_hz, self.source_units, self.description)
 
     def summary(self) -> str:
         """A human-readable account: markers, rate, units, frames, drop-outs."""
-        lines = [
-            f"frames: {self.n_frames}",
-            f"rate: {self.rate_hz:g} Hz",
-            f"time: {self.time[0]:.3f} to {self.time[-1]:.3f} s",
-            f"units: {self.source_units} in the file (metres in wristlib)",
-            f"markers ({len(self.markers)}):",
-        ]
+        lines = [f"frames: {self.n_frames}", f"rate: {self.rate_hz:g} Hz",
+                 f"time: {self.time[0]:.3f} to {self.time[-1]:.3f} s",
+                 f"units: {self.source_units} in the file (metres in wristlib)",
+                 f"markers ({len(self.markers)}):"]
         for name, xyz in self.markers.items():
-            missing = np.isnan(xyz).any(axis=1)
-            count = int(missing.sum())
-            text = f"  {name}: "
-            if count == 0:
-                text += "complete"
-            else:
-                runs = nan_runs(missing)
-                text += (f"{count} missing frame(s) ({100 * count / max(self.n_frames, 1):.1f} %)"
-                         f" in {len(runs)} run(s), longest {max(b - a for a, b in runs)}")
-            lines.append(text)
-        total = sum(self.dropouts().values())
-        cells = self.n_frames * len(self.markers)
-        lines.append(f"drop-outs: {total} of {cells} marker-frames "
-                     f"({100 * total / max(cells, 1):.1f} %)")
+            runs = nan_runs(np.isnan(xyz).any(axis=1))
+            count = sum(b - a for a, b in runs)
+            lines.append(f"  {name}: " + (
+                f"{count} missing frame(s) ({100 * count / self.n_frames:.1f} %) in {len(runs)} "
+                f"run(s), longest {max(b - a for a, b in runs)}" if runs else "complete"))
+        total, cells = sum(self.dropouts().values()), self.n_frames * len(self.markers)
+        lines.append(f"drop-outs: {total} of {cells} marker-frames ({100 * total / cells:.1f} %)")
         return "\n".join(lines)
 
 
-def _threshold(value, name: str, upper: float | None = None, positive: bool = False) -> float:
-    """A finite threshold >= 0 (> 0 if ``positive``, < ``upper`` if given).
-
-    NaN would silently switch the degeneracy test off, and ``min_sine <= 0`` would pass exactly
-    collinear markers as a frame (half of it NaN, no warning).
-    """
-    number = _checks.number(value, name, "a threshold")
-    low_ok = number > 0 if positive else number >= 0
-    if not low_ok or (upper is not None and number >= upper):
-        low = f"0 < {name}" if positive else f"0 <= {name}"
-        bound = f"{low} < {upper:g}" if upper is not None else low
-        raise WristlibError(f"{name} must be finite with {bound}, got {value!r}")
-    return number
-
-
-_FRAME_OPTIONS = ("on_degenerate", "min_sine", "min_separation_m")
+def _check(condition, message: str) -> None:
+    """A WristlibError with ``message`` (what is wrong, what to do) unless ``condition``."""
+    if not condition:
+        raise WristlibError(message)
 
 
 def forearm_frame(q1, q2, q3, *, on_degenerate: str = "warn",
@@ -348,9 +307,30 @@ def forearm_frame(q1, q2, q3, *, on_degenerate: str = "warn",
     Frames where a marker is NaN give NaN and are neither warned about nor refused: they are
     drop-outs, which :meth:`Capture.dropouts` counts.
     """
-    options = _frame_options({"on_degenerate": on_degenerate, "min_sine": min_sine,
-                              "min_separation_m": min_separation_m}, "forearm_frame")
+    options = _frame_options("forearm_frame", {"on_degenerate": on_degenerate,
+                                               "min_sine": min_sine,
+                                               "min_separation_m": min_separation_m})
     return _forearm_rotation(*_forearm_points(q1, q2, q3), **options)
+
+
+def _frame_options(caller: str, options: Mapping) -> dict:
+    """The options of :func:`forearm_frame`, checked, with their defaults filled in.
+
+    NaN would silently switch the degeneracy test off, and ``min_sine <= 0`` would pass exactly
+    collinear markers as a frame (half of it NaN, no warning).
+    """
+    unknown = sorted(set(options) - set(_FRAME_OPTIONS))
+    _check(not unknown, f"{caller} got unknown option(s) {unknown}; it passes only "
+           f"{', '.join(_FRAME_OPTIONS)} to forearm_frame")
+    options = {**_FRAME_OPTIONS, **options}
+    _checks.choice(options["on_degenerate"], "on_degenerate", ("warn", "raise"))
+    sine, separation = (_checks.number(options[key], key, "a threshold")
+                        for key in ("min_sine", "min_separation_m"))
+    _check(0 < sine < 1 and separation >= 0, "min_sine must be finite with 0 < min_sine < 1 "
+           f"and min_separation_m finite with 0 <= min_separation_m; got min_sine = "
+           f"{options['min_sine']!r}, min_separation_m = {options['min_separation_m']!r}")
+    return {"on_degenerate": options["on_degenerate"], "min_sine": sine,
+            "min_separation_m": separation}
 
 
 def _forearm_points(q1, q2, q3) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -366,48 +346,28 @@ def _forearm_points(q1, q2, q3) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def _forearm_rotation(a, b, c, on_degenerate, min_sine, min_separation_m):
     """:func:`forearm_frame` of checked markers and options."""
-    u = b - a
-    v = c - a
-    nu = np.linalg.norm(u, axis=-1)
-    nv = np.linalg.norm(v, axis=-1)
+    u, v = b - a, c - a
     normal = np.cross(u, v)
-    nn = np.linalg.norm(normal, axis=-1)
+    nu, nv, nn = (np.linalg.norm(w, axis=-1) for w in (u, v, normal))
     with np.errstate(invalid="ignore", divide="ignore"):
-        sine = nn / (nu * nv)
         finite = np.isfinite(u).all(axis=-1) & np.isfinite(v).all(axis=-1)
         degenerate = finite & ((nu < min_separation_m) | (nv < min_separation_m)
-                               | ~(sine >= min_sine))
-        x_axis = u / nu[..., None]
-        y_axis = normal / nn[..., None]
-    z_axis = np.cross(x_axis, y_axis)
-    rotation = np.stack([x_axis, y_axis, z_axis], axis=-2)
+                               | ~(nn / (nu * nv) >= min_sine))
+        x_axis, y_axis = u / nu[..., None], normal / nn[..., None]
+    rotation = np.stack([x_axis, y_axis, np.cross(x_axis, y_axis)], axis=-2)
     if degenerate.any():
         # Flat indices: for (n, 3) markers these are the frame numbers.
         frames = np.flatnonzero(degenerate)
-        message = (f"forearm markers are coincident or collinear in {_frames_text(frames)}: "
-                   "the plane of q1, q2, q3 has no normal there, so eq. (1) has no frame")
+        shown = ", ".join(str(int(f)) for f in frames[:10])
+        more = f" and {frames.size - 10} more" if frames.size > 10 else ""
+        message = (f"forearm markers are coincident or collinear in {frames.size} frame(s) "
+                   f"[{shown}{more}]: the plane of q1, q2, q3 has no normal there, so eq. (1) "
+                   "has no frame")
         if on_degenerate == "raise":
             raise DegenerateFrameError(message + "; check the marker labels of those frames")
-        warnings.warn(message + "; those frames are NaN", DropoutWarning, stacklevel=3)
+        warn(message + "; those frames are NaN", DropoutWarning)
         rotation = np.where(degenerate[..., None, None], np.nan, rotation)
     return rotation, a.copy()
-
-
-def _frame_options(options: Mapping, caller: str) -> dict:
-    """The options of :func:`forearm_frame`, checked, with their defaults filled in."""
-    unknown = sorted(set(options) - set(_FRAME_OPTIONS))
-    if unknown:
-        raise WristlibError(f"{caller} got unknown option(s) {unknown}; it passes only "
-                            f"{', '.join(_FRAME_OPTIONS)} to forearm_frame")
-    on_degenerate = options.get("on_degenerate", "warn")
-    if on_degenerate not in ("warn", "raise"):
-        raise WristlibError(f"on_degenerate must be 'warn' or 'raise', got {on_degenerate!r}")
-    return {"on_degenerate": on_degenerate,
-            "min_sine": _threshold(options.get("min_sine", DEFAULT_MIN_SINE), "min_sine",
-                                   upper=1.0, positive=True),
-            "min_separation_m": _threshold(options.get("min_separation_m",
-                                                       DEFAULT_MIN_SEPARATION_M),
-                                           "min_separation_m")}
 
 
 def to_forearm(p, q1, q2, q3, **frame_options) -> np.ndarray:
@@ -428,7 +388,7 @@ def to_forearm(p, q1, q2, q3, **frame_options) -> np.ndarray:
     (..., 3) array
         ``p'`` in metres; NaN in frames with a missing marker or degenerate forearm markers.
     """
-    options = _frame_options(frame_options, "to_forearm")
+    options = _frame_options("to_forearm", frame_options)
     point = _checks.points(p, "p", "x, y, z in metres", nan=True)
     rotation, origin = _forearm_rotation(*_forearm_points(q1, q2, q3), **options)
     try:
@@ -458,32 +418,27 @@ def hand_in_forearm(capture: Capture, forearm: Sequence[str] = ("q1", "q2", "q3"
     valid : (n,) bool array
         Frames where all four markers are present and the forearm frame is defined.
     """
-    if not isinstance(capture, Capture):
-        raise WristlibError(f"capture must be a Capture, got {type(capture).__name__}")
-    if isinstance(forearm, str | bytes) or not isinstance(forearm, Iterable):
-        raise WristlibError(f"forearm must name three markers (q1, q2, q3), got {forearm!r}")
-    forearm = tuple(forearm)  # a generator is read once, here
-    if len(forearm) != 3:
-        raise WristlibError(f"forearm must name three markers (q1, q2, q3), got {forearm!r}")
-    for name in forearm:
+    _check(isinstance(capture, Capture), f"capture must be a Capture, got "
+           f"{type(capture).__name__}")
+    names = tuple(forearm) if isinstance(forearm, Iterable) and not isinstance(
+        forearm, str | bytes) else ()  # a generator is read once, here
+    _check(len(names) == 3, f"forearm must name three markers (q1, q2, q3), got {forearm!r}")
+    for name in names:
         _marker_name(name, "each forearm marker")
+    options = _frame_options("hand_in_forearm", frame_options)
     _marker_name(hand, "hand")
-    options = _frame_options(frame_options, "hand_in_forearm")
-    q1, q2, q3 = (capture.marker(name) for name in forearm)
     # A Capture's markers are checked already: straight to the kernel.
-    rotation, origin = _forearm_rotation(q1, q2, q3, **options)
+    rotation, origin = _forearm_rotation(*(capture.marker(name) for name in names), **options)
     points = np.einsum("...ij,...j->...i", rotation, capture.marker(hand) - origin)
-    valid = np.isfinite(points).all(axis=1)
-    return points, valid
+    return points, np.isfinite(points).all(axis=1)
 
 
 def _file_path(path, what: str) -> Path:
     """``path`` as a Path, or a FileFormatError when it is not a path at all (e.g. None)."""
     if isinstance(path, bytes):
         path = path.decode(errors="surrogateescape")
-    if not isinstance(path, str | PathLike) or not str(path).strip():
-        raise FileFormatError(f"{what} must be a file path (str or pathlib.Path), got "
-                              f"{type(path).__name__} {path!r}")
+    require(isinstance(path, str | PathLike) and str(path).strip(), f"{what} must be a file "
+            f"path (str or pathlib.Path), got {type(path).__name__} {path!r}")
     return Path(path)
 
 
@@ -512,11 +467,10 @@ def read_capture(path, **options) -> Capture:
         lists those it does), or a file that breaks its format (the message says where).
     """
     path = _file_path(path, "the capture path")
-    if path.is_dir():
-        raise FileFormatError(f"{path} is a folder, not a capture file")
-    if not path.is_file():
-        raise FileFormatError(f"no capture file at {path}")
-    recording = formats.read(path, **options)
+    require(not path.is_dir(), f"{path} is a folder, not a capture file")
+    require(path.is_file(), f"no capture file at {path}")
+    module = format_for(path, options, "reader")
+    recording = module.read(path, **options)
     try:
         return Capture(*recording)
     except WristlibError as err:
@@ -545,16 +499,12 @@ def write_capture(path, capture: Capture, **options) -> Path:
         Unknown extension, a missing folder, an option the format does not accept, or a
         capture the format cannot hold (the message says why).
     """
-    if not isinstance(capture, Capture):
-        raise WristlibError(f"capture must be a Capture, got {type(capture).__name__}")
+    _check(isinstance(capture, Capture), f"capture must be a Capture, got "
+           f"{type(capture).__name__}")
     path = _file_path(path, "the output path")
-    module = formats.format_for(path)
-    formats.check_options(path, options, module.WRITE_OPTIONS, "writer")
-    if path.is_dir():
-        raise FileFormatError(f"cannot write {path}: it is a folder")
-    folder = path.parent
-    if not folder.is_dir():
-        raise FileFormatError(f"cannot write {path}: the folder {folder} does not exist; "
-                              "create it first")
+    module = format_for(path, options, "writer")
+    require(not path.is_dir(), f"cannot write {path}: it is a folder")
+    require(path.parent.is_dir(), f"cannot write {path}: the folder {path.parent} does not "
+            "exist; create it first")
     module.write(path, capture, **options)
     return path

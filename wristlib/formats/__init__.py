@@ -10,41 +10,30 @@ the file to the capture, and the formats raise the errors of :mod:`wristlib.erro
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection
+from importlib import import_module
 from pathlib import Path
 
-from ..errors import FileFormatError
-from ._common import LENGTH_UNITS, Recording, metres_per_unit
+from ._common import LENGTH_UNITS, Recording, metres_per_unit, require
 
-__all__ = ["FORMATS", "LENGTH_UNITS", "Recording", "metres_per_unit", "format_for",
-           "check_options", "read"]
+__all__ = ["FORMATS", "LENGTH_UNITS", "Recording", "metres_per_unit", "format_for"]
 
 FORMATS = {".csv": "_csv", ".trc": "_trc", ".c3d": "_c3d"}
 
 
-def format_for(path):
-    """The module of the format of ``path``, by its extension; refuses an unknown one."""
+def format_for(path, options: Collection[str] = (), kind: str = "reader"):
+    """The module of the format of ``path``, by its extension; refuses an unknown one.
+
+    ``options`` are the names of the options given to its ``kind`` (``"reader"`` or
+    ``"writer"``): one that it does not take is refused, listing those it does.
+    """
     suffix = Path(path).suffix.lower()
-    if suffix not in FORMATS:
-        raise FileFormatError(f"unknown capture format {suffix or '(no extension)'!r} for "
-                              f"{path}; supported: {', '.join(FORMATS)}")
-    from importlib import import_module
-
-    return import_module(f"{__name__}.{FORMATS[suffix]}")
-
-
-def check_options(path: Path, options: Mapping, accepted: Sequence[str], kind: str) -> None:
-    """Refuse options that the ``kind`` (reader or writer) of a format does not take."""
+    require(suffix in FORMATS, f"unknown capture format {suffix or '(no extension)'!r} for "
+            f"{path}; supported: {', '.join(FORMATS)}")
+    module = import_module(f"{__name__}.{FORMATS[suffix]}")
+    accepted = module.READ_OPTIONS if kind == "reader" else module.WRITE_OPTIONS
     unknown = sorted(set(options) - set(accepted))
-    if unknown:
-        suffix = path.suffix.lower()
-        takes = (f"it accepts {', '.join(accepted)}" if accepted else "it takes no options")
-        raise FileFormatError(f"the {suffix} {kind} does not understand option(s) "
-                              f"{', '.join(unknown)} (for {path}); {takes}")
-
-
-def read(path: Path, **options) -> Recording:
-    """The :class:`Recording` of the file at ``path``, read by the reader of its format."""
-    module = format_for(path)
-    check_options(path, options, module.READ_OPTIONS, "reader")
-    return module.read(path, **options)
+    takes = f"it accepts {', '.join(accepted)}" if accepted else "it takes no options"
+    require(not unknown, f"the {suffix} {kind} does not understand option(s) "
+            f"{', '.join(unknown)} (for {path}); {takes}")
+    return module
