@@ -38,26 +38,18 @@ spread when it exceeds :data:`RIGID_SPREAD_M`.
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from itertools import combinations
 
 import numpy as np
 
 from .capture import Capture, hand_in_forearm
 from .errors import MarkerNotFoundError, WristlibError, WristlibWarning
+from .formats._common import warn
 
-__all__ = [
-    "MARKER_SETS",
-    "RIGID_SPREAD_M",
-    "WristMarkers",
-    "explicit",
-    "forearm_rigidity",
-    "hand_points",
-    "matching_sets",
-    "resolve",
-    "wrist_angles",
-]
+__all__ = ["MARKER_SETS", "RIGID_SPREAD_M", "WristMarkers", "explicit", "forearm_rigidity",
+           "hand_points", "matching_sets", "resolve", "wrist_angles"]
 
 # Two skin markers that each slide up to 5 mm over the bone (the rough soft-tissue case of
 # wristlib.synth) change their distance by up to 10 mm; more than that, and one of them is not
@@ -76,6 +68,10 @@ class _Set:
     hand: str
     separator: str  # between the side letter and the name: "" (RWRA) or "_" (R_RSP)
     choose_q1_by_rigidity: bool = False
+
+    def name(self, side: str, marker: str) -> str:
+        """The marker's name on ``side``: ``RWRA``, ``R_RSP``."""
+        return f"{side}{self.separator}{marker}"
 
 
 MARKER_SETS = {
@@ -123,10 +119,6 @@ class WristMarkers:
         return text
 
 
-def _name(kind: _Set, side: str, name: str) -> str:
-    return f"{side}{kind.separator}{name}"
-
-
 def _find(capture: Capture, name: str) -> str | None:
     try:
         return capture.resolve(name)
@@ -149,47 +141,58 @@ def forearm_rigidity(capture: Capture, forearm: Sequence[str]) -> dict:
     The spread is the 5th to 95th percentile range of the distance over the frames where both
     markers are present.
     """
-    a, b, c = (capture.resolve(name) for name in forearm)
-    return {(a, b): _spread(capture, a, b), (a, c): _spread(capture, a, c),
-            (b, c): _spread(capture, b, c)}
+    full = [capture.resolve(name) for name in forearm]
+    return {(a, b): _spread(capture, a, b) for a, b in combinations(full, 2)}
 
 
-def rigidity_message(spreads: dict) -> str | None:
-    """A warning naming the least rigid marker and its spreads, or None when all are rigid."""
-    if not spreads or max(spreads.values()) <= RIGID_SPREAD_M:
-        return None
-    names = sorted({name for pair in spreads for name in pair})
-    # The marker whose two distances vary most is the one off the rigid body.
-    worst = max(names, key=lambda n: sum(v for pair, v in spreads.items() if n in pair))
-    shown = ", ".join(f"to {other} by {1000 * value:.1f} mm" for pair, value in spreads.items()
-                      if worst in pair for other in pair if other != worst)
-    return (f"the forearm markers are not fixed to one another: {worst} changes its distance "
-            f"{shown} (5-95 % range), more than the {1000 * RIGID_SPREAD_M:.0f} mm soft tissue "
-            f"explains; eq. (1)'s frame then moves with {worst}, not with the forearm alone: "
-            "check where it sits (on the humerus? on a twisting part of the forearm?)")
+def _warn_if_not_rigid(markers: WristMarkers) -> WristMarkers:
+    """Warn, naming the least rigid forearm marker and its spreads, when one is not rigid."""
+    spreads = markers.spreads
+    if spreads and max(spreads.values()) > RIGID_SPREAD_M:
+        names = sorted({name for pair in spreads for name in pair})
+        # The marker whose two distances vary most is the one off the rigid body.
+        worst = max(names, key=lambda n: sum(v for pair, v in spreads.items() if n in pair))
+        shown = ", ".join(f"to {other} by {1000 * value:.1f} mm" for pair, value
+                          in spreads.items() if worst in pair for other in pair if other != worst)
+        warn(f"the forearm markers are not fixed to one another: {worst} changes its distance "
+             f"{shown} (5-95 % range), more than the {1000 * RIGID_SPREAD_M:.0f} mm soft tissue "
+             f"explains; eq. (1)'s frame then moves with {worst}, not with the forearm alone: "
+             "check where it sits (on the humerus? on a twisting part of the forearm?)",
+             WristlibWarning)
+    return markers
 
 
-def _choose_q1(capture: Capture, kind: _Set, side: str, q2: str, q3: str) -> tuple[str, str]:
-    """The q1 candidate present in the capture (the most rigid one, for ``isb``); and a note."""
-    present = [found for name in kind.q1 if (found := _find(capture, _name(kind, side, name)))]
+def _roles(capture: Capture, kind: _Set, side: str) -> tuple[tuple[str, str, str], str]:
+    """The full names playing q1, q2, q3 and p; a MarkerNotFoundError naming a missing one.
+
+    ``q1`` is the first of the set's candidates present in the capture (for ``isb``, the first
+    that keeps its distances to q2 and q3 rigid: a marker on the humerus (HLE, HME) keeps its
+    distances too while the elbow is still, so the forearm wand comes first).
+    """
+    found = {}
+    for role in ("q2", "q3", "hand"):
+        found[role] = _find(capture, kind.name(side, getattr(kind, role)))
+        if found[role] is None:
+            raise MarkerNotFoundError(f"no marker {kind.name(side, getattr(kind, role))!r} "
+                                      f"({role}) in this capture")
+    q2, q3 = found["q2"], found["q3"]
+    present = [hit for name in kind.q1 if (hit := _find(capture, kind.name(side, name)))]
     if not present:
-        wanted = " or ".join(_name(kind, side, n) for n in kind.q1)
-        raise MarkerNotFoundError(f"no forearm marker {wanted} (q1) in this capture")
-    if not kind.choose_q1_by_rigidity:
-        return present[0], ""
-    spreads = {name: max(_spread(capture, name, q2), _spread(capture, name, q3))
-               for name in present}
-    # The first rigid one in the set's order of preference: a marker on the humerus (HLE, HME)
-    # keeps its distances too while the elbow is still, so the forearm wand comes first.
-    rigid = [name for name in present if spreads[name] <= RIGID_SPREAD_M]
-    best = rigid[0] if rigid else None
-    listed = ", ".join(f"{name} {1000 * value:.1f} mm" for name, value in spreads.items())
-    if best is None:
-        raise MarkerNotFoundError(f"no third marker keeps its distances to {q2} and {q3} within "
-                             f"{1000 * RIGID_SPREAD_M:.0f} mm (largest 5-95 % range of the two: "
-                             f"{listed}), so none is fixed to the forearm and eq. (1) has no "
-                                  "frame here; name three forearm markers explicitly")
-    return best, f"q1 = {best}, rigid with {q2} and {q3} ({listed})"
+        raise MarkerNotFoundError(f"no forearm marker "
+                                  f"{' or '.join(kind.name(side, n) for n in kind.q1)} (q1) "
+                                  "in this capture")
+    if kind.choose_q1_by_rigidity:
+        spreads = {name: max(_spread(capture, name, q2), _spread(capture, name, q3))
+                   for name in present}
+        listed = ", ".join(f"{name} {1000 * value:.1f} mm" for name, value in spreads.items())
+        present = [name for name in present if spreads[name] <= RIGID_SPREAD_M]
+        if not present:
+            raise MarkerNotFoundError(
+                f"no third marker keeps its distances to {q2} and {q3} within "
+                f"{1000 * RIGID_SPREAD_M:.0f} mm (largest 5-95 % range of the two: {listed}), "
+                "so none is fixed to the forearm and eq. (1) has no frame here; name three "
+                "forearm markers explicitly")
+    return (present[0], q2, q3), found["hand"]
 
 
 def resolve(capture: Capture, markerset: str, side: str) -> WristMarkers:
@@ -211,28 +214,11 @@ def resolve(capture: Capture, markerset: str, side: str) -> WristMarkers:
     try:
         forearm, hand = _roles(capture, MARKER_SETS[markerset], side)
     except MarkerNotFoundError as err:
-        matches = matching_sets(capture)
+        matches = "; ".join(matching_sets(capture)) or "no known set"
         raise MarkerNotFoundError(f"marker set {markerset} --side {side}: {err}; this capture "
-                                  f"matches: {'; '.join(matches) if matches else 'no known set'}"
-                             ) from None
-    markers = WristMarkers(forearm, hand, side, markerset, mirrored=side == "L",
-                           spreads=forearm_rigidity(capture, forearm))
-    _warn_if_not_rigid(markers)
-    return markers
-
-
-def _roles(capture: Capture, kind: _Set, side: str) -> tuple[tuple[str, str, str], str]:
-    """The full names playing q1, q2, q3 and p; a MarkerNotFoundError naming a missing one."""
-    names = {}
-    for role in ("q2", "q3", "hand"):
-        wanted = _name(kind, side, getattr(kind, role))
-        names[role] = _find(capture, wanted)
-        if names[role] is None:
-            raise MarkerNotFoundError(f"no marker {wanted!r} ({role}) in this capture")
-    q1, _ = _choose_q1(capture, kind, side, names["q2"], names["q3"])
-    return (q1, names["q2"], names["q3"]), names["hand"]
-
-
+                                  f"matches: {matches}") from None
+    return _warn_if_not_rigid(WristMarkers(forearm, hand, side, markerset, side == "L",
+                                           forearm_rigidity(capture, forearm)))
 
 
 def explicit(capture: Capture, forearm: Sequence[str], hand: str, side: str = "") -> WristMarkers:
@@ -242,29 +228,21 @@ def explicit(capture: Capture, forearm: Sequence[str], hand: str, side: str = ""
     full = tuple(capture.resolve(name) for name in forearm)
     if len(full) != 3:
         raise WristlibError(f"forearm must name three markers (q1, q2, q3), got {forearm!r}")
-    markers = WristMarkers(full, capture.resolve(hand), side, mirrored=side == "L",
-                           spreads=forearm_rigidity(capture, full))
-    _warn_if_not_rigid(markers)
-    return markers
-
-
-def _warn_if_not_rigid(markers: WristMarkers) -> None:
-    message = rigidity_message(markers.spreads)
-    if message:
-        warnings.warn(message, WristlibWarning, stacklevel=3)
+    return _warn_if_not_rigid(WristMarkers(full, capture.resolve(hand), side,
+                                           mirrored=side == "L",
+                                           spreads=forearm_rigidity(capture, full)))
 
 
 def matching_sets(capture: Capture) -> list[str]:
     """Every named set and side whose markers the capture has, described (for ``info``)."""
     found = []
-    for markerset in MARKER_SETS:
+    for markerset, kind in MARKER_SETS.items():
         for side in SIDES:
             try:
-                forearm, hand = _roles(capture, MARKER_SETS[markerset], side)
+                found.append(WristMarkers(*_roles(capture, kind, side), side, markerset,
+                                          mirrored=side == "L").describe())
             except MarkerNotFoundError:
                 continue
-            found.append(WristMarkers(forearm, hand, side, markerset,
-                                      mirrored=side == "L").describe())
     return found
 
 
@@ -295,18 +273,14 @@ def wrist_angles(capture: Capture, markers: WristMarkers):
     neutral angles are not zero.
     """
     p, valid = hand_points(capture, markers)
-    q2 = hand_points(capture, WristMarkers(markers.forearm, markers.forearm[1],
-                                           mirrored=markers.mirrored))[0]
-    q3 = hand_points(capture, WristMarkers(markers.forearm, markers.forearm[2],
-                                           mirrored=markers.mirrored))[0]
+    q2, q3 = (hand_points(capture, replace(markers, hand=name))[0]
+              for name in markers.forearm[1:])
     centre = (q2 + q3) / 2
     radial = (q2 - q3) / np.linalg.norm(q2 - q3, axis=1, keepdims=True)
     long = centre - radial * np.sum(centre * radial, axis=1, keepdims=True)
     long /= np.linalg.norm(long, axis=1, keepdims=True)
     v = p - centre
     along = np.sum(v * long, axis=1)
-    flexion = np.arctan2(v[:, 1], along)
-    deviation = np.arctan2(np.sum(v * radial, axis=1), along)
-    flexion[~valid] = np.nan
-    deviation[~valid] = np.nan
+    flexion = np.where(valid, np.arctan2(v[:, 1], along), np.nan)
+    deviation = np.where(valid, np.arctan2(np.sum(v * radial, axis=1), along), np.nan)
     return flexion, deviation
