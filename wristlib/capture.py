@@ -42,17 +42,8 @@ from .errors import (
 from .formats import LENGTH_UNITS, format_for, metres_per_unit
 from .formats._common import require, warn
 
-__all__ = [
-    "Capture",
-    "LENGTH_UNITS",
-    "metres_per_unit",
-    "forearm_frame",
-    "to_forearm",
-    "hand_in_forearm",
-    "nan_runs",
-    "read_capture",
-    "write_capture",
-]
+__all__ = ["Capture", "LENGTH_UNITS", "metres_per_unit", "forearm_frame", "to_forearm",
+           "hand_in_forearm", "nan_runs", "read_capture", "write_capture"]
 
 # A forearm frame is refused when sin(angle q2-q1-q3) is below this: the normal of eq. (1)
 # would then be dominated by rounding, not by where the markers are.

@@ -49,11 +49,12 @@ from ..errors import FileFormatError
 from ._c3d_layout import BLOCK, Layout, layout
 from ._common import (
     Recording,
+    check_names,
     file_units,
+    metres_per_unit,
     refuse_or_warn,
     require,
     warn_dropouts,
-    writer_setup,
 )
 
 __all__ = ["read", "write", "READ_OPTIONS", "WRITE_OPTIONS"]
@@ -286,14 +287,16 @@ def write(path, capture, *, units: str = "mm") -> None:
     import ezc3d
 
     path = Path(path)
-    _, _, table = writer_setup(capture, units, 0, "C3D", "")
+    scale = metres_per_unit(units)
+    check_names(capture, "C3D", "")
     first = _first_frame(path, capture)
     c3d = ezc3d.c3d()
     c3d["header"]["points"]["first_frame"] = first
     c3d["parameters"]["POINT"]["RATE"]["value"] = np.array([capture.rate_hz])
     c3d["parameters"]["POINT"]["LABELS"]["value"] = tuple(capture.names)
     points = np.ones((4, len(capture.names), capture.n_frames))
-    points[:3] = table.reshape(capture.n_frames, -1, 3).transpose(2, 1, 0)
+    points[:3] = np.stack([capture.markers[name] / scale for name in capture.names]).transpose(
+        2, 0, 1)
     c3d["data"]["points"] = points
     c3d.add_parameter("POINT", "UNITS", [units])
     c3d.write(str(path))

@@ -58,7 +58,6 @@ class Layout:
 
     first_frame: int  # header word 4, 1-based (0 from some writers)
     last_frame: int  # header word 5
-    points: int  # header word 2: 3-D points per frame
     data_start: int  # header word 9: first block of the data section, 1-based
     size: int  # bytes in the file
     parameters: dict  # (GROUP, NAME) -> (data type, dimensions, raw data bytes)
@@ -113,14 +112,14 @@ def layout(path: Path) -> Layout:
                 "format that wristlib does not support (its C3D decoder, ezc3d, cannot read "
                 "it); convert the file to Intel byte order first, or export it as TRC")
         # Intel and DEC both store integers little-endian (DEC differs only in its floats).
-        points, first_frame, last_frame = struct.unpack("<H2xHH", header[2:10])
+        first_frame, last_frame = struct.unpack("<HH", header[6:10])
         data_start = struct.unpack("<H", header[16:18])[0]
         # The records end at the data start or the counted blocks, the further one.
         end = max(start + blocks * BLOCK if blocks else 0,
                   (data_start - 1) * BLOCK if data_start >= 2 else 0)
         section = file.read((min(end, size) if end > start + 4 else size) - start - 4)
     parameters = _walk(path, section, start + 4)
-    return Layout(first_frame, last_frame, points, data_start, size, parameters, processor)
+    return Layout(first_frame, last_frame, data_start, size, parameters, processor)
 
 
 def _walk(path: Path, section: bytes, offset: int) -> dict:

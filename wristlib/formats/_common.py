@@ -20,8 +20,8 @@ from .. import _checks
 from ..errors import DropoutWarning, FileFormatError, FileFormatWarning, WristlibError
 
 __all__ = ["LENGTH_UNITS", "metres_per_unit", "Recording", "require", "warn", "refuse_or_warn",
-           "read_text", "numbers", "check_rate", "writer_setup", "file_units", "is_number",
-           "time_decimals", "warn_dropouts"]
+           "read_text", "numbers", "check_rate", "check_names", "write_table", "file_units",
+           "is_number", "time_decimals", "warn_dropouts"]
 
 # Factors to metres for the length units that capture files use.
 LENGTH_UNITS: Mapping[str, float] = MappingProxyType(
@@ -168,28 +168,41 @@ def check_rate(path: Path, time: np.ndarray, rate: float, key: str, strict: bool
                        f"; read with rate_hz = {rate:g} and the times as written")
 
 
-def writer_setup(capture, units: str, decimals, format_name: str, forbidden: str):
-    """Metres per unit, the ``{:.Nf}`` formats of coordinates and time, the table in ``units``.
+def check_names(capture, format_name: str, forbidden: str) -> None:
+    """Refuse marker names the format cannot carry, or that its reader would read differently.
 
-    ``decimals`` is checked (a whole number of places from 0 to 17, by default enough for
-    0.1 µm), and marker names the format cannot carry, or that its reader would read
-    differently, are refused: every reader strips blanks around a name, so ``" a"`` would
-    come back as ``"a"`` (and ``"a "`` next to ``"a"`` as a duplicate).
+    Every reader strips blanks around a name, so ``" a"`` would come back as ``"a"`` (and
+    ``"a "`` next to ``"a"`` as a duplicate): such names are refused rather than changed.
     """
-    scale = metres_per_unit(units)
     for name in capture.names:
         require(name == name.strip(), f"marker name {name!r} has blanks around it, which the "
                 f"{format_name} reader strips; rename it (Capture.select with rename=...)")
         bad = [c for c in forbidden if c in name]
         require(not bad, f"marker name {name!r} cannot be written to {format_name}: it "
                 f"contains {bad}")
+
+
+def write_table(path, capture, head: list[str], units: str, decimals, *, separator: str,
+                nan: str, frame_numbers: bool = False) -> None:
+    """Write the ``head`` lines, then per frame its time and coordinates in ``units``.
+
+    ``decimals`` is the places of the coordinates (a whole number from 0 to 17; by default
+    enough for 0.1 µm), ``nan`` the text of a drop-out; ``frame_numbers`` puts the frame
+    number (from 1) first.
+    """
+    scale = metres_per_unit(units)
     if decimals is None:
         decimals = max(0, int(round(-np.log10(1e-7 / scale))))
     # 17 significant decimals already hold every double; more only adds noise digits.
     decimals = _checks.count(decimals, "decimals", "a whole number of decimal places",
                              maximum=17)
+    number, clock = f"{{:.{decimals}f}}", f"{{:.{time_decimals(capture.rate_hz)}f}}"
     table = np.column_stack([capture.markers[name] / scale for name in capture.names])
-    return f"{{:.{decimals}f}}", f"{{:.{time_decimals(capture.rate_hz)}f}}", table
+    lines = list(head)
+    for frame, (t, row) in enumerate(zip(capture.time, table, strict=True), start=1):
+        cells = [nan if np.isnan(v) else number.format(v) for v in row]
+        lines.append(separator.join([str(frame)] * frame_numbers + [clock.format(t)] + cells))
+    Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
 def _how_to_give_units(message: str) -> str:

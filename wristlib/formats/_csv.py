@@ -37,13 +37,14 @@ import numpy as np
 from ..errors import FileFormatError
 from ._common import (
     Recording,
+    check_names,
     check_rate,
     file_units,
     is_number,
     numbers,
     read_text,
     require,
-    writer_setup,
+    write_table,
 )
 
 __all__ = ["read", "write", "READ_OPTIONS", "WRITE_OPTIONS"]
@@ -146,14 +147,12 @@ def write(path, capture, *, units: str = "m", decimals: int | None = None) -> No
     decimals : int, optional
         Decimal places of the coordinates; by default enough for 0.1 µm in ``units``.
     """
-    number, clock, table = writer_setup(capture, units, decimals, "CSV", ",\n\r\"")
+    check_names(capture, "CSV", ",\n\r\"")
     description = " ".join(capture.description.split())
     rate = np.format_float_positional(capture.rate_hz, trim="-")
-    lines = ["# wristlib capture", f"# rate_hz: {rate}", f"# units: {units}",
-             f"# frames: {capture.n_frames}"]
-    lines += [f"# description: {description}"] * bool(description)
-    lines.append(",".join(["time"] + [f"{name}_{axis}" for name in capture.names
-                                      for axis in "xyz"]))
-    for t, row in zip(capture.time, table, strict=True):
-        lines.append(",".join([clock.format(t)] + [number.format(v) for v in row]))
-    Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
+    head = ["# wristlib capture", f"# rate_hz: {rate}", f"# units: {units}",
+            f"# frames: {capture.n_frames}"]
+    head += [f"# description: {description}"] * bool(description)
+    head.append(",".join(["time"] + [f"{name}_{axis}" for name in capture.names
+                                     for axis in "xyz"]))
+    write_table(path, capture, head, units, decimals, separator=",", nan="nan")

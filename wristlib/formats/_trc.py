@@ -46,6 +46,7 @@ import numpy as np
 
 from ._common import (
     Recording,
+    check_names,
     check_rate,
     file_units,
     is_number,
@@ -54,7 +55,7 @@ from ._common import (
     refuse_or_warn,
     require,
     warn_dropouts,
-    writer_setup,
+    write_table,
 )
 
 __all__ = ["read", "write", "READ_OPTIONS", "WRITE_OPTIONS"]
@@ -194,21 +195,18 @@ def write(path, capture, *, units: str = "mm", decimals: int | None = None) -> N
 
     Coordinates get ``decimals`` places (by default 0.1 µm); a missing marker is ``NaN``.
     """
-    path = Path(path)
-    number, clock, table = writer_setup(capture, units, decimals, "TRC", "\t\n\r")
+    check_names(capture, "TRC", "\t\n\r")
     n, m = capture.n_frames, len(capture.names)
     rate = np.format_float_positional(capture.rate_hz, trim="-")
-    lines = [
-        f"PathFileType\t4\t(X/Y/Z)\t{path.name}",
+    head = [
+        f"PathFileType\t4\t(X/Y/Z)\t{Path(path).name}",
         "\t".join(_HEADER_KEYS),
         "\t".join([rate, rate, str(n), str(m), units, rate, "1", str(n)]),
         "\t".join(["Frame#", "Time"] + [f"{name}\t\t" for name in capture.names]).rstrip("\t"),
         "\t".join(["", ""] + [f"X{i}\tY{i}\tZ{i}" for i in range(1, m + 1)]),
         "",
     ]
-    for frame, (t, row) in enumerate(zip(capture.time, table, strict=True), start=1):
-        # A drop-out is written NaN, not left empty: OpenSim's reader drops trailing empty
-        # fields and then refuses a row whose last marker is missing.
-        cells = ["NaN" if np.isnan(v) else number.format(v) for v in row]
-        lines.append("\t".join([str(frame), clock.format(t)] + cells))
-    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    # A drop-out is written NaN, not left empty: OpenSim's reader drops trailing empty fields
+    # and then refuses a row whose last marker is missing.
+    write_table(path, capture, head, units, decimals, separator="\t", nan="NaN",
+                frame_numbers=True)
