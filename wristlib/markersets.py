@@ -39,12 +39,12 @@ spread when it exceeds :data:`RIGID_SPREAD_M`.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from itertools import combinations
 
 import numpy as np
 
-from .capture import Capture, hand_in_forearm
+from .capture import Capture, hand_in_forearm, to_forearm
 from .errors import MarkerNotFoundError, WristlibError, WristlibWarning
 from .formats._common import warn
 
@@ -272,9 +272,11 @@ def wrist_angles(capture: Capture, markers: WristMarkers):
     long axis. Only the spans mean much: the hand marker sits on the back of the hand, so its
     neutral angles are not zero.
     """
-    p, valid = hand_points(capture, markers)
-    q2, q3 = (hand_points(capture, replace(markers, hand=name))[0]
-              for name in markers.forearm[1:])
+    q1, q2, q3 = (capture.marker(name) for name in markers.forearm)
+    # The hand and the two wrist markers in one frame of eq. (1), computed once.
+    p, q2, q3 = to_forearm(np.stack([capture.marker(markers.hand), q2, q3]), q1, q2, q3) * (
+        np.array([1.0, -1.0, 1.0]) if markers.mirrored else 1.0)
+    valid = np.isfinite(p).all(axis=1)
     centre = (q2 + q3) / 2
     radial = (q2 - q3) / np.linalg.norm(q2 - q3, axis=1, keepdims=True)
     long = centre - radial * np.sum(centre * radial, axis=1, keepdims=True)
