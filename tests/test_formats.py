@@ -92,30 +92,23 @@ def test_csv_in_millimetres_is_read_in_metres(tmp_path):
 CSV_HEAD = "# rate_hz: 60\n# units: m\n"
 
 
-@pytest.mark.parametrize(
-    ("text", "message"),
-    [
-        ("# units: m\ntime,a_x,a_y,a_z\n0,1,2,3\n", r"no '# rate_hz: \.\.\.' line"),
-        ("# rate_hz: 60\ntime,a_x,a_y,a_z\n0,1,2,3\n",
-         r"the '# units:' line is missing.*give it: read_capture\(path, units='mm'\)"),
-        ("# rate_hz: 60\n# units: furlong\ntime,a_x,a_y,a_z\n0,1,2,3\n", "unknown length unit"),
-        ("# rate_hz: fast\n# units: m\ntime,a_x,a_y,a_z\n0,1,2,3\n", "not a number"),
-        (CSV_HEAD + "time,a_x,a_y,a_z\n0,1,2,3\n0.1,1,2\n", r"line 5: 3 field\(s\).*truncated"),
-        (CSV_HEAD + "# frames: 3\ntime,a_x,a_y,a_z\n0,1,2,3\n", "says 3 frames but 1 rows"),
-        (CSV_HEAD + "time,a_x,a_y\n0,1,2\n", "three columns per marker"),
-        (CSV_HEAD + "t,a_x,a_y,a_z\n0,1,2,3\n", "must start with 'time'"),
-        (CSV_HEAD + "time,a_x,b_y,a_z\n0,1,2,3\n", "are not '<name>_x"),
-        (CSV_HEAD + "time,a_x,a_y,a_z\n0,1,two,3\n", "'two' is not a number"),
-        (CSV_HEAD + "time,a_x,a_y,a_z\n", "no data rows"),
-        (CSV_HEAD, "no header row"),
-        (CSV_HEAD + "time,a_x,a_y,a_z\n1,1,2,3\n0,1,2,3\n", "strictly increasing"),
-    ],
-)
-def test_malformed_csv_is_refused_with_a_clear_message(tmp_path, text, message):
-    path = tmp_path / "bad.csv"
-    path.write_text(text)
-    with pytest.raises(FileFormatError, match=message):
-        read_capture(path)
+# Malformed CSV files, with what the message must say.
+MALFORMED_CSV = [
+    ("# units: m\ntime,a_x,a_y,a_z\n0,1,2,3\n", r"no '# rate_hz: \.\.\.' line"),
+    ("# rate_hz: 60\ntime,a_x,a_y,a_z\n0,1,2,3\n",
+     r"the '# units:' line is missing.*give it: read_capture\(path, units='mm'\)"),
+    ("# rate_hz: 60\n# units: furlong\ntime,a_x,a_y,a_z\n0,1,2,3\n", "unknown length unit"),
+    ("# rate_hz: fast\n# units: m\ntime,a_x,a_y,a_z\n0,1,2,3\n", "not a number"),
+    (CSV_HEAD + "time,a_x,a_y,a_z\n0,1,2,3\n0.1,1,2\n", r"line 5: 3 field\(s\).*truncated"),
+    (CSV_HEAD + "# frames: 3\ntime,a_x,a_y,a_z\n0,1,2,3\n", "says 3 frames but 1 rows"),
+    (CSV_HEAD + "time,a_x,a_y\n0,1,2\n", "three columns per marker"),
+    (CSV_HEAD + "t,a_x,a_y,a_z\n0,1,2,3\n", "must start with 'time'"),
+    (CSV_HEAD + "time,a_x,b_y,a_z\n0,1,2,3\n", "are not '<name>_x"),
+    (CSV_HEAD + "time,a_x,a_y,a_z\n0,1,two,3\n", "'two' is not a number"),
+    (CSV_HEAD + "time,a_x,a_y,a_z\n", "no data rows"),
+    (CSV_HEAD, "no header row"),
+    (CSV_HEAD + "time,a_x,a_y,a_z\n1,1,2,3\n0,1,2,3\n", "strictly increasing"),
+]
 
 
 def test_a_csv_cut_in_the_middle_of_a_row_is_refused(tmp_path):
@@ -172,25 +165,18 @@ def test_trc_frame_count_disagreement_warns_or_refuses_never_invents(tmp_path):
         read_capture(path, strict=True)
 
 
-@pytest.mark.parametrize(
-    ("text", "message"),
-    [
-        (_trc(["1\t0.00\t1\t2\t3\t4\t5"]),
-         r"line 7: 7 field\(s\), expected 8.*columns are missing"),
-        (_trc(GOOD_ROWS, units="inch"),
-         r"line 3: Units: unknown length unit 'inch'.*--units mm on the command line"),
-        (_trc(["1\t0.00\t1\t2\t3\t4\t5\tsix"], frames=1), "'six' is not a number"),
-        (_trc(["1\t0.00\t1\t2\t3\t4\t5\t6\t7"], frames=1), r"9 field\(s\), expected 8"),
-        (_trc([]), "no data rows"),
-        ("PathFileType\t4\n", "five header lines"),
-        ("Hello\n" * 6, "starts with 'PathFileType'"),
-    ],
-)
-def test_malformed_trc_is_refused_with_a_clear_message(tmp_path, text, message):
-    path = tmp_path / "bad.trc"
-    path.write_text(text)
-    with pytest.raises(FileFormatError, match=message):
-        read_capture(path)
+# Malformed TRC files, with what the message must say.
+MALFORMED_TRC = [
+    (_trc(["1\t0.00\t1\t2\t3\t4\t5"]),
+     r"line 7: 7 field\(s\), expected 8.*columns are missing"),
+    (_trc(GOOD_ROWS, units="inch"),
+     r"line 3: Units: unknown length unit 'inch'.*--units mm on the command line"),
+    (_trc(["1\t0.00\t1\t2\t3\t4\t5\tsix"], frames=1), "'six' is not a number"),
+    (_trc(["1\t0.00\t1\t2\t3\t4\t5\t6\t7"], frames=1), r"9 field\(s\), expected 8"),
+    (_trc([]), "no data rows"),
+    ("PathFileType\t4\n", "five header lines"),
+    ("Hello\n" * 6, "starts with 'PathFileType'"),
+]
 
 
 def test_a_trc_marker_count_that_disagrees_with_its_names_is_read_from_the_names(tmp_path):
@@ -296,19 +282,25 @@ def test_c3d_with_unknown_or_missing_units_is_refused(tmp_path):
 # --- the text readers: header keys, the X1/Y1/Z1 line, encodings, rate against time ---------
 
 
+# A CSV header key given twice: the message names both values and lines.
+CSV_KEY_TWICE = [
+    ("# rate_hz: 60\n# units: m\n# units: mm\ntime,a_x,a_y,a_z\n0,1,2,3\n",
+     r"line 3: 'units' given twice \('m' on line 2, then 'mm'; keep the one that is right"),
+    ("# rate_hz: 60\n# units: m\n# Rate_Hz: 120\ntime,a_x,a_y,a_z\n0,1,2,3\n",
+     r"line 3: 'rate_hz' given twice \('60' on line 1, then '120';"),
+    ("# units: m\n# rate_hz: 60\n# units: m\ntime,a_x,a_y,a_z\n0,1,2,3\n",
+     r"line 3: 'units' given twice \(both 'm'; delete one\)"),
+]
+
+
 @pytest.mark.parametrize(
-    ("text", "message"),
-    [
-        ("# rate_hz: 60\n# units: m\n# units: mm\ntime,a_x,a_y,a_z\n0,1,2,3\n",
-         r"line 3: 'units' given twice \('m' on line 2, then 'mm'; keep the one that is right"),
-        ("# rate_hz: 60\n# units: m\n# Rate_Hz: 120\ntime,a_x,a_y,a_z\n0,1,2,3\n",
-         r"line 3: 'rate_hz' given twice \('60' on line 1, then '120';"),
-        ("# units: m\n# rate_hz: 60\n# units: m\ntime,a_x,a_y,a_z\n0,1,2,3\n",
-         r"line 3: 'units' given twice \(both 'm'; delete one\)"),
-    ],
+    ("suffix", "text", "message"),
+    [(".csv", *case) for case in MALFORMED_CSV + CSV_KEY_TWICE]
+    + [(".trc", *case) for case in MALFORMED_TRC],
 )
-def test_a_csv_header_key_given_twice_is_refused_naming_both_values(tmp_path, text, message):
-    path = tmp_path / "twice.csv"
+def test_malformed_text_files_are_refused_with_a_clear_message(tmp_path, suffix, text,
+                                                               message):
+    path = tmp_path / f"bad{suffix}"
     path.write_text(text)
     with pytest.raises(FileFormatError, match=message):
         read_capture(path)

@@ -18,7 +18,10 @@ from ._common import LENGTH_UNITS, Recording, metres_per_unit, require
 
 __all__ = ["FORMATS", "LENGTH_UNITS", "Recording", "metres_per_unit", "format_for"]
 
-FORMATS = {".csv": "_csv", ".trc": "_trc", ".c3d": "_c3d"}
+# Each format by extension: its module, the options its reader takes, those its writer takes.
+FORMATS = {".csv": ("_csv", ("strict", "units"), ("units", "decimals")),
+           ".trc": ("_trc", ("strict", "units"), ("units", "decimals")),
+           ".c3d": ("_c3d", ("strict", "units"), ("units",))}
 
 
 def format_for(path, options: Collection[str] = (), kind: str = "reader"):
@@ -30,10 +33,10 @@ def format_for(path, options: Collection[str] = (), kind: str = "reader"):
     suffix = Path(path).suffix.lower()
     require(suffix in FORMATS, f"unknown capture format {suffix or '(no extension)'!r} for "
             f"{path}; supported: {', '.join(FORMATS)}")
-    module = import_module(f"{__name__}.{FORMATS[suffix]}")
-    accepted = module.READ_OPTIONS if kind == "reader" else module.WRITE_OPTIONS
+    name, read_options, write_options = FORMATS[suffix]
+    accepted = read_options if kind == "reader" else write_options
     unknown = sorted(set(options) - set(accepted))
     takes = f"it accepts {', '.join(accepted)}" if accepted else "it takes no options"
     require(not unknown, f"the {suffix} {kind} does not understand option(s) "
             f"{', '.join(unknown)} (for {path}); {takes}")
-    return module
+    return import_module(f"{__name__}.{name}")

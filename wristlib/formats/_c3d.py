@@ -57,10 +57,7 @@ from ._common import (
     warn_dropouts,
 )
 
-__all__ = ["read", "write", "READ_OPTIONS", "WRITE_OPTIONS"]
-
-READ_OPTIONS = ("strict", "units")
-WRITE_OPTIONS = ("units",)
+__all__ = ["read", "write"]
 
 _NOT_POSITIONS = ("ANGLES", "FORCES", "MOMENTS", "POWERS", "SCALARS", "REACTIONS")
 _LAST_FRAME_MAX = 0xFFFF  # header frame numbers are 16-bit; longer files saturate here

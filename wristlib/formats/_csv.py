@@ -47,10 +47,7 @@ from ._common import (
     write_table,
 )
 
-__all__ = ["read", "write", "READ_OPTIONS", "WRITE_OPTIONS"]
-
-READ_OPTIONS = ("strict", "units")
-WRITE_OPTIONS = ("units", "decimals")
+__all__ = ["read", "write"]
 
 
 def _header(path: Path, lines: list[str]) -> tuple[dict[str, str], int]:

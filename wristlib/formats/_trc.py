@@ -58,10 +58,7 @@ from ._common import (
     write_table,
 )
 
-__all__ = ["read", "write", "READ_OPTIONS", "WRITE_OPTIONS"]
-
-READ_OPTIONS = ("strict", "units")
-WRITE_OPTIONS = ("units", "decimals")
+__all__ = ["read", "write"]
 
 _HEADER_KEYS = ("DataRate", "CameraRate", "NumFrames", "NumMarkers", "Units", "OrigDataRate",
                 "OrigDataStartFrame", "OrigNumFrames")
