@@ -213,3 +213,13 @@ def joint(value, name: str, needs: tuple[str, ...]) -> int:
         raise WristlibError(f"{name}.dof must be a positive integer (the number of joint "
                             f"variables); got {dof!r}")
     return int(dof)
+
+
+def require(condition, message: str, error: type[WristlibError] = WristlibError) -> None:
+    """Raise ``error(message)`` unless ``condition``: a check whose message is its own.
+
+    ``message`` says what is wrong and what to do; ``error`` is a subclass of WristlibError
+    that a caller would catch separately (a malformed file: FileFormatError).
+    """
+    if not condition:
+        raise error(message)

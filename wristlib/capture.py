@@ -32,6 +32,7 @@ from types import MappingProxyType
 import numpy as np
 
 from . import _checks
+from ._checks import require
 from .errors import (
     DegenerateFrameError,
     DropoutWarning,
@@ -40,7 +41,7 @@ from .errors import (
     WristlibError,
 )
 from .formats import LENGTH_UNITS, format_for, metres_per_unit
-from .formats._common import require, warn
+from .formats._common import warn
 
 __all__ = ["Capture", "LENGTH_UNITS", "metres_per_unit", "forearm_frame", "to_forearm",
            "hand_in_forearm", "nan_runs", "read_capture", "write_capture"]
@@ -131,22 +132,22 @@ class Capture:
         time = np.array(_checks.shaped(self.time, (), "time", "seconds", leading=1))
         # Every summary, duration and fit needs at least one frame; an empty capture is a
         # reader or slicing mistake upstream, so say so here rather than fail later.
-        _check(time.size, "a capture needs at least one frame; time is empty")
+        require(time.size, "a capture needs at least one frame; time is empty")
         bad = np.flatnonzero(np.diff(time) <= 0)
-        _check(not bad.size, f"time must be strictly increasing; it is not after frame(s) "
-               f"{bad[:10].tolist()}")
+        require(not bad.size, f"time must be strictly increasing; it is not after frame(s) "
+                f"{bad[:10].tolist()}")
         rate = _checks.positive(self.rate_hz, "rate_hz", "the sampling rate in hertz")
         metres_per_unit(self.source_units)
-        _check(isinstance(self.markers, Mapping) and self.markers,
-               "markers must be a non-empty mapping of name -> (n, 3) array")
+        require(isinstance(self.markers, Mapping) and self.markers,
+                "markers must be a non-empty mapping of name -> (n, 3) array")
         frozen = {}
         for name, value in self.markers.items():
-            _check(isinstance(name, str) and name.strip(),
-                   f"marker names must be non-empty strings, got {name!r}")
+            require(isinstance(name, str) and name.strip(),
+                    f"marker names must be non-empty strings, got {name!r}")
             array = np.array(_checks.points(value, f"marker {name!r}", "x, y, z in metres",
                                             nan=True))
-            _check(array.shape == (time.size, 3), f"marker {name!r} must have shape "
-                   f"({time.size}, 3) to match time, got {array.shape}")
+            require(array.shape == (time.size, 3), f"marker {name!r} must have shape "
+                    f"({time.size}, 3) to match time, got {array.shape}")
             # A marker with one coordinate missing is missing: keep no half-known points.
             array[np.isnan(array).any(axis=1)] = np.nan
             array.flags.writeable = False
@@ -223,10 +224,10 @@ class Capture:
             or one marker asked for twice), or when a key of ``rename`` names no selected
             marker: either would silently drop data or ignore the renaming.
         """
-        _check(isinstance(names, Iterable) and not isinstance(names, str),
-               f"names must be a list of marker names, got {names!r}")
-        _check(rename is None or isinstance(rename, Mapping), "rename must be a mapping of old "
-               f"name -> new name, got {type(rename).__name__}")
+        require(isinstance(names, Iterable) and not isinstance(names, str),
+                f"names must be a list of marker names, got {names!r}")
+        require(rename is None or isinstance(rename, Mapping), "rename must be a mapping of old "
+                f"name -> new name, got {type(rename).__name__}")
         rename = dict(rename or {})
         source: dict[str, str] = {}  # new name -> full name
         for name in names:
@@ -234,12 +235,12 @@ class Capture:
             key = name if name in rename else full
             new = _marker_name(rename[key], f"the new name of {name!r}") if key in rename \
                 else full
-            _check(new not in source, f"marker {new!r} would appear twice in the selection "
-                   f"(from {source.get(new)!r} and {full!r}); give each a different name")
+            require(new not in source, f"marker {new!r} would appear twice in the selection "
+                    f"(from {source.get(new)!r} and {full!r}); give each a different name")
             source[new] = full
             rename.pop(key, None)
-        _check(not rename, f"rename names marker(s) {sorted(rename, key=str)} that are not "
-               f"selected; selected: {list(source.values())}")
+        require(not rename, f"rename names marker(s) {sorted(rename, key=str)} that are not "
+                f"selected; selected: {list(source.values())}")
         return Capture(self.time, {new: self.markers[full] for new, full in source.items()},
                        self.rate_hz, self.source_units, self.description)
 
@@ -258,12 +259,6 @@ class Capture:
         total, cells = sum(self.dropouts().values()), self.n_frames * len(self.markers)
         lines.append(f"drop-outs: {total} of {cells} marker-frames ({100 * total / cells:.1f} %)")
         return "\n".join(lines)
-
-
-def _check(condition, message: str) -> None:
-    """A WristlibError with ``message`` (what is wrong, what to do) unless ``condition``."""
-    if not condition:
-        raise WristlibError(message)
 
 
 def forearm_frame(q1, q2, q3, *, on_degenerate: str = "warn",
@@ -311,15 +306,15 @@ def _frame_options(caller: str, options: Mapping) -> dict:
     collinear markers as a frame (half of it NaN, no warning).
     """
     unknown = sorted(set(options) - set(_FRAME_OPTIONS))
-    _check(not unknown, f"{caller} got unknown option(s) {unknown}; it passes only "
-           f"{', '.join(_FRAME_OPTIONS)} to forearm_frame")
+    require(not unknown, f"{caller} got unknown option(s) {unknown}; it passes only "
+            f"{', '.join(_FRAME_OPTIONS)} to forearm_frame")
     options = {**_FRAME_OPTIONS, **options}
     _checks.choice(options["on_degenerate"], "on_degenerate", ("warn", "raise"))
     sine, separation = (_checks.number(options[key], key, "a threshold")
                         for key in ("min_sine", "min_separation_m"))
-    _check(0 < sine < 1 and separation >= 0, "min_sine must be finite with 0 < min_sine < 1 "
-           f"and min_separation_m finite with 0 <= min_separation_m; got min_sine = "
-           f"{options['min_sine']!r}, min_separation_m = {options['min_separation_m']!r}")
+    require(0 < sine < 1 and separation >= 0, "min_sine must be finite with 0 < min_sine < 1 "
+            f"and min_separation_m finite with 0 <= min_separation_m; got min_sine = "
+            f"{options['min_sine']!r}, min_separation_m = {options['min_separation_m']!r}")
     return {"on_degenerate": options["on_degenerate"], "min_sine": sine,
             "min_separation_m": separation}
 
@@ -409,11 +404,11 @@ def hand_in_forearm(capture: Capture, forearm: Sequence[str] = ("q1", "q2", "q3"
     valid : (n,) bool array
         Frames where all four markers are present and the forearm frame is defined.
     """
-    _check(isinstance(capture, Capture), f"capture must be a Capture, got "
-           f"{type(capture).__name__}")
+    require(isinstance(capture, Capture), f"capture must be a Capture, got "
+            f"{type(capture).__name__}")
     names = tuple(forearm) if isinstance(forearm, Iterable) and not isinstance(
         forearm, str | bytes) else ()  # a generator is read once, here
-    _check(len(names) == 3, f"forearm must name three markers (q1, q2, q3), got {forearm!r}")
+    require(len(names) == 3, f"forearm must name three markers (q1, q2, q3), got {forearm!r}")
     for name in names:
         _marker_name(name, "each forearm marker")
     options = _frame_options("hand_in_forearm", frame_options)
@@ -429,7 +424,7 @@ def _file_path(path, what: str) -> Path:
     if isinstance(path, bytes):
         path = path.decode(errors="surrogateescape")
     require(isinstance(path, str | PathLike) and str(path).strip(), f"{what} must be a file "
-            f"path (str or pathlib.Path), got {type(path).__name__} {path!r}")
+            f"path (str or pathlib.Path), got {type(path).__name__} {path!r}", FileFormatError)
     return Path(path)
 
 
@@ -458,8 +453,8 @@ def read_capture(path, **options) -> Capture:
         lists those it does), or a file that breaks its format (the message says where).
     """
     path = _file_path(path, "the capture path")
-    require(not path.is_dir(), f"{path} is a folder, not a capture file")
-    require(path.is_file(), f"no capture file at {path}")
+    require(not path.is_dir(), f"{path} is a folder, not a capture file", FileFormatError)
+    require(path.is_file(), f"no capture file at {path}", FileFormatError)
     module = format_for(path, options, "reader")
     recording = module.read(path, **options)
     try:
@@ -490,12 +485,12 @@ def write_capture(path, capture: Capture, **options) -> Path:
         Unknown extension, a missing folder, an option the format does not accept, or a
         capture the format cannot hold (the message says why).
     """
-    _check(isinstance(capture, Capture), f"capture must be a Capture, got "
-           f"{type(capture).__name__}")
+    require(isinstance(capture, Capture), f"capture must be a Capture, got "
+            f"{type(capture).__name__}")
     path = _file_path(path, "the output path")
     module = format_for(path, options, "writer")
-    require(not path.is_dir(), f"cannot write {path}: it is a folder")
+    require(not path.is_dir(), f"cannot write {path}: it is a folder", FileFormatError)
     require(path.parent.is_dir(), f"cannot write {path}: the folder {path.parent} does not "
-            "exist; create it first")
+            "exist; create it first", FileFormatError)
     module.write(path, capture, **options)
     return path

@@ -44,8 +44,9 @@ from itertools import combinations
 
 import numpy as np
 
+from ._checks import require
 from .capture import Capture, hand_in_forearm, to_forearm
-from .errors import MarkerNotFoundError, WristlibError, WristlibWarning
+from .errors import MarkerNotFoundError, WristlibWarning
 from .formats._common import warn
 
 __all__ = ["MARKER_SETS", "RIGID_SPREAD_M", "WristMarkers", "explicit", "forearm_rigidity",
@@ -172,26 +173,21 @@ def _roles(capture: Capture, kind: _Set, side: str) -> tuple[tuple[str, str, str
     found = {}
     for role in ("q2", "q3", "hand"):
         found[role] = _find(capture, kind.name(side, getattr(kind, role)))
-        if found[role] is None:
-            raise MarkerNotFoundError(f"no marker {kind.name(side, getattr(kind, role))!r} "
-                                      f"({role}) in this capture")
+        require(found[role], f"no marker {kind.name(side, getattr(kind, role))!r} ({role}) in "
+                "this capture", MarkerNotFoundError)
     q2, q3 = found["q2"], found["q3"]
     present = [hit for name in kind.q1 if (hit := _find(capture, kind.name(side, name)))]
-    if not present:
-        raise MarkerNotFoundError(f"no forearm marker "
-                                  f"{' or '.join(kind.name(side, n) for n in kind.q1)} (q1) "
-                                  "in this capture")
+    require(present, f"no forearm marker {' or '.join(kind.name(side, n) for n in kind.q1)} "
+            "(q1) in this capture", MarkerNotFoundError)
     if kind.choose_q1_by_rigidity:
         spreads = {name: max(_spread(capture, name, q2), _spread(capture, name, q3))
                    for name in present}
         listed = ", ".join(f"{name} {1000 * value:.1f} mm" for name, value in spreads.items())
         present = [name for name in present if spreads[name] <= RIGID_SPREAD_M]
-        if not present:
-            raise MarkerNotFoundError(
-                f"no third marker keeps its distances to {q2} and {q3} within "
+        require(present, f"no third marker keeps its distances to {q2} and {q3} within "
                 f"{1000 * RIGID_SPREAD_M:.0f} mm (largest 5-95 % range of the two: {listed}), "
                 "so none is fixed to the forearm and eq. (1) has no frame here; name three "
-                "forearm markers explicitly")
+                "forearm markers explicitly", MarkerNotFoundError)
     return (present[0], q2, q3), found["hand"]
 
 
@@ -206,11 +202,9 @@ def resolve(capture: Capture, markerset: str, side: str) -> WristMarkers:
     WristlibError
         An unknown set or side.
     """
-    if markerset not in MARKER_SETS:
-        raise WristlibError(f"unknown marker set {markerset!r}; known: "
-                            f"{', '.join(MARKER_SETS)}")
-    if side not in SIDES:
-        raise WristlibError(f"side must be 'R' or 'L', got {side!r}")
+    require(markerset in MARKER_SETS, f"unknown marker set {markerset!r}; known: "
+            f"{', '.join(MARKER_SETS)}")
+    require(side in SIDES, f"side must be 'R' or 'L', got {side!r}")
     try:
         forearm, hand = _roles(capture, MARKER_SETS[markerset], side)
     except MarkerNotFoundError as err:
@@ -223,11 +217,9 @@ def resolve(capture: Capture, markerset: str, side: str) -> WristMarkers:
 
 def explicit(capture: Capture, forearm: Sequence[str], hand: str, side: str = "") -> WristMarkers:
     """Markers named by the user, resolved to full names; ``side="L"`` mirrors. Warns as above."""
-    if side not in ("", *SIDES):
-        raise WristlibError(f"side must be 'R', 'L' or '' (not mirrored), got {side!r}")
+    require(side in ("", *SIDES), f"side must be 'R', 'L' or '' (not mirrored), got {side!r}")
     full = tuple(capture.resolve(name) for name in forearm)
-    if len(full) != 3:
-        raise WristlibError(f"forearm must name three markers (q1, q2, q3), got {forearm!r}")
+    require(len(full) == 3, f"forearm must name three markers (q1, q2, q3), got {forearm!r}")
     return _warn_if_not_rigid(WristMarkers(full, capture.resolve(hand), side,
                                            mirrored=side == "L",
                                            spreads=forearm_rigidity(capture, full)))

@@ -10,6 +10,7 @@ from __future__ import annotations
 import sys
 import warnings
 from collections.abc import Mapping
+from functools import partial
 from pathlib import Path
 from types import MappingProxyType
 from typing import NamedTuple
@@ -69,10 +70,8 @@ class Recording(NamedTuple):
     description: str
 
 
-def require(condition, message: str) -> None:
-    """A FileFormatError with ``message`` (the file, the field, what to do) unless ``condition``."""
-    if not condition:
-        raise FileFormatError(message)
+# A FileFormatError with the message (the file, the field, what to do) unless the condition.
+require = partial(_checks.require, error=FileFormatError)
 
 
 def warn(message: str, category=FileFormatWarning) -> None:
