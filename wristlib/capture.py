@@ -373,6 +373,15 @@ def to_forearm(p, q1, q2, q3, **frame_options) -> np.ndarray:
     -------
     (..., 3) array
         ``p'`` in metres; NaN in frames with a missing marker or degenerate forearm markers.
+
+    Examples
+    --------
+    With ``q2`` along x from ``q1`` and ``q3`` along z, the plane's normal ``y'`` is ``-y``:
+
+    >>> import numpy as np
+    >>> q1, q2, q3 = np.zeros(3), np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0])
+    >>> to_forearm(np.array([0.5, 0.2, 0.1]), q1, q2, q3)
+    array([ 0.5, -0.2, -0.1])
     """
     options = _frame_options("to_forearm", frame_options)
     point = _checks.points(p, "p", "x, y, z in metres", nan=True)
