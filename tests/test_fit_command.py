@@ -93,7 +93,7 @@ def test_unknown_marker_and_missing_file_fail_with_a_message(repo, in_tmp, capsy
 def test_bad_options_are_command_line_errors(repo, in_tmp, capsys):
     capture = str(repo / "data" / "wrist_capture.csv")
     assert main(["fit", capture, "--forearm", "q1,q2"]) == 2
-    assert "three marker names" in capsys.readouterr().err
+    assert "three different marker names" in capsys.readouterr().err
     assert main(["fit", capture, "--k", "big"]) == 2
     assert main(["fit", capture, "--figure", str(in_tmp / "no" / "such" / "f.png")]) == 1
     assert "does not exist" in capsys.readouterr().err
@@ -136,7 +136,7 @@ def test_a_hand_marker_that_does_not_move_is_named(repo, in_tmp, capsys):
 def test_forearm_and_hand_markers_must_be_different(repo, in_tmp, capsys):
     data = str(repo / "data" / "wrist_capture.csv")
     assert main(["fit", data, "--forearm", "q1,q1,q2", "--no-figure"]) != 0
-    assert "three different markers" in capsys.readouterr().err
+    assert "three different marker names" in capsys.readouterr().err
     assert main(["fit", data, "--hand", "q1", "--no-figure"]) != 0
     assert "one of the forearm markers" in capsys.readouterr().err
 

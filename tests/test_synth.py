@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import re
 import shlex
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,6 +20,7 @@ from wristlib.synth import (
     PAPER_RADII_M,
     SEGMENT_NAMES,
     CaptureTruth,
+    TwoAxisTruth,
     hand_path,
     hand_surface,
     load_truth,
@@ -222,20 +224,27 @@ def test_out_of_range_parameters_are_refused(options, message):
     assert issubclass(WristlibError, ValueError)
 
 
-def test_truth_survives_json(tmp_path, default):
-    _, truth = default
-    path = save_truth(tmp_path / "t.json", truth)
-    back = load_truth(path)
+@pytest.mark.parametrize(("mechanism", "kind"), [("ellipsoid", CaptureTruth),
+                                              ("two_axis", TwoAxisTruth)])
+def test_truth_survives_json(tmp_path, mechanism, kind):
+    """Both truths read back field for field (merged with the two-axis round trip)."""
+    _, truth = simulate_capture(mechanism=mechanism, duration_s=10.0)
+    back = load_truth(save_truth(tmp_path / "t.json", truth))
+    assert isinstance(back, kind)
     for key in truth.keys():
         if isinstance(truth[key], np.ndarray):
-            np.testing.assert_array_equal(back[key], truth[key])
+            np.testing.assert_array_equal(back[key], truth[key], err_msg=key)
         elif key == "forearm_markers":
+            assert truth[key].keys() == back[key].keys()
             for name in truth[key]:
                 np.testing.assert_array_equal(back[key][name], truth[key][name])
         else:
             assert back[key] == truth[key], key
+
+
+def test_a_truth_file_that_is_not_one_says_so(tmp_path):
     (tmp_path / "bad.json").write_text("{")
-    with pytest.raises(WristlibError, match="not valid JSON"):
+    with pytest.raises(WristlibError, match="not JSON"):
         load_truth(tmp_path / "bad.json")
     (tmp_path / "short.json").write_text('{"center": [0, 0, 0]}')
     with pytest.raises(WristlibError, match="lacks the field"):
@@ -244,20 +253,17 @@ def test_truth_survives_json(tmp_path, default):
         load_truth(tmp_path / "none.json")
 
 
-def _documented_command(repo, out="data/wrist_capture.csv"):
+@pytest.mark.parametrize("target", ["data/wrist_capture.csv", "data/wrist_capture_two_axis.csv"])
+def test_data_folder_is_what_the_documented_command_makes(repo, tmp_path, capsys, target):
+    """Each shipped capture and truth is what data/README.md's command makes (merged with the
+    two-axis twin of this test)."""
     text = (repo / "data" / "README.md").read_text()
-    commands = re.findall(rf"^wristlib simulate .* {re.escape(out)}$", text, flags=re.MULTILINE)
-    assert len(commands) == 1, f"data/README.md must give exactly one command that makes {out}"
-    return shlex.split(commands[0])[1:]
-
-
-def test_data_folder_is_what_the_documented_command_makes(repo, tmp_path, capsys):
-    argv = _documented_command(repo)
-    assert argv[-1] == "data/wrist_capture.csv"
-    out = tmp_path / "wrist_capture.csv"
+    commands = re.findall(rf"^wristlib simulate .* {re.escape(target)}$", text, re.MULTILINE)
+    assert len(commands) == 1, f"data/README.md must give exactly one command that makes {target}"
+    argv = shlex.split(commands[0])[1:]
+    out = tmp_path / Path(target).name
     assert main(argv[:-1] + [str(out)]) == 0
-    made, shipped = out.read_text().splitlines(), (repo / "data/wrist_capture.csv").read_text(
-    ).splitlines()
+    made, shipped = out.read_text().splitlines(), (repo / target).read_text().splitlines()
     assert made[:6] == shipped[:6]  # comment header and column names, exactly
     assert len(made) == len(shipped) == 3600 + 6
     # Same numbers to the printed precision: 7 decimals in metres (one unit of the last place
@@ -265,9 +271,10 @@ def test_data_folder_is_what_the_documented_command_makes(repo, tmp_path, capsys
     a = np.array([row.split(",") for row in made[6:]], dtype=float)
     b = np.array([row.split(",") for row in shipped[6:]], dtype=float)
     np.testing.assert_allclose(a, b, atol=1.01e-7, rtol=0)
-    made_truth = json.loads((tmp_path / "wrist_capture_truth.json").read_text())
-    shipped_truth = json.loads((repo / "data/wrist_capture_truth.json").read_text())
-    assert made_truth.keys() == shipped_truth.keys()
+    truth_name = Path(target).stem + "_truth.json"
+    made_truth = json.loads((tmp_path / truth_name).read_text())
+    shipped_truth = json.loads((repo / "data" / truth_name).read_text())
+    assert list(made_truth) == list(shipped_truth)  # the fields in the file's order
     for key, value in shipped_truth.items():
         if isinstance(value, list | float) and key != "segments":
             np.testing.assert_allclose(np.asarray(made_truth[key], dtype=float),

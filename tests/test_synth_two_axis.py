@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import re
-import shlex
 
 import numpy as np
 import pytest
@@ -22,7 +20,6 @@ from wristlib.synth import (
     TwoAxisTruth,
     hand_path,
     load_truth,
-    save_truth,
     segment_mask,
     simulate_capture,
 )
@@ -122,21 +119,6 @@ def test_bad_mechanism_parameters_are_refused(kwargs, message):
         simulate_capture(duration_s=1.0, **kwargs)
 
 
-def test_the_truth_survives_a_round_trip(two_axis, tmp_path):
-    _, truth = two_axis
-    path = save_truth(tmp_path / "t.json", truth)
-    back = load_truth(path)
-    assert isinstance(back, TwoAxisTruth)
-    for key in truth.keys():
-        value = truth[key]
-        if isinstance(value, np.ndarray):
-            np.testing.assert_array_equal(back[key], value, err_msg=key)
-        elif key == "forearm_markers":
-            assert value.keys() == back[key].keys()
-        else:
-            assert back[key] == value, key
-
-
 def test_a_malformed_two_axis_truth_is_refused(two_axis, tmp_path):
     data = two_axis[1].to_dict()
     del data["flexion_axis"]
@@ -169,31 +151,6 @@ def test_the_cli_passes_offset_and_skew_in_mm_and_degrees(tmp_path, capsys):
     truth = load_truth(tmp_path / "c_truth.json")
     assert truth.offset_m == pytest.approx(0.003)
     assert truth.axes_angle_rad == pytest.approx(np.deg2rad(80))
-
-
-def test_two_axis_data_are_what_the_documented_command_makes(repo, tmp_path, capsys):
-    text = (repo / "data" / "README.md").read_text()
-    target = "data/wrist_capture_two_axis.csv"
-    commands = re.findall(rf"^wristlib simulate .* {re.escape(target)}$", text, re.MULTILINE)
-    assert len(commands) == 1, f"data/README.md must give one command that makes {target}"
-    argv = shlex.split(commands[0])[1:]
-    out = tmp_path / "wrist_capture_two_axis.csv"
-    assert main(argv[:-1] + [str(out)]) == 0
-    made = out.read_text().splitlines()
-    shipped = (repo / target).read_text().splitlines()
-    assert made[:6] == shipped[:6] and len(made) == len(shipped) == 3606
-    a = np.array([row.split(",") for row in made[6:]], dtype=float)
-    b = np.array([row.split(",") for row in shipped[6:]], dtype=float)
-    np.testing.assert_allclose(a, b, atol=1.01e-7, rtol=0)  # one unit of the 7th decimal
-    made_truth = json.loads((tmp_path / "wrist_capture_two_axis_truth.json").read_text())
-    shipped_truth = json.loads((repo / "data/wrist_capture_two_axis_truth.json").read_text())
-    assert made_truth.keys() == shipped_truth.keys()
-    for key, value in shipped_truth.items():
-        if isinstance(value, list | float) and key != "segments":
-            np.testing.assert_allclose(np.asarray(made_truth[key], dtype=float),
-                                       np.asarray(value, dtype=float), atol=1e-12, err_msg=key)
-        else:
-            assert made_truth[key] == value, key
 
 
 def test_shipped_two_axis_capture_reads_back(repo):

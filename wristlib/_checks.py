@@ -213,3 +213,13 @@ def joint(value, name: str, needs: tuple[str, ...]) -> int:
         raise WristlibError(f"{name}.dof must be a positive integer (the number of joint "
                             f"variables); got {dof!r}")
     return int(dof)
+
+
+def require(condition, message: str, error: type[WristlibError] = WristlibError) -> None:
+    """Raise ``error(message)`` unless ``condition``: the one-line form of a check on values.
+
+    For what the helpers above do not cover (a bound that catches a wrong unit, two arguments
+    that must agree); ``message`` says what is wrong and what to do, as theirs do.
+    """
+    if not condition:
+        raise error(message)

@@ -30,12 +30,14 @@ input is wrong (the message says why), 2 for a wrong command line.
 from __future__ import annotations
 
 import argparse
+import importlib
 import sys
 import warnings
 from pathlib import Path
 
 import numpy as np
 
+from ._checks import require
 from .errors import WristlibError
 
 __all__ = ["main", "build_parser", "truth_path_for"]
@@ -47,6 +49,12 @@ def truth_path_for(out: Path) -> Path:
     return out.with_name(f"{out.stem}_truth.json")
 
 
+def _folder_exists(path, what: str = "") -> None:
+    """Refuse an output path whose folder is missing (``what``: which option names it)."""
+    folder = Path(path).parent
+    require(folder.is_dir(), f"the folder {folder}{what} does not exist; create it first")
+
+
 def _simulate(args) -> int:
     from .capture import write_capture
     from .formats import format_for
@@ -56,30 +64,20 @@ def _simulate(args) -> int:
     # that a wrong --truth never leaves a capture without its truth (or overwrites it).
     out = Path(args.out)
     format_for(out)  # an unknown extension is refused here, naming the formats
-    if not out.parent.is_dir():
-        raise WristlibError(f"the folder {out.parent} does not exist; create it first")
+    _folder_exists(out)
     truth_path = Path(args.truth) if args.truth else truth_path_for(out)
-    if truth_path.resolve() == out.resolve():
-        raise WristlibError(f"--truth {truth_path} is the output capture itself; the truth would "
-                            "overwrite the capture: give the truth a different file name")
-    if not truth_path.parent.is_dir():
-        raise WristlibError(f"the folder {truth_path.parent} of --truth does not exist; create it "
-                            "first")
+    require(truth_path.resolve() != out.resolve(), f"--truth {truth_path} is the output capture "
+            "itself; the truth would overwrite the capture: give the truth a different file name")
+    _folder_exists(truth_path, " of --truth")
     for path in (out, truth_path):
-        if path.is_dir():
-            raise WristlibError(f"{path} is a folder; give a file name")
-    capture, truth = simulate_capture(
-        duration_s=args.duration_s,
-        rate_hz=args.rate_hz,
-        noise_m=args.noise_mm * 1e-3,
-        soft_tissue_m=args.soft_tissue_mm * 1e-3,
-        dropout_fraction=args.dropout_fraction,
-        depression_depth_m=args.depression_depth_mm * 1e-3,
-        depression_width_rad=np.deg2rad(args.depression_width_deg),
-        forearm_motion=args.forearm_motion,
-        seed=args.seed,
-        **_mechanism_options(args),
-    )
+        require(not path.is_dir(), f"{path} is a folder; give a file name")
+    options = {name: getattr(args, name) for name, *_ in _SIMULATE_OPTIONS}
+    for name in [name for name in options if name.endswith(("_mm", "_deg"))]:
+        value = options.pop(name)
+        if value is not None:
+            si = value * 1e-3 if name.endswith("_mm") else float(np.deg2rad(value))
+            options[name.replace("_mm", "_m").replace("_deg", "_rad")] = si
+    capture, truth = simulate_capture(**options, **_mechanism_options(args))
     write_capture(out, capture)
     save_truth(truth_path, truth)
     print(f"wrote {out} ({capture.n_frames} frames at {capture.rate_hz:g} Hz, markers "
@@ -87,65 +85,53 @@ def _simulate(args) -> int:
     return 0
 
 
+# simulate's options: (name, default, help); the unit is in the name, converted to SI.
+_SIMULATE_OPTIONS = (
+    ("seed", 2009, "random seed (default 2009)"),
+    ("duration_s", 60.0, "seconds (default 60)"),
+    ("rate_hz", 60.0, "frames/s (default 60)"),
+    ("noise_mm", 0.2, "measurement noise, s.d. per coordinate, mm (default 0.2)"),
+    ("soft_tissue_mm", 0.0, "largest soft-tissue slide of a marker, mm (default 0)"),
+    ("dropout_fraction", 0.0, "share of each marker's frames missing, 0..1 (default 0)"),
+    ("depression_depth_mm", 0.0, "depth of the central hollow of the surface, mm (default 0)"),
+    ("depression_width_deg", 20.0, "angular width of the hollow, degrees (default 20)"),
+    ("forearm_motion", 1.0, "scale of the forearm's sway in the laboratory (default 1; 0 = "
+                            "still)"),
+    ("offset_mm", None, "two-axis only: common perpendicular of the axes, mm (default 6)"),
+    ("skew_deg", None, "two-axis only: how far the axes are from perpendicular, degrees "
+                       "(default 5)"),
+)
+
+
 def _mechanism_options(args) -> dict:
-    """``simulate_capture``'s mechanism keywords: the two-axis ones only for that mechanism."""
+    """``simulate_capture``'s mechanism keyword, after the two mechanisms' options are sorted."""
     mechanism = args.mechanism.replace("-", "_")
     if mechanism == "ellipsoid":
-        if args.offset_mm is not None or args.skew_deg is not None:
-            raise WristlibError("--offset-mm and --skew-deg describe the two-axis wrist; add "
-                                "--mechanism two-axis")
-        return {}
-    if args.depression_depth_mm:
-        raise WristlibError("--depression-depth-mm belongs to the ellipsoid; the two-axis wrist "
-                            "has no hollow")
-    options = {"mechanism": mechanism}
-    if args.offset_mm is not None:
-        options["offset_m"] = args.offset_mm * 1e-3
-    if args.skew_deg is not None:
-        options["skew_rad"] = float(np.deg2rad(args.skew_deg))
-    return options
+        require(args.offset_mm is None and args.skew_deg is None, "--offset-mm and --skew-deg "
+                "describe the two-axis wrist; add --mechanism two-axis")
+    else:
+        require(not args.depression_depth_mm, "--depression-depth-mm belongs to the ellipsoid; "
+                "the two-axis wrist has no hollow")
+    return {"mechanism": mechanism}
 
 
-def _coverage(args) -> int:
-    from .coverage import coverage_study, write_study
-
-    if not Path(args.out).parent.is_dir():
-        raise WristlibError(f"the folder {Path(args.out).parent} does not exist; create it first")
-    study = coverage_study(args.captures, args.first_seed, args.level,
-                           correct_bias=not args.no_bias_correction)
-    write_study(args.out, study)
-    for key, values in study["coverage"].items():
-        print(f"{key}: " + ", ".join(f"{r:.3f} ± {e:.3f}" for r, e in
-                                     zip(values["rate"], values["standard_error"], strict=True)))
-    print(f"wrote {args.out} ({study['n_captures']} captures, {study['n_failed']} failed)")
-    return 0
-
-
-def _design(args) -> int:
-    from .design import design_chart, write_chart
-
-    if not Path(args.out).parent.is_dir():
-        raise WristlibError(f"the folder {Path(args.out).parent} does not exist; create it first")
-    chart = design_chart(captures=args.captures, seed=args.seed)
-    options = "".join(f" --{name} {value}" for name, value, default in
-                      (("captures", args.captures, 1), ("seed", args.seed, 2009))
-                      if value != default)
-    chart["command"] = f"wristlib design {args.out}{options}"
-    write_chart(args.out, chart)
-    failed = sum(row["captures"] == 0 for row in chart["rows"])
-    print(f"wrote {args.out} ({len(chart['rows'])} protocols, {failed} not fitted)")
-    return 0
+def _add_simulate(sim) -> None:
+    sim.add_argument("out", metavar="OUT", help="output capture: .csv, .trc or .c3d")
+    sim.add_argument("--truth", metavar="PATH", help="where to write the truth JSON "
+                     "(default: OUT's stem + _truth.json)")
+    for name, default, text in _SIMULATE_OPTIONS:
+        sim.add_argument("--" + name.replace("_", "-"), type=int if name == "seed" else float,
+                         default=default, help=text)
+    sim.add_argument("--mechanism", choices=("ellipsoid", "two-axis", "two_axis"),
+                     default="ellipsoid", help="the hand model: the paper's ellipsoid (default) "
+                     "or two offset revolute axes")
 
 
 def _info(args) -> int:
     from .capture import read_capture
     from .markersets import matching_sets
 
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        capture = read_capture(args.file, **({"units": args.units} if args.units else {}))
-    for warning in caught:
-        print(f"wristlib: warning: {warning.message}", file=sys.stderr)
+    capture = read_capture(args.file, **({"units": args.units} if args.units else {}))
     print(f"file: {args.file}")
     if capture.description:
         print(f"description: {capture.description}")
@@ -158,149 +144,135 @@ def _info(args) -> int:
     return 0
 
 
-def _fit_missing(args) -> int:
-    print("wristlib: error: the 'fit' command is not available in this installation "
-          f"(wristlib.fit_command could not be imported: {args.fit_import_error})",
-          file=sys.stderr)
-    return 1
-
-
-def build_parser(with_fit: bool = False) -> argparse.ArgumentParser:
-    """The argument parser; ``with_fit`` imports :mod:`wristlib.fit_command` for its options."""
-    parser = argparse.ArgumentParser(
-        prog="wristlib", description="The ellipsoid wrist joint from motion capture.")
-    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    _add_simulate(commands)
-    _add_info(commands)
-    _add_fit(commands, with_fit)
-    _add_coverage(commands)
-    compare = commands.add_parser(
-        "compare", help="score the joint models on held-out frames",
-        description="Blocked cross-validation of the sphere, ellipsoid and two-axis wrist.")
-    from . import compare_command
-
-    compare_command.add_arguments(compare)
-    compare.set_defaults(handler=compare_command.run)
-    return parser
-
-
-def _add_simulate(commands) -> None:
-    sim = commands.add_parser(
-        "simulate", help="simulate a wrist capture with its ground truth",
-        description="Simulate a wrist capture like the paper's (Section 3.1) and write it with "
-                    "its ground truth (JSON, beside it unless --truth is given).")
-    sim.add_argument("out", metavar="OUT", help="output capture: .csv, .trc or .c3d")
-    sim.add_argument("--truth", metavar="PATH", help="where to write the truth JSON "
-                     "(default: OUT's stem + _truth.json)")
-    sim.add_argument("--seed", type=int, default=2009, help="random seed (default 2009)")
-    sim.add_argument("--duration-s", type=float, default=60.0, help="seconds (default 60)")
-    sim.add_argument("--rate-hz", type=float, default=60.0, help="frames/s (default 60)")
-    sim.add_argument("--noise-mm", type=float, default=0.2,
-                     help="measurement noise, s.d. per coordinate, mm (default 0.2)")
-    sim.add_argument("--soft-tissue-mm", type=float, default=0.0,
-                     help="largest soft-tissue slide of a marker, mm (default 0)")
-    sim.add_argument("--dropout-fraction", type=float, default=0.0,
-                     help="share of each marker's frames missing, 0..1 (default 0)")
-    sim.add_argument("--depression-depth-mm", type=float, default=0.0,
-                     help="depth of the central hollow of the surface, mm (default 0)")
-    sim.add_argument("--depression-width-deg", type=float, default=20.0,
-                     help="angular width of the hollow, degrees (default 20)")
-    sim.add_argument("--forearm-motion", type=float, default=1.0,
-                     help="scale of the forearm's sway in the laboratory (default 1; 0 = still)")
-    sim.add_argument("--mechanism", choices=("ellipsoid", "two-axis", "two_axis"),
-                     default="ellipsoid", help="the hand model: the paper's ellipsoid (default) "
-                     "or two offset revolute axes")
-    sim.add_argument("--offset-mm", type=float, default=None,
-                     help="two-axis only: common perpendicular of the axes, mm (default 6)")
-    sim.add_argument("--skew-deg", type=float, default=None,
-                     help="two-axis only: how far the axes are from perpendicular, degrees "
-                          "(default 5)")
-    sim.set_defaults(handler=_simulate)
-
-
-def _add_info(commands) -> None:
-    info = commands.add_parser("info", help="describe a capture file",
-                               description="Print markers, rate, units, frames and drop-outs "
-                                           "of a CSV, TRC or C3D capture.")
+def _add_info(info) -> None:
     info.add_argument("file", metavar="FILE")
-    info.add_argument("--units", default=None, metavar="UNIT",
-                      help="length unit of the file's coordinates (m, cm, mm, um), for a file "
-                           "without a known unit")
-    info.set_defaults(handler=_info)
+    add_units_argument(info)
 
 
-def _add_fit(commands, with_fit: bool) -> None:
-    fit = commands.add_parser("fit", help="fit the wrist ellipsoid to a capture",
-                              description="Fit the wrist ellipsoid of eqs. (2)-(7) to a capture.")
-    if with_fit:
-        try:
-            from . import fit_command
-        except ImportError as err:
-            fit.add_argument("rest", nargs=argparse.REMAINDER)
-            fit.set_defaults(handler=_fit_missing, fit_import_error=str(err))
-        else:
-            fit_command.add_arguments(fit)
-            fit.set_defaults(handler=fit_command.run)
-    else:
-        fit.add_argument("rest", nargs=argparse.REMAINDER)
-        fit.set_defaults(handler=_fit_missing, fit_import_error="not requested")
+def add_units_argument(parser) -> None:
+    """``--units``, for a capture file whose length unit is missing or unknown."""
+    parser.add_argument("--units", default=None, metavar="UNIT",
+                        help="length unit of the file's coordinates (m, cm, mm, um), for a file "
+                             "without a known unit")
 
 
-def _add_coverage(commands) -> None:
-    cov = commands.add_parser(
-        "coverage", help="how often the fit's intervals hold the truth",
-        description="The coverage study of wristlib.fit.ellipsoid_intervals over simulated "
-                    "captures with known truth (slow: several seconds a capture).")
+def _coverage(args) -> int:
+    from .coverage import coverage_study, write_study
+
+    _folder_exists(args.out)
+    study = coverage_study(args.captures, args.first_seed, args.level,
+                           correct_bias=not args.no_bias_correction)
+    write_study(args.out, study)
+    for key, values in study["coverage"].items():
+        print(f"{key}: " + ", ".join(f"{r:.3f} ± {e:.3f}" for r, e in
+                                     zip(values["rate"], values["standard_error"], strict=True)))
+    print(f"wrote {args.out} ({study['n_captures']} captures, {study['n_failed']} failed)")
+    return 0
+
+
+def _add_coverage(cov) -> None:
     cov.add_argument("out", metavar="OUT.json")
     cov.add_argument("--captures", type=int, default=100, help="captures (default 100)")
     cov.add_argument("--first-seed", type=int, default=10_000, help="first seed (10000)")
     cov.add_argument("--level", type=float, default=0.95, help="interval level (0.95)")
     cov.add_argument("--no-bias-correction", action="store_true",
                      help="the intervals about the uncorrected refined fit")
-    cov.set_defaults(handler=_coverage)
-    design = commands.add_parser(
-        "design", help="interval widths of the radii against the protocol",
-        description="The design chart of wristlib.design: the half-width of each radius's "
-                    "95 % interval over a grid of flexion and deviation spans, with and "
-                    "without circumduction, and marker noise (slow: minutes).")
+
+
+def _design(args) -> int:
+    from .design import design_chart, write_chart
+
+    _folder_exists(args.out)
+    chart = design_chart(captures=args.captures, seed=args.seed)
+    options = "".join(f" --{name} {value}" for name, value, default in
+                      (("captures", args.captures, 1), ("seed", args.seed, 2009))
+                      if value != default)
+    chart["command"] = f"wristlib design {args.out}{options}"
+    write_chart(args.out, chart)
+    failed = sum(row["captures"] == 0 for row in chart["rows"])
+    print(f"wrote {args.out} ({len(chart['rows'])} protocols, {failed} not fitted)")
+    return 0
+
+
+def _add_design(design) -> None:
     design.add_argument("out", metavar="OUT.json")
     design.add_argument("--captures", type=int, default=1, help="captures per protocol (1)")
     design.add_argument("--seed", type=int, default=2009, help="first seed (2009)")
-    design.set_defaults(handler=_design)
 
 
-def _wants_fit(argv: list[str]) -> bool:
-    commands = [a for a in argv if not a.startswith("-")]
-    return bool(commands) and commands[0] == "fit"
+def _command_module(name: str):
+    """``add_arguments`` and ``run`` of :mod:`wristlib.<name>_command`.
+
+    If the module cannot be imported, the command takes any arguments and is refused with the
+    reason (exit status 1) while the others still work.
+    """
+    try:
+        module = importlib.import_module(f".{name}_command", __package__)
+    except ImportError as err:
+        reason = (f"the '{name}' command is not available in this installation "
+                  f"(wristlib.{name}_command could not be imported: {err})")
+
+        def refuse(args):
+            raise WristlibError(reason)
+        return (lambda sub: sub.add_argument("rest", nargs=argparse.REMAINDER)), refuse
+    return module.add_arguments, module.run
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser: every subcommand with its options and its ``handler``."""
+    parser = argparse.ArgumentParser(
+        prog="wristlib", description="The ellipsoid wrist joint from motion capture.")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    table = (
+        ("simulate", "simulate a wrist capture with its ground truth",
+         "Simulate a wrist capture like the paper's (Section 3.1) and write it with its ground "
+         "truth (JSON, beside it unless --truth is given).", _add_simulate, _simulate),
+        ("info", "describe a capture file", "Print markers, rate, units, frames and drop-outs "
+         "of a CSV, TRC or C3D capture.", _add_info, _info),
+        ("fit", "fit the wrist ellipsoid to a capture",
+         "Fit the wrist ellipsoid of eqs. (2)-(7) to a capture.", *_command_module("fit")),
+        ("coverage", "how often the fit's intervals hold the truth",
+         "The coverage study of wristlib.fit.ellipsoid_intervals over simulated captures with "
+         "known truth (slow: several seconds a capture).", _add_coverage, _coverage),
+        ("design", "interval widths of the radii against the protocol",
+         "The design chart of wristlib.design: the half-width of each radius's 95 % interval "
+         "over a grid of flexion and deviation spans, with and without circumduction, and "
+         "marker noise (slow: minutes).", _add_design, _design),
+        ("compare", "score the joint models on held-out frames", "Blocked cross-validation of "
+         "the sphere, ellipsoid and two-axis wrist.", *_command_module("compare")),
+    )
+    for name, short, description, add_arguments, handler in table:
+        sub = commands.add_parser(name, help=short, description=description)
+        add_arguments(sub)
+        sub.set_defaults(handler=handler)
+    return parser
 
 
 def main(argv=None) -> int:
     """Run the command line; returns the exit status."""
-    argv = list(sys.argv[1:] if argv is None else argv)
-    parser = build_parser(with_fit=_wants_fit(argv))
+    parser = build_parser()
     try:
-        args = parser.parse_args(argv)
+        args = parser.parse_args(sys.argv[1:] if argv is None else list(argv))
     except SystemExit as exit_:
         return int(exit_.code or 0)
     # Warnings are recorded, not left to Python's default display, so that they can be shown
     # before an error: a warning (degenerate frames, a file cut short) often explains the
-    # error that follows it.
+    # error that follows it. A command passes on the warnings it recorded itself by warning
+    # them again.
     with warnings.catch_warnings(record=True) as caught:
         # wristlib's own warnings are all UserWarnings; other categories (a library's
         # DeprecationWarning) keep the filters they had, so no new noise is shown.
         warnings.simplefilter("always", UserWarning)
         try:
             status = int(args.handler(args) or 0)
-        except (ValueError, OSError) as err:
+        except (ValueError, OSError, MemoryError) as err:
             # Every bad input in wristlib is a ValueError subclass with a message for people;
             # an OSError is a file that cannot be read or written.
+            if isinstance(err, MemoryError):
+                err = (f"not enough memory for this request ({err}); ask for less (fewer "
+                       "frames, a shorter capture)")
             _print_warnings(caught)
             print(f"wristlib: error: {err}", file=sys.stderr)
-            return 1
-        except MemoryError as err:
-            _print_warnings(caught)
-            print(f"wristlib: error: not enough memory for this request ({err}); ask for "
-                  "less (fewer frames, a shorter capture)", file=sys.stderr)
             return 1
     _print_warnings(caught)
     return status

@@ -17,12 +17,13 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import warnings
 from pathlib import Path
 
 import numpy as np
 
+from ._checks import require
 from .errors import WristlibError
+from .fit_command import add_marker_arguments, marker_fields, read_wrist
 
 __all__ = ["add_arguments", "add_marker_arguments", "run", "compare_capture", "DEFAULT_BLOCKS"]
 
@@ -31,17 +32,6 @@ DEFAULT_BLOCKS = 5
 #: The models of :data:`wristlib.evaluate.MODELS`, named here so that building the parser
 #: imports no fit (``tests/test_compare_command.py`` checks they agree).
 MODEL_NAMES = ("sphere", "ellipsoid_k4", "ellipsoid", "two_axis")
-
-
-def _names(text: str) -> tuple[str, str, str]:
-    names = tuple(part.strip() for part in text.split(","))
-    if len(names) != 3 or not all(names):
-        raise argparse.ArgumentTypeError(
-            f"--forearm needs three marker names separated by commas (q1,q2,q3), got {text!r}")
-    if len(set(names)) != 3:
-        raise argparse.ArgumentTypeError(
-            f"--forearm needs three different markers (a plane needs three points), got {text!r}")
-    return names
 
 
 def _folds(text: str):
@@ -66,25 +56,6 @@ def _models(text: str) -> tuple[str, ...]:
     return names
 
 
-def add_marker_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add CAPTURE and the options that pick its markers (also those of ``wristlib fit``)."""
-    parser.add_argument("capture", metavar="CAPTURE", help="capture file: .csv, .trc or .c3d")
-    parser.add_argument("--forearm", type=_names, default=None, metavar="A,B,C",
-                        help="the three forearm markers playing q1, q2, q3 of eq. (1) "
-                             "(default q1,q2,q3)")
-    parser.add_argument("--hand", default=None, metavar="P",
-                        help="the hand marker playing p (default p)")
-    parser.add_argument("--markerset", choices=("plugingait", "isb"), default=None,
-                        help="take the markers from a named marker set instead of --forearm "
-                             "and --hand (needs --side)")
-    parser.add_argument("--side", choices=("R", "L"), default=None,
-                        help="the arm for --markerset; L is mirrored so that the axes mean the "
-                             "same as on a right arm")
-    parser.add_argument("--units", default=None, metavar="UNIT",
-                        help="length unit of the file's coordinates (m, cm, mm, um), for a "
-                             "file without a known unit")
-
-
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``wristlib compare`` to its sub-parser."""
     add_marker_arguments(parser)
@@ -100,13 +71,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def _segments_beside(path: Path):
     """The segments of the truth file beside the capture, or None."""
     from .cli import truth_path_for
+    from .synth import _read_json
 
-    truth_path = truth_path_for(path)
-    if not truth_path.is_file():
-        return None
     try:
-        data = json.loads(truth_path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        data = _read_json(truth_path_for(path), "truth file")
+    except (OSError, WristlibError):
         return None
     segments = data.get("segments") if isinstance(data, dict) else None
     return segments or None
@@ -128,18 +97,13 @@ def compare_capture(path, forearm=None, hand=None, folds=None, models=None, *, m
         cross_validate,
         segment_folds,
     )
-    from .fit_command import read_wrist
-
     path = Path(path)
     capture, markers, points, valid, messages = read_wrist(path, forearm, hand, markerset, side,
                                                            units)
-    if not np.any(valid):
-        raise WristlibError("no frame has the four markers and a defined forearm frame")
     segments = _segments_beside(path)
-    if folds == "segments" and segments is None:
-        raise WristlibError(f"--folds segments needs the movement segments, from a truth file "
-                            f"{path.stem}_truth.json beside {path.name}; there is none (or it "
-                            f"has no segments): use --folds K for K contiguous blocks")
+    require(folds != "segments" or segments is not None, f"--folds segments needs the movement "
+            f"segments, from a truth file {path.stem}_truth.json beside {path.name}; there is "
+            f"none (or it has no segments): use --folds K for K contiguous blocks")
     if folds is None:
         folds = "segments" if segments is not None else DEFAULT_BLOCKS
     chosen = (segment_folds(segments, capture.time) if folds == "segments"
@@ -149,11 +113,7 @@ def compare_capture(path, forearm=None, hand=None, folds=None, models=None, *, m
     scores = cross_validate(points, chosen, tuple(models or MODELS), block_frames=block_frames)
     return {
         "capture": str(path),
-        "forearm": list(markers.forearm),
-        "hand": markers.hand,
-        "markerset": markers.markerset,
-        "side": markers.side,
-        "mirrored": markers.mirrored,
+        **marker_fields(markers),
         "markers": markers.describe(),
         "warnings": messages,
         "frames": int(capture.n_frames),
@@ -180,11 +140,9 @@ def _mm(value) -> str:
 
 def run(args) -> int:
     """Run ``wristlib compare`` with parsed ``args``; returns the exit status."""
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        result = compare_capture(args.capture, args.forearm, args.hand, args.folds, args.models,
-                                 markerset=args.markerset, side=args.side, units=args.units)
-    for message in [*result["warnings"], *(str(w.message) for w in caught)]:
+    result = compare_capture(args.capture, args.forearm, args.hand, args.folds, args.models,
+                             markerset=args.markerset, side=args.side, units=args.units)
+    for message in result["warnings"]:
         print(f"wristlib: warning: {message}", file=sys.stderr)
     if args.json:
         print(json.dumps(result, indent=2))

@@ -20,10 +20,11 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import norm
 
+from . import _checks
 from .capture import hand_in_forearm
 from .errors import FitError, WristlibError
 from .fit import ellipsoid_intervals
-from .synth import simulate_capture
+from .synth import _read_json, simulate_capture
 
 __all__ = ["capture_hits", "coverage_study", "write_study", "load_study", "WristlibError"]
 
@@ -82,12 +83,9 @@ def coverage_study(n_captures: int = 100, first_seed: int = 10_000, level: float
         ``coverage`` (``radii`` and ``center``: ``rate``, ``standard_error``, ``mean_z``,
         ``sd_z``, three each) and ``captures`` (one :func:`capture_hits` record each).
     """
-    if isinstance(n_captures, bool) or int(n_captures) < 1:
-        raise ValueError(f"n_captures must be a positive integer, got {n_captures!r}")
-    if not 0 < level < 1:
-        raise ValueError(f"level must be in (0, 1), e.g. 0.95; got {level!r}")
-    if method not in ("jacobian", "bootstrap"):
-        raise ValueError(f"method must be 'jacobian' or 'bootstrap', got {method!r}")
+    n_captures = _checks.count(n_captures, "n_captures", "simulated captures", minimum=1)
+    _checks.require(0 < level < 1, f"level must be in (0, 1), e.g. 0.95; got {level!r}")
+    _checks.choice(method, "method", ("jacobian", "bootstrap"))
     captures = [capture_hits(first_seed + i, level, method, correct_bias)
                 for i in range(int(n_captures))]
     done = [c for c in captures if c["error"] is None]
@@ -99,11 +97,16 @@ def coverage_study(n_captures: int = 100, first_seed: int = 10_000, level: float
 
 
 def write_study(path, study: dict) -> Path:
-    """Write a study as JSON, one capture per line."""
+    """Write a study as JSON, one capture per line (a design chart likewise, one row per line).
+
+    The result's one top-level list (a study's ``captures``, a chart's ``rows``) goes last, a
+    record per line; its other keys are indented above it.
+    """
     path = Path(path)
-    head = {k: v for k, v in study.items() if k != "captures"}
-    lines = [json.dumps(c) for c in study["captures"]]
-    text = json.dumps(head, indent=2)[:-2] + ',\n  "captures": [\n    ' + ",\n    ".join(lines)
+    rows = next(key for key, value in study.items() if isinstance(value, list))
+    head = {k: v for k, v in study.items() if k != rows}
+    lines = [json.dumps(c) for c in study[rows]]
+    text = json.dumps(head, indent=2)[:-2] + f',\n  "{rows}": [\n    ' + ",\n    ".join(lines)
     path.write_text(text + "\n  ]\n}\n", encoding="utf-8")
     return path
 
@@ -121,17 +124,9 @@ def load_study(path) -> dict:
     WristlibError
         The file is missing, not JSON, or lacks a study's keys.
     """
-    path = Path(path)
-    try:
-        study = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise WristlibError(f"no coverage study at {path}; make one with "
-                            f"'wristlib coverage {path}'") from None
-    except json.JSONDecodeError as err:
-        raise WristlibError(f"{path} is not JSON ({err})") from None
+    study = _read_json(path, "coverage study", f"; make one with 'wristlib coverage {path}'")
     missing = {"level", "n_captures", "coverage", "captures"} - set(study) \
         if isinstance(study, dict) else {"a JSON object"}
-    if missing:
-        raise WristlibError(
-            f"{path} is not a coverage study: it lacks {', '.join(sorted(missing))}")
+    _checks.require(not missing, f"{path} is not a coverage study: it lacks "
+                                 f"{', '.join(sorted(missing))}")
     return study

@@ -23,17 +23,18 @@ run is ``data/design_chart.json``, made by the command in ``data/README.md``) an
 from __future__ import annotations
 
 import itertools
-import json
-from pathlib import Path
 
 import numpy as np
 
+from . import _checks
 from .capture import hand_in_forearm
+from .coverage import write_study as write_chart
 from .errors import FitError, WristlibError
 from .fit import ellipsoid_intervals
 from .synth import (
     DEVIATION_RANGE_RAD,
     FLEXION_RANGE_RAD,
+    _read_json,
     segment_mask,
     simulate_capture,
 )
@@ -53,28 +54,19 @@ _PAPER_FLEXION_SPAN = float(np.ptp(FLEXION_RANGE_RAD))
 _PAPER_DEVIATION_SPAN = float(np.ptp(DEVIATION_RANGE_RAD))
 
 
-def _span(value, name: str, largest: float) -> float:
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise WristlibError(f"{name} must be a number of degrees, got {value!r}") from None
-    if not 0 < value <= largest:
-        raise WristlibError(f"{name} must be in (0, {largest:g}] degrees, got {value!r}")
-    return value
-
-
 def _check_protocol(flexion, deviation, circumduction, noise) -> tuple:
-    flexion = _span(flexion, "flexion_span_deg", 170.0)
-    deviation = _span(deviation, "deviation_span_deg", 90.0)
-    if not isinstance(circumduction, bool | np.bool_):
-        raise WristlibError(f"circumduction must be True or False, got {circumduction!r}")
-    try:
-        noise = float(noise)
-    except (TypeError, ValueError):
-        raise WristlibError(f"noise_mm must be a number of millimetres, got {noise!r}") from None
-    if not 0 < noise <= 10:
-        raise WristlibError(f"noise_mm must be in (0, 10] millimetres, got {noise!r}")
-    return flexion, deviation, bool(circumduction), noise
+    spans = []
+    for value, name, unit, largest in (
+            (flexion, "flexion_span_deg", "degrees", 170.0),
+            (deviation, "deviation_span_deg", "degrees", 90.0),
+            (noise, "noise_mm", "millimetres", 10.0)):
+        value = _checks.positive(value, name, unit)
+        _checks.require(value <= largest, f"{name} must be in (0, {largest:g}] {unit}, got "
+                                          f"{value!r}")
+        spans.append(value)
+    _checks.require(isinstance(circumduction, bool | np.bool_),
+                    f"circumduction must be True or False, got {circumduction!r}")
+    return spans[0], spans[1], bool(circumduction), spans[2]
 
 
 def _capture_points(flexion, deviation, circumduction, noise, seed) -> np.ndarray:
@@ -119,10 +111,8 @@ def protocol_halfwidths(flexion_span_deg, deviation_span_deg, circumduction: boo
         A span, the noise or ``captures`` out of range.
     """
     protocol = _check_protocol(flexion_span_deg, deviation_span_deg, circumduction, noise_mm)
-    if isinstance(captures, bool) or not isinstance(captures, int | np.integer) or captures < 1:
-        raise WristlibError(f"captures must be a positive integer, got {captures!r}")
-    if not 0 < level < 1:
-        raise WristlibError(f"level must be in (0, 1), e.g. 0.95; got {level!r}")
+    _checks.count(captures, "captures", "simulated captures per protocol", minimum=1)
+    _checks.require(0 < level < 1, f"level must be in (0, 1), e.g. 0.95; got {level!r}")
     widths, errors = [], []
     for k in range(int(captures)):
         try:
@@ -143,13 +133,12 @@ def row_seed(seed: int, index: int, captures: int) -> int:
 
 
 def _check_grid(grid) -> dict:
-    if not isinstance(grid, dict) or set(grid) != set(_KEYS):
-        raise WristlibError(f"a grid must have exactly the keys {', '.join(_KEYS)}")
+    _checks.require(isinstance(grid, dict) and set(grid) == set(_KEYS),
+                    f"a grid must have exactly the keys {', '.join(_KEYS)}")
     out = {}
     for key in _KEYS:
         values = list(grid[key])
-        if not values:
-            raise WristlibError(f"the grid's {key} is empty")
+        _checks.require(values, f"the grid's {key} is empty")
         out[key] = [bool(v) for v in values] if key == "circumduction" else \
             [float(v) for v in values]
     return out
@@ -188,16 +177,6 @@ def design_chart(grid=None, *, captures: int = 1, seed: int = DEFAULT_SEED,
     return {"grid": grid, "rows": out, "command": None, "seed": int(seed)}
 
 
-def write_chart(path, chart: dict) -> Path:
-    """Write a chart as JSON, one row per line."""
-    path = Path(path)
-    head = {k: v for k, v in chart.items() if k != "rows"}
-    lines = [json.dumps(r) for r in chart["rows"]]
-    text = json.dumps(head, indent=2)[:-2] + ',\n  "rows": [\n    ' + ",\n    ".join(lines)
-    path.write_text(text + "\n  ]\n}\n", encoding="utf-8")
-    return path
-
-
 def load_chart(path) -> dict:
     """Read a design chart (e.g. ``data/design_chart.json``).
 
@@ -216,21 +195,13 @@ def load_chart(path) -> dict:
     WristlibError
         The file is missing, not JSON or not a chart.
     """
-    path = Path(path)
-    try:
-        chart = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise WristlibError(f"no design chart at {path}; make one with "
-                          f"'wristlib design {path}'") from None
-    except json.JSONDecodeError as err:
-        raise WristlibError(f"{path} is not JSON ({err})") from None
-    if not isinstance(chart, dict) or set(chart) != {"grid", "rows", "command", "seed"}:
-        raise WristlibError(f"{path} is not a design chart: it needs exactly the keys grid, "
-                          f"rows, command, seed")
+    chart = _read_json(path, "design chart", f"; make one with 'wristlib design {path}'")
+    _checks.require(isinstance(chart, dict) and set(chart) == {"grid", "rows", "command", "seed"},
+                    f"{path} is not a design chart: it needs exactly the keys grid, rows, "
+                    f"command, seed")
     _check_grid(chart["grid"])
     need = set(_KEYS) | {"radii_halfwidth_mm", "captures"}
     for i, row in enumerate(chart["rows"]):
-        if not isinstance(row, dict) or set(row) != need:
-            raise WristlibError(f"row {i} of {path} needs exactly the keys "
-                              f"{', '.join(sorted(need))}")
+        _checks.require(isinstance(row, dict) and set(row) == need,
+                        f"row {i} of {path} needs exactly the keys {', '.join(sorted(need))}")
     return chart

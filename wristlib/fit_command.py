@@ -21,9 +21,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import FitError, WristlibError
+from ._checks import require
+from .errors import FitError
 
-__all__ = ["add_arguments", "run", "fit_capture", "read_wrist"]
+__all__ = ["add_arguments", "add_marker_arguments", "run", "fit_capture", "read_wrist",
+           "marker_fields"]
 
 
 def _k(text: str):
@@ -63,10 +65,36 @@ def _intervals(result: dict, level: float) -> tuple[dict | None, str | None]:
             "ci_level": level, "ci_method": ci.method}, None
 
 
+def _names(text: str) -> tuple[str, str, str]:
+    names = tuple(part.strip() for part in text.split(","))
+    if len(names) != 3 or not all(names) or len(set(names)) != 3:
+        raise argparse.ArgumentTypeError(
+            f"--forearm needs three different marker names separated by commas (q1,q2,q3: a "
+            f"plane needs three points), got {text!r}")
+    return names
+
+
+def add_marker_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add CAPTURE and the options that pick its markers (also those of ``wristlib compare``)."""
+    from .cli import add_units_argument
+
+    parser.add_argument("capture", metavar="CAPTURE", help="capture file: .csv, .trc or .c3d")
+    parser.add_argument("--forearm", type=_names, default=None, metavar="A,B,C",
+                        help="the three forearm markers playing q1, q2, q3 of eq. (1) "
+                             "(default q1,q2,q3)")
+    parser.add_argument("--hand", default=None, metavar="P",
+                        help="the hand marker playing p (default p)")
+    parser.add_argument("--markerset", choices=("plugingait", "isb"), default=None,
+                        help="take the markers from a named marker set instead of --forearm "
+                             "and --hand (needs --side)")
+    parser.add_argument("--side", choices=("R", "L"), default=None,
+                        help="the arm for --markerset; L is mirrored so that the axes mean the "
+                             "same as on a right arm")
+    add_units_argument(parser)
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``wristlib fit`` to its sub-parser."""
-    from .compare_command import add_marker_arguments
-
     add_marker_arguments(parser)
     parser.add_argument("--k", type=_k, default=4.0, metavar="K",
                         help="k of the constraint kJ - I^2 = 1: 4 (default, the paper) or "
@@ -92,11 +120,9 @@ def _choose_markers(capture, forearm, hand, markerset, side):
     from .markersets import explicit, resolve
 
     if markerset is not None:
-        if forearm is not None or hand is not None:
-            raise WristlibError("give either a marker set (--markerset) or the markers "
-                                "(--forearm, --hand), not both")
-        if side is None:
-            raise WristlibError(f"--markerset {markerset} needs --side R or --side L")
+        require(forearm is None and hand is None, "give either a marker set (--markerset) or "
+                "the markers (--forearm, --hand), not both")
+        require(side is not None, f"--markerset {markerset} needs --side R or --side L")
         return resolve(capture, markerset, side)
     return explicit(capture, forearm or ("q1", "q2", "q3"), hand or "p", side or "")
 
@@ -122,8 +148,19 @@ def read_wrist(path, forearm=None, hand=None, markerset=None, side=None, units=N
         warnings.simplefilter("always")
         capture = read_capture(path, **({"units": units} if units is not None else {}))
         markers = _choose_markers(capture, forearm, hand, markerset, side)
+        require(markers.hand not in markers.forearm, f"the hand marker {markers.hand!r} is one "
+                f"of the forearm markers; it does not move relative to the forearm", FitError)
         points, valid = hand_points(capture, markers)
-    return capture, markers, points, valid, [str(w.message) for w in caught]
+    messages = [str(w.message) for w in caught]
+    require(np.any(valid), "no frame has the four markers and a defined forearm frame"
+            + (": " + "; ".join(messages) if messages else ""), FitError)
+    return capture, markers, points, valid, messages
+
+
+def marker_fields(markers) -> dict:
+    """The markers used, as ``wristlib fit --json`` and ``wristlib compare --json`` give them."""
+    return {"forearm": list(markers.forearm), "hand": markers.hand,
+            "markerset": markers.markerset, "side": markers.side, "mirrored": markers.mirrored}
 
 
 def fit_capture(path, forearm=None, hand=None, k=4.0, *, markerset=None, side=None,
@@ -152,13 +189,7 @@ def fit_capture(path, forearm=None, hand=None, k=4.0, *, markerset=None, side=No
     capture, markers, points, valid, messages = read_wrist(path, forearm, hand, markerset,
                                                            side, units)
     names = [*markers.forearm, markers.hand]
-    if names[3] in names[:3]:
-        raise FitError(f"the hand marker {markers.hand!r} is one of the forearm markers; it does "
-                       f"not move relative to the forearm")
     dropouts = {name: int(np.count_nonzero(capture.missing(name))) for name in names}
-    if not np.any(valid):
-        raise FitError("no frame has the four markers and a defined forearm frame"
-                       + (": " + "; ".join(messages) if messages else ""))
     messages += _plausibility(capture, names, points[valid])
     algebraic = fit_ellipsoid(points, k=k, nan_policy="omit")
     result = {"capture": capture, "markers": markers, "points": points, "valid": valid,
@@ -250,8 +281,8 @@ def _write_figure(args, result, best) -> Path | None:
     if args.no_figure:
         return None
     path = Path(args.figure) if args.figure else Path(f"{Path(args.capture).stem}_figure3.png")
-    if not path.parent.is_dir():
-        raise WristlibError(f"cannot write the figure: the folder {path.parent} does not exist")
+    require(path.parent.is_dir(), f"cannot write the figure: the folder {path.parent} does "
+                                  f"not exist")
     figure3(result["points"], best, result["sphere"],
             title=f"Figure 3 for {Path(args.capture).name}").savefig(path, dpi=150)
     return path
@@ -271,11 +302,7 @@ def _report(args, result, best, written, intervals, ci_error) -> dict:
         refined_json.update(intervals)
     return {
         "capture": str(args.capture),
-        "forearm": list(markers.forearm),
-        "hand": markers.hand,
-        "markerset": markers.markerset,
-        "side": markers.side,
-        "mirrored": markers.mirrored,
+        **marker_fields(markers),
         "frames": n_frames,
         "frames_used": n_used,
         "frames_skipped": n_frames - n_used,

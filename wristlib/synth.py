@@ -73,7 +73,7 @@ and perpendicular axes it is a sphere).
 from __future__ import annotations
 
 import json
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass, fields
 from pathlib import Path
 
 import numpy as np
@@ -175,14 +175,33 @@ MAX_CROSSTALK_RAD = 0.5
 MAX_FRAMES = 10_000_000
 
 
+@dataclass(frozen=True, eq=False)
 class _Truth:
-    """What the two truths share: fields read by key, JSON, and the checks of a truth file.
+    """What the two truths share: their common fields, reading by key, JSON and its checks.
 
-    A subclass is a frozen dataclass; ``_SHAPES`` gives the shape of its array fields
-    (``(-1,)``: one value per frame), ``_check`` what its fields must satisfy together.
+    A subclass is a frozen dataclass whose own fields come first in its files (``_LEAD`` of
+    them before the common ones, the rest after); ``_SHAPES`` gives the shape of its array
+    fields (``(-1,)``: one value per frame), ``_check`` what its fields must satisfy together.
     """
 
-    _SHAPES: dict = {}
+    noise_m: float
+    seed: int
+    rate_hz: float
+    duration_s: float
+    n_frames: int
+    segments: tuple
+    flexion_rad: np.ndarray
+    deviation_rad: np.ndarray
+    flexion_range_rad: np.ndarray
+    deviation_range_rad: np.ndarray
+    crosstalk_rad: float
+    forearm_markers: dict
+    soft_tissue_m: float
+    dropout_fraction: float
+
+    _SHAPES = {"flexion_rad": (-1,), "deviation_rad": (-1,), "flexion_range_rad": (2,),
+               "deviation_range_rad": (2,)}
+    _LEAD = 0
 
     def __getitem__(self, key: str):
         if key not in self.keys():
@@ -190,8 +209,10 @@ class _Truth:
         return getattr(self, key)
 
     def keys(self) -> list[str]:
-        """Field names, as for a dict."""
-        return [f.name for f in fields(self)]
+        """Field names, as for a dict, in the order of the truth file."""
+        names = [f.name for f in fields(self)]
+        common = len(fields(_Truth))
+        return names[common:common + self._LEAD] + names[:common] + names[common + self._LEAD:]
 
     def __contains__(self, key) -> bool:
         return key in self.keys()
@@ -199,7 +220,8 @@ class _Truth:
     def to_dict(self) -> dict:
         """Plain JSON-able values (lists for arrays)."""
         out = {}
-        for key, value in asdict(self).items():
+        for key in self.keys():
+            value = getattr(self, key)
             if isinstance(value, np.ndarray):
                 value = value.tolist()
             elif key == "forearm_markers":
@@ -218,50 +240,47 @@ class _Truth:
         WristlibError
             A field missing, of the wrong type or shape, or inconsistent with the others.
         """
-        if not isinstance(data, dict):
-            raise WristlibError(f"a truth is a JSON object of fields; got {type(data).__name__}")
+        _checks.require(isinstance(data, dict), f"a truth is a JSON object of fields; got "
+                                                f"{type(data).__name__}")
         names = {f.name for f in fields(cls)}
         missing = sorted(names - set(data) - {"parametrisation"})
-        if missing:
-            kind = "two-axis truth" if cls is TwoAxisTruth else "truth"
-            raise WristlibError(f"the {kind} lacks the field(s) {missing}")
+        kind = "two-axis truth" if cls is TwoAxisTruth else "truth"
+        _checks.require(not missing, f"the {kind} lacks the field(s) {missing}")
         values = {key: cls._field(key, data[key]) for key in names & set(data)}
-        if not values["rate_hz"] > 0:
-            raise WristlibError(f"the truth's rate_hz must be positive, got {values['rate_hz']}")
+        _checks.require(values["rate_hz"] > 0,
+                        f"the truth's rate_hz must be positive, got {values['rate_hz']}")
         n = values["n_frames"]
         for key in ("flexion_rad", "deviation_rad"):
-            if len(values[key]) != n:
-                raise WristlibError(f"the truth has n_frames = {n} but {len(values[key])} "
-                                    f"values of {key}")
+            _checks.require(len(values[key]) == n, f"the truth has n_frames = {n} but "
+                                                   f"{len(values[key])} values of {key}")
         cls._check(values)
         return cls(**values)
 
     @classmethod
     def _field(cls, key: str, value):
         """One field of a truth file as the dataclass holds it."""
+        shape = (_Truth._SHAPES | cls._SHAPES).get(key)
+        if shape == (-1,):
+            return _checks.shaped(value, (), f"the truth's {key}", "radians, one per frame",
+                                  leading=1)
+        if shape is not None:
+            return _checks.shaped(value, shape, f"the truth's {key}", "SI units", leading=0)
         try:
-            shape = cls._SHAPES.get(key)
-            if shape == (-1,):
-                return _checks.shaped(value, (), f"the truth's {key}", "radians, one per frame",
-                                      leading=1)
-            if shape is not None:
-                return _checks.shaped(value, shape, f"the truth's {key}", "SI units", leading=0)
             if key == "forearm_markers":
                 return {str(name): np.asarray(xyz, float).reshape(3)
                         for name, xyz in value.items()}
             if key == "segments":
                 segments = tuple(dict(seg) for seg in value)
                 for seg in segments:
-                    if not {"name", "start_s", "stop_s"} <= set(seg):
-                        raise WristlibError(f"each segment of the truth needs name, start_s and "
-                                            f"stop_s; got {seg}")
+                    _checks.require({"name", "start_s", "stop_s"} <= set(seg), f"each segment "
+                                    f"of the truth needs name, start_s and stop_s; got {seg}")
                 return segments
             if key in ("seed", "n_frames"):
                 return int(value)
             return value if key in ("mechanism", "parametrisation") else float(value)
-        except WristlibError:
-            raise
         except (TypeError, ValueError, AttributeError) as err:
+            if isinstance(err, WristlibError):
+                raise
             raise WristlibError(f"the truth's field {key!r} is malformed ({value!r:.60}): "
                                 f"{err}") from None
 
@@ -311,20 +330,6 @@ class CaptureTruth(_Truth):
     center: np.ndarray
     axes: np.ndarray
     radii: np.ndarray
-    noise_m: float
-    seed: int
-    rate_hz: float
-    duration_s: float
-    n_frames: int
-    segments: tuple
-    flexion_rad: np.ndarray
-    deviation_rad: np.ndarray
-    flexion_range_rad: np.ndarray
-    deviation_range_rad: np.ndarray
-    crosstalk_rad: float
-    forearm_markers: dict
-    soft_tissue_m: float
-    dropout_fraction: float
     depression_depth_m: float
     depression_width_rad: float
     depression_center_rad: np.ndarray
@@ -332,15 +337,13 @@ class CaptureTruth(_Truth):
     parametrisation: str = ("p' = center + axes @ diag(radii) @ (cos(dev) cos(flex), "
                             "cos(dev) sin(flex), sin(dev)) - depression * normal")
 
-    _SHAPES = {"center": (3,), "axes": (3, 3), "radii": (3,), "flexion_rad": (-1,),
-               "deviation_rad": (-1,), "flexion_range_rad": (2,), "deviation_range_rad": (2,),
-               "depression_center_rad": (2,)}
+    _SHAPES = {"center": (3,), "axes": (3, 3), "radii": (3,), "depression_center_rad": (2,)}
+    _LEAD = 3
 
     @classmethod
     def _check(cls, values: dict) -> None:
-        if np.any(values["radii"] <= 0):
-            raise WristlibError(f"the truth's radii must be positive, got "
-                                f"{values['radii'].tolist()}")
+        _checks.require(np.all(values["radii"] > 0), f"the truth's radii must be positive, got "
+                                                     f"{values['radii'].tolist()}")
         _checks.rotation(values["axes"], "the truth's axes", "its columns are the unit axes")
 
 
@@ -381,37 +384,22 @@ class TwoAxisTruth(_Truth):
     marker_rest: np.ndarray
     offset_m: float
     axes_angle_rad: float
-    noise_m: float
-    seed: int
-    rate_hz: float
-    duration_s: float
-    n_frames: int
-    segments: tuple
-    flexion_rad: np.ndarray
-    deviation_rad: np.ndarray
-    flexion_range_rad: np.ndarray
-    deviation_range_rad: np.ndarray
-    crosstalk_rad: float
-    forearm_markers: dict
-    soft_tissue_m: float
-    dropout_fraction: float
     forearm_motion: float
     parametrisation: str = ("p' = c1 + R(a1, flex) [(c2 - c1) + R(a2, dev) (m0 - c2)] with "
                             "(c1, a1) the flexion axis, (c2, a2) the deviation axis at rest, "
                             "m0 the marker at rest")
 
     _SHAPES = {"flexion_axis_point": (3,), "flexion_axis": (3,), "deviation_axis_point": (3,),
-               "deviation_axis": (3,), "marker_rest": (3,), "flexion_rad": (-1,),
-               "deviation_rad": (-1,), "flexion_range_rad": (2,), "deviation_range_rad": (2,)}
+               "deviation_axis": (3,), "marker_rest": (3,)}
+    _LEAD = 8
 
     @classmethod
     def _check(cls, values: dict) -> None:
-        if values["mechanism"] != "two_axis":
-            raise WristlibError(f"a two-axis truth has mechanism 'two_axis', got "
-                                f"{values['mechanism']!r}")
+        _checks.require(values["mechanism"] == "two_axis", f"a two-axis truth has mechanism "
+                        f"'two_axis', got {values['mechanism']!r}")
         for key in ("flexion_axis", "deviation_axis"):
-            if abs(np.linalg.norm(values[key]) - 1) > 1e-9:
-                raise WristlibError(f"the truth's {key} must be a unit vector")
+            _checks.require(abs(np.linalg.norm(values[key]) - 1) <= 1e-9,
+                            f"the truth's {key} must be a unit vector")
 
 
 def _check_range(name: str, value) -> np.ndarray:
@@ -758,99 +746,101 @@ def _check_parameters(duration_s, rate_hz, radii_m, center_m, axes, flexion_rang
                       dropout_fraction, dropout_mean_run_s, depression_depth_m,
                       depression_width_rad, forearm_motion, seed) -> dict:
     """The parameters of :func:`simulate_capture`, checked, by short name."""
-    def length(value, name, zero=False):
-        return _checks.positive(value, name, "metres", zero=zero)
-
-    rate = _checks.positive(rate_hz, "rate_hz", "hertz")
-    n = int(round(_checks.positive(duration_s, "duration_s", "seconds") * rate))
-    if n < 10:
-        raise WristlibError(f"duration_s * rate_hz gives {n} frames; at least 10 are needed")
-    if n > MAX_FRAMES:
-        raise WristlibError(f"duration_s * rate_hz gives {n:.3g} frames; at most "
-                            f"{MAX_FRAMES:.0e} are simulated (4 markers of {n:.3g} frames "
-                            f"would take {n * 96 / 1e9:.3g} GB)")
+    require, positive = _checks.require, _checks.positive
+    rate = positive(rate_hz, "rate_hz", "hertz")
+    n = int(round(positive(duration_s, "duration_s", "seconds") * rate))
+    require(n >= 10, f"duration_s * rate_hz gives {n} frames; at least 10 are needed")
+    require(n <= MAX_FRAMES, f"duration_s * rate_hz gives {n:.3g} frames; at most "
+                             f"{MAX_FRAMES:.0e} are simulated (4 markers of {n:.3g} frames "
+                             f"would take {n * 96 / 1e9:.3g} GB)")
     radii = _checks.shaped(radii_m, (3,), "radii_m", "three lengths in metres", leading=0)
-    if np.any(radii <= 0):
-        raise WristlibError(f"radii_m must be three positive lengths in metres, got {radii_m!r}")
-    if np.any(radii > MAX_RADIUS_M):
-        raise WristlibError(f"radii_m={tuple(radii.tolist())} m is not a wrist (semi-axes of "
-                            f"at most {MAX_RADIUS_M} m); did you give millimetres?")
+    require(np.all(radii > 0), f"radii_m must be three positive lengths in metres, got "
+                               f"{radii_m!r}")
+    require(np.all(radii <= MAX_RADIUS_M), f"radii_m={tuple(radii.tolist())} m is not a wrist "
+            f"(semi-axes of at most {MAX_RADIUS_M} m); did you give millimetres?")
     center = _checks.shaped(center_m, (3,), "center_m", "a point in metres", leading=0)
-    if np.linalg.norm(center) > MAX_CENTER_M:
-        raise WristlibError(f"center_m={tuple(center.tolist())} m puts the joint "
-                            f"{np.linalg.norm(center):.3g} m from the forearm markers; did "
-                            f"you give millimetres?")
-    axes = _checks.shaped(DEFAULT_AXES if axes is None else axes, (3, 3), "axes",
-                          "a rotation matrix", leading=0)
-    axes = _checks.rotation(axes, "axes", "its columns are the ellipsoid's unit axes")
-    crosstalk = _checks.positive(crosstalk_rad, "crosstalk_rad", "radians", zero=True)
-    if crosstalk > MAX_CROSSTALK_RAD:
-        raise WristlibError(f"crosstalk_rad={crosstalk!r} is more than "
-                            f"{MAX_CROSSTALK_RAD:.3g} rad; did you give degrees?")
-    noise, soft = length(noise_m, "noise_m", True), length(soft_tissue_m, "soft_tissue_m", True)
+    distance = np.linalg.norm(center)
+    require(distance <= MAX_CENTER_M, f"center_m={tuple(center.tolist())} m puts the joint "
+            f"{distance:.3g} m from the forearm markers; did you give millimetres?")
+    axes = _checks.rotation(_checks.shaped(DEFAULT_AXES if axes is None else axes, (3, 3),
+                                           "axes", "a rotation matrix", leading=0),
+                            "axes", "its columns are the ellipsoid's unit axes")
+    crosstalk = positive(crosstalk_rad, "crosstalk_rad", "radians", zero=True)
+    require(crosstalk <= MAX_CROSSTALK_RAD, f"crosstalk_rad={crosstalk!r} is more than "
+            f"{MAX_CROSSTALK_RAD:.3g} rad; did you give degrees?")
+    noise = positive(noise_m, "noise_m", "metres", zero=True)
+    soft = positive(soft_tissue_m, "soft_tissue_m", "metres", zero=True)
     for name, value in (("noise_m", noise), ("soft_tissue_m", soft)):
-        if value >= radii.min() / 2:
-            raise WristlibError(f"{name}={value!r} m is not small against the wrist's smallest "
-                                f"radius {radii.min()} m; did you give millimetres?")
-    fraction = _checks.positive(dropout_fraction, "dropout_fraction", "a share of the frames",
-                                zero=True)
-    if fraction >= 1 or int(round(fraction * n)) >= n:
-        raise WristlibError(f"dropout_fraction must be below 1 and leave some frames: "
-                            f"{dropout_fraction!r} of {n} frames rounds to all of them")
-    depth = length(depression_depth_m, "depression_depth_m", True)
-    if depth >= radii.min():
-        raise WristlibError(f"depression_depth_m {depth} m must be smaller than the smallest "
-                            f"radius {radii.min()} m")
-    width = _checks.positive(depression_width_rad, "depression_width_rad", "radians")
-    if width >= np.pi:
-        raise WristlibError(f"depression_width_rad={width!r} is wider than the whole range of "
-                            f"motion (pi rad); did you give degrees?")
-    motion = _checks.positive(forearm_motion, "forearm_motion", "a scale", zero=True)
-    if motion > 3:
-        raise WristlibError(f"forearm_motion {motion} is beyond 3 times a natural sway; "
-                            "the forearm would turn over")
+        require(value < radii.min() / 2, f"{name}={value!r} m is not small against the "
+                f"wrist's smallest radius {radii.min()} m; did you give millimetres?")
+    fraction = positive(dropout_fraction, "dropout_fraction", "a share of the frames", zero=True)
+    require(fraction < 1 and int(round(fraction * n)) < n, f"dropout_fraction must be below 1 "
+            f"and leave some frames: {dropout_fraction!r} of {n} frames rounds to all of them")
+    depth = positive(depression_depth_m, "depression_depth_m", "metres", zero=True)
+    require(depth < radii.min(), f"depression_depth_m {depth} m must be smaller than the "
+                                 f"smallest radius {radii.min()} m")
+    width = positive(depression_width_rad, "depression_width_rad", "radians")
+    require(width < np.pi, f"depression_width_rad={width!r} is wider than the whole range of "
+                           f"motion (pi rad); did you give degrees?")
+    motion = positive(forearm_motion, "forearm_motion", "a scale", zero=True)
+    require(motion <= 3, f"forearm_motion {motion} is beyond 3 times a natural sway; the "
+                         f"forearm would turn over")
     return dict(n=n, rate=rate, radii=radii, center=center, axes=axes, crosstalk=crosstalk,
                 flex_range=_check_range("flexion_range_rad", flexion_range_rad),
                 dev_range=_check_range("deviation_range_rad", deviation_range_rad),
                 noise=noise, soft=soft, fraction=fraction, depth=depth, width=width,
                 motion=motion, seed=_checks.count(seed, "seed", "a non-negative integer"),
-                mean_run=_checks.positive(dropout_mean_run_s, "dropout_mean_run_s",
-                                          "seconds") * rate)
+                mean_run=positive(dropout_mean_run_s, "dropout_mean_run_s", "seconds") * rate)
 
 
 def _check_mechanism(mechanism, radii_m, depression_depth_m, offset_m, skew_rad) -> str:
     """The mechanism's canonical name; parameters of the other mechanism are refused."""
-    name = str(mechanism).replace("-", "_") if isinstance(mechanism, str) else mechanism
-    if name not in MECHANISMS:
-        raise WristlibError(f"mechanism must be one of {', '.join(MECHANISMS)} (or "
-                            f"two-axis), got {mechanism!r}")
+    name = mechanism.replace("-", "_") if isinstance(mechanism, str) else mechanism
+    _checks.require(name in MECHANISMS, f"mechanism must be one of {', '.join(MECHANISMS)} (or "
+                                        f"two-axis), got {mechanism!r}")
     if name == "ellipsoid":
-        if offset_m != TWO_AXIS_OFFSET_M or skew_rad != TWO_AXIS_SKEW_RAD:
-            raise WristlibError("offset_m and skew_rad describe the two-axis wrist; pass "
-                                "mechanism='two_axis' to use them")
+        _checks.require(offset_m == TWO_AXIS_OFFSET_M and skew_rad == TWO_AXIS_SKEW_RAD,
+                        "offset_m and skew_rad describe the two-axis wrist; pass "
+                        "mechanism='two_axis' to use them")
         return name
-    if not np.allclose(np.asarray(radii_m, float), PAPER_RADII_M) or depression_depth_m != 0:
-        raise WristlibError("radii_m and depression_depth_m describe the ellipsoid; the "
-                            "two-axis wrist is set by offset_m and skew_rad")
+    _checks.require(np.allclose(np.asarray(radii_m, float), PAPER_RADII_M)
+                    and depression_depth_m == 0, "radii_m and depression_depth_m describe the "
+                    "ellipsoid; the two-axis wrist is set by offset_m and skew_rad")
     for label, value, bound in (("offset_m", offset_m, 0.05), ("skew_rad", skew_rad, np.pi / 6)):
-        number = _checks.number(value, label, "SI units")
-        if abs(number) >= bound:
-            raise WristlibError(f"{label} must be a finite number of magnitude below "
-                                f"{bound:.3g} (SI units), got {value!r}; did you give "
-                                f"millimetres or degrees?")
+        _checks.require(abs(_checks.number(value, label, "SI units")) < bound, f"{label} must be "
+                        f"a finite number of magnitude below {bound:.3g} (SI units), got "
+                        f"{value!r}; did you give millimetres or degrees?")
     return name
 
 
 def save_truth(path, truth: CaptureTruth | TwoAxisTruth) -> Path:
     """Write the truth as JSON (arrays as lists, SI units); returns the path."""
-    if not isinstance(truth, _Truth):
-        raise WristlibError(f"save_truth needs the CaptureTruth of simulate_capture; got "
-                            f"{type(truth).__name__}")
+    _checks.require(isinstance(truth, _Truth), f"save_truth needs the CaptureTruth of "
+                                               f"simulate_capture; got {type(truth).__name__}")
     path = Path(path)
     # One field per line, each value compact: readable at the top, short for the long arrays.
     items = [f"  {json.dumps(key)}: {json.dumps(value)}" for key, value in truth.to_dict().items()]
     path.write_text("{\n" + ",\n".join(items) + "\n}\n", encoding="utf-8")
     return path
+
+
+def _read_json(path, what: str, hint: str = ""):
+    """The JSON in ``path``, or a FileFormatError that says why not.
+
+    ``what`` the file is, ``hint`` what to do when it is missing (e.g. the command that makes
+    it), for the message.
+    """
+    path = Path(path)
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise FileFormatError(f"no {what} at {path}{hint}") from None
+    except IsADirectoryError:
+        raise FileFormatError(f"{path} is a folder, not a {what}") from None
+    except UnicodeDecodeError as err:
+        raise FileFormatError(f"{path} is not UTF-8 text (a {what} is JSON): {err}") from None
+    except json.JSONDecodeError as err:
+        raise FileFormatError(f"{path} is not JSON: {err}") from None
 
 
 def load_truth(path) -> CaptureTruth | TwoAxisTruth:
@@ -864,17 +854,7 @@ def load_truth(path) -> CaptureTruth | TwoAxisTruth:
     FileFormatError
         No such file, not UTF-8 JSON, or a field missing or malformed (the message names it).
     """
-    path = Path(path)
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise FileFormatError(f"no truth file at {path}") from None
-    except IsADirectoryError:
-        raise FileFormatError(f"{path} is a folder, not a truth file") from None
-    except UnicodeDecodeError as err:
-        raise FileFormatError(f"{path} is not UTF-8 text (a truth is JSON): {err}") from None
-    except json.JSONDecodeError as err:
-        raise FileFormatError(f"{path} is not valid JSON: {err}") from None
+    data = _read_json(path, "truth file")
     two_axis = isinstance(data, dict) and data.get("mechanism", "ellipsoid") == "two_axis"
     try:
         return (TwoAxisTruth if two_axis else CaptureTruth).from_dict(data)
