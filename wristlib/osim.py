@@ -47,6 +47,7 @@ from types import MappingProxyType
 import numpy as np
 
 from . import lie
+from ._checks import require
 from .capture import Capture, forearm_frame, write_capture
 from .errors import FileFormatError, WristlibError
 from .fit import Ellipsoid
@@ -220,9 +221,8 @@ def forearm_markers(capture: Capture, forearm: Sequence[str]) -> dict[str, np.nd
     R, origin = forearm_frame(*q)
     local = [np.einsum("nij,nj->ni", R, qi - origin) for qi in q]
     valid = np.all([np.isfinite(p).all(axis=1) for p in local], axis=0)
-    if not np.any(valid):
-        raise WristlibError("no frame has the three forearm markers and a defined forearm frame, "
-                            "so they cannot be placed on the forearm body")
+    require(np.any(valid), "no frame has the three forearm markers and a defined forearm frame, "
+                           "so they cannot be placed on the forearm body")
     return {name: p[valid].mean(axis=0) for name, p in zip(names, local, strict=True)}
 
 
@@ -235,9 +235,9 @@ def _first_forearm_pose(capture: Capture, forearm: Sequence[str]) -> np.ndarray:
 
 
 def _check_name(name: str) -> str:
-    if not isinstance(name, str) or not name or any(c in name for c in _BAD_NAME_CHARACTERS):
-        raise WristlibError(f"marker name {name!r} cannot name an OpenSim marker: it must be "
-                            f"non-empty and free of spaces and of / \\ * +")
+    require(isinstance(name, str) and name and not any(c in name for c in _BAD_NAME_CHARACTERS),
+            f"marker name {name!r} cannot name an OpenSim marker: it must be non-empty and free "
+            f"of spaces and of / \\ * +")
     return name
 
 
@@ -255,10 +255,10 @@ def wrist_model(ellipsoid: Ellipsoid, capture: Capture, points,
         The hand marker in the forearm frame (m), NaN where not valid.
     forearm, hand : marker names (or unique suffixes) playing q1, q2, q3 and p.
     """
-    if not isinstance(ellipsoid, Ellipsoid):
-        raise WristlibError(f"ellipsoid must be a fitted Ellipsoid; got {type(ellipsoid).__name__}")
-    if not isinstance(capture, Capture):
-        raise WristlibError(f"capture must be a Capture; got {type(capture).__name__}")
+    require(isinstance(ellipsoid, Ellipsoid), f"ellipsoid must be a fitted Ellipsoid; got "
+                                              f"{type(ellipsoid).__name__}")
+    require(isinstance(capture, Capture), f"capture must be a Capture; got "
+                                          f"{type(capture).__name__}")
     try:
         markers = forearm_markers(capture, forearm)
         hand_name = capture.resolve(hand)
@@ -284,87 +284,61 @@ def _vec(values) -> str:
     return " ".join(repr(float(v)) for v in values)
 
 
-def _sub(parent: ET.Element, tag: str, text: str | None = None, **attrib) -> ET.Element:
-    element = ET.SubElement(parent, tag, attrib)
-    if text is not None:
-        element.text = text
+def _sub(parent: ET.Element, tag: str, name: str | None = None, **leaves: str) -> ET.Element:
+    """A child ``tag`` of ``parent`` (``name`` its attribute) with a text child per keyword."""
+    element = ET.SubElement(parent, tag, {} if name is None else {"name": name})
+    for leaf, text in leaves.items():
+        ET.SubElement(element, leaf).text = text
     return element
 
 
-def _body(bodies: ET.Element, name: str) -> None:
-    mass, moments = PLACEHOLDER_BODIES[name]
-    body = _sub(bodies, "Body", name=name)
-    _sub(body, "mass", repr(mass))
-    _sub(body, "mass_center", "0 0 0")
-    _sub(body, "inertia", _vec(moments) + " 0 0 0")
-
-
-def _coordinate(parent: ET.Element, name: str, default: float, rotational: bool,
-                locked: bool = False) -> None:
-    c = _sub(parent, "Coordinate", name=name)
-    _sub(c, "default_value", repr(float(default)))
-    _sub(c, "range", "-3.1415926535897931 3.1415926535897931" if rotational else "-10 10")
-    _sub(c, "clamped", "false")
-    _sub(c, "locked", "true" if locked else "false")
-
-
-def _offset(frames: ET.Element, name: str, parent: str, G: np.ndarray) -> None:
-    frame = _sub(frames, "PhysicalOffsetFrame", name=name)
-    _sub(frame, "socket_parent", parent)
-    _sub(frame, "translation", _vec(G[:3, 3]))
-    _sub(frame, "orientation", _vec(xyz_angles(G[:3, :3])))
+def _coordinates(joint: ET.Element, names, defaults, locked=()) -> None:
+    coords = _sub(joint, "coordinates")
+    for name, default in zip(names, defaults, strict=True):
+        rotational = not name.startswith("forearm_t")
+        _sub(coords, "Coordinate", name, default_value=repr(float(default)),
+             range="-3.1415926535897931 3.1415926535897931" if rotational else "-10 10",
+             clamped="false", locked="true" if name in locked else "false")
 
 
 def _joints(model_el: ET.Element, model: WristModel) -> None:
-    joints = _sub(_sub(model_el, "JointSet", name="jointset"), "objects")
-    free = _sub(joints, "FreeJoint", name="forearm_free")
-    _sub(free, "socket_parent_frame", "/ground")
-    _sub(free, "socket_child_frame", "/bodyset/forearm")
-    coords = _sub(free, "coordinates")
-    for k, name in enumerate(FOREARM_COORDINATES):
-        _coordinate(coords, name, model.forearm_default[k], rotational=k < 3)
-    wrist = _sub(joints, "EllipsoidJoint", name="wrist")
-    _sub(wrist, "socket_parent_frame", "forearm_offset")
-    _sub(wrist, "socket_child_frame", "hand_offset")
-    coords = _sub(wrist, "coordinates")
-    for k, name in enumerate(WRIST_COORDINATES):
-        _coordinate(coords, name, 0.0, rotational=True, locked=k == 2)
+    joints = _sub(_sub(model_el, "JointSet", "jointset"), "objects")
+    free = _sub(joints, "FreeJoint", "forearm_free", socket_parent_frame="/ground",
+                socket_child_frame="/bodyset/forearm")
+    _coordinates(free, FOREARM_COORDINATES, model.forearm_default)
+    wrist = _sub(joints, "EllipsoidJoint", "wrist", socket_parent_frame="forearm_offset",
+                 socket_child_frame="hand_offset")
+    _coordinates(wrist, WRIST_COORDINATES, np.zeros(3), locked=WRIST_COORDINATES[2:])
     frames = _sub(wrist, "frames")
-    _offset(frames, "forearm_offset", "/bodyset/forearm", model.joint_frame)
-    _offset(frames, "hand_offset", "/bodyset/hand", np.eye(4))
-    _sub(wrist, "radii_x_y_z", _vec(model.radii))
-
-
-def _markers(model_el: ET.Element, model: WristModel) -> None:
-    markers = _sub(_sub(model_el, "MarkerSet", name="markerset"), "objects")
-    placed = [(name, "forearm", p) for name, p in model.markers.items()]
-    for name, body, location in placed + [(model.hand, "hand", np.zeros(3))]:
-        marker = _sub(markers, "Marker", name=name)
-        _sub(marker, "socket_parent_frame", f"/bodyset/{body}")
-        _sub(marker, "location", _vec(location))
-        _sub(marker, "fixed", "true")
+    for name, body, G in (("forearm_offset", "forearm", model.joint_frame),
+                          ("hand_offset", "hand", np.eye(4))):
+        _sub(frames, "PhysicalOffsetFrame", name, socket_parent=f"/bodyset/{body}",
+             translation=_vec(G[:3, 3]), orientation=_vec(xyz_angles(G[:3, :3])))
+    ET.SubElement(wrist, "radii_x_y_z").text = _vec(model.radii)
 
 
 def osim_xml(model: WristModel, name: str = "wrist") -> str:
     """The ``.osim`` document (OpenSim 4) of a :class:`WristModel`, as text."""
-    if not isinstance(model, WristModel):
-        raise WristlibError(f"model must be a WristModel (wrist_model()); got "
-                            f"{type(model).__name__}")
+    require(isinstance(model, WristModel), f"model must be a WristModel (wrist_model()); got "
+                                           f"{type(model).__name__}")
     document = ET.Element("OpenSimDocument", Version=OSIM_DOCUMENT_VERSION)
-    model_el = _sub(document, "Model", name=_check_name(name))
-    _sub(model_el, "credits", "written by wristlib from an ellipsoid fit")
-    _sub(model_el, "notes", "Masses and inertias are placeholders, not estimates. The wrist is "
-                            "OpenSim's EllipsoidJoint with the fitted radii; its third rotation "
-                            "(wrist_rz, a spin of the hand about its own axis that does not "
-                            "move the hand marker) is locked.")
-    _sub(model_el, "length_units", "meters")
-    _sub(model_el, "force_units", "N")
-    _sub(model_el, "gravity", "0 -9.8066499999999994 0")
-    bodies = _sub(_sub(model_el, "BodySet", name="bodyset"), "objects")
-    for body in ("forearm", "hand"):
-        _body(bodies, body)
+    model_el = _sub(document, "Model", _check_name(name),
+                    credits="written by wristlib from an ellipsoid fit",
+                    notes="Masses and inertias are placeholders, not estimates. The wrist is "
+                          "OpenSim's EllipsoidJoint with the fitted radii; its third rotation "
+                          "(wrist_rz, a spin of the hand about its own axis that does not move "
+                          "the hand marker) is locked.",
+                    length_units="meters", force_units="N", gravity="0 -9.8066499999999994 0")
+    bodies = _sub(_sub(model_el, "BodySet", "bodyset"), "objects")
+    for body, (mass, moments) in PLACEHOLDER_BODIES.items():
+        _sub(bodies, "Body", body, mass=repr(mass), mass_center="0 0 0",
+             inertia=_vec(moments) + " 0 0 0")
     _joints(model_el, model)
-    _markers(model_el, model)
+    markers = _sub(_sub(model_el, "MarkerSet", "markerset"), "objects")
+    placed = [(name, "forearm", p) for name, p in model.markers.items()]
+    for name, body, location in placed + [(model.hand, "hand", np.zeros(3))]:
+        _sub(markers, "Marker", name, socket_parent_frame=f"/bodyset/{body}",
+             location=_vec(location), fixed="true")
     ET.indent(document, space="\t")
     return '<?xml version="1.0" encoding="UTF-8" ?>\n' + ET.tostring(document, "unicode") + "\n"
 
@@ -372,10 +346,8 @@ def osim_xml(model: WristModel, name: str = "wrist") -> str:
 def _output(path, suffix: str, kind: str, what: str) -> Path:
     """``path`` as a Path if it ends in ``suffix`` and its folder exists."""
     path = Path(path)
-    if path.suffix.lower() != suffix:
-        raise WristlibError(f"{kind} ends in {suffix}; got {path.name!r}")
-    if not path.parent.is_dir():
-        raise WristlibError(f"cannot write {what}: the folder {path.parent} does not exist")
+    require(path.suffix.lower() == suffix, f"{kind} ends in {suffix}; got {path.name!r}")
+    require(path.parent.is_dir(), f"cannot write {what}: the folder {path.parent} does not exist")
     return path
 
 
@@ -384,7 +356,6 @@ def write_osim(path, model: WristModel, name: str = "wrist") -> Path:
     path = _output(path, ".osim", "an OpenSim model file", "the model")
     path.write_text(osim_xml(model, name), encoding="utf-8")
     return path
-
 
 
 def write_trc(path, capture: Capture) -> Path:
@@ -511,8 +482,7 @@ def opensim_ik(osim_path, trc_path, model: WristModel, start: float, end: float,
             ok = tool.run()
     finally:
         opensim.Logger.setLevelString(level)
-    if not ok:
-        raise WristlibError("OpenSim's InverseKinematicsTool reported a failure")
+    require(ok, "OpenSim's InverseKinematicsTool reported a failure")
     time, columns = read_motion(motion)
     forearm_q = np.column_stack([columns[name] for name in FOREARM_COORDINATES])
     wrist_q = np.column_stack([columns[name] for name in WRIST_COORDINATES[:2]])

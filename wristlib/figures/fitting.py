@@ -17,7 +17,6 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 from .. import _checks
 from .._shapes import Ellipse, Ellipsoid, Sphere
-from ..errors import WristlibError
 from ..mesh import ellipsoid_mesh
 from ._style import COLUMN_WIDTH_IN, LEGEND_PT
 
@@ -41,9 +40,7 @@ _UNITS = {"m": 1.0, "cm": 100.0, "mm": 1000.0}
 
 
 def _scale(unit: str) -> float:
-    if not isinstance(unit, str) or unit not in _UNITS:
-        raise WristlibError(f"unit must be one of {sorted(_UNITS)}, got {unit!r}")
-    return _UNITS[unit]
+    return _UNITS[_checks.choice(unit, "unit", _UNITS)]
 
 
 def _surface(ax, surface, color, alpha, label):
@@ -86,9 +83,9 @@ def figure3_data(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *,
     scale = _scale(unit)
     points = _checks.shaped(points, (3,), "points", "hand positions in metres", leading=1, nan=True)
     for name, shape in (("ellipsoid", ellipsoid), ("sphere", sphere)):
-        if not (isinstance(shape, Ellipsoid | Sphere) or (shape is None and name == "sphere")):
-            raise WristlibError(f"{name} must be an Ellipsoid or a Sphere (a fitted joint "
-                              f"surface); got {type(shape).__name__}")
+        _checks.require(isinstance(shape, Ellipsoid | Sphere) or (shape is None and name ==
+                        "sphere"), f"{name} must be an Ellipsoid or a Sphere (a fitted joint "
+                        f"surface); got {type(shape).__name__}")
     if max_points is not None:
         max_points = _checks.count(max_points, "max_points",
                                    "the most points drawn, or None for all", minimum=0)
@@ -187,10 +184,8 @@ def figure3(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *, unit:
 def _radii_of(name, value) -> np.ndarray:
     if isinstance(value, Ellipsoid | Sphere):
         return np.asarray(value.radii, dtype=float)
-    radii = _checks.real_array(value, f"columns[{name!r}]", "an Ellipsoid, a Sphere or three radii")
-    if radii.shape != (3,):
-        raise WristlibError(f"columns[{name!r}] needs three radii, got shape {radii.shape}")
-    return radii
+    return _checks.shaped(value, (3,), f"columns[{name!r}]",
+                          "an Ellipsoid, a Sphere or three radii", leading=0, nan=True)
 
 
 def radii_table(columns: Mapping[str, object], *, unit: str = "cm", digits: int = 2,
@@ -248,9 +243,8 @@ def residuals_figure(residuals: Mapping[str, np.ndarray], *, unit: str = "mm",
     """Histograms of signed orthogonal distances (m) of the points to each fitted surface."""
     scale = _scale(unit)
     residuals = _checks.mapping(residuals, "residuals", "signed distances (m)")
-    if not residuals:
-        raise WristlibError("residuals is empty; give at least one surface's distances, e.g. "
-                            "{'ellipsoid': distances}")
+    _checks.require(residuals, "residuals is empty; give at least one surface's distances, e.g. "
+                               "{'ellipsoid': distances}")
     bins = _checks.count(bins, "bins", "the number of histogram bins", minimum=1)
     finite = []
     for name, r in residuals.items():
@@ -288,23 +282,18 @@ def bias_figure(cap_angles_deg, noises_mm, errors_mm, *, refined_mm=None,
     WristlibError
         If the shapes do not match: ``errors_mm`` (and ``refined_mm``) must be (k, m).
     """
-    cap_angles_deg = _checks.real_array(cap_angles_deg, "cap_angles_deg", "half-angles in degrees")
-    noises_mm = _checks.real_array(noises_mm, "noises_mm", "noise levels in millimetres")
-    for name, array in (("cap_angles_deg", cap_angles_deg), ("noises_mm", noises_mm)):
-        if array.ndim != 1:
-            raise WristlibError(f"{name} must have shape (n,); got shape {array.shape}.")
+    cap_angles_deg = _checks.shaped(cap_angles_deg, (), "cap_angles_deg",
+                                    "half-angles in degrees", leading=1)
+    noises_mm = _checks.shaped(noises_mm, (), "noises_mm", "noise levels in millimetres",
+                               leading=1)
     # One row per noise level and one column per cap: extra rows used to be ignored and
     # missing ones gave an IndexError.
     expected = (len(noises_mm), len(cap_angles_deg))
-    errors_mm = _checks.real_array(errors_mm, "errors_mm", "errors in millimetres")
-    if errors_mm.shape != expected:
-        raise WristlibError(f"errors_mm must have shape {expected} (one row per noise level, one "
-                          f"column per cap); got shape {errors_mm.shape}.")
+    what = "errors in millimetres, one row per noise level, one column per cap"
+    errors_mm = _checks.shaped(errors_mm, expected, "errors_mm", what, leading=0, nan=True)
     if refined_mm is not None:
-        refined_mm = _checks.real_array(refined_mm, "refined_mm", "errors in millimetres")
-        if refined_mm.shape != expected:
-            raise WristlibError(f"refined_mm must have the shape of errors_mm, {expected}; got "
-                                f"shape {refined_mm.shape}.")
+        refined_mm = _checks.shaped(refined_mm, expected, "refined_mm", what, leading=0,
+                                    nan=True)
     fig = Figure(figsize=(COLUMN_WIDTH_IN, 4.0), layout="constrained")
     ax = fig.add_subplot()
     for i, noise in enumerate(noises_mm):
@@ -338,15 +327,11 @@ def conic_figure(xy, *, ellipse: Ellipse | None = None, conic=None, truth: Ellip
         Extra room around the points, as a fraction of their extent.
     """
     xy = _checks.shaped(xy, (2,), "xy", "points in the plane", leading=1, nan=True)
-    if len(xy) == 0:
-        raise WristlibError("xy holds no points; the figure is framed around them.")
+    _checks.require(len(xy), "xy holds no points; the figure is framed around them.")
     margin = _checks.number(margin, "margin", "a fraction of the points' extent")
     if conic is not None:
-        conic = _checks.real_array(conic, "conic", "six coefficients (a, b, c, d, e, f)")
-        if conic.shape != (6,) or not np.all(np.isfinite(conic)):
-            raise WristlibError(f"conic must be six finite coefficients (a, b, c, d, e, f); got "
-                                f"shape {conic.shape}" + ("" if conic.shape != (6,) else
-                                                        f" with values {conic.tolist()}"))
+        conic = _checks.shaped(conic, (6,), "conic", "six finite coefficients (a, b, c, d, e, f)",
+                               leading=0)
     fig = Figure(figsize=(6.0, 5.0), layout="constrained")
     ax = fig.add_subplot()
     ax.plot(*xy.T, ".", color="tab:blue", markersize=4, label="points")

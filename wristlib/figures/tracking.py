@@ -36,14 +36,6 @@ def series_style(index: int, colours: tuple[str, ...]) -> tuple[str, str]:
     return colours[position], ("-", "--", ":", "-.")[cycle % 4]
 
 
-def _one_row_per_target(points: np.ndarray, name: str, rows: int) -> np.ndarray:
-    """``points`` if it has ``rows`` rows (one per target), else a WristlibError."""
-    if len(points) != rows:
-        raise WristlibError(f"{name} must have shape ({rows}, 3), one row per target; got shape "
-                            f"{points.shape}")
-    return points
-
-
 def _binned_median(x: np.ndarray, y: np.ndarray, width: float):
     """Medians of ``y`` in bins of ``width`` along ``x``, for bins holding 3 points or more."""
     if x.size == 0:
@@ -95,30 +87,25 @@ def figure9(flexion_rad, errors: Mapping[str, np.ndarray], *, signed: bool = Tru
         For arguments of the wrong shape or type, a ``bin_deg`` that is not positive or too
         fine, or flexion angles beyond a turn (degrees passed as radians).
     """
-    flexion = _checks.real_array(flexion_rad, "flexion_rad", "flexion angles in radians")
-    if flexion.ndim != 1:
-        raise WristlibError(f"flexion_rad must have shape (n,), one angle per frame; got shape "
-                            f"{flexion.shape}.")
+    flexion = _checks.shaped(flexion_rad, (), "flexion_rad",
+                             "flexion angles in radians, one per frame", leading=1, nan=True)
     errors = _checks.mapping(errors, "errors", "per-frame distances (m)")
     bin_deg = _checks.positive(bin_deg, "bin_deg", "the width of the median's bins in degrees")
     finite = flexion[np.isfinite(flexion)]
-    if finite.size and np.max(np.abs(finite)) > 2 * np.pi:
-        raise WristlibError(f"flexion_rad reaches {np.max(np.abs(finite)):.3g}, more than a turn "
-                            f"in radians; were degrees passed? Convert with np.radians.")
+    largest = np.max(np.abs(finite)) if finite.size else 0.0
+    _checks.require(largest <= 2 * np.pi, f"flexion_rad reaches {largest:.3g}, more than a turn "
+                    f"in radians; were degrees passed? Convert with np.radians.")
     x = np.degrees(flexion)
     span = float(np.ptp(x[np.isfinite(x)])) if finite.size else 0.0
-    if span / bin_deg > _MAX_BINS:
-        raise WristlibError(f"bin_deg={bin_deg:g} cuts the {span:.3g}° of flexion into "
-                            f"{span / bin_deg:.3g} bins, more than {_MAX_BINS}; use a width of at "
-                            f"least {span / _MAX_BINS:.3g}° (the default is 5°).")
+    _checks.require(span / bin_deg <= _MAX_BINS, f"bin_deg={bin_deg:g} cuts the {span:.3g}° of "
+                    f"flexion into {span / bin_deg:.3g} bins, more than {_MAX_BINS}; use a width "
+                    f"of at least {span / _MAX_BINS:.3g}° (the default is 5°).")
     fig = Figure(figsize=(COLUMN_WIDTH_IN, 4.0), layout="constrained")
     ax = fig.add_subplot()
     for i, (label, err) in enumerate(errors.items()):
         colour, style = series_style(i, _COLOURS)
-        y = _checks.real_array(err, f"errors[{label!r}]", "distances in metres") * _MM
-        if y.shape != x.shape:
-            raise WristlibError(f"errors[{label!r}] has shape {y.shape}; the flexion angles have "
-                                f"shape {x.shape}.")
+        y = _checks.shaped(err, x.shape, f"errors[{label!r}]", "distances in metres, one per "
+                           "flexion angle", leading=0, nan=True) * _MM
         if not signed:
             y = np.abs(y)
         ok = np.isfinite(x) & np.isfinite(y)
@@ -177,16 +164,12 @@ def straight_path_figure(targets, reached, *, start=None, surface=None,
     except (TypeError, ValueError) as err:
         raise WristlibError(f"plane must be a pair of distinct coordinates 0, 1, 2 (x, y, z), "
                             f"e.g. (0, 1); got {plane!r}. {err}") from None
-    if i == j:
-        raise WristlibError(f"plane must name two different coordinates; got {plane!r}.")
+    _checks.require(i != j, f"plane must name two different coordinates; got {plane!r}.")
     t = _checks.shaped(targets, (3,), "targets", "sub-targets in metres", leading=1, nan=True) * _CM
-    r = _checks.shaped(reached, (3,), "reached", "positions reached in metres", leading=1,
-                       nan=True)
-    r = _one_row_per_target(r, "reached", len(t)) * _CM
+    r = _checks.shaped(reached, (len(t), 3), "reached", "positions reached in metres, one row "
+                       "per target", leading=0, nan=True) * _CM
     if start is not None:
-        start = _checks.real_array(start, "start", "a position in metres")
-        if start.shape != (3,):
-            raise WristlibError(f"start must have shape (3,); got shape {start.shape}.")
+        start = _checks.shaped(start, (3,), "start", "a position in metres", leading=0)
     fig = Figure(figsize=(5.5, 5.0), layout="constrained")
     ax = fig.add_subplot()
     if surface is not None:
@@ -230,10 +213,8 @@ def convergence_figure(histories: Mapping[str, np.ndarray], *, ylabel: str = "er
     ax = fig.add_subplot()
     for i, (label, h) in enumerate(histories.items()):
         colour, style = series_style(i, _COLOURS)
-        h = _checks.real_array(h, f"histories[{label!r}]", "one value per iteration")
-        if h.ndim != 1:
-            raise WristlibError(f"histories[{label!r}] must have shape (k,), one value per "
-                                f"iteration; got shape {h.shape}.")
+        h = _checks.shaped(h, (), f"histories[{label!r}]", "one value per iteration",
+                           leading=1, nan=True)
         ax.semilogy(np.arange(len(h)), np.maximum(h, 1e-18), marker="o", ls=style, ms=3,
                     color=colour, label=label)
     ax.set_xlabel("iterations")
