@@ -39,6 +39,7 @@ import numpy as np
 from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
+from . import _checks
 from ._points import prepare
 from .distance import distance_to_ellipsoid, distance_to_sphere
 from .errors import FitError, WristlibError, WristlibWarning
@@ -418,16 +419,16 @@ def fit_two_axis(points, initial=None, *, nan_policy: str = "raise",
         second order (e.g. a sphere-like path, or an ellipsoid the two-axis surface cannot
         follow). Either way the distances are usable, the axes are not.
     """
-    if isinstance(max_nfev, bool) or not isinstance(max_nfev, int | np.integer) or max_nfev < 1:
-        raise FitError(f"max_nfev must be a positive integer, got {max_nfev!r}")
+    _checks.require(_checks.is_count(max_nfev) and max_nfev >= 1,
+                    f"max_nfev must be a positive integer, got {max_nfev!r}", FitError)
     prepared = prepare(points, 3, 9, "two-axis", nan_policy)
     origin, frame, theta0 = _start(prepared, initial)
     problem, theta, status, spent = _solve(prepared.unit, origin, frame, theta0, max_nfev)
     rms = prepared.scale * np.sqrt(np.mean(problem.evaluate(theta)[0] ** 2) * 3)
-    if status == "max_nfev" or not np.all(np.isfinite(theta)):
-        raise FitError(f"the two-axis fit did not converge in {spent} evaluations "
-                              f"(RMS distance {rms:.3g} m) and was still improving: pass a "
-                              f"larger max_nfev, or a better initial ellipsoid")
+    _checks.require(status != "max_nfev" and np.all(np.isfinite(theta)), f"the two-axis fit "
+                    f"did not converge in {spent} evaluations (RMS distance {rms:.3g} m) and was "
+                    f"still improving: pass a larger max_nfev, or a better initial ellipsoid",
+                    FitError)
     singular = np.linalg.svd(problem.evaluate(theta)[1], compute_uv=False)
     if status == "stalled":
         # A flat valley: the surface is fitted to within a fraction of the noise, and moving
@@ -516,17 +517,15 @@ def segment_folds(segments, time) -> list[Fold]:
         No segments, or a segment with no frame.
     """
     time = np.asarray(time, float)
-    if not segments:
-        raise WristlibError("segment folds need the capture's movement segments; this capture "
-                              "has none: use contiguous blocks (--folds K) instead")
+    _checks.require(segments, "segment folds need the capture's movement segments; this "
+                              "capture has none: use contiguous blocks (--folds K) instead")
     folds = []
     for i, seg in enumerate(segments):
         last = i == len(segments) - 1
         upper = time <= seg["stop_s"] if last else time < seg["stop_s"]
         mask = (time >= seg["start_s"]) & upper
-        if not mask.any():
-            raise WristlibError(f"the segment {seg['name']!r} ({seg['start_s']}-"
-                                  f"{seg['stop_s']} s) holds no frame of the capture")
+        _checks.require(mask.any(), f"the segment {seg['name']!r} ({seg['start_s']}-"
+                                    f"{seg['stop_s']} s) holds no frame of the capture")
         folds.append(Fold(str(seg["name"]), mask))
     return folds
 
@@ -539,38 +538,14 @@ def block_folds(n_frames: int, k: int) -> list[Fold]:
     WristlibError
         ``k`` below 2 or above the number of frames.
     """
-    if isinstance(k, bool) or not isinstance(k, int | np.integer) or k < 2:
-        raise WristlibError(f"the number of folds must be an integer >= 2, got {k!r}")
-    if k > n_frames:
-        raise WristlibError(f"{k} folds of {n_frames} frames: each fold needs a frame; ask "
-                              f"for at most {n_frames}")
+    k = _checks.count(k, "the number of folds", "blocks of frames, each held out once",
+                      minimum=2)
+    _checks.require(k <= n_frames, f"{k} folds of {n_frames} frames: each fold needs a frame; "
+                                   f"ask for at most {n_frames}")
     edges = np.linspace(0, n_frames, k + 1).round().astype(int)
-    folds = []
-    for i in range(k):
-        mask = np.zeros(n_frames, dtype=bool)
-        mask[edges[i]:edges[i + 1]] = True
-        folds.append(Fold(f"block {i + 1} of {k}", mask))
-    return folds
-
-
-def _fit_sphere(points):
-    return fit_sphere(points)
-
-
-def _sphere_distance(points, sphere):
-    return np.abs(distance_to_sphere(points, sphere)[0])
-
-
-def _fit_k4(points):
-    return fit_ellipsoid(points)
-
-
-def _fit_refined(points):
-    return refine_ellipsoid(initial=fit_ellipsoid(points))
-
-
-def _ellipsoid_distance(points, ellipsoid):
-    return np.abs(distance_to_ellipsoid(points, ellipsoid)[0])
+    frame = np.arange(n_frames)
+    return [Fold(f"block {i + 1} of {k}", (frame >= edges[i]) & (frame < edges[i + 1]))
+            for i in range(k)]
 
 
 def _fit_two_axis(points):
@@ -578,10 +553,6 @@ def _fit_two_axis(points):
         # undetermined axes still give a usable surface, which is all a distance needs
         warnings.simplefilter("ignore", WristlibWarning)
         return fit_two_axis(points)
-
-
-def _two_axis_distances(points, fit):
-    return two_axis_distance(points, fit)[0]
 
 
 @dataclass(frozen=True)
@@ -596,12 +567,13 @@ class Model:
 
 #: The models of the fair test: the ball, the ellipsoid (algebraic k = 4 and refined), the
 #: two-axis wrist. ``"ellipsoid"`` is the refined fit.
-MODELS = {
-    "sphere": Model("sphere", _fit_sphere, _sphere_distance, 4),
-    "ellipsoid_k4": Model("ellipsoid_k4", _fit_k4, _ellipsoid_distance, 9),
-    "ellipsoid": Model("ellipsoid", _fit_refined, _ellipsoid_distance, 9),
-    "two_axis": Model("two_axis", _fit_two_axis, _two_axis_distances, 9),
-}
+MODELS = {model.name: model for model in (
+    Model("sphere", fit_sphere, lambda p, s: np.abs(distance_to_sphere(p, s)[0]), 4),
+    Model("ellipsoid_k4", fit_ellipsoid, lambda p, e: np.abs(distance_to_ellipsoid(p, e)[0]), 9),
+    Model("ellipsoid", lambda p: refine_ellipsoid(initial=fit_ellipsoid(p)),
+          lambda p, e: np.abs(distance_to_ellipsoid(p, e)[0]), 9),
+    Model("two_axis", _fit_two_axis, lambda p, fit: two_axis_distance(p, fit)[0], 9),
+)}
 
 
 @dataclass(frozen=True)
@@ -716,35 +688,30 @@ def cross_validate(points, folds, models=tuple(MODELS), *, block_frames: int = B
         Points not (n, 3); fewer than two folds, folds of the wrong length or overlapping, a
         fold without a valid frame; an unknown model; a bad bootstrap setting.
     """
-    points = np.asarray(points, dtype=float)
-    if points.ndim != 2 or points.shape[1] != 3:
-        raise WristlibError(f"points must have shape (n, 3), got {points.shape}")
+    points = _checks.shaped(points, (3,), "points", "the hand marker in metres", leading=1,
+                            nan=True)
     valid = np.all(np.isfinite(points), axis=1)
     _check_folds(folds, valid)
     unknown = [name for name in models if name not in MODELS]
-    if unknown:
-        raise WristlibError(f"unknown model(s) {unknown}; the models are {list(MODELS)}")
-    if not (0 < level < 1) or int(n_resamples) < 100 or int(block_frames) < 1:
-        raise WristlibError(f"level must be in (0, 1), n_resamples >= 100 and block_frames "
-                              f">= 1; got {level}, {n_resamples}, {block_frames}")
+    _checks.require(not unknown, f"unknown model(s) {unknown}; the models are {list(MODELS)}")
+    _checks.require(0 < level < 1 and int(n_resamples) >= 100 and int(block_frames) >= 1,
+                    f"level must be in (0, 1), n_resamples >= 100 and block_frames >= 1; got "
+                    f"{level}, {n_resamples}, {block_frames}")
     return {name: _score_model(MODELS[name], points, valid, folds, int(block_frames),
                                int(n_resamples), level, seed) for name in models}
 
 
 def _check_folds(folds, valid):
-    if len(folds) < 2:
-        raise WristlibError(f"a cross-validation needs at least two folds, got {len(folds)}")
+    require = _checks.require
+    require(len(folds) >= 2, f"a cross-validation needs at least two folds, got {len(folds)}")
     covered = np.zeros(len(valid), dtype=int)
     for fold in folds:
         test = np.asarray(fold.test, dtype=bool)
-        if test.shape != valid.shape:
-            raise WristlibError(f"fold {fold.name!r} masks {test.shape[0]} frames, the "
-                                  f"points have {valid.shape[0]}")
-        if not np.any(test & valid):
-            raise WristlibError(f"fold {fold.name!r} holds no valid frame to score")
+        require(test.shape == valid.shape, f"fold {fold.name!r} masks {test.shape[0]} frames, "
+                                           f"the points have {valid.shape[0]}")
+        require(np.any(test & valid), f"fold {fold.name!r} holds no valid frame to score")
         covered += test
-    if np.any(covered > 1):
-        raise WristlibError("the folds overlap: each frame may be held out once at most")
+    require(np.all(covered <= 1), "the folds overlap: each frame may be held out once at most")
 
 
 def _score_model(model, points, valid, folds, block, n_resamples, level, seed):
