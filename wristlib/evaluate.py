@@ -45,24 +45,12 @@ from .distance import distance_to_ellipsoid, distance_to_sphere
 from .errors import FitError, WristlibError, WristlibWarning
 from .fit import fit_ellipsoid, fit_sphere, refine_ellipsoid
 from .joints import TwoAxisJoint
+from .lie import _hat
+from .synth import _in_segment
 
-__all__ = [
-    "WristlibError",
-    "FitError",
-    "WristlibWarning",
-    "TwoAxisFit",
-    "fit_two_axis",
-    "two_axis_distance",
-    "Fold",
-    "segment_folds",
-    "block_folds",
-    "Model",
-    "MODELS",
-    "ModelScore",
-    "cross_validate",
-    "BLOCK_FRAMES",
-    "N_RESAMPLES",
-]
+__all__ = ["WristlibError", "FitError", "WristlibWarning", "TwoAxisFit", "fit_two_axis",
+           "two_axis_distance", "Fold", "segment_folds", "block_folds", "Model", "MODELS",
+           "ModelScore", "cross_validate", "BLOCK_FRAMES", "N_RESAMPLES"]
 
 #: Relative singular value of a fit's Jacobian below which its parameters are not determined.
 IDENTIFIABLE = 1e-6
@@ -98,7 +86,7 @@ def _geometry(theta: np.ndarray, origin: np.ndarray, frame: np.ndarray):
 
 
 def _turn(axis, angle):
-    K = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    K = _hat(axis)
     angle = np.asarray(angle, float)[..., None, None]
     return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * (K @ K)
 
@@ -143,19 +131,11 @@ def _closest_angles(geometry, points, angles, iterations: int = 30):
     return angles
 
 
-def _skew(v: np.ndarray) -> np.ndarray:
-    """(..., 3, 3) matrices ``[v]×`` with ``[v]× w = v × w``."""
-    zero = np.zeros(v.shape[:-1])
-    x, y, z = v[..., 0], v[..., 1], v[..., 2]
-    return np.stack([np.stack([zero, -z, y], -1), np.stack([z, zero, -x], -1),
-                     np.stack([-y, x, zero], -1)], -2)
-
-
 def _turn_axis_derivative(axis, angle, v):
     """(n, 3, 3) ``∂(R(a, θ) v)/∂a`` of Rodrigues' ``R = I + sin θ K + (1 - cos θ) K²``."""
     s, c = np.sin(angle)[:, None, None], (1 - np.cos(angle))[:, None, None]
-    V = _skew(v)
-    return -s * V - c * (_skew(np.cross(axis, v)) + _skew(axis) @ V)
+    V = _hat(v)
+    return -s * V - c * (_hat(np.cross(axis, v)) + _hat(axis) @ V)
 
 
 def _point_geometry_jacobian(geometry, angles) -> np.ndarray:
@@ -519,14 +499,11 @@ def segment_folds(segments, time) -> list[Fold]:
     time = np.asarray(time, float)
     _checks.require(segments, "segment folds need the capture's movement segments; this "
                               "capture has none: use contiguous blocks (--folds K) instead")
-    folds = []
-    for i, seg in enumerate(segments):
-        last = i == len(segments) - 1
-        upper = time <= seg["stop_s"] if last else time < seg["stop_s"]
-        mask = (time >= seg["start_s"]) & upper
-        _checks.require(mask.any(), f"the segment {seg['name']!r} ({seg['start_s']}-"
-                                    f"{seg['stop_s']} s) holds no frame of the capture")
-        folds.append(Fold(str(seg["name"]), mask))
+    folds = [Fold(str(seg["name"]), _in_segment(segments, i, time))
+             for i, seg in enumerate(segments)]
+    for seg, fold in zip(segments, folds, strict=True):
+        _checks.require(fold.test.any(), f"the segment {seg['name']!r} ({seg['start_s']}-"
+                                         f"{seg['stop_s']} s) holds no frame of the capture")
     return folds
 
 

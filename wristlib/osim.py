@@ -53,26 +53,10 @@ from .errors import FileFormatError, WristlibError
 from .fit import Ellipsoid
 from .joints import SimbodyEllipsoidJoint
 
-__all__ = [
-    "LockedSpinEllipsoidJoint",
-    "PLACEHOLDER_BODIES",
-    "FOREARM_COORDINATES",
-    "WRIST_COORDINATES",
-    "WristModel",
-    "joint_axes",
-    "forearm_markers",
-    "wrist_model",
-    "xyz_angles",
-    "xyz_rotation",
-    "forearm_pose",
-    "osim_xml",
-    "write_osim",
-    "write_trc",
-    "IK_LEVEL_RATIO",
-    "ik_weights",
-    "read_motion",
-    "opensim_ik",
-]
+__all__ = ["LockedSpinEllipsoidJoint", "PLACEHOLDER_BODIES", "FOREARM_COORDINATES",
+           "WRIST_COORDINATES", "WristModel", "joint_axes", "forearm_markers", "wrist_model",
+           "xyz_angles", "xyz_rotation", "forearm_pose", "osim_xml", "write_osim", "write_trc",
+           "IK_LEVEL_RATIO", "ik_weights", "read_motion", "opensim_ik"]
 
 #: OpenSim 4.x file version written (4.0's document format, read by every 4.x).
 OSIM_DOCUMENT_VERSION = "40000"

@@ -82,34 +82,12 @@ from . import _checks, lie
 from .capture import Capture
 from .errors import FileFormatError, WristlibError
 
-__all__ = [
-    "PAPER_RADII_M",
-    "PAPER_NOISE_M",
-    "DEFAULT_SEED",
-    "DEFAULT_CENTER_M",
-    "DEFAULT_AXES",
-    "FOREARM_MARKERS_M",
-    "FLEXION_RANGE_RAD",
-    "DEVIATION_RANGE_RAD",
-    "CROSSTALK_RAD",
-    "DEPRESSION_WIDTH_RAD",
-    "SEGMENT_NAMES",
-    "MECHANISMS",
-    "TWO_AXIS_OFFSET_M",
-    "TWO_AXIS_SKEW_RAD",
-    "TWO_AXIS_LEVER_M",
-    "CaptureTruth",
-    "TwoAxisTruth",
-    "two_axis_point",
-    "simulate_capture",
-    "ellipsoid_point",
-    "hand_surface",
-    "hand_path",
-    "segment_mask",
-    "truth_angles",
-    "load_truth",
-    "save_truth",
-]
+__all__ = ["PAPER_RADII_M", "PAPER_NOISE_M", "DEFAULT_SEED", "DEFAULT_CENTER_M", "DEFAULT_AXES",
+           "FOREARM_MARKERS_M", "FLEXION_RANGE_RAD", "DEVIATION_RANGE_RAD", "CROSSTALK_RAD",
+           "DEPRESSION_WIDTH_RAD", "SEGMENT_NAMES", "MECHANISMS", "TWO_AXIS_OFFSET_M",
+           "TWO_AXIS_SKEW_RAD", "TWO_AXIS_LEVER_M", "CaptureTruth", "TwoAxisTruth",
+           "two_axis_point", "simulate_capture", "ellipsoid_point", "hand_surface", "hand_path",
+           "segment_mask", "truth_angles", "load_truth", "save_truth"]
 
 #: Semi-axes of the paper's estimated wrist ellipsoid (Section 3.3), metres.
 PAPER_RADII_M = (0.110, 0.0773, 0.0614)
@@ -404,10 +382,9 @@ class TwoAxisTruth(_Truth):
 
 def _check_range(name: str, value) -> np.ndarray:
     pair = np.asarray(value, dtype=float).reshape(-1)
-    if pair.size != 2 or not (-np.pi / 2 < pair[0] < 0 < pair[1] < np.pi / 2):
-        raise WristlibError(f"{name} must be (lowest, highest) radians with "
-                            f"-pi/2 < lowest < 0 < highest < pi/2 (neutral inside), "
-                            f"got {value!r}")
+    _checks.require(pair.size == 2 and -np.pi / 2 < pair[0] < 0 < pair[1] < np.pi / 2,
+                    f"{name} must be (lowest, highest) radians with -pi/2 < lowest < 0 < "
+                    f"highest < pi/2 (neutral inside), got {value!r}")
     return pair
 
 
@@ -426,18 +403,22 @@ def ellipsoid_point(flexion_rad, deviation_rad, center, axes, radii) -> np.ndarr
     -------
     (..., 3) array, m
     """
-    alpha, beta = np.broadcast_arrays(np.asarray(flexion_rad, float),
-                                      np.asarray(deviation_rad, float))
-    u = np.stack([np.cos(beta) * np.cos(alpha), np.cos(beta) * np.sin(alpha), np.sin(beta)], -1)
+    u = _direction(flexion_rad, deviation_rad)
     return np.asarray(center, float) + (u * np.asarray(radii, float)) @ np.asarray(axes, float).T
+
+
+def _direction(alpha, beta) -> np.ndarray:
+    """``u(α, β) = (cos β cos α, cos β sin α, sin β)``, (..., 3), the angles broadcast."""
+    alpha, beta = np.broadcast_arrays(np.asarray(alpha, float), np.asarray(beta, float))
+    return np.stack([np.cos(beta) * np.cos(alpha), np.cos(beta) * np.sin(alpha), np.sin(beta)],
+                    -1)
 
 
 def _surface(alpha, beta, center, axes, radii, depth, width, middle):
     point = ellipsoid_point(alpha, beta, center, axes, radii)
     if depth == 0:
         return point
-    alpha, beta = np.broadcast_arrays(np.asarray(alpha, float), np.asarray(beta, float))
-    u = np.stack([np.cos(beta) * np.cos(alpha), np.cos(beta) * np.sin(alpha), np.sin(beta)], -1)
+    u = _direction(alpha, beta)
     # The outward normal of x^T A^-2 x = 1 at axes·diag(r)·u is axes·diag(1/r)·u.
     normal = (u / np.asarray(radii, float)) @ np.asarray(axes, float).T
     normal /= np.linalg.norm(normal, axis=-1, keepdims=True)
@@ -516,19 +497,17 @@ def truth_angles(truth: CaptureTruth) -> tuple[np.ndarray, np.ndarray]:
 def segment_mask(truth: CaptureTruth, name: str) -> np.ndarray:
     """(n_frames,) bool: the frames of the motion segment ``name`` (e.g. flexion_extension)."""
     time = np.arange(truth.n_frames) / truth.rate_hz
-    mask = np.zeros(truth.n_frames, dtype=bool)
-    found = False
-    for i, seg in enumerate(truth.segments):
-        if seg["name"] != name:
-            continue
-        found = True
-        last = i == len(truth.segments) - 1
-        upper = time <= seg["stop_s"] if last else time < seg["stop_s"]
-        mask |= (time >= seg["start_s"]) & upper
-    if not found:
-        names = ", ".join(seg["name"] for seg in truth.segments)
-        raise WristlibError(f"no segment {name!r}; the segments are {names}")
-    return mask
+    found = [i for i, seg in enumerate(truth.segments) if seg["name"] == name]
+    _checks.require(found, f"no segment {name!r}; the segments are "
+                           f"{', '.join(seg['name'] for seg in truth.segments)}")
+    return np.any([_in_segment(truth.segments, i, time) for i in found], axis=0)
+
+
+def _in_segment(segments, index: int, time: np.ndarray) -> np.ndarray:
+    """(n,) bool: ``start_s <= t < stop_s`` of segment ``index`` (the last includes its stop)."""
+    seg = segments[index]
+    below = time <= seg["stop_s"] if index == len(segments) - 1 else time < seg["stop_s"]
+    return (time >= seg["start_s"]) & below
 
 
 def _smootherstep(x):

@@ -20,16 +20,8 @@ from .._shapes import Ellipse, Ellipsoid, Sphere
 from ..mesh import ellipsoid_mesh
 from ._style import COLUMN_WIDTH_IN, LEGEND_PT
 
-__all__ = [
-    "PAPER_RADII_CM",
-    "PAPER_RADII_PRINTED_CM",
-    "figure3",
-    "figure3_data",
-    "radii_table",
-    "residuals_figure",
-    "bias_figure",
-    "conic_figure",
-]
+__all__ = ["PAPER_RADII_CM", "PAPER_RADII_PRINTED_CM", "figure3", "figure3_data", "radii_table",
+           "residuals_figure", "bias_figure", "conic_figure"]
 
 #: The semi-axes the paper reports for its subject (Section 3.3), in centimetres.
 PAPER_RADII_CM = (11.0, 7.73, 6.14)
