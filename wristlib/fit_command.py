@@ -229,18 +229,19 @@ def _plausibility(capture, names, hand_points) -> list[str]:
     return notes
 
 
-def _describe(name: str, shape) -> list[str]:
-    from .fit import Ellipsoid
+def _cm(values) -> str:
+    """Lengths (m) or intervals of them as centimetres, comma-separated."""
+    return ", ".join(f"[{v[0] * 100:.3f}, {v[1] * 100:.3f}]" if np.ndim(v) else f"{v * 100:.3f}"
+                     for v in values)
 
-    lines = [f"{name} ({shape.method}):"]
-    lines.append("  centre (cm): " + ", ".join(f"{v * 100:.3f}" for v in shape.center))
-    if isinstance(shape, Ellipsoid):
-        lines.append("  radii  (cm): " + ", ".join(f"{v * 100:.3f}" for v in shape.radii))
-    else:
-        lines.append(f"  radius (cm): {shape.radius * 100:.3f}")
-    lines.append(f"  residual: RMS {shape.rms * 1000:.3f} mm, max {shape.max_abs * 1000:.3f} mm "
-                 f"over {shape.n_points} frames")
-    return lines
+
+def _describe(name: str, shape: dict) -> list[str]:
+    """A fit of the report (lengths in metres) in centimetres and millimetres."""
+    size = (f"  radii  (cm): {_cm(shape['radii'])}" if "radii" in shape
+            else f"  radius (cm): {shape['radius'] * 100:.3f}")
+    return [f"{name} ({shape['method']}):", f"  centre (cm): {_cm(shape['center'])}", size,
+            f"  residual: RMS {shape['rms'] * 1000:.3f} mm, max {shape['max_abs'] * 1000:.3f} mm "
+            f"over {shape['n_points']} frames"]
 
 
 def _diagnosis_dict(report) -> dict | None:
@@ -265,12 +266,8 @@ def run(args) -> int:
     written = {"figure": _write_figure(args, result, best),
                "mesh": export_surface(best, args.mesh) if args.mesh else None}
     written["osim"], written["trc"] = _write_opensim(args, result, best)
-    intervals, ci_error = _intervals(result, args.ci) if args.ci else (None, None)
-    if args.json:
-        print(json.dumps(_report(args, result, best, written, intervals, ci_error), indent=2))
-    else:
-        print("\n".join(_summary(args, result, best, intervals, ci_error)
-                        + _written(written, result["markers"])))
+    report = _report(args, result, best, written)
+    print(json.dumps(report, indent=2) if args.json else "\n".join(_summary(report, result)))
     return 0
 
 
@@ -288,28 +285,21 @@ def _write_figure(args, result, best) -> Path | None:
     return path
 
 
-def _frame_counts(result) -> tuple[int, int]:
-    """Frames of the capture, and those used by the fits."""
-    return len(result["valid"]), int(np.count_nonzero(result["valid"]))
-
-
-def _report(args, result, best, written, intervals, ci_error) -> dict:
-    """What ``wristlib fit --json`` prints (lengths in metres)."""
-    markers, refined, sphere = result["markers"], result["refined"], result["sphere"]
-    n_frames, n_used = _frame_counts(result)
-    refined_json = refined.as_dict() if refined is not None else None
-    if refined_json is not None and intervals is not None:
-        refined_json.update(intervals)
+def _report(args, result, best, written) -> dict:
+    """What ``wristlib fit --json`` prints (lengths in metres); the text summary reads it."""
+    refined, sphere = result["refined"], result["sphere"]
+    n_frames, n_used = len(result["valid"]), int(np.count_nonzero(result["valid"]))
+    intervals, ci_error = _intervals(result, args.ci) if args.ci else (None, None)
     return {
         "capture": str(args.capture),
-        **marker_fields(markers),
+        **marker_fields(result["markers"]),
         "frames": n_frames,
         "frames_used": n_used,
         "frames_skipped": n_frames - n_used,
         "dropouts": result["dropouts"],
         "warnings": result["warnings"],
         "algebraic": result["algebraic"].as_dict(),
-        "refined": refined_json,
+        "refined": None if refined is None else refined.as_dict() | (intervals or {}),
         "refine_error": result["refine_error"],
         "diagnosis": _diagnosis_dict(result["diagnosis"]),
         **({"ci_error": ci_error} if args.ci else {}),
@@ -319,51 +309,43 @@ def _report(args, result, best, written, intervals, ci_error) -> dict:
     }
 
 
-def _summary(args, result, best, intervals, ci_error) -> list[str]:
-    """The lines ``wristlib fit`` prints: markers, frames, the fits and their residuals."""
-    refined, sphere = result["refined"], result["sphere"]
-    n_frames, n_used = _frame_counts(result)
-    lines = [f"capture: {args.capture}", f"markers: {result['markers'].describe()}",
-             f"frames: {n_frames}, used {n_used}, skipped {n_frames - n_used} (a marker "
-             f"missing or the forearm frame undefined)"]
-    missing = {name: count for name, count in result["dropouts"].items() if count}
+def _summary(report: dict, result: dict) -> list[str]:
+    """The lines ``wristlib fit`` prints: markers, frames, the fits, the files written."""
+    refined = report["refined"]
+    lines = [f"capture: {report['capture']}", f"markers: {result['markers'].describe()}",
+             f"frames: {report['frames']}, used {report['frames_used']}, skipped "
+             f"{report['frames_skipped']} (a marker missing or the forearm frame undefined)"]
+    missing = [f"{name} {count}" for name, count in report["dropouts"].items() if count]
     if missing:
-        lines.append("drop-outs: " + ", ".join(f"{name} {count}"
-                                               for name, count in missing.items()))
-    lines += _describe("ellipsoid, algebraic", result["algebraic"])
+        lines.append("drop-outs: " + ", ".join(missing))
+    lines += _describe("ellipsoid, algebraic", report["algebraic"])
     if refined is not None:
         lines += _describe("ellipsoid, refined", refined)
     else:
-        lines.append(f"ellipsoid, refined: failed ({result['refine_error']})")
+        lines.append(f"ellipsoid, refined: failed ({report['refine_error']})")
         lines.append("why the data do not determine a refined ellipsoid:")
         lines += ["  " + line for line in result["diagnosis"].summary().splitlines()]
-    if intervals is not None:
-        lines.append(f"  {100 * args.ci:g} % intervals (cm): radii " + ", ".join(
-            f"[{lo * 100:.3f}, {hi * 100:.3f}]" for lo, hi in intervals["radii_ci"])
-            + "; centre " + ", ".join(f"[{lo * 100:.3f}, {hi * 100:.3f}]"
-                                      for lo, hi in intervals["center_ci"]))
-    elif ci_error:
-        lines.append(f"  {ci_error}")
-    lines += _describe("sphere", sphere)
-    which = "refined" if refined is not None else "algebraic"
-    offset = float(np.linalg.norm(sphere.center - best.center))
-    lines.append(f"sphere centre is {offset * 100:.3f} cm from the {which} ellipsoid's centre")
-    return lines
+    if refined is not None and "radii_ci" in refined:
+        lines.append(f"  {100 * refined['ci_level']:g} % intervals (cm): radii "
+                     f"{_cm(refined['radii_ci'])}; centre {_cm(refined['center_ci'])}")
+    elif report.get("ci_error"):
+        lines.append(f"  {report['ci_error']}")
+    lines += _describe("sphere", report["sphere"])
+    lines.append(f"sphere centre is {report['sphere_center_offset_m'] * 100:.3f} cm from the "
+                 f"{'refined' if refined is not None else 'algebraic'} ellipsoid's centre")
+    return lines + _written(report, result["markers"])
 
 
 def _written(written: dict, markers) -> list[str]:
     """One line per file written."""
+    where = " in the left arm's own forearm frame, unmirrored" if markers.mirrored else ""
+    says = {"figure": "Figure 3", "mesh": "the joint surface",
+            "osim": "the OpenSim model", "trc": "the capture as TRC"}
     lines = []
-    if written["figure"]:
-        lines.append(f"wrote Figure 3 to {written['figure']}")
-    if written["mesh"]:
-        lines.append(f"wrote the joint surface to {written['mesh']}")
-    if written["osim"]:
-        where = " in the left arm's own forearm frame, unmirrored" if markers.mirrored else ""
-        lines.append(f"wrote the OpenSim model to {written['osim']}{where} (masses and "
-                     "inertias are placeholders)")
-    if written["trc"]:
-        lines.append(f"wrote the capture as TRC to {written['trc']}")
+    for key, what in says.items():
+        if written[key]:
+            note = f"{where} (masses and inertias are placeholders)" if key == "osim" else ""
+            lines.append(f"wrote {what} to {written[key]}{note}")
     return lines
 
 

@@ -669,32 +669,27 @@ def simulate_capture(*, duration_s: float = 60.0, rate_hz: float = 60.0,
                                     p["crosstalk"])
     middle = np.array([p["flex_range"].mean(), p["dev_range"].mean()])
     if mechanism == "two_axis":
-        geometry = _two_axis_geometry(p["center"], p["axes"], float(offset_m), float(skew_rad),
-                                      TWO_AXIS_LEVER_M)
-        hand = two_axis_point(alpha, beta, *geometry)
+        c1, a1, c2, a2, m0 = _two_axis_geometry(p["center"], p["axes"], float(offset_m),
+                                                float(skew_rad), TWO_AXIS_LEVER_M)
+        hand = two_axis_point(alpha, beta, c1, a1, c2, a2, m0)
+        kind, own = TwoAxisTruth, dict(
+            mechanism="two_axis", flexion_axis_point=c1, flexion_axis=a1,
+            deviation_axis_point=c2, deviation_axis=a2, marker_rest=m0, offset_m=float(offset_m),
+            axes_angle_rad=float(np.arccos(np.clip(a1 @ a2, -1, 1))))
     else:
         hand = _surface(alpha, beta, p["center"], p["axes"], p["radii"], p["depth"], p["width"],
                         middle)
-    capture = _capture(time, hand, alpha, beta, p, mechanism)
-    common = dict(noise_m=p["noise"], seed=p["seed"], rate_hz=rate, duration_s=n / rate,
-                  n_frames=n, segments=segments, flexion_rad=alpha, deviation_rad=beta,
-                  flexion_range_rad=p["flex_range"], deviation_range_rad=p["dev_range"],
-                  crosstalk_rad=p["crosstalk"],
-                  forearm_markers={m: np.asarray(xyz, float)
-                                   for m, xyz in FOREARM_MARKERS_M.items()},
-                  soft_tissue_m=p["soft"], dropout_fraction=p["fraction"])
-    if mechanism == "two_axis":
-        c1, a1, c2, a2, m0 = geometry
-        truth = TwoAxisTruth(mechanism="two_axis", flexion_axis_point=c1, flexion_axis=a1,
-                             deviation_axis_point=c2, deviation_axis=a2, marker_rest=m0,
-                             offset_m=float(offset_m),
-                             axes_angle_rad=float(np.arccos(np.clip(a1 @ a2, -1, 1))),
-                             **common, forearm_motion=p["motion"])
-        return capture, truth
-    truth = CaptureTruth(center=p["center"], axes=p["axes"], radii=p["radii"], **common,
-                         depression_depth_m=p["depth"], depression_width_rad=p["width"],
-                         depression_center_rad=middle, forearm_motion=p["motion"])
-    return capture, truth
+        kind, own = CaptureTruth, dict(
+            center=p["center"], axes=p["axes"], radii=p["radii"], depression_depth_m=p["depth"],
+            depression_width_rad=p["width"], depression_center_rad=middle)
+    truth = kind(**own, noise_m=p["noise"], seed=p["seed"], rate_hz=rate, duration_s=n / rate,
+                 n_frames=n, segments=segments, flexion_rad=alpha, deviation_rad=beta,
+                 flexion_range_rad=p["flex_range"], deviation_range_rad=p["dev_range"],
+                 crosstalk_rad=p["crosstalk"], soft_tissue_m=p["soft"],
+                 forearm_markers={m: np.asarray(xyz, float)
+                                  for m, xyz in FOREARM_MARKERS_M.items()},
+                 dropout_fraction=p["fraction"], forearm_motion=p["motion"])
+    return _capture(time, hand, alpha, beta, p, mechanism), truth
 
 
 def _capture(time, hand, alpha, beta, p: dict, mechanism: str) -> Capture:

@@ -160,15 +160,13 @@ def figure3(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *, unit:
     everything = np.vstack(shown)
     low, high = everything.min(axis=0), everything.max(axis=0)
     middle, half = (low + high) / 2, np.max(high - low) / 2
-    ax.set_xlim(middle[0] - half, middle[0] + half)
-    ax.set_ylim(middle[1] - half, middle[1] + half)
-    ax.set_zlim(middle[2] - half, middle[2] + half)
+    # A cube about the middle, so that the ellipsoid's proportions are seen undistorted.
+    ax.set(xlim=middle[0] + [-half, half], ylim=middle[1] + [-half, half],
+           zlim=middle[2] + [-half, half], xlabel=f"x' ({unit})", ylabel=f"y' ({unit})",
+           zlabel=f"z' ({unit})",
+           title=title or "Figure 3: hand trajectory and fitted ellipsoid (forearm frame)")
     ax.set_box_aspect((1, 1, 1))
     ax.view_init(elev=elev, azim=azim)
-    ax.set_xlabel(f"x' ({unit})")
-    ax.set_ylabel(f"y' ({unit})")
-    ax.set_zlabel(f"z' ({unit})")
-    ax.set_title(title or "Figure 3: hand trajectory and fitted ellipsoid (forearm frame)")
     ax.legend(loc="upper left", fontsize=LEGEND_PT)
     return fig
 
@@ -249,8 +247,7 @@ def residuals_figure(residuals: Mapping[str, np.ndarray], *, unit: str = "mm",
         rms = np.sqrt(np.mean(values**2))
         ax.hist(values, bins=edges, histtype="step", linewidth=1.5,
                 label=f"{name} (RMS {rms:.3g} {unit})")
-    ax.set_xlabel(f"signed distance to the surface ({unit}), negative inside")
-    ax.set_ylabel("frames")
+    ax.set(xlabel=f"signed distance to the surface ({unit}), negative inside", ylabel="frames")
     ax.legend(fontsize=LEGEND_PT)
     return fig
 
@@ -295,8 +292,7 @@ def bias_figure(cap_angles_deg, noises_mm, errors_mm, *, refined_mm=None,
             ax.plot(cap_angles_deg, refined_mm[i], marker="s", linestyle="--",
                     color=line.get_color(), label=f"refined, noise {noise:g} mm")
     ax.axhline(0.0, color="black", linewidth=0.8)
-    ax.set_xlabel("half-angle of the captured cap (degrees)")
-    ax.set_ylabel(f"{what} (mm)")
+    ax.set(xlabel="half-angle of the captured cap (degrees)", ylabel=f"{what} (mm)")
     ax.legend(fontsize=LEGEND_PT, ncol=2)
     return fig
 
@@ -347,12 +343,7 @@ def conic_figure(xy, *, ellipse: Ellipse | None = None, conic=None, truth: Ellip
         values = a * gx**2 + b * gx * gy + c * gy**2 + d * gx + e * gy + f
         ax.contour(gx, gy, values, levels=[0.0], colors="tab:red", linewidths=2)
         ax.plot([], [], color="tab:red", linewidth=2, label="general conic fit")
-    ax.set_xlim(low[0], high[0])
-    ax.set_ylim(low[1], high[1])
-    ax.set_aspect("equal")
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
-    if title:
-        ax.set_title(title)
+    ax.set(xlim=(low[0], high[0]), ylim=(low[1], high[1]), aspect="equal", xlabel="x",
+           ylabel="y", title=title or "")
     ax.legend(fontsize=LEGEND_PT)
     return fig

@@ -121,10 +121,10 @@ def figure9(flexion_rad, errors: Mapping[str, np.ndarray], *, signed: bool = Tru
         ax.set_ylabel("signed distance at convergence (mm)\n← inside   outside →")
     else:
         ax.set_ylabel("distance at convergence (mm)")
-    ax.set_xlabel("flexion–extension angle (°)")
+    ax.set(xlabel="flexion–extension angle (°)",
+           title=title or "Figure 9: error of the inverse kinematics over flexion–extension")
     ax.legend(loc="best", fontsize=LEGEND_PT)
     ax.grid(alpha=0.3)
-    ax.set_title(title or "Figure 9: error of the inverse kinematics over flexion–extension")
     return fig
 
 
@@ -183,13 +183,11 @@ def straight_path_figure(targets, reached, *, start=None, surface=None,
     if start is not None:
         p = np.asarray(start, dtype=float) * _CM
         ax.plot(p[i], p[j], "ks", ms=6, label="start")
-    names = "xyz"
-    ax.set_xlabel(f"{names[i]} (cm)")
-    ax.set_ylabel(f"{names[j]} (cm)")
+    ax.set(xlabel=f"{'xyz'[i]} (cm)", ylabel=f"{'xyz'[j]} (cm)",
+           title=title or "Moving to a target along a straight line")
     ax.set_aspect("equal", adjustable="datalim")
     ax.legend(fontsize=LEGEND_PT)
     ax.grid(alpha=0.3)
-    ax.set_title(title or "Moving to a target along a straight line")
     return fig
 
 
@@ -217,9 +215,7 @@ def convergence_figure(histories: Mapping[str, np.ndarray], *, ylabel: str = "er
                            leading=1, nan=True)
         ax.semilogy(np.arange(len(h)), np.maximum(h, 1e-18), marker="o", ls=style, ms=3,
                     color=colour, label=label)
-    ax.set_xlabel("iterations")
-    ax.set_ylabel(ylabel)
+    ax.set(xlabel="iterations", ylabel=ylabel, title=title or "Convergence")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=LEGEND_PT)
-    ax.set_title(title or "Convergence")
     return fig
