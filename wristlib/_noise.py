@@ -13,6 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._checks import require
+from .errors import FitError
+
 __all__ = ["noise_covariance"]
 
 # Third-difference weights and their white-noise gain.
@@ -42,7 +45,7 @@ def noise_covariance(points: np.ndarray, window: int = 31) -> np.ndarray:
 
     Raises
     ------
-    ValueError
+    FitError
         No four consecutive finite frames: the noise cannot be told from the motion.
     """
     n = len(points)
@@ -50,9 +53,8 @@ def noise_covariance(points: np.ndarray, window: int = 31) -> np.ndarray:
     if n >= 4:
         diff[1:n - 2] = sum(w * points[k:n - 3 + k] for k, w in enumerate(_WEIGHTS))
     ok = np.isfinite(diff).all(axis=1)
-    if not ok.any():
-        raise ValueError("no four consecutive frames without drop-outs: the noise of the "
-                         "trajectory cannot be told from its motion")
+    require(ok.any(), "no four consecutive frames without drop-outs: the noise of the "
+                      "trajectory cannot be told from its motion", FitError)
     size = np.linalg.norm(diff, axis=1)
     ok &= size <= _JUMP * np.median(size[ok])
     outer = np.where(ok[:, None, None], diff[:, :, None] * diff[:, None, :], 0.0) / _GAIN

@@ -103,8 +103,8 @@ def _point_and_tangents(geometry, angles):
 
 
 def _signed_angle(axis, start, end):
-    """Angle turning ``start`` to ``end`` about ``axis``, both projected across it."""
-    s = start - np.outer(start @ axis, axis) if start.ndim > 1 else start - (start @ axis) * axis
+    """Angle turning ``start`` to ``end`` (both (n, 3)) about ``axis``, projected across it."""
+    s = start - np.outer(start @ axis, axis)
     e = end - np.outer(end @ axis, axis)
     return np.arctan2(np.cross(s, e) @ axis, np.sum(s * e, axis=-1))
 

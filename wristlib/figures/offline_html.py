@@ -11,6 +11,8 @@ import re
 
 from matplotlib.animation import Animation
 
+from .._checks import require
+
 __all__ = ["animation_html"]
 
 _REMOTE_STYLESHEET = re.compile(r"<link[^>]*href=\"https?://[^\"]*\"[^>]*>", re.DOTALL)
@@ -47,14 +49,13 @@ def animation_html(animation: Animation, **kwargs) -> str:
 
     def symbol(match: re.Match) -> str:
         glyph = _SYMBOLS.get(match[1])
-        if glyph is None:
-            raise ValueError(f"the animation player uses an icon {match[1]!r} that has no "
-                             "offline symbol; add one to wristlib.figures.offline_html")
+        require(glyph is not None, f"the animation player uses an icon {match[1]!r} that has "
+                                   "no offline symbol; add one to wristlib.figures.offline_html")
         if "fa-flip-horizontal" in match[0]:
             glyph = "\u25c0"
         return f"<span aria-hidden=\"true\">{glyph}</span>"
 
     html = _ICON.sub(symbol, html)
-    if re.search(r"(src|href)=\"https?://", html):
-        raise ValueError("the animation HTML still refers to the network")
+    require(not re.search(r"(src|href)=\"https?://", html),
+            "the animation HTML still refers to the network")
     return html
