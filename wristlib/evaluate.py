@@ -157,14 +157,11 @@ def _geometry_jacobian(theta, origin, frame, step: float = 1e-6) -> np.ndarray:
     Only the five vectors are differenced, never the frames' points (those go through the
     analytic :func:`_point_geometry_jacobian`), so this costs 18 calls of a 3-vector function.
     """
-    columns = []
-    for k in range(len(theta)):
-        dx = np.zeros_like(theta)
-        dx[k] = step
-        plus = np.concatenate(_geometry(theta + dx, origin, frame))
-        minus = np.concatenate(_geometry(theta - dx, origin, frame))
-        columns.append((plus - minus) / (2 * step))
-    return np.column_stack(columns)
+    def vectors(t):
+        return np.concatenate(_geometry(t, origin, frame))
+
+    return np.column_stack([(vectors(theta + dx) - vectors(theta - dx)) / (2 * step)
+                            for dx in step * np.eye(len(theta))])
 
 
 def _orthonormal_columns(T: np.ndarray) -> np.ndarray:
