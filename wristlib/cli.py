@@ -104,7 +104,7 @@ _SIMULATE_OPTIONS = (
 
 
 def _mechanism_options(args) -> dict:
-    """``simulate_capture``'s mechanism keyword, after the two mechanisms' options are sorted."""
+    """``simulate_capture``'s mechanism keyword, once each option is checked to belong to it."""
     mechanism = args.mechanism.replace("-", "_")
     if mechanism == "ellipsoid":
         require(args.offset_mm is None and args.skew_deg is None, "--offset-mm and --skew-deg "
