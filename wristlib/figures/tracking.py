@@ -49,12 +49,10 @@ def _binned_median(x: np.ndarray, y: np.ndarray, width: float):
     order = np.lexsort((values, index))
     index, values = index[order], values[order]
     bins, starts, counts = np.unique(index, return_index=True, return_counts=True)
-    centres, medians = [], []
-    for k, start, count in zip(bins, starts, counts, strict=True):
-        if count >= 3:
-            centres.append(0.5 * (edges[k] + edges[k + 1]))
-            medians.append(np.median(values[start:start + count]))
-    return np.array(centres), np.array(medians)
+    full = counts >= 3
+    medians = [np.median(v) for v, ok in zip(np.split(values, starts[1:]), full, strict=True)
+               if ok]
+    return 0.5 * (edges[bins] + edges[bins + 1])[full], np.array(medians)
 
 
 def figure9(flexion_rad, errors: Mapping[str, np.ndarray], *, signed: bool = True,
