@@ -119,9 +119,7 @@ def _add_simulate(sim) -> None:
     sim.add_argument("out", metavar="OUT", help="output capture: .csv, .trc or .c3d")
     sim.add_argument("--truth", metavar="PATH", help="where to write the truth JSON "
                      "(default: OUT's stem + _truth.json)")
-    for name, default, text in _SIMULATE_OPTIONS:
-        sim.add_argument("--" + name.replace("_", "-"), type=int if name == "seed" else float,
-                         default=default, help=text)
+    _add_options(sim, _SIMULATE_OPTIONS)
     sim.add_argument("--mechanism", choices=("ellipsoid", "two-axis", "two_axis"),
                      default="ellipsoid", help="the hand model: the paper's ellipsoid (default) "
                      "or two offset revolute axes")
@@ -170,13 +168,25 @@ def _coverage(args) -> int:
     return 0
 
 
+def _add_options(parser, rows) -> None:
+    """``--name`` options from ``(name, default, help)`` rows: of the default's type (float for
+    None), a flag for a default of False."""
+    for name, default, text in rows:
+        flag = "--" + name.replace("_", "-")
+        if default is False:
+            parser.add_argument(flag, action="store_true", help=text)
+        else:
+            kind = float if default is None else type(default)
+            parser.add_argument(flag, type=kind, default=default, help=text)
+
+
 def _add_coverage(cov) -> None:
     cov.add_argument("out", metavar="OUT.json")
-    cov.add_argument("--captures", type=int, default=100, help="captures (default 100)")
-    cov.add_argument("--first-seed", type=int, default=10_000, help="first seed (10000)")
-    cov.add_argument("--level", type=float, default=0.95, help="interval level (0.95)")
-    cov.add_argument("--no-bias-correction", action="store_true",
-                     help="the intervals about the uncorrected refined fit")
+    _add_options(cov, (("captures", 100, "captures (default 100)"),
+                       ("first_seed", 10_000, "first seed (10000)"),
+                       ("level", 0.95, "interval level (0.95)"),
+                       ("no_bias_correction", False,
+                        "the intervals about the uncorrected refined fit")))
 
 
 def _design(args) -> int:
@@ -196,8 +206,8 @@ def _design(args) -> int:
 
 def _add_design(design) -> None:
     design.add_argument("out", metavar="OUT.json")
-    design.add_argument("--captures", type=int, default=1, help="captures per protocol (1)")
-    design.add_argument("--seed", type=int, default=2009, help="first seed (2009)")
+    _add_options(design, (("captures", 1, "captures per protocol (1)"),
+                          ("seed", 2009, "first seed (2009)")))
 
 
 def _command_module(name: str):
