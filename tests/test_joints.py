@@ -535,14 +535,14 @@ def test_polar_direction_and_wrist_functions_refuse_what_is_not_numbers():
 @pytest.mark.parametrize("f", [scaled_point_angle, scaled_point_angle_as_printed,
                                ellipse_normal_angle])
 @pytest.mark.parametrize(("a", "b", "match"), [
-    (0.0, 1.0, "a must be positive"),
-    (-1.0, 1.0, "a must be positive"),
-    (1.0, 0.0, "b must be positive"),
-    (1.0, -2.0, "b must be positive"),
-    ("a", 1.0, "a must be a single number"),
-    ([1.0, 2.0], 1.0, "a must be a single number"),
-    (1.0, None, "b must be a single number"),
-    (1.0, np.nan, "b must be finite"),
+    (0.0, 1.0, "a must be a finite number > 0"),
+    (-1.0, 1.0, "a must be a finite number > 0"),
+    (1.0, 0.0, "b must be a finite number > 0"),
+    (1.0, -2.0, "b must be a finite number > 0"),
+    ("a", 1.0, "a must be a finite number"),
+    ([1.0, 2.0], 1.0, "a must be a finite number"),
+    (1.0, None, "b must be a finite number"),
+    (1.0, np.nan, "b must be a finite number"),
 ])
 def test_angle_functions_need_positive_semi_axes(f, a, b, match):
     """a = 0 or a < 0 gave an angle (±π/2, or the mirrored quadrant) of no ellipse."""
@@ -615,9 +615,9 @@ def test_eq_20_is_the_rotation_of_the_as_printed_sphere_joint():
 
 @pytest.mark.parametrize(("call", "match"), [
     (lambda: hinge([0.1, 0.2]), r"shape \(\.\.\., 1\)"),
-    (lambda: circle(0.1, -1.0), "radius must be positive"),
+    (lambda: circle(0.1, -1.0), "radius must be a finite number > 0"),
     (lambda: ellipse(0.1, 0.1, 0.05, "paper"), "orientation must be one of"),
-    (lambda: sphere([0.1, 0.2], -0.01), "radius must be non-negative"),
+    (lambda: sphere([0.1, 0.2], -0.01), "radius must be a finite number >= 0"),
     (lambda: sphere([0.1, 0.2], 0.05, "normal"), "orientation must be one of"),
     (lambda: ellipsoid([0.1, np.nan], RADII), "NaN"),
     (lambda: ellipsoid([0.1, 0.2], RADII[:2]), r"shape \(3,\)"),

@@ -470,9 +470,9 @@ def test_atol_zero_and_numpy_scalars_are_accepted(f, x):
 
 def test_nan_atol_no_longer_accepts_a_scaled_matrix():
     """NaN > atol is False, so a NaN tolerance used to pass 2 I as a rotation (log = 0)."""
-    with pytest.raises(WristlibError, match="atol must be finite"):
+    with pytest.raises(WristlibError, match="atol must be a finite number"):
         log_so3(2 * np.eye(3), atol=float("nan"))
-    with pytest.raises(WristlibError, match="atol must be finite"):
+    with pytest.raises(WristlibError, match="atol must be a finite number"):
         inv_se3(np.diag([2.0, 2.0, 2.0, 1.0]), atol=float("nan"))
 
 
@@ -524,7 +524,7 @@ def test_series_refuses_an_angle_whose_terms_overflow():
 
 def test_series_refuses_absurd_term_counts_at_once():
     start = time.perf_counter()
-    with pytest.raises(WristlibError, match="more than 10000"):
+    with pytest.raises(WristlibError, match="from 1 to 10000"):
         exp_so3_series([0, 0, 1], 10**7)
     assert time.perf_counter() - start < 1.0
     np.testing.assert_allclose(exp_so3_series([0, 0, 1], 10_000), exp_so3([0, 0, 1]),

@@ -26,6 +26,8 @@ __all__ = [
     "rotation",
     "mapping",
     "joint",
+    "lengths",
+    "broadcast",
 ]
 
 
@@ -167,23 +169,30 @@ def choice(value, name: str, options):
     return value
 
 
-def rotation(x, name: str, what: str = "a rotation matrix", *,
-             atol: float = 1e-9) -> np.ndarray:
+def rotation(x, name: str, what: str = "a rotation matrix", *, atol: float = 1e-9,
+             rtol: float = 1e-5) -> np.ndarray:
     """``x`` as rotation matrices, shape ``(..., 3, 3)``: orthonormal, determinant +1.
 
-    ``atol`` (with NumPy's default relative 1e-5 on the diagonal) lets through a rotation
-    computed in float64, e.g. from an eigen-decomposition, but not a matrix that merely looks
-    like one.
+    ``|RᵀR − I|`` may reach ``atol`` off the diagonal and ``atol + rtol`` on it: the defaults
+    let through a rotation computed in float64, e.g. from an eigen-decomposition, but not a
+    matrix that merely looks like one; :mod:`wristlib.lie` passes its own ``atol`` and
+    ``rtol=0``. A batch names the index of its first bad matrix.
     """
     R = shaped(x, (3, 3), name, what)
-    gram = np.swapaxes(R, -1, -2) @ R
-    identity = np.eye(3)
-    if not np.all(np.abs(gram - identity) <= atol + 1e-5 * identity):
-        raise WristlibError(f"the columns of {name} must be orthonormal ({what}: a rotation "
-                            f"matrix)")
-    if np.any(np.linalg.det(R) < 0):
-        raise WristlibError(f"{name} must be a rotation, right-handed (determinant +1; {what}); "
-                            f"it is a reflection: flip one column")
+    if R.size == 0:
+        return R
+    error = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)) - rtol * np.eye(3)
+    off = np.max(error, axis=(-2, -1))
+    det = np.linalg.det(R)
+    bad = (off > atol) | (det <= 0)
+    if np.any(bad):
+        first = np.unravel_index(int(np.argmax(bad)), bad.shape) if bad.ndim else ()
+        where = f" (first at index {tuple(int(i) for i in first)})" if bad.ndim else ""
+        raise WristlibError(
+            f"{name} is not a rotation matrix{where} ({what}): max |RᵀR − I| = "
+            f"{float(np.max(off)):.3g} (allowed {atol:g}), det = {float(det[first]):.6g}. A "
+            f"rotation is orthonormal and right-handed (det +1): orthonormalise it (e.g. by "
+            f"SVD), flip one column of a reflection, or raise atol if it is only slightly off.")
     return R
 
 
@@ -213,3 +222,24 @@ def joint(value, name: str, needs: tuple[str, ...]) -> int:
         raise WristlibError(f"{name}.dof must be a positive integer (the number of joint "
                             f"variables); got {dof!r}")
     return int(dof)
+
+
+def lengths(x, shape: tuple[int, ...], name: str, what: str = "lengths in metres", *,
+            zero: bool = False) -> np.ndarray:
+    """``x`` as a finite float array of exactly ``shape``, every entry ``> 0`` (``>= 0``)."""
+    a = shaped(x, shape, name, what, leading=0)
+    if np.any(a < 0) or (not zero and np.any(a == 0)):
+        bound = ">= 0" if zero else "> 0"
+        raise WristlibError(f"{name} must be {bound} ({what}); got {a.tolist()}. A zero or "
+                            f"negative length describes no curve or surface (from a failed fit?)")
+    return a
+
+
+def broadcast(**leading: tuple[int, ...]) -> tuple[int, ...]:
+    """The broadcast of the named leading (frame) shapes, or a WristlibError naming them."""
+    try:
+        return np.broadcast_shapes(*leading.values())
+    except ValueError:
+        shapes = ", ".join(f"{name} {shape}" for name, shape in leading.items())
+        raise WristlibError(f"the leading (frame) shapes do not broadcast: {shapes}. Give one "
+                            f"entry per frame in each, or a single one for all frames.") from None

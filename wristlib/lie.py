@@ -53,24 +53,14 @@ _MAX_ANGLE = 1e150
 _MAX_TERMS = 10_000
 
 
-
-
 # --------------------------------------------------------------------------------------------
 # input checks
 
 
 def _tolerance(atol) -> float:
     """``atol`` as a finite float ≥ 0; NaN would switch every check it takes part in off."""
-    a = np.asarray(atol) if not isinstance(atol, float) else None
-    if a is not None and (a.ndim != 0 or a.dtype.kind not in "iuf"):
-        raise WristlibError(f"atol must be a single real number >= 0 (a tolerance); got "
-                            f"{atol!r}.")
-    value = float(atol)
-    if not (0.0 <= value < np.inf):  # also false for NaN
-        raise WristlibError(f"atol must be finite and >= 0; got {value}. A NaN tolerance "
-                            f"would accept any matrix and a negative one would reject "
-                            f"every matrix; the default is {ROTATION_ATOL:g}.")
-    return value
+    return _checks.positive(atol, "atol", f"a tolerance; the default is {ROTATION_ATOL:g}",
+                            zero=True)
 
 
 def _check_angle(length: np.ndarray, name: str) -> None:
@@ -84,41 +74,29 @@ def _check_angle(length: np.ndarray, name: str) -> None:
                             f"you meant?).")
 
 
-def _check_rotation(R: np.ndarray, name: str, atol: float) -> None:
-    """Raise unless every ``R`` is orthonormal to ``atol`` with determinant +1."""
-    if R.size == 0:
-        return
-    gram = np.swapaxes(R, -1, -2) @ R
-    off = np.max(np.abs(gram - np.eye(3)), axis=(-2, -1))
-    det = np.linalg.det(R)
-    bad = (off > atol) | (det <= 0)
-    if np.any(bad):
-        first = np.unravel_index(int(np.argmax(bad)), bad.shape) if bad.ndim else ()
-        where = f" (first at index {tuple(int(i) for i in first)})" if bad.ndim else ""
-        raise WristlibError(
-            f"{name} is not a rotation matrix{where}: max |R^T R - I| = "
-            f"{float(np.max(off)):.3g} (allowed {atol:g}), det = "
-            f"{float(det[first] if bad.ndim else det):.6g}. A rotation must be orthonormal "
-            f"with det +1; a scaled or reflected matrix is not in SO(3). Orthonormalise it "
-            f"(e.g. via SVD) or raise `atol` if it is only slightly off.")
+def _rotation(R, name: str, atol) -> np.ndarray:
+    """``R`` (..., 3, 3) checked as rotations to ``atol`` on every entry of ``RᵀR − I``."""
+    return _checks.rotation(R, name, "a rotation matrix", atol=_tolerance(atol), rtol=0.0)
 
 
-def _check_pose(G: np.ndarray, name: str, atol: float) -> None:
-    """Raise unless every ``G`` is a homogeneous rigid transform (eq. 9)."""
-    bottom = G[..., 3, :]
-    if bottom.size and np.max(np.abs(bottom - np.array([0.0, 0.0, 0.0, 1.0]))) > atol:
+def _pose(G, atol, name: str = "G") -> np.ndarray:
+    """``G`` (..., 4, 4) checked as homogeneous rigid transforms (eq. 9)."""
+    G = _checks.shaped(G, (4, 4), name, "a 4x4 SE(3) matrix")
+    atol = _tolerance(atol)
+    bottom = np.abs(G[..., 3, :] - np.array([0.0, 0.0, 0.0, 1.0]))
+    if bottom.size and np.max(bottom) > atol:
         raise WristlibError(f"{name} must have the last row [0, 0, 0, 1] of an SE(3) matrix "
-                            f"(eq. 9); got a row up to "
-                            f"{float(np.max(np.abs(bottom - [0, 0, 0, 1]))):.3g} away from it.")
-    _check_rotation(G[..., :3, :3], f"the rotation block of {name}", atol)
+                            f"(eq. 9); got a row up to {float(np.max(bottom)):.3g} away from it.")
+    _rotation(G[..., :3, :3], f"the rotation block of {name}", atol)
+    return G
 
 
-def _skew_part(W: np.ndarray, name: str, atol: float) -> np.ndarray:
+def _skew_part(W: np.ndarray, name: str, atol) -> np.ndarray:
     """Check that ``W`` (..., 3, 3) is skew-symmetric to ``atol`` relative to its size."""
+    atol = _tolerance(atol)
     sym = W + np.swapaxes(W, -1, -2)
     if sym.size:
-        scale = 1.0 + np.max(np.abs(W), axis=(-2, -1))
-        err = np.max(np.abs(sym), axis=(-2, -1)) / scale
+        err = np.max(np.abs(sym), axis=(-2, -1)) / (1.0 + np.max(np.abs(W), axis=(-2, -1)))
         if np.any(err > atol):
             raise WristlibError(f"{name} is not skew-symmetric: max |W + W^T| relative to "
                                 f"|W| is {float(np.max(err)):.3g} (allowed {atol:g}). Only "
@@ -180,7 +158,6 @@ def vee(Omega, *, atol: float = 1e-8) -> np.ndarray:
     ndarray, shape (..., 3)
         Taken from the skew part ``(Ω - Ωᵀ)/2``, so rounding in ``Ω`` averages out.
     """
-    atol = _tolerance(atol)
     return _vee(_skew_part(_checks.shaped(Omega, (3, 3), "Omega", "a 3x3 skew matrix"), "Omega",
                            atol))
 
@@ -196,24 +173,23 @@ def _vee(W: np.ndarray) -> np.ndarray:
 # SO(3)
 
 
-def _rotation_vector(omega, theta, name: str = "omega") -> np.ndarray:
-    w = _checks.shaped(omega, (3,), name, "a rotation axis or rotation vector")
+def _rotation_vector(x, theta, name: str, trailing: int = 3) -> np.ndarray:
+    """``x`` (..., trailing) checked, times the checked angles ``θ`` (...) when given."""
+    x = _checks.shaped(x, (trailing,), name, "a rotation axis, rotation vector or twist")
     if theta is None:
-        return w
-    return _scaled(w, theta, name)
+        return x
+    t = _checks.shaped(theta, (), "theta", "angles in radians")
+    _checks.broadcast(theta=t.shape, **{name: x.shape[:-1]})
+    with np.errstate(over="ignore"):  # an overflow becomes inf, refused by the caller
+        return x * t[..., None]
 
 
-def _scaled(x: np.ndarray, theta, name: str) -> np.ndarray:
-    """``x θ`` for vectors ``x`` (..., k) and angles ``θ`` (...), checked."""
-    t = _checks.real_array(theta, "theta", "angles in radians")
-    if not np.all(np.isfinite(t)):
-        raise WristlibError("theta contains NaN or infinity.")
-    try:
-        with np.errstate(over="ignore"):  # an overflow becomes inf, refused by the caller
-            return x * t[..., None]
-    except ValueError:
-        raise WristlibError(f"theta of shape {t.shape} does not broadcast against {name} of "
-                            f"shape {x.shape[:-1]} (leading axes).") from None
+def _norm(w: np.ndarray, name: str) -> np.ndarray:
+    """``‖ω‖`` as shape (..., 1, 1), refused above :data:`_MAX_ANGLE`."""
+    with np.errstate(over="ignore"):  # ‖ω‖ overflowing to inf is refused by the check
+        t = np.linalg.norm(w, axis=-1)[..., None, None]
+    _check_angle(t, name)
+    return t
 
 
 def _sin_over(theta: np.ndarray) -> np.ndarray:
@@ -259,39 +235,21 @@ def exp_so3(omega, theta=None) -> np.ndarray:
     >>> (R @ [1.0, 0.0, 0.0]).round(12) + 0.0
     array([0., 1., 0.])
     """
-    w = _rotation_vector(omega, theta)
-    with np.errstate(over="ignore"):  # ‖ω‖ overflowing to inf is refused just below
-        t = np.linalg.norm(w, axis=-1)[..., None, None]
-    _check_angle(t, "omega" if theta is None else "omega * theta")
-    return _exp_so3(w, t)
+    w = _rotation_vector(omega, theta, "omega")
+    return _exp_so3(w, _norm(w, "omega" if theta is None else "omega * theta"))
 
 
 def _exp_so3(w: np.ndarray, t: np.ndarray | None = None) -> np.ndarray:
-    """The kernel of :func:`exp_so3`: ``w`` (..., 3) checked; ``t`` its norm (..., 1, 1)."""
+    """The kernel of :func:`exp_so3`: ``w`` (..., 3) checked; ``t`` its norm (..., 1, 1).
+
+    ``ω̂² = ω ωᵀ − ‖ω‖² I`` is formed as an outer product, cheaper than the matrix product, so
+    that this one kernel serves the joints' turns about coordinate axes inside solver loops.
+    """
     if t is None:
         t = np.linalg.norm(w, axis=-1)[..., None, None]
-    W = _hat(w)
-    return np.eye(3) + _sin_over(t) * W + _one_minus_cos_over_sq(t) * (W @ W)
-
-
-def _exp_so3_axis(axis: int, angle: np.ndarray) -> np.ndarray:
-    """The kernel of :func:`exp_so3` for ``ω = e_axis`` and angles ``angle`` (...), (..., 3, 3).
-
-    For a coordinate axis ``ê²`` is ``−1`` on the two other diagonal entries and zero
-    elsewhere, so ``I + sin θ ê + (1 − cos θ) ê²`` has four entries besides the 1: ``cos θ``
-    twice and ``±sin θ``. The joints turn about coordinate axes inside solver loops, where
-    the general kernel (a hat, a matrix product, two ``sinc``) takes 1.3–1.8 times as long
-    per inverse-kinematics track (measured on the ball joint of the book's capture).
-    """
-    c, s = np.cos(angle), np.sin(angle)
-    j, k = (axis + 1) % 3, (axis + 2) % 3  # the plane the rotation turns, in cyclic order
-    R = np.zeros(angle.shape + (3, 3))
-    R[..., axis, axis] = 1.0
-    R[..., j, j] = c
-    R[..., k, k] = c
-    R[..., k, j] = s
-    R[..., j, k] = -s
-    return R
+    b = _one_minus_cos_over_sq(t)
+    return ((1.0 - b * t * t) * np.eye(3) + _sin_over(t) * _hat(w)
+            + b * (w[..., :, None] * w[..., None, :]))
 
 
 def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
@@ -332,24 +290,18 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
     ...                  exp_so3([0.0, 0.0, 1.0], 1.0), atol=1e-15))
     True
     """
-    if isinstance(terms, bool) or not isinstance(terms, int | np.integer) or terms < 1:
-        raise WristlibError(f"terms must be an integer >= 1 (the number of series terms kept, "
-                            f"1 meaning just I); got {terms!r}.")
-    if terms > _MAX_TERMS:
-        raise WristlibError(f"terms={terms} is more than {_MAX_TERMS}: the series reaches "
-                            f"double precision after about e·θ + 40 terms, so the rest would "
-                            f"only take time. Ask for fewer, or use exp_so3 for the limit.")
-    w = _rotation_vector(omega, theta)
-    with np.errstate(over="ignore"):
-        length = np.linalg.norm(w, axis=-1)
-    _check_angle(length, "omega" if theta is None else "omega * theta")
+    terms = _checks.count(terms, "terms", "the number of series terms kept, 1 meaning just I; "
+                          "double precision is reached after about e·θ + 40 terms, use exp_so3 "
+                          "for the limit", minimum=1, maximum=_MAX_TERMS)
+    w = _rotation_vector(omega, theta, "omega")
+    length = _norm(w, "omega" if theta is None else "omega * theta")
     W = _hat(w)
     term = np.broadcast_to(np.eye(3), W.shape).copy()
     total = term.copy()
     # θ^k / k! grows up to k ≈ θ, to about e^θ, before it shrinks: beyond θ ≈ 700 it overflows.
     # The overflow is reported once, below, instead of as a stream of RuntimeWarnings.
     with np.errstate(over="ignore", invalid="ignore"):
-        for k in range(1, int(terms)):
+        for k in range(1, terms):
             term = term @ W / k  # (ω̂θ)^k / k! from the previous term, no factorial overflow
             total = total + term
     if not np.all(np.isfinite(total)):
@@ -377,10 +329,7 @@ def log_so3(R, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     -------
     ndarray, shape (..., 3)
     """
-    atol = _tolerance(atol)
-    R = _checks.shaped(R, (3, 3), "R", "a rotation matrix")
-    _check_rotation(R, "R", atol)
-    return _log_so3(R)
+    return _log_so3(_rotation(R, "R", atol))
 
 
 def _log_so3(R: np.ndarray) -> np.ndarray:
@@ -434,16 +383,9 @@ def se3(R, p, *, atol: float = ROTATION_ATOL) -> np.ndarray:
            [0. , 0. , 1. , 0. ],
            [0. , 0. , 0. , 1. ]])
     """
-    atol = _tolerance(atol)
-    R = _checks.shaped(R, (3, 3), "R", "a rotation matrix")
+    R = _rotation(R, "R", atol)
     p = _checks.shaped(p, (3,), "p", "a translation vector")
-    _check_rotation(R, "R", atol)
-    try:
-        lead = np.broadcast_shapes(R.shape[:-2], p.shape[:-1])
-    except ValueError:
-        raise WristlibError(f"R with leading axes {R.shape[:-2]} and p with leading axes "
-                            f"{p.shape[:-1]} do not broadcast.") from None
-    return _se3(R, p, lead)
+    return _se3(R, p, _checks.broadcast(R=R.shape[:-2], p=p.shape[:-1]))
 
 
 def _se3(R: np.ndarray, p: np.ndarray, lead: tuple[int, ...] | None = None) -> np.ndarray:
@@ -487,8 +429,8 @@ def twist_vee(Xi, *, atol: float = 1e-8) -> np.ndarray:
     -------
     ndarray, shape (..., 6)
     """
-    atol = _tolerance(atol)
     X = _checks.shaped(Xi, (4, 4), "Xi", "a 4x4 se(3) matrix")
+    atol = _tolerance(atol)
     if X.size:
         scale = 1.0 + np.max(np.abs(X), axis=(-2, -1))
         row = np.max(np.abs(X[..., 3, :]), axis=-1) / scale
@@ -540,15 +482,11 @@ def exp_se3(xi, theta=None) -> np.ndarray:
         For NaN, infinite, complex or non-numeric input, ``‖ω θ‖ > 1e150``, or a translation
         that overflows.
     """
-    x = _checks.shaped(xi, (6,), "xi", "a twist (ω, v)")
-    if theta is not None:
-        x = _scaled(x, theta, "xi")
+    x = _rotation_vector(xi, theta, "xi", 6)
     w, v = x[..., :3], x[..., 3:]
-    with np.errstate(over="ignore"):  # ‖ω‖ overflowing to inf is refused just below
-        t = np.linalg.norm(w, axis=-1)[..., None, None]
-    _check_angle(t, "the ω part of xi" if theta is None else "the ω part of xi * theta")
+    t = _norm(w, "the ω part of xi" if theta is None else "the ω part of xi * theta")
     W = _hat(w)
-    W2 = W @ W
+    W2 = w[..., :, None] * w[..., None, :] - t * t * np.eye(3)  # ω̂², as in _exp_so3
     a, b, c = _exp_se3_coefficients(t)
     eye = np.eye(3)
     G = np.zeros(x.shape[:-1] + (4, 4))
@@ -582,10 +520,7 @@ def log_se3(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     -------
     ndarray, shape (..., 6)
     """
-    atol = _tolerance(atol)
-    G = _checks.shaped(G, (4, 4), "G", "a 4x4 SE(3) matrix")
-    _check_pose(G, "G", atol)
-    return _log_se3(G)
+    return _log_se3(_pose(G, atol))
 
 
 def _log_se3(G: np.ndarray) -> np.ndarray:
@@ -616,10 +551,7 @@ def inv_se3(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     -------
     ndarray, shape (..., 4, 4)
     """
-    atol = _tolerance(atol)
-    G = _checks.shaped(G, (4, 4), "G", "a 4x4 SE(3) matrix")
-    _check_pose(G, "G", atol)
-    return _inv_se3(G)
+    return _inv_se3(_pose(G, atol))
 
 
 def _inv_se3(G: np.ndarray) -> np.ndarray:
@@ -646,10 +578,7 @@ def adjoint(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     -------
     ndarray, shape (..., 6, 6)
     """
-    atol = _tolerance(atol)
-    G = _checks.shaped(G, (4, 4), "G", "a 4x4 SE(3) matrix")
-    _check_pose(G, "G", atol)
-    return _adjoint(G)
+    return _adjoint(_pose(G, atol))
 
 
 def _adjoint(G: np.ndarray) -> np.ndarray:

@@ -13,56 +13,30 @@ import numpy as np
 
 from wristlib import lie
 
+from .. import _checks
 from .._checks import real_array
 from ..errors import WristlibError
 
 __all__ = ["Joint"]
 
 
-
-
-def check_length(value, name: str, *, allow_zero: bool = False) -> float:
-    """``value`` as a positive (or, with ``allow_zero``, non-negative) finite length in metres."""
-    try:
-        if isinstance(value, str | bytes | bool):  # float("2") or float(True) would pass
-            raise TypeError
-        x = float(value)
-    except (TypeError, ValueError):
-        raise WristlibError(f"{name} must be a single number (a length in metres); got "
-                            f"{value!r}.") from None
-    if not np.isfinite(x):
-        raise WristlibError(f"{name} must be finite; got {x}. A NaN radius usually comes from a "
-                            f"failed fit: check the fit's result before building the joint.")
-    if x < 0 or (x == 0 and not allow_zero):
-        need = "non-negative" if allow_zero else "positive"
-        raise WristlibError(f"{name} must be {need} (a length in metres); got {x}. A zero or "
-                            f"negative semi-axis does not describe a curve the child can move on.")
-    return x
-
-
-def check_radii(radii, count: int, name: str = "radii") -> np.ndarray:
-    """``radii`` as ``count`` positive finite lengths, shape ``(count,)``."""
-    r = real_array(radii, name, f"{count} lengths in metres")
-    if r.shape != (count,):
-        raise WristlibError(f"{name} must have shape ({count},), one semi-axis per axis; got "
-                            f"shape {r.shape}.")
-    for i, ri in enumerate(r):
-        check_length(ri, f"{name}[{i}]")
-    return r
-
-
-#: ``ê_x, ê_y, ê_z``, the skew matrices of eq. (11) of the coordinate axes.
-_AXIS_HATS = lie._hat(np.eye(3))
-_AXIS_HATS.flags.writeable = False
+def length(value, name: str, *, zero: bool = False) -> float:
+    """``value`` as one finite length in metres, ``> 0`` (``>= 0`` with ``zero``)."""
+    return _checks.positive(value, name, "a length in metres; a NaN one comes from a failed fit",
+                            zero=zero)
 
 
 def axis_rotation(axis: int, angle: np.ndarray) -> np.ndarray:
     """``e^{ê_axis angle}`` (..., 3, 3): Rodrigues' formula (eq. 12) about a coordinate axis.
 
-    The kernel of :func:`wristlib.lie.exp_so3` for a coordinate axis; the joints have checked
-    their ``q``, so nothing is checked again here.
+    The kernel of :func:`wristlib.lie.exp_so3`; the joints have checked their ``q``.
     """
-    return lie._exp_so3_axis(axis, np.asarray(angle, dtype=float))
+    return lie._exp_so3(np.asarray(angle, dtype=float)[..., None] * np.eye(3)[axis])
+
+
+#: ``ê_x, ê_y, ê_z``, the skew matrices of eq. (11) of the coordinate axes.
+_AXIS_HATS = lie._hat(np.eye(3))
+_AXIS_HATS.flags.writeable = False
 
 
 def axis_hat(axis: int) -> np.ndarray:
@@ -76,32 +50,14 @@ def check_q(q, dof: int, owner: str) -> np.ndarray:
     ``owner`` names the joint in the messages.
     """
     a = real_array(q, "q", f"joint variables in radians, shape (..., {dof})")
-    if a.ndim == 0:
-        if dof != 1:
-            raise WristlibError(f"{owner} has {dof} joint variables, so q must have shape "
-                                f"(..., {dof}); got a single number.")
+    if a.ndim == 0 and dof == 1:
         a = a[None]
-    if a.shape[-1] != dof:
-        extra = ""
-        if dof == 1:
-            extra = (f" For {a.shape[-1]} values of a one-variable joint, pass "
-                     f"q[..., None] (shape {a.shape + (1,)}).")
-        raise WristlibError(f"q must have shape (..., {dof}), one column per joint variable of "
-                            f"{owner}; got shape {a.shape}.{extra}")
-    if not np.all(np.isfinite(a)):
-        raise WristlibError("q contains NaN or infinity; joint variables must be finite.")
-    return a
-
-
-def local_pose(R: np.ndarray, p: np.ndarray) -> np.ndarray:
-    """``[[R, p], [0, 1]]`` of eq. (9) for the kernels' ``R`` (..., 3, 3) and ``p`` (..., 3)."""
-    return lie._se3(R, p)
-
-
-def unit(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``v / |v|`` and ``|v|`` along the last axis (callers guarantee ``v`` is never zero)."""
-    n = np.linalg.norm(v, axis=-1, keepdims=True)
-    return v / n, n
+    if a.ndim == 0 or a.shape[-1] != dof:
+        hint = (f" For {a.shape[-1]} values of a one-variable joint, pass q[..., None] (shape "
+                f"{a.shape + (1,)})." if dof == 1 else "")
+        raise WristlibError(f"q must have shape (..., {dof}), one column per joint variable: "
+                            f"{owner} has {dof} joint variables; got shape {a.shape}.{hint}")
+    return _checks.shaped(a, (dof,), "q", "joint variables in radians")
 
 
 class Joint:
@@ -131,15 +87,9 @@ class Joint:
     child_axis_index: int = 2
 
     def __init__(self, G0=None):
-        if G0 is None:
-            G0 = np.eye(4)
-        G0 = np.array(real_array(G0, "G0", "a 4x4 SE(3) matrix"), dtype=float)  # own copy
-        if G0.shape != (4, 4):
-            raise WristlibError(f"G0 must be one 4x4 SE(3) matrix (eq. 19); got shape {G0.shape}.")
-        try:
-            self._G0_inv = lie.inv_se3(G0)
-        except lie.WristlibError as err:
-            raise WristlibError(f"G0 must be an SE(3) matrix (eq. 19): {err}") from None
+        G0 = np.eye(4) if G0 is None else np.array(_checks.shaped(
+            G0, (4, 4), "G0", "one 4x4 SE(3) matrix, the initial pose of eq. 19", leading=0))
+        self._G0_inv = lie._inv_se3(lie._pose(G0, lie.ROTATION_ATOL, "the SE(3) matrix G0"))
         G0.flags.writeable = False
         self._G0 = G0
 
@@ -197,7 +147,7 @@ class Joint:
                [ 0. ,  0. ,  0. ,  1. ]])
         """
         R, p, _, _ = self._local(self._q(q))
-        return self._G0 @ local_pose(R, p)
+        return self._G0 @ lie._se3(R, p)
 
     def dG(self, q) -> np.ndarray:
         """The partial derivatives ``∂G/∂q_k`` (analytic), the terms of eq. (27).
@@ -216,8 +166,7 @@ class Joint:
         D = np.zeros(a.shape[:-1] + (self.dof, 4, 4))
         D[..., :3, :3] = dR
         D[..., :3, 3] = dp
-        D = self._G0 @ D
-        return D
+        return self._G0 @ D
 
     def S(self, q) -> np.ndarray:
         """The joint Jacobian of eq. (29), as columns: ``S[:, k] = (G⁻¹ ∂G/∂q_k)^∨``.
@@ -255,8 +204,7 @@ class Joint:
         # Rᵀ ∂R is in so(3) because RᵀR = I (skew to rounding): its vee is ω, (..., dof, 3)
         omega = lie._vee(Rt @ dR)
         v = (Rt @ dp[..., None])[..., 0]
-        out = np.swapaxes(np.concatenate([omega, v], axis=-1), -1, -2)
-        return out
+        return np.swapaxes(np.concatenate([omega, v], axis=-1), -1, -2)
 
     def position(self, q) -> np.ndarray:
         """The child origin, the translation of ``G(q)``, in the parent's frame.
@@ -300,8 +248,7 @@ class Joint:
         ndarray, shape (..., 3)
         """
         a = self._q(q)
-        n = (self._G0[:3, :3] @ self._normal_local(a)[..., None])[..., 0]
-        return n
+        return (self._G0[:3, :3] @ self._normal_local(a)[..., None])[..., 0]
 
     def normal_deviation(self, q) -> np.ndarray:
         """Angle (radians) between :meth:`child_axis` and :meth:`surface_normal`, shape (...)."""

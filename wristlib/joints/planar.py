@@ -25,16 +25,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _checks
-from .base import (
-    Joint,
-    axis_hat,
-    axis_rotation,
-    check_length,
-    check_q,
-    local_pose,
-    real_array,
-)
+from .. import _checks, lie
+from .base import Joint, axis_hat, axis_rotation, check_q, length, real_array
 
 __all__ = [
     "HingeJoint",
@@ -92,8 +84,7 @@ def _angle_arguments(theta, a, b) -> tuple[np.ndarray, float, float]:
     A zero or negative semi-axis gives an angle all the same (atan2(b sin θ, 0) = ±π/2, a
     negative ``a`` mirrors the quadrant), which no ellipse has: refused rather than returned.
     """
-    t = real_array(theta, "theta", "angles in radians")
-    return t, check_length(a, "a"), check_length(b, "b")
+    return real_array(theta, "theta", "angles in radians"), length(a, "a"), length(b, "b")
 
 
 # The unchecked forms, for the joints, whose semi-axes were checked when they were built and
@@ -189,29 +180,27 @@ def _hinge(t):
     return _planar(t, np.ones_like(t), p, p)
 
 
-def _circle(t, radius: float):
+def _on_ellipse(t, a: float, b: float):
+    """``p = (a cos t, b sin t, 0)`` (eq. 15 with eq. 14's circle) and ``∂p/∂t``."""
     c, s, z = np.cos(t), np.sin(t), np.zeros_like(t)
-    p = radius * np.stack([c, s, z], axis=-1)
-    dp = radius * np.stack([-s, c, z], axis=-1)
-    return _planar(t, np.ones_like(t), p, dp)
+    return np.stack([a * c, b * s, z], axis=-1), np.stack([-a * s, b * c, z], axis=-1)
+
+
+def _circle(t, radius: float):
+    return _planar(t, np.ones_like(t), *_on_ellipse(t, radius, radius))
 
 
 def _ellipse_angle(t, a: float, b: float, orientation: str):
     """The child's angle ψ(q) about z and its rate dψ/dq, for each ``orientation``."""
-    if orientation == "as_printed":
-        return _scaled_point_angle_as_printed(t, a, b), _angle_rate(t, a, b)
-    if orientation == "radial":
-        return _scaled_point_angle(t, a, b), _angle_rate(t, a, b)
-    # normal: the same form with a and b exchanged
-    return _ellipse_normal_angle(t, a, b), _angle_rate(t, b, a)
+    angle = {"as_printed": _scaled_point_angle_as_printed, "radial": _scaled_point_angle,
+             "normal": _ellipse_normal_angle}[orientation]
+    # the normal's angle is the radial one with a and b exchanged, and so is its rate
+    return angle(t, a, b), (_angle_rate(t, b, a) if orientation == "normal" else
+                            _angle_rate(t, a, b))
 
 
 def _ellipse(t, a: float, b: float, orientation: str):
-    c, s, z = np.cos(t), np.sin(t), np.zeros_like(t)
-    p = np.stack([a * c, b * s, z], axis=-1)
-    dp = np.stack([-a * s, b * c, z], axis=-1)
-    psi, rate = _ellipse_angle(t, a, b, orientation)
-    return _planar(psi, rate, p, dp)
+    return _planar(*_ellipse_angle(t, a, b, orientation), *_on_ellipse(t, a, b))
 
 
 def hinge(q) -> np.ndarray:
@@ -238,8 +227,7 @@ def hinge(q) -> np.ndarray:
            [ 0.,  0.,  1.,  0.],
            [ 0.,  0.,  0.,  1.]])
     """
-    R, p, _, _ = _hinge(check_q(q, 1, "the hinge")[..., 0])
-    return local_pose(R, p)
+    return lie._se3(*_hinge(check_q(q, 1, "the hinge")[..., 0])[:2])
 
 
 def circle(q, radius) -> np.ndarray:
@@ -265,8 +253,7 @@ def circle(q, radius) -> np.ndarray:
     array([0.  , 0.05, 0.  ])
     """
     t = check_q(q, 1, "the circle joint")[..., 0]
-    R, p, _, _ = _circle(t, check_length(radius, "radius"))
-    return local_pose(R, p)
+    return lie._se3(*_circle(t, length(radius, "radius"))[:2])
 
 
 def ellipse(q, a, b, orientation: str = "normal") -> np.ndarray:
@@ -299,10 +286,8 @@ def ellipse(q, a, b, orientation: str = "normal") -> np.ndarray:
     54.9
     """
     t = check_q(q, 1, "the ellipse joint")[..., 0]
-    a, b = check_length(a, "a"), check_length(b, "b")
     orientation = _checks.choice(orientation, "orientation", ELLIPSE_ORIENTATIONS)
-    R, p, _, _ = _ellipse(t, a, b, orientation)
-    return local_pose(R, p)
+    return lie._se3(*_ellipse(t, length(a, "a"), length(b, "b"), orientation)[:2])
 
 
 class HingeJoint(Joint):
@@ -340,7 +325,7 @@ class CircleJoint(Joint):
 
     def __init__(self, radius, G0=None):
         super().__init__(G0)
-        self.radius = check_length(radius, "radius")
+        self.radius = length(radius, "radius")
 
     def _params(self):
         return f"radius={self.radius!r}"
@@ -375,8 +360,7 @@ class EllipseJoint(Joint):
 
     def __init__(self, a, b, orientation: str = "normal", G0=None):
         super().__init__(G0)
-        self.a = check_length(a, "a")
-        self.b = check_length(b, "b")
+        self.a, self.b = length(a, "a"), length(b, "b")
         self.orientation = _checks.choice(orientation, "orientation", ELLIPSE_ORIENTATIONS)
 
     def _params(self):

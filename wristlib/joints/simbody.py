@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Joint, axis_hat, axis_rotation, check_radii
+from .. import _checks
+from .base import Joint, axis_hat, axis_rotation
 
 __all__ = ["SimbodyEllipsoidJoint"]
 
@@ -36,7 +37,7 @@ class SimbodyEllipsoidJoint(Joint):
 
     def __init__(self, radii, G0=None):
         super().__init__(G0)
-        self.radii = check_radii(radii, 3)
+        self.radii = _checks.lengths(radii, (3,), "radii").copy()
         self.radii.flags.writeable = False
 
     def _params(self):

@@ -43,18 +43,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _checks
-from .base import (
-    Joint,
-    WristlibError,
-    axis_hat,
-    axis_rotation,
-    check_length,
-    check_q,
-    check_radii,
-    local_pose,
-    real_array,
-)
+from .. import _checks, lie
+from .base import Joint, WristlibError, axis_hat, axis_rotation, check_q, length, real_array
 from .frames import frame_from_axis
 from .planar import _angle_rate, _scaled_point_angle_as_printed
 
@@ -105,12 +95,8 @@ def polar_direction(q) -> np.ndarray:
 
 def _polar_q(q, name: str) -> np.ndarray:
     """``q`` as a float array of shape (..., 2): its last axis holds (θ, φ)."""
-    a = real_array(q, name, "polar angles (θ, φ) in radians")
-    if a.ndim == 0 or a.shape[-1] != 2:
-        # Without this a third column would be ignored and a single number indexed past.
-        raise WristlibError(f"{name} must have shape (..., 2), one (θ, φ) pair per row; got shape "
-                            f"{a.shape}. Stack several along leading axes.")
-    return a
+    return _checks.shaped(q, (2,), name, "polar angles (θ, φ) in radians, one pair per row",
+                          nan=True)
 
 
 def wrist_q(flexion, deviation) -> np.ndarray:
@@ -128,13 +114,8 @@ def wrist_q(flexion, deviation) -> np.ndarray:
     """
     f = real_array(flexion, "flexion", "angles in radians")
     d = real_array(deviation, "deviation", "angles in radians")
-    try:
-        f, d = np.broadcast_arrays(f, d)
-    except ValueError:
-        raise WristlibError(f"flexion of shape {f.shape} and deviation of shape {d.shape} do not "
-                            f"broadcast; give one deviation per flexion angle (or a single "
-                            f"one).") from None
-    return np.stack([np.pi / 2 - d, f], axis=-1)
+    _checks.broadcast(flexion=f.shape, deviation=d.shape)
+    return np.stack(np.broadcast_arrays(np.pi / 2 - d, f), axis=-1)
 
 
 def wrist_angles(q) -> tuple[np.ndarray, np.ndarray]:
@@ -270,10 +251,8 @@ def sphere(q, radius=0.0, orientation: str = "radial") -> np.ndarray:
     (array([0.05, 0.  , 0.  ]), array([1., 0., 0.]))
     """
     q = check_q(q, 2, "the sphere joint")
-    radius = check_length(radius, "radius", allow_zero=True)
     orientation = _checks.choice(orientation, "orientation", SPHERE_ORIENTATIONS)
-    R, p, _, _ = _sphere(q, radius, orientation)
-    return local_pose(R, p)
+    return lie._se3(*_sphere(q, length(radius, "radius", zero=True), orientation)[:2])
 
 
 def ellipsoid(q, radii, orientation: str = "normal") -> np.ndarray:
@@ -309,10 +288,8 @@ def ellipsoid(q, radii, orientation: str = "normal") -> np.ndarray:
     (array([0.11, 0.  , 0.  ]), array([1., 0., 0.]))
     """
     q = check_q(q, 2, "the ellipsoid joint")
-    radii = check_radii(radii, 3)
     orientation = _checks.choice(orientation, "orientation", ELLIPSOID_ORIENTATIONS)
-    R, p, _, _ = _ellipsoid(q, radii, orientation)
-    return local_pose(R, p)
+    return lie._se3(*_ellipsoid(q, _checks.lengths(radii, (3,), "radii"), orientation)[:2])
 
 
 def _from_direction(d):
@@ -346,11 +323,7 @@ class _PolarJoint(Joint):
         ndarray, shape (..., 2)
             ``(θ, φ)`` with θ ∈ [0, π], φ ∈ (-π, π].
         """
-        x = real_array(points, "points", "positions in metres, shape (..., 3)")
-        if x.ndim == 0 or x.shape[-1] != 3:
-            raise WristlibError(f"points must have shape (..., 3); got shape {x.shape}.")
-        if not np.all(np.isfinite(x)):
-            raise WristlibError("points contain NaN or infinity.")
+        x = _checks.points(points, "points")
         local = x @ self._G0_inv[:3, :3].T + self._G0_inv[:3, 3]
         d = local / self.radii
         if np.any(np.linalg.norm(d, axis=-1) < 1e-12):
@@ -378,7 +351,7 @@ class SphereJoint(_PolarJoint):
 
     def __init__(self, radius=0.0, orientation: str = "radial", G0=None):
         super().__init__(G0)
-        self.radius = check_length(radius, "radius", allow_zero=True)
+        self.radius = length(radius, "radius", zero=True)
         self.orientation = _checks.choice(orientation, "orientation", SPHERE_ORIENTATIONS)
         self.radii = np.full(3, self.radius)
 
@@ -420,7 +393,7 @@ class EllipsoidJoint(_PolarJoint):
 
     def __init__(self, radii, orientation: str = "normal", G0=None):
         super().__init__(G0)
-        self.radii = check_radii(radii, 3)
+        self.radii = _checks.lengths(radii, (3,), "radii").copy()
         self.radii.flags.writeable = False
         self.orientation = _checks.choice(orientation, "orientation", ELLIPSOID_ORIENTATIONS)
 
