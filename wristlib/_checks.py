@@ -61,8 +61,8 @@ def _finite(a: np.ndarray, name: str, what: str, nan: bool) -> np.ndarray:
                                 f"missing one")
     elif not np.isfinite(a).all():
         bad = int(np.count_nonzero(~np.isfinite(a)))
-        raise WristlibError(f"{name} contains NaN or infinity ({bad} of {a.size} values; "
-                            f"{what}); drop or fill the missing values first")
+        raise WristlibError(f"{name} must be finite; it contains NaN or infinity ({bad} of "
+                            f"{a.size} values; {what}): drop or fill the missing values first")
     return a
 
 
@@ -229,7 +229,7 @@ def lengths(x, shape: tuple[int, ...], name: str, what: str = "lengths in metres
     """``x`` as a finite float array of exactly ``shape``, every entry ``> 0`` (``>= 0``)."""
     a = shaped(x, shape, name, what, leading=0)
     if np.any(a < 0) or (not zero and np.any(a == 0)):
-        bound = ">= 0" if zero else "> 0"
+        bound = "non-negative (>= 0)" if zero else "positive (> 0)"
         raise WristlibError(f"{name} must be {bound} ({what}); got {a.tolist()}. A zero or "
                             f"negative length describes no curve or surface (from a failed fit?)")
     return a

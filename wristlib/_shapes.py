@@ -29,16 +29,9 @@ __all__ = [
 ]
 
 
-
-
 def _query(points, dim: int) -> np.ndarray:
     """Points at which to evaluate a shape: shape (..., dim) of real numbers; NaN allowed."""
-    if np.iscomplexobj(points):
-        raise WristlibError("points must be real numbers, got complex ones")
-    try:
-        array = np.asarray(points, dtype=float)
-    except (TypeError, ValueError) as err:
-        raise WristlibError(f"points must be numbers: {err}") from None
+    array = _checks.real_array(points, "points", "positions in the shape's units")
     if array.ndim == 0 or array.shape[-1] != dim:
         raise WristlibError(f"points must have shape (..., {dim}), got {array.shape}")
     return array
@@ -69,24 +62,6 @@ def _axes_rotation(axes, dim: int, name: str) -> np.ndarray:
     """``axes`` as one right-handed rotation, shape (3, 3): columns are unit axis directions."""
     what = "columns are unit axis directions"
     return _checks.rotation(_checks.shaped(axes, (dim, dim), name, what, leading=0), name, what)
-
-
-def _positive_values(values, shape: tuple[int, ...], name: str) -> np.ndarray:
-    values = np.asarray(values, dtype=float)
-    if values.shape != shape:
-        raise WristlibError(f"{name} must have shape {shape}, got {values.shape}")
-    if not np.all(np.isfinite(values)) or np.any(values <= 0):
-        raise WristlibError(f"{name} must be finite and positive, got {values}")
-    return values
-
-
-def _check_vector(values, dim: int, name: str) -> np.ndarray:
-    values = np.asarray(values, dtype=float)
-    if values.shape != (dim,):
-        raise WristlibError(f"{name} must have shape ({dim},), got {values.shape}")
-    if not np.all(np.isfinite(values)):
-        raise WristlibError(f"{name} must be finite, got {values}")
-    return values
 
 
 def _fields_as_dict(shape) -> dict:
@@ -185,8 +160,8 @@ class Ellipsoid:
     k: float | None = None
 
     def __post_init__(self):
-        center = _check_vector(self.center, 3, "center")
-        radii = _positive_values(self.radii, (3,), "radii")
+        center = _checks.shaped(self.center, (3,), "center", "metres", leading=0)
+        radii = _checks.lengths(self.radii, (3,), "radii")
         axes = _axes_rotation(self.axes, 3, "axes")
         order = np.argsort(-radii, kind="stable")
         if np.any(order != np.arange(3)):
@@ -271,11 +246,9 @@ class Ellipse:
     method: str = "given"
 
     def __post_init__(self):
-        center = _check_vector(self.center, 2, "center")
-        semi = _positive_values(self.semi_axes, (2,), "semi_axes")
-        angle = float(self.angle)
-        if not np.isfinite(angle):
-            raise WristlibError("angle must be finite")
+        center = _checks.shaped(self.center, (2,), "center", "metres", leading=0)
+        semi = _checks.lengths(self.semi_axes, (2,), "semi_axes")
+        angle = _checks.number(self.angle, "angle", "radians from the x axis to the major axis")
         if semi[1] > semi[0]:
             semi = semi[::-1]
             angle += np.pi / 2
@@ -333,8 +306,8 @@ class Sphere:
     method: str = "given"
 
     def __post_init__(self):
-        center = _check_vector(self.center, 3, "center")
-        radius = float(_positive_values(np.asarray(self.radius, dtype=float), (), "radius"))
+        center = _checks.shaped(self.center, (3,), "center", "metres", leading=0)
+        radius = _checks.positive(self.radius, "radius", "a length in metres")
         object.__setattr__(self, "center", _frozen(center))
         object.__setattr__(self, "radius", radius)
 
@@ -357,18 +330,11 @@ class Sphere:
 
 def coefficient_vector(coefficients, n: int, what: str) -> np.ndarray:
     """The ``n`` coefficients of a conic (6) or quadric (10) as finite floats, or a FitError."""
-    if np.iscomplexobj(coefficients):
-        raise FitError(f"the {what} coefficients must be real numbers, got complex ones")
     try:
-        values = np.asarray(coefficients, dtype=float)
-    except (TypeError, ValueError) as err:
-        raise FitError(f"the {what} coefficients must be numbers: {err}") from None
-    if values.shape != (n,):
-        raise FitError(f"a {what} has {n} coefficients (shape ({n},)), got shape "
-                       f"{values.shape}")
-    if not np.all(np.isfinite(values)):
-        raise FitError(f"the {what} coefficients contain NaN or infinity: {values.tolist()}")
-    return values
+        return _checks.shaped(coefficients, (n,), f"the {what} coefficients",
+                              f"a {what} has {n} coefficients", leading=0)
+    except WristlibError as err:
+        raise FitError(str(err)) from None
 
 
 def quadric_matrices(coefficients) -> tuple[np.ndarray, np.ndarray, float]:
@@ -423,15 +389,34 @@ def _conic_from_geometry(center, semi, angle) -> np.ndarray:
     return np.array([A[0, 0], 2 * A[0, 1], A[1, 1], *lin, f])
 
 
-def _centered_form(A: np.ndarray, half_linear: np.ndarray, const: float):
-    """Centre and the right-hand side rho of ``(x - c)^T A (x - c) = rho``."""
-    try:
-        center = -np.linalg.solve(A, half_linear)
-    except np.linalg.LinAlgError:
-        raise FitError("the fitted quadric has no centre (its quadratic part is singular): "
-                       "it is a paraboloid or a cylinder, not an ellipsoid") from None
+def _center_and_axes(A: np.ndarray, half_linear: np.ndarray, const: float, what: str,
+                     names: tuple[str, str, str, str, str]):
+    """Centre, semi-axes (longest first) and eigenvectors of ``xᵀAx + 2bᵀx + d = 0``.
+
+    ``names`` are the shape and what the quadratic form is instead: (ellipse or ellipsoid,
+    without a quadratic part, hyperbolic, parabolic, imaginary); each refusal is a FitError.
+    """
+    shape, flat, hyperbolic, parabolic, imaginary = names
+    eigenvalues, vectors = np.linalg.eigh(A)
+    scale = np.max(np.abs(eigenvalues))
+    if scale == 0:
+        raise FitError(f"the {what} has no quadratic part: it is {flat}, not {shape}")
+    degenerate = np.min(np.abs(eigenvalues)) < 1e-13 * scale
+    if eigenvalues[0] * eigenvalues[-1] <= 0 or degenerate:
+        kind = hyperbolic if eigenvalues[0] * eigenvalues[-1] < 0 and not degenerate else parabolic
+        raise FitError(f"the {what} is {kind} (eigenvalues of its quadratic part "
+                       f"{eigenvalues}), not {shape}")
+    if eigenvalues[0] < 0:  # the same curve or surface with the opposite sign
+        eigenvalues, vectors, half_linear, const = -eigenvalues[::-1], vectors[:, ::-1], \
+            -half_linear, -const
+        A = -A
+    center = -np.linalg.solve(A, half_linear)  # A is definite here
     rho = float(center @ A @ center) - const
-    return center, rho
+    if not rho > 0:
+        raise FitError(f"the {what} is {imaginary} or a single point (no real points): the "
+                       f"points are not near any {shape.split()[-1]}")
+    # eigh sorts ascending, so the semi-axes come out longest first.
+    return center, np.sqrt(rho / eigenvalues), vectors
 
 
 def ellipsoid_from_quadric(coefficients, **diagnostics) -> Ellipsoid:
@@ -450,30 +435,11 @@ def ellipsoid_from_quadric(coefficients, **diagnostics) -> Ellipsoid:
         If the quadric is not an ellipsoid (a hyperboloid, a paraboloid, an imaginary
         ellipsoid or a point), naming which.
     """
-    coefficients = np.asarray(coefficients, dtype=float)
-    if coefficients.shape != (10,) or not np.all(np.isfinite(coefficients)):
-        raise FitError(f"a quadric needs 10 finite coefficients, got shape {coefficients.shape}")
     A, b, d = quadric_matrices(coefficients)
-    eigenvalues, vectors = np.linalg.eigh(A)
-    scale = np.max(np.abs(eigenvalues))
-    if scale == 0:
-        raise FitError("the quadric has no quadratic part: it is a plane, not an ellipsoid")
-    if eigenvalues[0] * eigenvalues[2] <= 0 or np.min(np.abs(eigenvalues)) < 1e-13 * scale:
-        kind = ("a hyperboloid" if eigenvalues[0] * eigenvalues[2] < 0
-                and np.min(np.abs(eigenvalues)) >= 1e-13 * scale else "a paraboloid or cylinder")
-        raise FitError(f"the quadric is {kind} (eigenvalues of its quadratic part "
-                       f"{eigenvalues}), not an ellipsoid")
-    if eigenvalues[0] < 0:
-        eigenvalues, vectors, b, d = -eigenvalues[::-1], vectors[:, ::-1], -b, -d
-        A = -A
-    center, rho = _centered_form(A, b, d)
-    if not rho > 0:
-        raise FitError("the quadric is an imaginary ellipsoid or a single point (no real "
-                       "surface): the points are not near any ellipsoid")
-    # eigh sorts ascending, so the radii come out longest first.
-    radii = np.sqrt(rho / eigenvalues)
-    axes = _canonical_axes(vectors)
-    return Ellipsoid(center=center, radii=radii, axes=axes, **diagnostics)
+    center, radii, vectors = _center_and_axes(
+        A, b, d, "quadric", ("an ellipsoid", "a plane", "a hyperboloid",
+                             "a paraboloid or cylinder", "an imaginary ellipsoid"))
+    return Ellipsoid(center=center, radii=radii, axes=_canonical_axes(vectors), **diagnostics)
 
 
 def ellipse_from_conic(coefficients, **diagnostics) -> Ellipse:
@@ -484,26 +450,9 @@ def ellipse_from_conic(coefficients, **diagnostics) -> Ellipse:
     FitError
         If the conic is a hyperbola, a parabola or an imaginary ellipse, naming which.
     """
-    coefficients = np.asarray(coefficients, dtype=float)
-    if coefficients.shape != (6,) or not np.all(np.isfinite(coefficients)):
-        raise FitError(f"a conic needs 6 finite coefficients, got shape {coefficients.shape}")
     A, lin, f = conic_matrices(coefficients)
-    eigenvalues, vectors = np.linalg.eigh(A)
-    scale = np.max(np.abs(eigenvalues))
-    if scale == 0:
-        raise FitError("the conic has no quadratic part: it is a line, not an ellipse")
-    discriminant = coefficients[1] ** 2 - 4 * coefficients[0] * coefficients[2]
-    if eigenvalues[0] * eigenvalues[1] <= 0 or np.min(np.abs(eigenvalues)) < 1e-13 * scale:
-        kind = "a hyperbola" if discriminant > 0 else "a parabola"
-        raise FitError(f"the conic is {kind} (b^2 - 4ac = {discriminant:.3g}), not an ellipse")
-    if eigenvalues[0] < 0:
-        eigenvalues, vectors, lin, f = -eigenvalues[::-1], vectors[:, ::-1], -lin, -f
-        A = -A
-    center, rho = _centered_form(A, lin / 2, f)
-    if not rho > 0:
-        raise FitError("the conic is an imaginary ellipse or a single point: the points are "
-                       "not near any ellipse")
-    semi = np.sqrt(rho / eigenvalues)
-    major = vectors[:, 0]
-    angle = float(np.arctan2(major[1], major[0]))
+    center, semi, vectors = _center_and_axes(
+        A, lin / 2, f, "conic", ("an ellipse", "a line", "a hyperbola", "a parabola",
+                                 "an imaginary ellipse"))
+    angle = float(np.arctan2(vectors[1, 0], vectors[0, 0]))
     return Ellipse(center=center, semi_axes=semi, angle=angle, **diagnostics)
