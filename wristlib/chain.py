@@ -37,21 +37,8 @@ __all__ = [
 ]
 
 
-
-
-def _broadcast(**leading: tuple[int, ...]) -> tuple[int, ...]:
-    """The broadcast of the leading (frame) shapes of the named arguments, or a WristlibError."""
-    try:
-        return np.broadcast_shapes(*leading.values())
-    except ValueError:
-        shapes = ", ".join(f"{name} {shape}" for name, shape in leading.items())
-        raise WristlibError(f"the leading (frame) shapes do not broadcast: {shapes}. Give one "
-                            f"entry per frame in each, or a single one for all frames.") from None
-
-
-def _joint_dof(joint, name: str) -> int:
-    """Raise unless ``joint`` looks like a joint of :mod:`wristlib.joints`; return its dof."""
-    return _checks.joint(joint, name, ("dof", "G", "S"))
+#: What :func:`wristlib._checks.joint` asks of a joint here.
+_JOINT = ("dof", "G", "S")
 
 
 def _entries(x, name: str) -> tuple:
@@ -63,12 +50,8 @@ def _entries(x, name: str) -> tuple:
 
 
 def _poses(T, name: str) -> np.ndarray:
-    a = _checks.shaped(T, (4, 4), name, "SE(3) poses, eq. (9)")
-    try:
-        lie.inv_se3(a)  # checks the rotation block and the last row
-    except lie.WristlibError as err:
-        raise WristlibError(f"{name} is not a rigid transform: {err}") from None
-    return a
+    """``T`` (..., 4, 4) checked as rigid transforms (SE(3), eq. 9)."""
+    return lie._pose(T, lie.ROTATION_ATOL, name)
 
 
 def body_twist(T, T_dot) -> np.ndarray:
@@ -105,7 +88,7 @@ def body_twist(T, T_dot) -> np.ndarray:
     """
     T = _poses(T, "T")
     Td = _checks.shaped(T_dot, (4, 4), "T_dot", "pose derivatives")
-    _broadcast(T=T.shape[:-2], T_dot=Td.shape[:-2])
+    _checks.broadcast(T=T.shape[:-2], T_dot=Td.shape[:-2])
     X = lie._inv_se3(T) @ Td
     try:
         return lie.twist_vee(X, atol=1e-6)
@@ -140,10 +123,7 @@ def body_twist_trajectory(T, time) -> np.ndarray:
     if T.ndim != 3 or len(T) < 2:
         raise WristlibError(f"T must be a trajectory of shape (n, 4, 4) with n >= 2; got "
                             f"{T.shape}.")
-    if np.shape(time) != (len(T),):
-        raise WristlibError(f"time must have shape ({len(T)},), one time per pose; got shape "
-                            f"{np.shape(time)}.")
-    t = _checks.shaped(time, (len(T),), "time", "sample times")
+    t = _checks.shaped(time, (len(T),), "time", "sample times, one time per pose", leading=0)
     dt = np.diff(t)
     if np.any(dt <= 0):
         raise WristlibError(f"time must increase strictly; it does not at sample "
@@ -186,7 +166,7 @@ def transport(G, twist) -> np.ndarray:
     """
     G = _poses(G, "G")
     v = _checks.shaped(twist, (6,), "twist", "twists (ω, v)")
-    _broadcast(G=G.shape[:-2], twist=v.shape[:-1])
+    _checks.broadcast(G=G.shape[:-2], twist=v.shape[:-1])
     return _transport(G, v)
 
 
@@ -220,14 +200,11 @@ def joint_twist(joint, q, q_dot) -> np.ndarray:
     >>> joint_twist(HingeJoint(), [0.3], [2.0]) + 0.0
     array([0., 0., 2., 0., 0., 0.])
     """
-    dof = _joint_dof(joint, "joint")
+    dof = _checks.joint(joint, "joint", _JOINT)
     qd = _checks.shaped(q_dot, (dof,), "q_dot", f"rates of the {dof} joint variable(s)")
     S = np.asarray(joint.S(q), dtype=float)
-    try:
-        return (S @ qd[..., None])[..., 0]
-    except ValueError:
-        raise WristlibError(f"q_dot of shape {qd.shape} does not broadcast against S(q) of shape "
-                            f"{S.shape}.") from None
+    _checks.broadcast(q_dot=qd.shape[:-1], **{"S(q)": S.shape[:-2]})
+    return (S @ qd[..., None])[..., 0]
 
 
 def child_twist(parent_twist, joint, q, q_dot) -> np.ndarray:
@@ -283,13 +260,9 @@ def screw_axis(twist, *, tiny: float = 1e-12):
         Metres per radian (``inf`` for a pure translation).
     """
     x = _checks.shaped(twist, (6,), "twist", "twists (ω, v)")
-    try:
-        tiny = float(tiny)
-    except (TypeError, ValueError):
-        raise WristlibError(f"tiny must be a number (rad/s); got {tiny!r}.") from None
-    if not 0.0 <= tiny < np.inf:  # NaN would make every twist a pure translation
-        raise WristlibError(f"tiny must be finite and >= 0 (the |ω| below which a twist counts as "
-                            f"a pure translation); got {tiny}.")
+    # NaN would make every twist a pure translation
+    tiny = _checks.positive(tiny, "tiny", "the |ω| in rad/s below which a twist counts as a pure "
+                            "translation", zero=True)
     w, v = x[..., :3], x[..., 3:]
     w2 = np.sum(w * w, axis=-1)
     turning = w2 > tiny**2
@@ -369,7 +342,7 @@ def chain_kinematics(base_pose, base_twist, joints: Sequence, q: Sequence,
     frames = {"base_pose": T.shape[:-2], "base_twist": v.shape[:-1]}
     links = []
     for i, (joint, qi, qdi) in enumerate(zip(joints, q, q_dot, strict=True)):
-        dof = _joint_dof(joint, f"joints[{i}]")
+        dof = _checks.joint(joint, f"joints[{i}]", _JOINT)
         try:
             G, S = joint.G(qi), np.asarray(joint.S(qi), dtype=float)
         except ValueError as err:

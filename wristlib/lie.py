@@ -85,9 +85,9 @@ def _pose(G, atol, name: str = "G") -> np.ndarray:
     atol = _tolerance(atol)
     bottom = np.abs(G[..., 3, :] - np.array([0.0, 0.0, 0.0, 1.0]))
     if bottom.size and np.max(bottom) > atol:
-        raise WristlibError(f"{name} must have the last row [0, 0, 0, 1] of an SE(3) matrix "
-                            f"(eq. 9); got a row up to {float(np.max(bottom)):.3g} away from it.")
-    _rotation(G[..., :3, :3], f"the rotation block of {name}", atol)
+        raise WristlibError(f"{name} must have the last row [0, 0, 0, 1] of a rigid transform "
+                            f"in SE(3) (eq. 9); got a row up to {float(np.max(bottom)):.3g} away.")
+    _rotation(G[..., :3, :3], f"the rotation block of {name} (a rigid transform, SE(3))", atol)
     return G
 
 
