@@ -98,9 +98,9 @@ def test_sphere_surfaces_and_bad_arguments():
     ({"cap_half_angle": [1, 2]}, "cap_half_angle must be a finite number"),
     ({"cap_half_angle": np.nan}, "cap_half_angle must be a finite number"),
     ({"cap_half_angle": 90}, r"\(0, pi\] radians, got 90.0 \(degrees\?\)"),
-    ({"axis": 1.0}, "axis must be the integer 0, 1 or 2"),  # gave an IndexError
-    ({"axis": True}, "axis must be the integer 0, 1 or 2"),  # was taken as 1
-    ({"axis": -1}, "axis must be the integer 0, 1 or 2"),
+    ({"axis": 1.0}, "axis must be an integer from 0 to 2"),  # gave an IndexError
+    ({"axis": True}, "axis must be an integer from 0 to 2"),  # was taken as 1
+    ({"axis": -1}, "axis must be an integer from 0 to 2"),
     ({"seed": "a"}, "seed must be None, an integer >= 0"),
     ({"seed": 1.5}, "seed must be None, an integer >= 0"),
     ({"seed": -1}, "seed must be None, an integer >= 0"),

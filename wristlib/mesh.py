@@ -145,18 +145,14 @@ def sample_surface(shape: Ellipsoid | Sphere, n: int, *, cap_half_angle: float =
     if not (0 < cap_half_angle <= np.pi):
         raise WristlibError(f"cap_half_angle must be in (0, pi] radians, got {cap_half_angle}"
                          + (" (degrees?)" if cap_half_angle > np.pi else ""))
-    if not (_checks.is_count(axis) and axis in (0, 1, 2)):
-        raise WristlibError(f"axis must be the integer 0, 1 or 2 (the axis at the cap's pole), "
-                            f"got {axis!r}")
-    noise = _checks.number(noise, "noise", "a standard deviation in the units of the shape")
-    if noise < 0:
-        raise WristlibError(f"noise must be >= 0 (a standard deviation), got {noise}")
+    axis = _checks.count(axis, "axis", "the ellipsoid axis at the cap's pole", maximum=2)
+    noise = _checks.positive(noise, "noise", "a standard deviation in the units of the shape",
+                             zero=True)
     if not (seed is None or (_checks.is_count(seed) and seed >= 0)
             or isinstance(seed, np.random.Generator | np.random.SeedSequence)):
         raise WristlibError(f"seed must be None, an integer >= 0 or a numpy.random.Generator, "
                             f"got {seed!r}")
     rng = np.random.default_rng(seed)
-    axis = int(axis)
     # Uniform on the cap: cos(polar angle) is uniform on [cos(half angle), 1].
     cos_polar = rng.uniform(np.cos(cap_half_angle), 1.0, n)
     azimuth = rng.uniform(0.0, 2 * np.pi, n)

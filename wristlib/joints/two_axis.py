@@ -24,29 +24,24 @@ import numpy as np
 
 from wristlib import lie
 
+from .. import _checks
 from ..errors import WristlibError
-from .base import Joint, real_array
+from .base import Joint
 
 __all__ = ["TwoAxisJoint"]
 
 
 def _vector(value, name: str, unit: bool = False) -> np.ndarray:
-    v = real_array(value, name, "a 3-vector in metres" if not unit else "a direction")
-    if v.shape != (3,) or not np.all(np.isfinite(v)):
-        raise WristlibError(f"{name} must be three finite numbers; got shape {v.shape}.")
-    if unit:
-        norm = float(np.linalg.norm(v))
-        if norm < 1e-12:
-            raise WristlibError(f"{name} is the zero vector; an axis needs a direction.")
-        v = v / norm
-    return v
+    v = _checks.shaped(value, (3,), name, "three coordinates: a direction" if unit else
+                       "three coordinates in metres", leading=0)
+    if unit and np.linalg.norm(v) < 1e-12:
+        raise WristlibError(f"{name} is the zero vector; an axis needs a direction.")
+    return v / np.linalg.norm(v) if unit else v
 
 
 def _turn(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
     """(..., 3, 3) turns by ``angle`` about the unit ``axis``, Rodrigues' formula (eq. 12)."""
-    K = lie.hat(axis)
-    angle = angle[..., None, None]
-    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * (K @ K)
+    return lie._exp_so3(axis * angle[..., None])
 
 
 class TwoAxisJoint(Joint):
@@ -104,7 +99,7 @@ class TwoAxisJoint(Joint):
         c1, a1, c2, a2, m0 = (self.flexion_axis_point, self.flexion_axis,
                               self.deviation_axis_point, self.deviation_axis, self.marker_rest)
         R1, R2 = _turn(a1, q[..., 0]), _turn(a2, q[..., 1])
-        K1, K2 = lie.hat(a1), lie.hat(a2)
+        K1, K2 = lie._hat(a1), lie._hat(a2)
         R = R1 @ R2
         arm = (R2 @ (m0 - c2)[:, None])[..., 0]  # the marker about the deviation axis
         p = c1 + (R1 @ ((c2 - c1) + arm)[..., None])[..., 0]
