@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _checks
 from ._points import as_query_points
 from ._shapes import Ellipse, Ellipsoid, Sphere
 from .errors import WristlibError
@@ -238,28 +239,19 @@ def _shape_fields(shape, kind: str, dim: int) -> list[np.ndarray]:
                 f"; pass {wanted} (or an object with {', '.join(needs)})")
         raise WristlibError(f"{kind} must be {wanted}, got {type(shape).__name__} without "
                             f"{', '.join(missing)}{hint}")
-    try:
-        values = [np.asarray(getattr(shape, name), dtype=float) for name in needs]
-    except (TypeError, ValueError) as err:
-        raise WristlibError(f"the {', '.join(needs)} of the {kind} must be numbers: "
-                            f"{err}") from None
     if isinstance(shape, Ellipsoid | Ellipse | Sphere):
-        return values
-    center, size = values[0], values[1]
-    wanted = (dim,) if kind != "sphere" else ()
-    if center.shape != (dim,) or size.shape != wanted:
-        raise WristlibError(f"the {kind}'s center must have shape ({dim},) and its {needs[1]} "
-                            f"shape {wanted}; got {center.shape} and {size.shape}")
-    if not (np.all(np.isfinite(center)) and np.all(np.isfinite(size)) and np.all(size > 0)):
-        raise WristlibError(f"the {kind}'s center must be finite and its {needs[1]} finite and "
-                            f"positive; got center {center} and {needs[1]} {size}")
-    if kind != "sphere":
-        axes = values[2]
-        if (axes.shape != (dim, dim) or not np.all(np.isfinite(axes))
-                or not np.allclose(axes.T @ axes, np.eye(dim), atol=1e-9)):
-            raise WristlibError(f"the {kind}'s axes must be a {dim}x{dim} matrix with orthonormal "
-                                f"columns (the unit axis directions); got {axes.tolist()}")
-    return values
+        return [getattr(shape, name) for name in needs]
+    center = _checks.shaped(shape.center, (dim,), f"the {kind}'s center", "metres", leading=0)
+    size = _checks.lengths(getattr(shape, needs[1]), (dim,) if kind != "sphere" else (),
+                           f"the {kind}'s {needs[1]}", "finite and positive lengths")
+    if kind == "sphere":
+        return [center, float(size)]
+    axes = _checks.shaped(shape.axes, (dim, dim), f"the {kind}'s axes", "unit axis directions",
+                          leading=0)
+    if not np.allclose(axes.T @ axes, np.eye(dim), atol=1e-9):
+        raise WristlibError(f"the {kind}'s axes must be a {dim}x{dim} matrix with orthonormal "
+                            f"columns (the unit axis directions); got {axes.tolist()}")
+    return [center, size, axes]
 
 
 def _distance_to_quadric(points, center, semi, axes, dim):
