@@ -261,8 +261,8 @@ class _Duck:
 
 
 @pytest.mark.parametrize(("duck", "match"), [
-    (_Duck(center=[0, 0, 0], radii=[1, -1, 1], axes=np.eye(3)), "must be positive .*finite and positive"),
-    (_Duck(center=[0, 0, 0], radii=[1, 0, 1], axes=np.eye(3)), "must be positive .*finite and positive"),
+    (_Duck(center=[0, 0, 0], radii=[1, -1, 1], axes=np.eye(3)), "must be positive .*positive"),
+    (_Duck(center=[0, 0, 0], radii=[1, 0, 1], axes=np.eye(3)), "must be positive .*positive"),
     (_Duck(center=[0, 0, 0], radii=[1, 1, 1], axes=2 * np.eye(3)), "orthonormal"),  # gave 3
     (_Duck(center=[0, 0], radii=[1, 1, 1], axes=np.eye(3)), r"shape \(3,\)"),
     (_Duck(center=[0, 0, 0], radii="abc", axes=np.eye(3)), "must be an array of numbers"),

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from wristlib.capture import read_capture
-from wristlib.errors import WristlibWarning
+from wristlib.errors import WristlibError, WristlibWarning
 from wristlib.fit import FitError
 from wristlib.identifiability import diagnose, fit_radius_held, fit_with_prior
 from wristlib.markersets import hand_points, resolve
@@ -55,13 +55,13 @@ def test_a_small_patch_leaves_radii_unidentified_and_says_which():
 
 
 def test_bad_points_and_arguments_are_refused():
-    with pytest.raises(FitError, match="shape"):
+    with pytest.raises(WristlibError, match="shape"):
         diagnose(np.zeros((10, 2)))
     with pytest.raises(FitError, match="at least 9 points"):
         diagnose(np.full((20, 3), np.nan))
-    with pytest.raises(FitError, match="radius_m must be a positive"):
+    with pytest.raises(WristlibError, match="radius_m must be a finite number > 0"):
         fit_radius_held(_on_ellipsoid(40, 20), radius_m=-1.0)
-    with pytest.raises(FitError, match="positive numbers"):
+    with pytest.raises(WristlibError, match="log_sd must be a finite number > 0"):
         fit_with_prior(_on_ellipsoid(40, 20), radius_m=0.08, log_sd=0.0)
 
 

@@ -56,7 +56,7 @@ def test_joints_share_the_ellipsoid_axes_and_sit_on_their_fits():
 
 
 def test_bad_input_says_what_is_wrong(book_capture):
-    with pytest.raises(ValueError, match="method must be 'ik' or 'distance'"):
+    with pytest.raises(ValueError, match="method must be one of 'ik', 'distance'"):
         section5.reproduce(*book_capture, method="exact")
     with pytest.raises(ValueError, match="needs an Ellipsoid and a Sphere"):
         section5.joints_from_fits(Sphere(center=[0, 0, 0], radius=1.0),

@@ -42,7 +42,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
-from . import lie
+from . import _checks, lie
 from .distance import distance_to_ellipsoid
 from .fit import Ellipsoid, FitError, Sphere, _left_jacobian_so3, fit_sphere
 
@@ -57,9 +57,7 @@ _PAIRS = ((0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1))
 
 
 def _points(points) -> np.ndarray:
-    array = np.asarray(points, dtype=float)
-    if array.ndim != 2 or array.shape[1] != 3:
-        raise FitError(f"points must have shape (n, 3), got {array.shape}")
+    array = _checks.shaped(points, (3,), "points", "the hand path in metres", leading=1, nan=True)
     array = array[np.isfinite(array).all(axis=1)]
     if len(array) < 9:
         raise FitError(f"an ellipsoid needs at least 9 points with no NaN, got {len(array)}")
@@ -277,9 +275,8 @@ def fit_radius_held(points, radius_m: float | None = None, *, max_nfev: int = 20
     """
     points = _points(points)
     report, center, log_r, frame = _initial_fit(points)
-    held = report.sphere.radius if radius_m is None else float(radius_m)
-    if not np.isfinite(held) or held <= 0:
-        raise FitError(f"radius_m must be a positive number of metres, got {radius_m!r}")
+    held = report.sphere.radius if radius_m is None else _checks.positive(
+        radius_m, "radius_m", "the held radius in metres")
     problem = _Problem(points, frame, report.noise_m, held=np.log(held))
     # The sphere is a stationary point of the held problem (its symmetry makes every
     # rotation and the split of the two free radii neutral), so start just off it.
@@ -298,9 +295,8 @@ def fit_with_prior(points, radius_m: float, log_sd: float = 0.5, *,
     the best sphere. What the data do not determine, the prior sets: the ``method`` says so.
     """
     points = _points(points)
-    if not (np.isfinite(radius_m) and radius_m > 0 and np.isfinite(log_sd) and log_sd > 0):
-        raise FitError(f"radius_m and log_sd must be positive numbers, got {radius_m!r}, "
-                       f"{log_sd!r}")
+    radius_m = _checks.positive(radius_m, "radius_m", "the prior's median radius in metres")
+    log_sd = _checks.positive(log_sd, "log_sd", "the prior's log standard deviation")
     report, center, log_r, frame = _initial_fit(points)
     problem = _Problem(points, frame, report.noise_m, prior=(np.log(radius_m), log_sd))
     x0 = np.concatenate([center, [log_r + _NUDGE, log_r - _NUDGE, log_r], np.zeros(3)])

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import ik, lie
+from . import _checks, ik, lie
 from .capture import Capture, hand_in_forearm
 from .distance import distance_to_ellipsoid, distance_to_sphere
 from .errors import WristlibError
@@ -101,8 +101,7 @@ def reproduce(capture: Capture, truth: CaptureTruth, *, segment: str = "flexion_
     -------
     Section5
     """
-    if method not in ("ik", "distance"):
-        raise WristlibError(f"method must be 'ik' or 'distance'; got {method!r}.")
+    _checks.choice(method, "method", ("ik", "distance"))
     points, valid = hand_in_forearm(capture)
     ellipsoid = refine_ellipsoid(points[valid], fit_ellipsoid(points[valid]))
     sphere = fit_sphere(points[valid])
