@@ -80,12 +80,8 @@ def points(x, name: str, what: str = "positions in metres", *, dim: int = 3,
     nan : bool
         Allow NaN (a missing marker); infinity is refused either way.
     """
-    a = real_array(x, name, what)
-    if a.ndim == 0 or a.shape[-1] != dim:
-        axes = ("x, y, z" if dim == 3 else "x, y") if dim in (2, 3) else f"{dim} coordinates"
-        raise WristlibError(f"{name} must have shape (..., {dim}) ({axes}: {what}); got shape "
-                            f"{a.shape}")
-    return _finite(a, name, what, nan)
+    axes = ("x, y, z" if dim == 3 else "x, y") if dim in (2, 3) else f"{dim} coordinates"
+    return shaped(x, (dim,), name, f"{axes}: {what}", nan=nan)
 
 
 def shaped(x, trailing: tuple[int, ...], name: str, what: str, *, leading: int | None = None,
@@ -115,6 +111,14 @@ def shaped(x, trailing: tuple[int, ...], name: str, what: str, *, leading: int |
 
 def number(value, name: str, what: str) -> float:
     """``value`` as one finite float; bools, strings, None and arrays are refused."""
+    return positive(value, name, what, zero=None)
+
+
+def positive(value, name: str, what: str, *, zero: bool | None = False) -> float:
+    """``value`` as one finite float ``> 0`` (``>= 0`` with ``zero``; any with ``zero=None``).
+
+    Bools, strings, None, complex numbers and arrays are refused.
+    """
     result = None
     if not isinstance(value, str | bytes | bool | np.bool_ | complex) and value is not None \
             and np.ndim(value) == 0:
@@ -122,22 +126,10 @@ def number(value, name: str, what: str) -> float:
             result = float(value)
         except (TypeError, ValueError):
             result = None
-    if result is None or not np.isfinite(result):
-        raise WristlibError(f"{name} must be a finite number ({what}); got "
-                            f"{type(value).__name__} {value!r}")
-    return result
-
-
-def positive(value, name: str, what: str, *, zero: bool = False) -> float:
-    """``value`` as one finite float ``> 0`` (``>= 0`` with ``zero``)."""
-    result = None
-    try:
-        result = number(value, name, what)
-    except WristlibError:
-        pass
-    if result is None or result < 0 or (result == 0 and not zero):
-        bound = ">= 0" if zero else "> 0"
-        raise WristlibError(f"{name} must be a finite number {bound} ({what}); got "
+    if result is None or not np.isfinite(result) or (zero is not None and (
+            result < 0 or (result == 0 and not zero))):
+        bound = {None: "", True: " >= 0", False: " > 0"}[zero]
+        raise WristlibError(f"{name} must be a finite number{bound} ({what}); got "
                             f"{type(value).__name__} {value!r}")
     return result
 

@@ -160,17 +160,12 @@ def _ellipsoid_octant(e: np.ndarray, y: np.ndarray) -> np.ndarray:
     if idx.size:
         x[idx] = _secular_closest(e, y[idx])
 
-    # y2 > 0 with a zero among y0, y1: the closest point keeps that coordinate 0.
-    case = (y2 > 0) & (y0 == 0) & (y1 > 0)
-    if case.any():
-        x[case, 0] = 0.0
-        x[case, 1:] = _ellipse_octant(e1, e2, y[case][:, 1:])
-    sel = np.flatnonzero((y2 > 0) & (y1 == 0) & (y0 > 0))
-    if sel.size:
-        planar = _ellipse_octant(e0, e2, y[sel][:, [0, 2]])
-        x[sel, 0] = planar[:, 0]
-        x[sel, 1] = 0.0
-        x[sel, 2] = planar[:, 1]
+    # y2 > 0 with one zero among y0, y1: the closest point keeps that coordinate 0.
+    for zero, other in ((0, 1), (1, 0)):
+        sel = np.flatnonzero((y2 > 0) & (y[:, zero] == 0) & (y[:, other] > 0))
+        if sel.size:
+            x[sel, zero] = 0.0
+            x[np.ix_(sel, [other, 2])] = _ellipse_octant(e[other], e2, y[np.ix_(sel, [other, 2])])
     case = (y2 > 0) & (y0 == 0) & (y1 == 0)
     x[case] = (0.0, 0.0, e2)
 

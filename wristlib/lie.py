@@ -63,8 +63,10 @@ def _tolerance(atol) -> float:
                             zero=True)
 
 
-def _check_angle(length: np.ndarray, name: str) -> None:
-    """Raise unless every rotation-vector length ``‖ω‖`` is at most :data:`_MAX_ANGLE`."""
+def _norm(w: np.ndarray, name: str) -> np.ndarray:
+    """``‖ω‖`` as shape (..., 1, 1), refused above :data:`_MAX_ANGLE`."""
+    with np.errstate(over="ignore"):  # ‖ω‖ overflowing to inf is refused just below
+        length = np.linalg.norm(w, axis=-1)[..., None, None]
     if length.size and not length.max() <= _MAX_ANGLE:  # also catches an overflowed inf
         biggest = float(length.max())
         size = f"{biggest:.3g} rad" if np.isfinite(biggest) else "beyond the float64 range"
@@ -72,6 +74,7 @@ def _check_angle(length: np.ndarray, name: str) -> None:
                             f"{_MAX_ANGLE:.0e} rad the exponential's products overflow "
                             f"floating point. Reduce the angle mod 2π first (is it in the unit "
                             f"you meant?).")
+    return length
 
 
 def _rotation(R, name: str, atol) -> np.ndarray:
@@ -182,14 +185,6 @@ def _rotation_vector(x, theta, name: str, trailing: int = 3) -> np.ndarray:
     _checks.broadcast(theta=t.shape, **{name: x.shape[:-1]})
     with np.errstate(over="ignore"):  # an overflow becomes inf, refused by the caller
         return x * t[..., None]
-
-
-def _norm(w: np.ndarray, name: str) -> np.ndarray:
-    """``‖ω‖`` as shape (..., 1, 1), refused above :data:`_MAX_ANGLE`."""
-    with np.errstate(over="ignore"):  # ‖ω‖ overflowing to inf is refused by the check
-        t = np.linalg.norm(w, axis=-1)[..., None, None]
-    _check_angle(t, name)
-    return t
 
 
 def _sin_over(theta: np.ndarray) -> np.ndarray:
