@@ -64,10 +64,17 @@ def _axes_rotation(axes, dim: int, name: str) -> np.ndarray:
     return _checks.rotation(_checks.shaped(axes, (dim, dim), name, what, leading=0), name, what)
 
 
-def _fields_as_dict(shape) -> dict:
-    """Every field of a shape dataclass, arrays as nested lists, for JSON."""
-    return {f.name: (value.tolist() if isinstance(value := getattr(shape, f.name), np.ndarray)
-                     else value) for f in fields(shape)}
+class _Shape:
+    """What the three result types share: their JSON form and the implicit function."""
+
+    def as_dict(self) -> dict:
+        """JSON-ready description (lists of floats, SI units)."""
+        return {f.name: (value.tolist() if isinstance(value := getattr(self, f.name), np.ndarray)
+                         else value) for f in fields(self)}
+
+    def _implicit(self, points, semi: np.ndarray) -> np.ndarray:
+        local = (_query(points, len(semi)) - self.center) @ self.axes / semi
+        return np.sum(local**2, axis=-1) - 1.0
 
 
 class _Pending:
@@ -119,7 +126,7 @@ def pending_residuals(shape, points: np.ndarray):
 
 
 @dataclass(frozen=True, eq=False)
-class Ellipsoid:
+class Ellipsoid(_Shape):
     """An ellipsoid ``(x - c)^T R diag(r)^-2 R^T (x - c) = 1``, and how well it fits.
 
     Attributes
@@ -192,9 +199,7 @@ class Ellipsoid:
         -------
         ndarray, shape (...,)
         """
-        points = _query(points, 3)
-        local = (points - self.center) @ self.axes / self.radii
-        return np.sum(local**2, axis=-1) - 1.0
+        return self._implicit(points, self.radii)
 
     def _residuals(self, points: np.ndarray) -> np.ndarray:
         from .distance import distance_to_ellipsoid  # distance builds on this module
@@ -203,19 +208,12 @@ class Ellipsoid:
 
     def replace(self, **changes) -> Ellipsoid:
         """A copy with some fields changed (the coefficients are recomputed)."""
-        values = {name: getattr(self, name) for name in
-                  ("center", "radii", "axes", "rms", "max_abs", "n_points", "n_dropped",
-                   "method", "k")}
+        values = {f.name: getattr(self, f.name) for f in fields(self) if f.init}
         values.update(changes)
         return Ellipsoid(**values)
 
-    def as_dict(self) -> dict:
-        """JSON-ready description (lists of floats, SI units)."""
-        return _fields_as_dict(self)
-
-
 @dataclass(frozen=True, eq=False)
-class Ellipse:
+class Ellipse(_Shape):
     """An ellipse in the plane, and how well it fits.
 
     Attributes
@@ -273,17 +271,10 @@ class Ellipse:
 
     def implicit(self, points) -> np.ndarray:
         """The conic ``F(x, y)`` with this object's scaling (-1 at the centre), shape (...,)."""
-        points = _query(points, 2)
-        local = (points - self.center) @ self.axes / self.semi_axes
-        return np.sum(local**2, axis=-1) - 1.0
-
-    def as_dict(self) -> dict:
-        """JSON-ready description (lists of floats, SI units)."""
-        return _fields_as_dict(self)
-
+        return self._implicit(points, self.semi_axes)
 
 @dataclass(frozen=True, eq=False)
-class Sphere:
+class Sphere(_Shape):
     """A sphere ``|x - c| = radius`` (the ball joint of Section 5), and how well it fits.
 
     Attributes
@@ -319,11 +310,6 @@ class Sphere:
     @property
     def axes(self) -> np.ndarray:
         return np.eye(3)
-
-    def as_dict(self) -> dict:
-        """JSON-ready description (lists of floats, SI units)."""
-        return _fields_as_dict(self)
-
 
 # --- implicit equations <-> geometry -------------------------------------------------------
 
