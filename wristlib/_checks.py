@@ -61,8 +61,8 @@ def _finite(a: np.ndarray, name: str, what: str, nan: bool) -> np.ndarray:
                                 f"missing one")
     elif not np.isfinite(a).all():
         bad = int(np.count_nonzero(~np.isfinite(a)))
-        raise WristlibError(f"{name} must be finite; it contains NaN or infinity ({bad} of "
-                            f"{a.size} values; {what}): drop or fill the missing values first")
+        raise WristlibError(f"{name} contains NaN or infinity ({bad} of {a.size} values; "
+                            f"{what}); it must be finite: drop or fill the missing values first")
     return a
 
 
