@@ -237,14 +237,32 @@ def exp_so3(omega, theta=None) -> np.ndarray:
 def _exp_so3(w: np.ndarray, t: np.ndarray | None = None) -> np.ndarray:
     """The kernel of :func:`exp_so3`: ``w`` (..., 3) checked; ``t`` its norm (..., 1, 1).
 
-    ``ω̂² = ω ωᵀ − ‖ω‖² I`` is formed as an outer product, cheaper than the matrix product, so
-    that this one kernel serves the joints' turns about coordinate axes inside solver loops.
+    ``ω̂² = ω ωᵀ − ‖ω‖² I`` is formed as an outer product, cheaper than the matrix product.
     """
     if t is None:
         t = np.linalg.norm(w, axis=-1)[..., None, None]
     b = _one_minus_cos_over_sq(t)
     return ((1.0 - b * t * t) * np.eye(3) + _sin_over(t) * _hat(w)
             + b * (w[..., :, None] * w[..., None, :]))
+
+
+def _exp_so3_axis(axis: int, angle: np.ndarray) -> np.ndarray:
+    """:func:`_exp_so3` for ``ω = e_axis`` and angles ``angle`` (...), shape (..., 3, 3).
+
+    For a coordinate axis ``ê²`` is ``−1`` on the two other diagonal entries and zero
+    elsewhere, so ``I + sin θ ê + (1 − cos θ) ê²`` has four entries besides the 1: ``cos θ``
+    twice and ``±sin θ``. The joints turn about coordinate axes inside solver loops; there the
+    general kernel, even unchecked, makes ``G`` and ``S`` 1.2–1.4 times slower (measured on the
+    sphere, ellipse and as-printed ellipsoid joints at 1e5 joint values).
+    """
+    c, s = np.cos(angle), np.sin(angle)
+    j, k = (axis + 1) % 3, (axis + 2) % 3  # the plane the rotation turns, in cyclic order
+    R = np.zeros(angle.shape + (3, 3))
+    R[..., axis, axis] = 1.0
+    R[..., j, j] = R[..., k, k] = c
+    R[..., k, j] = s
+    R[..., j, k] = -s
+    return R
 
 
 def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:

@@ -29,9 +29,10 @@ def length(value, name: str, *, zero: bool = False) -> float:
 def axis_rotation(axis: int, angle: np.ndarray) -> np.ndarray:
     """``e^{ê_axis angle}`` (..., 3, 3): Rodrigues' formula (eq. 12) about a coordinate axis.
 
-    The kernel of :func:`wristlib.lie.exp_so3`; the joints have checked their ``q``.
+    The kernel of :func:`wristlib.lie.exp_so3` for a coordinate axis; the joints have checked
+    their ``q``.
     """
-    return lie._exp_so3(np.asarray(angle, dtype=float)[..., None] * np.eye(3)[axis])
+    return lie._exp_so3_axis(axis, np.asarray(angle, dtype=float))
 
 
 #: ``ê_x, ê_y, ê_z``, the skew matrices of eq. (11) of the coordinate axes.
