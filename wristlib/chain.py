@@ -51,7 +51,7 @@ def _entries(x, name: str) -> tuple:
 
 def _poses(T, name: str) -> np.ndarray:
     """``T`` (..., 4, 4) checked as rigid transforms (SE(3), eq. 9)."""
-    return lie._pose(T, lie.ROTATION_ATOL, name)
+    return lie._checked_pose(T, lie.ROTATION_ATOL, name)
 
 
 def body_twist(T, T_dot) -> np.ndarray:

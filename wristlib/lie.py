@@ -82,7 +82,7 @@ def _rotation(R, name: str, atol) -> np.ndarray:
     return _checks.rotation(R, name, "a rotation matrix", atol=_tolerance(atol), rtol=0.0)
 
 
-def _pose(G, atol, name: str = "G") -> np.ndarray:
+def _checked_pose(G, atol, name: str = "G") -> np.ndarray:
     """``G`` (..., 4, 4) checked as homogeneous rigid transforms (eq. 9)."""
     G = _checks.shaped(G, (4, 4), name, "a 4x4 SE(3) matrix")
     atol = _tolerance(atol)
@@ -533,7 +533,7 @@ def log_se3(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     -------
     ndarray, shape (..., 6)
     """
-    return _log_se3(_pose(G, atol))
+    return _log_se3(_checked_pose(G, atol))
 
 
 def _log_se3(G: np.ndarray) -> np.ndarray:
@@ -564,7 +564,7 @@ def inv_se3(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     -------
     ndarray, shape (..., 4, 4)
     """
-    return _inv_se3(_pose(G, atol))
+    return _inv_se3(_checked_pose(G, atol))
 
 
 def _inv_se3(G: np.ndarray) -> np.ndarray:
@@ -591,7 +591,7 @@ def adjoint(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
     -------
     ndarray, shape (..., 6, 6)
     """
-    return _adjoint(_pose(G, atol))
+    return _adjoint(_checked_pose(G, atol))
 
 
 def _adjoint(G: np.ndarray) -> np.ndarray:
