@@ -26,6 +26,8 @@ __all__ = [
     "rotation",
     "mapping",
     "joint",
+    "lengths",
+    "broadcast",
 ]
 
 
@@ -60,7 +62,7 @@ def _finite(a: np.ndarray, name: str, what: str, nan: bool) -> np.ndarray:
     elif not np.isfinite(a).all():
         bad = int(np.count_nonzero(~np.isfinite(a)))
         raise WristlibError(f"{name} contains NaN or infinity ({bad} of {a.size} values; "
-                            f"{what}); drop or fill the missing values first")
+                            f"{what}); it must be finite: drop or fill the missing values first")
     return a
 
 
@@ -78,12 +80,8 @@ def points(x, name: str, what: str = "positions in metres", *, dim: int = 3,
     nan : bool
         Allow NaN (a missing marker); infinity is refused either way.
     """
-    a = real_array(x, name, what)
-    if a.ndim == 0 or a.shape[-1] != dim:
-        axes = ("x, y, z" if dim == 3 else "x, y") if dim in (2, 3) else f"{dim} coordinates"
-        raise WristlibError(f"{name} must have shape (..., {dim}) ({axes}: {what}); got shape "
-                            f"{a.shape}")
-    return _finite(a, name, what, nan)
+    axes = ("x, y, z" if dim == 3 else "x, y") if dim in (2, 3) else f"{dim} coordinates"
+    return shaped(x, (dim,), name, f"{axes}: {what}", nan=nan)
 
 
 def shaped(x, trailing: tuple[int, ...], name: str, what: str, *, leading: int | None = None,
@@ -113,6 +111,14 @@ def shaped(x, trailing: tuple[int, ...], name: str, what: str, *, leading: int |
 
 def number(value, name: str, what: str) -> float:
     """``value`` as one finite float; bools, strings, None and arrays are refused."""
+    return positive(value, name, what, zero=None)
+
+
+def positive(value, name: str, what: str, *, zero: bool | None = False) -> float:
+    """``value`` as one finite float ``> 0`` (``>= 0`` with ``zero``; any with ``zero=None``).
+
+    Bools, strings, None, complex numbers and arrays are refused.
+    """
     result = None
     if not isinstance(value, str | bytes | bool | np.bool_ | complex) and value is not None \
             and np.ndim(value) == 0:
@@ -120,22 +126,10 @@ def number(value, name: str, what: str) -> float:
             result = float(value)
         except (TypeError, ValueError):
             result = None
-    if result is None or not np.isfinite(result):
-        raise WristlibError(f"{name} must be a finite number ({what}); got "
-                            f"{type(value).__name__} {value!r}")
-    return result
-
-
-def positive(value, name: str, what: str, *, zero: bool = False) -> float:
-    """``value`` as one finite float ``> 0`` (``>= 0`` with ``zero``)."""
-    result = None
-    try:
-        result = number(value, name, what)
-    except WristlibError:
-        pass
-    if result is None or result < 0 or (result == 0 and not zero):
-        bound = ">= 0" if zero else "> 0"
-        raise WristlibError(f"{name} must be a finite number {bound} ({what}); got "
+    if result is None or not np.isfinite(result) or (zero is not None and (
+            result < 0 or (result == 0 and not zero))):
+        bound = {None: "", True: " >= 0", False: " > 0"}[zero]
+        raise WristlibError(f"{name} must be a finite number{bound} ({what}); got "
                             f"{type(value).__name__} {value!r}")
     return result
 
@@ -167,23 +161,30 @@ def choice(value, name: str, options):
     return value
 
 
-def rotation(x, name: str, what: str = "a rotation matrix", *,
-             atol: float = 1e-9) -> np.ndarray:
+def rotation(x, name: str, what: str = "a rotation matrix", *, atol: float = 1e-9,
+             rtol: float = 1e-5) -> np.ndarray:
     """``x`` as rotation matrices, shape ``(..., 3, 3)``: orthonormal, determinant +1.
 
-    ``atol`` (with NumPy's default relative 1e-5 on the diagonal) lets through a rotation
-    computed in float64, e.g. from an eigen-decomposition, but not a matrix that merely looks
-    like one.
+    ``|RᵀR − I|`` may reach ``atol`` off the diagonal and ``atol + rtol`` on it: the defaults
+    let through a rotation computed in float64, e.g. from an eigen-decomposition, but not a
+    matrix that merely looks like one; :mod:`wristlib.lie` passes its own ``atol`` and
+    ``rtol=0``. A batch names the index of its first bad matrix.
     """
     R = shaped(x, (3, 3), name, what)
-    gram = np.swapaxes(R, -1, -2) @ R
-    identity = np.eye(3)
-    if not np.all(np.abs(gram - identity) <= atol + 1e-5 * identity):
-        raise WristlibError(f"the columns of {name} must be orthonormal ({what}: a rotation "
-                            f"matrix)")
-    if np.any(np.linalg.det(R) < 0):
-        raise WristlibError(f"{name} must be a rotation, right-handed (determinant +1; {what}); "
-                            f"it is a reflection: flip one column")
+    if R.size == 0:
+        return R
+    error = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)) - rtol * np.eye(3)
+    off = np.max(error, axis=(-2, -1))
+    det = np.linalg.det(R)
+    bad = (off > atol) | (det <= 0)
+    if np.any(bad):
+        first = np.unravel_index(int(np.argmax(bad)), bad.shape) if bad.ndim else ()
+        where = f" (first at index {tuple(int(i) for i in first)})" if bad.ndim else ""
+        raise WristlibError(
+            f"{name} is not a rotation matrix{where} ({what}): max |RᵀR − I| = "
+            f"{float(np.max(off)):.3g} (allowed {atol:g}), det = {float(det[first]):.6g}. A "
+            f"rotation is orthonormal and right-handed (det +1): orthonormalise it (e.g. by "
+            f"SVD), flip one column of a reflection, or raise atol if it is only slightly off.")
     return R
 
 
@@ -223,3 +224,24 @@ def require(condition, message: str, error: type[WristlibError] = WristlibError)
     """
     if not condition:
         raise error(message)
+
+
+def lengths(x, shape: tuple[int, ...], name: str, what: str = "lengths in metres", *,
+            zero: bool = False) -> np.ndarray:
+    """``x`` as a finite float array of exactly ``shape``, every entry ``> 0`` (``>= 0``)."""
+    a = shaped(x, shape, name, what, leading=0)
+    if np.any(a < 0) or (not zero and np.any(a == 0)):
+        bound = "non-negative (>= 0)" if zero else "positive (> 0)"
+        raise WristlibError(f"{name} must be {bound} ({what}); got {a.tolist()}. A zero or "
+                            f"negative length describes no curve or surface (from a failed fit?)")
+    return a
+
+
+def broadcast(**leading: tuple[int, ...]) -> tuple[int, ...]:
+    """The broadcast of the named leading (frame) shapes, or a WristlibError naming them."""
+    try:
+        return np.broadcast_shapes(*leading.values())
+    except ValueError:
+        shapes = ", ".join(f"{name} {shape}" for name, shape in leading.items())
+        raise WristlibError(f"the leading (frame) shapes do not broadcast: {shapes}. Give one "
+                            f"entry per frame in each, or a single one for all frames.") from None
