@@ -50,8 +50,17 @@ def conic_design_matrix(xy) -> np.ndarray:
     xy = np.asarray(xy, dtype=float)
     if xy.ndim != 2 or xy.shape[1] != 2:
         raise FitError(f"points in the plane must have shape (n, 2), got {xy.shape}")
-    x, y = xy[:, 0], xy[:, 1]
-    return np.column_stack([x * x, x * y, y * y, x, y, np.ones_like(x)])
+    return _conic_design(xy)
+
+
+def _conic_design(xy: np.ndarray) -> np.ndarray:
+    """The kernel of :func:`conic_design_matrix`, in Fortran order (``D^T D`` in one call)."""
+    u = xy.T
+    d = np.empty((6, len(xy)))
+    np.multiply(u[[0, 0, 1]], u[[0, 1, 1]], out=d[:3])
+    d[3:5] = u
+    d[5] = 1.0
+    return d.T
 
 
 def ellipse_constraint_matrix() -> np.ndarray:
@@ -110,7 +119,7 @@ def fit_conic(xy, *, nan_policy: str = "raise") -> np.ndarray:
         Coefficients in the order of :func:`conic_design_matrix`, unit norm, ``a + c >= 0``.
     """
     prepared = prepare(xy, 2, 5, "conic", nan_policy)
-    _, _, vt = np.linalg.svd(conic_design_matrix(prepared.unit), full_matrices=False)
+    _, _, vt = np.linalg.svd(_conic_design(prepared.unit), full_matrices=False)
     coefficients = _conic_to_original(vt[-1], prepared.mean, prepared.scale)
     coefficients /= np.linalg.norm(coefficients)
     if coefficients[0] + coefficients[2] < 0:
@@ -145,7 +154,7 @@ def fit_ellipse(xy, *, nan_policy: str = "raise") -> Ellipse:
     """
     prepared = prepare(xy, 2, 5, "ellipse", nan_policy)
     unit_coefficients, _ = constrained_fit(
-        conic_design_matrix(prepared.unit), 3, ellipse_constraint_matrix()[:3, :3], "ellipse")
+        _conic_design(prepared.unit), 3, ellipse_constraint_matrix()[:3, :3], "ellipse")
     unit = ellipse_from_conic(unit_coefficients)
     ellipse = Ellipse(center=prepared.mean + prepared.scale * unit.center,
                       semi_axes=prepared.scale * unit.semi_axes, angle=unit.angle,

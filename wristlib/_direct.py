@@ -25,6 +25,11 @@ from ._shapes import FitError
 CURVE_TOLERANCE = 1e-10
 
 
+# Condition number of a matrix above which CholeskyQR2 is not trusted (it is accurate below
+# about 1e8; a fit's design matrix on centred, scaled points is far below that unless the
+# points are nearly degenerate, when the Householder QR decides).
+_CHOLESKY_COND = 1e6
+
 # Rows of the blocks of tall_r_factor: below the size at which OpenBLAS runs LAPACK's QR on
 # several threads.
 _QR_BLOCK = 128
@@ -56,8 +61,32 @@ def tall_r_factor(a: np.ndarray) -> np.ndarray:
     return np.linalg.qr(a, mode="r")
 
 
+def cholesky_qr(a: np.ndarray, order: np.ndarray) -> np.ndarray | None:
+    """``R`` of ``a[:, order] = Q R`` by CholeskyQR2, or None where it would not be accurate.
+
+    ``a^T a = R1^T R1`` (one BLAS call and a Cholesky factor), ``Q1 = a R1^-1``, and once more
+    on ``Q1``: the second pass restores the digits the Gram matrix squared away, so that ``R``
+    is as accurate as a Householder QR's whenever the condition number of ``a`` is below about
+    ``1e8`` (Fukaya, Nakatsukasa et al., *CholeskyQR2*, 2014); above :data:`_CHOLESKY_COND` it
+    returns None and the caller takes :func:`tall_r_factor`. It costs two products with ``a``
+    instead of a QR's many passes over it.
+    """
+    gram = (a.T @ a)[np.ix_(order, order)]
+    try:
+        r1 = np.linalg.cholesky(gram).T
+    except np.linalg.LinAlgError:
+        return None
+    singular = np.linalg.svd(r1, compute_uv=False)
+    if not singular[-1] > singular[0] / _CHOLESKY_COND:
+        return None
+    back = np.empty_like(r1)
+    back[order] = np.linalg.inv(r1)  # a[:, order] R1^-1 = a (P R1^-1)
+    q = a @ back
+    return np.linalg.cholesky(q.T @ q).T @ r1
+
+
 def reduce_linear_block(design: np.ndarray, n_quadratic: int,
-                       what: str) -> tuple[np.ndarray, np.ndarray]:
+                        what: str) -> tuple[np.ndarray, np.ndarray]:
     """Eliminate the linear coefficients: the Schur complement and ``T`` with ``v = -T u``.
 
     Parameters
@@ -73,11 +102,15 @@ def reduce_linear_block(design: np.ndarray, n_quadratic: int,
     t : ndarray, shape (m - n_quadratic, n_quadratic)
         ``S22^-1 S21``.
     """
-    n_linear = design.shape[1] - n_quadratic
+    m = design.shape[1]
+    n_linear = m - n_quadratic
     # One QR of the columns reordered (linear, quadratic): R = [[R11, R12], [0, R22]]. Then
     # R22 is the triangular factor of what the linear columns cannot explain, so
-    # S11 - S12 S22^-1 S21 = R22^T R22 and S22^-1 S21 = R11^-1 R12, all without forming S.
-    r = tall_r_factor(np.hstack([design[:, n_quadratic:], design[:, :n_quadratic]]))
+    # S11 - S12 S22^-1 S21 = R22^T R22 and S22^-1 S21 = R11^-1 R12, without S^-1.
+    order = np.r_[n_quadratic:m, :n_quadratic]
+    r = cholesky_qr(design, order)
+    if r is None:
+        r = tall_r_factor(design[:, order])
     r11 = r[:n_linear, :n_linear]
     r12 = r[:n_linear, n_linear:]
     r22 = r[n_linear:, n_linear:]

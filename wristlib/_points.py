@@ -22,6 +22,9 @@ NAN_POLICIES = ("raise", "omit")
 # are treated as lying on a plane (or a line): float64 data on a true plane gives ~1e-16,
 # a real surface patch of a few millimetres on a 10 cm joint gives ~1e-2.
 FLAT_TOLERANCE = 1e-9
+# Relative singular value of the points above which their Gram matrix decides the flatness
+# test alone: it carries singular values to about 1e-8 of the largest.
+_GRAM_FLOOR = 1e-6
 
 
 def _article(word: str) -> str:
@@ -74,35 +77,26 @@ def prepare(points, dim: int, min_points: int, what: str, nan_policy: str = "rai
     if array.ndim != 2 or array.shape[1] != dim:
         raise FitError(f"points for the {what} fit must have shape (n, {dim}), got "
                        f"{array.shape}")
-    finite = np.all(np.isfinite(array), axis=1)
-    n_bad = int(np.count_nonzero(~finite))
-    if n_bad and nan_policy == "raise":
-        raise FitError(f"{n_bad} of {len(array)} rows contain NaN or infinity (marker "
-                       f"drop-outs?); drop them, e.g. points[np.isfinite(points).all(axis=1)], "
-                       f"or pass nan_policy='omit'")
-    array = array[finite]
+    n_bad = 0
+    if not np.isfinite(array).all():
+        finite = np.isfinite(array).all(axis=1)
+        n_bad = len(array) - int(np.count_nonzero(finite))
+        if nan_policy == "raise":
+            raise FitError(f"{n_bad} of {len(array)} rows contain NaN or infinity (marker "
+                           f"drop-outs?); drop them, e.g. "
+                           f"points[np.isfinite(points).all(axis=1)], or pass nan_policy='omit'")
+        array = array[finite]
     n = len(array)
     if n < min_points:
         raise FitError(f"{_article(what)} {what} has {min_points} free parameters, so it needs "
                        f"at least {min_points} points; got {n}"
                        + (f" after dropping {n_bad} rows with NaN" if n_bad else ""))
-    # Repeated rows (a marker frozen by a tracker, a copied block) add no information: the
-    # shape must be determined by distinct points, or the fit returns one of a whole family
-    # of curves with a residual of zero.
-    # The first rows nearly always settle it; only when they do not is the whole cloud sorted.
-    distinct = len(np.unique(array[:4 * min_points], axis=0))
-    if distinct < min_points:
-        distinct = len(np.unique(array, axis=0))
-    if distinct == 1:
-        raise FitError(f"all {n} points coincide: {_article(what)} {what} cannot be fitted to "
-                       f"one point")
-    if distinct < min_points:
-        raise FitError(f"only {distinct} distinct points among {n}; {_article(what)} {what} has "
-                       f"{min_points} free parameters, so it needs at least {min_points} "
-                       f"distinct points")
-    if np.max(np.abs(array)) > 1e100:
+    _check_distinct(array, min_points, what)
+    if np.abs(array).max() > 1e100:
         raise FitError(f"coordinates up to {np.max(np.abs(array)):.3g} cannot be squared in "
                        f"floating point; are the points in metres?")
+    # (A BLAS mean would be faster, but its rounding differs, and the stored comparisons
+    # are sensitive to it at their nine digits.)
     mean = array.mean(axis=0)
     centred = array - mean
     scale = float(np.sqrt(np.mean(np.sum(centred**2, axis=1))))
@@ -110,9 +104,44 @@ def prepare(points, dim: int, min_points: int, what: str, nan_policy: str = "rai
         raise FitError(f"all {n} points coincide: {_article(what)} {what} cannot be fitted to "
                        f"one point")
     unit = centred / scale
-    # The singular values of the R factor are those of the points (and cheap; see there).
-    singular = np.linalg.svd(tall_r_factor(unit), compute_uv=False)
+    _check_spread(unit, dim, what, allow_flat)
+    return Prepared(points=array, unit=unit, mean=mean, scale=scale, n_dropped=n_bad)
+
+
+def _check_distinct(array: np.ndarray, min_points: int, what: str) -> None:
+    """Refuse fewer than ``min_points`` distinct rows.
+
+    Repeated rows (a marker frozen by a tracker, a copied block) add no information: the
+    shape must be determined by distinct points, or the fit returns one of a whole family of
+    curves with a residual of zero. The first rows nearly always settle it (as raw bytes,
+    cheaply; ``+ 0.0`` makes -0.0 the same as 0.0); only when they do not is the whole cloud
+    sorted.
+    """
+    head = np.ascontiguousarray(array[:4 * min_points] + 0.0)
+    distinct = len(np.unique(head.view(np.dtype((np.void, head.itemsize * head.shape[1])))))
+    if distinct < min_points:
+        distinct = len(np.unique(array, axis=0))
+    if distinct == 1:
+        raise FitError(f"all {len(array)} points coincide: {_article(what)} {what} cannot be "
+                       f"fitted to one point")
+    if distinct < min_points:
+        raise FitError(f"only {distinct} distinct points among {len(array)}; {_article(what)} "
+                       f"{what} has {min_points} free parameters, so it needs at least "
+                       f"{min_points} distinct points")
+
+
+def _check_spread(unit: np.ndarray, dim: int, what: str, allow_flat: bool) -> None:
+    """Refuse points on a line (or, in 3D unless ``allow_flat``, a plane).
+
+    The singular values of the points come from their Gram matrix when it leaves no doubt
+    (relative values above :data:`_GRAM_FLOOR`: the Gram matrix carries them to ~1e-8), and
+    otherwise from the triangular factor of the points themselves (cheap; see there).
+    """
+    singular = np.sqrt(np.clip(np.linalg.eigvalsh(unit.T @ unit)[::-1], 0.0, None))
     ratio = singular / singular[0]
+    if ratio[-1] < _GRAM_FLOOR:
+        singular = np.linalg.svd(tall_r_factor(unit), compute_uv=False)
+        ratio = singular / singular[0]
     if dim >= 2 and ratio[1] < FLAT_TOLERANCE:
         raise FitError(f"the points lie on a line (singular values of the centred points "
                        f"{singular}); {_article(what)} {what} needs points spread over a "
@@ -121,7 +150,6 @@ def prepare(points, dim: int, min_points: int, what: str, nan_policy: str = "rai
         raise FitError(f"the points lie on a plane (relative thickness {ratio[2]:.2g}); an "
                        f"{what} through them is not unique. Record motion that leaves the "
                        f"plane (e.g. both flexion-extension and radial-ulnar deviation)")
-    return Prepared(points=array, unit=unit, mean=mean, scale=scale, n_dropped=n_bad)
 
 
 def as_query_points(points, dim: int) -> np.ndarray:

@@ -108,10 +108,19 @@ def design_matrix(points) -> np.ndarray:
 
 
 def _design_matrix(points: np.ndarray) -> np.ndarray:
-    """The kernel of :func:`design_matrix`: ``points`` (n, 3) checked floats."""
-    x, y, z = points.T
-    return np.column_stack([x * x, y * y, z * z, 2 * y * z, 2 * x * z, 2 * x * y,
-                            2 * x, 2 * y, 2 * z, np.ones_like(x)])
+    """The kernel of :func:`design_matrix`: ``points`` (n, 3) checked floats.
+
+    Filled column by column into Fortran order, so that ``D^T D`` is one BLAS call on
+    contiguous columns.
+    """
+    u = points.T
+    d = np.empty((10, len(points)))
+    np.multiply(u, u, out=d[:3])
+    np.multiply(u[[1, 0, 0]], u[[2, 2, 1]], out=d[3:6])
+    d[3:6] *= 2
+    np.multiply(u, 2, out=d[6:9])
+    d[9] = 1.0
+    return d.T
 
 
 def constraint_matrix(k: float = 4.0) -> np.ndarray:
