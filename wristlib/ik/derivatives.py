@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..joints import Joint
 from ._inputs import _as_q, _check_joint
 
 # Step of the central differences of the Jacobian (rad): truncation ~h² ≈ 1e-10, rounding
@@ -59,8 +60,30 @@ def position_jacobian(joint, q) -> np.ndarray:
     return _jacobian_from_S(joint, qa)
 
 
+def _plain(joint) -> bool:
+    """Whether ``joint`` is a :class:`~wristlib.joints.Joint` whose pose is ``G0 G_local(q)``."""
+    kind = type(joint)
+    return isinstance(joint, Joint) and all(getattr(kind, name) is getattr(Joint, name)
+                                            for name in ("G", "dG", "position"))
+
+
+def _evaluate(joint, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``p(q)`` (..., 3) and ``J = ∂p/∂q`` (..., 3, dof), from one evaluation of the joint.
+
+    A joint of :mod:`wristlib.joints` computes its local pose and its derivatives together
+    (``_local``), so both come from one call: ``p = R0 p_local + t0`` and ``∂p/∂q_k = R0
+    ∂p_local/∂q_k`` with ``G0 = (R0, t0)``, the translations of ``G`` and ``∂G/∂q_k``.
+    Any other joint is asked for ``position`` and ``dG`` (or ``S``).
+    """
+    if _plain(joint):
+        _, p, _, dp = joint._local(q)
+        rotation = joint._G0[:3, :3]
+        return p @ rotation.T + joint._G0[:3, 3], np.swapaxes(dp @ rotation.T, -1, -2)
+    return np.asarray(joint.position(q), dtype=float), _jacobian_from_dG(joint, q)
+
+
 def _derivatives(joint, q: np.ndarray, second: bool):
-    """``J = ∂p/∂q`` (m, 3, dof) and, with ``second``, ``D2 = ∂J/∂q_k`` (m, dof, 3, dof).
+    """``p``, ``J = ∂p/∂q`` (m, 3, dof) and, with ``second``, ``D2 = ∂J/∂q_k`` (m, dof, 3, dof).
 
     ``D2[:, k, i, l] = ∂²p_i / ∂q_k ∂q_l`` comes from central differences of the analytic
     Jacobian, accurate to ~1e-10 relative: plenty for a Newton matrix and for telling a minimum
@@ -68,13 +91,13 @@ def _derivatives(joint, q: np.ndarray, second: bool):
     configurations ``q, q ± h e_k``.
     """
     if not second:
-        return _jacobian_from_dG(joint, q), None
+        return (*_evaluate(joint, q), None)
     dof = q.shape[-1]
     shifts = _CURVATURE_STEP * np.eye(dof)
     stack = np.concatenate([q[:, None, :], q[:, None, :] + shifts, q[:, None, :] - shifts],
                            axis=1)
-    Js = _jacobian_from_dG(joint, stack)  # (m, 1 + 2 dof, 3, dof)
-    return Js[:, 0], (Js[:, 1:1 + dof] - Js[:, 1 + dof:]) / (2 * _CURVATURE_STEP)
+    ps, Js = _evaluate(joint, stack)  # (m, 1 + 2 dof, 3, dof)
+    return ps[:, 0], Js[:, 0], (Js[:, 1:1 + dof] - Js[:, 1 + dof:]) / (2 * _CURVATURE_STEP)
 
 
 def _curvature_term(D2, e, held=None):
@@ -104,12 +127,12 @@ class _State:
     def at(cls, joint, q: np.ndarray, second: bool) -> _State:
         q = np.array(q, dtype=float)
         m, dof = q.shape
-        J, D2 = _derivatives(joint, q, second)
+        p, J, D2 = _derivatives(joint, q, second)
         if D2 is None:
             D2, qD2 = np.zeros((m, dof, 3, dof)), np.full((m, dof), np.nan)
         else:
             qD2 = q.copy()
-        return cls(q, np.array(joint.position(q), dtype=float), np.array(J), D2, qD2)
+        return cls(q, np.array(p), np.array(J), D2, qD2)
 
     def take(self, index) -> _State:
         return _State(self.q[index], self.p[index], self.J[index], self.D2[index],
@@ -122,7 +145,7 @@ class _State:
     def refresh(self, joint, index, second: bool) -> None:
         """Re-evaluate ``J`` (and ``D2`` with ``second``) at the current ``q`` of ``index``."""
         if index.size:
-            J, D2 = _derivatives(joint, self.q[index], second)
+            _, J, D2 = _derivatives(joint, self.q[index], second)
             self.J[index] = J
             if second:
                 self.D2[index], self.qD2[index] = D2, self.q[index]

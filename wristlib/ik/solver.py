@@ -20,7 +20,7 @@ import numpy as np
 from ..errors import WristlibError
 from ._inputs import _as_points, _as_q, _check_finite_targets, _options
 from ._result import _CODES, _RUNNING, IKResult, _result
-from .derivatives import _curvature_term, _State
+from .derivatives import _curvature_term, _evaluate, _State
 from .guess import grid_guess
 from .saddle import _second_order
 
@@ -206,7 +206,7 @@ def _try_step(run: _Run, active, Ja, ea, g, held) -> None:
     state, targets, cost, lam = run.state, run.targets, run.cost, run.lam
     trial = _step(state, targets, active, Ja, ea, g, held, lam, run.lower, run.upper,
                   run.curvature)
-    pt = np.asarray(run.joint.position(trial), dtype=float)
+    pt, Jt = _evaluate(run.joint, trial)
     et = targets[active] - pt
     ct = np.einsum("ij,ij->i", et, et)
     run.iterations[active] += 1
@@ -221,9 +221,9 @@ def _try_step(run: _Run, active, Ja, ea, g, held) -> None:
     moved = active[better]
     if moved.size:
         state.q[moved], state.p[moved], cost[moved] = trial[better], pt[better], ct[better]
+        state.J[moved] = Jt[better]
         far = np.max(np.abs(state.q[moved] - state.qD2[moved]), axis=-1) > _STALE
         far &= run.curvature  # NaN compares False: without curvature D2 is taken only when needed
-        state.refresh(run.joint, moved[~far], False)
         state.refresh(run.joint, moved[far], True)
 
 

@@ -63,17 +63,19 @@ class _Tracker:
             self.start_q[part] = q
             self.source[part] = -1 if source is None else source[lo:lo + _TRACK_BATCH]
 
-    def seed(self, first: int, stop: int) -> None:
+    def seed(self, first: np.ndarray, stop: np.ndarray) -> None:
         """Answers for frames ``first + 1 .. stop - 1`` from frame ``first``'s, by halving.
 
         Frames at odd multiples of ``s`` past ``first`` start from the frame ``s`` before them,
         for ``s`` = the largest power of two down to 1: ``log2`` vectorised solves, and half the
-        frames start from the frame right before them.
+        frames start from the frame right before them. Several segments ``first[i] ..
+        stop[i]`` (disjoint) are seeded together, each as if alone.
         """
         span = stop - first
-        s = 1 << max(span - 1, 1).bit_length() - 1
+        s = 1 << max(int(span.max()) - 1, 1).bit_length() - 1
         while s >= 1:
-            index = first + np.arange(s, span, 2 * s)
+            index = np.concatenate([f + np.arange(s, n, 2 * s) for f, n in zip(first, span,
+                                                                              strict=True)])
             if index.size:
                 self.run(index, source=index - s)
             s //= 2
@@ -102,7 +104,7 @@ def _track_frames(joint, targets, start, options) -> _Tracker:
     tracker = _Tracker(joint, targets, options, warm_state=True)
     n = len(targets)
     tracker.run(np.array([0]), q_start=start[None, :])
-    tracker.seed(0, n)
+    tracker.seed(np.array([0]), np.array([n]))
     for _ in range(n):
         pending = tracker.pending()
         if pending.size == 0:
@@ -111,9 +113,7 @@ def _track_frames(joint, targets, start, options) -> _Tracker:
         tracker.run(pending, source=pending - 1)
         jumped = pending[np.max(np.abs(tracker.state.q[pending] - before), axis=-1) > _JUMP]
         if jumped.size:
-            ends = np.append(jumped[1:], n)
-            for first, stop in zip(jumped, ends, strict=True):
-                tracker.seed(int(first), int(stop))
+            tracker.seed(jumped[:1], np.array([n]))
     return tracker
 
 
