@@ -325,6 +325,30 @@ def test_every_frame_of_the_book_capture_converges():
         assert abs(float(s.error) - float(r.error[2958])) < CLOSEST_ATOL
 
 
+@pytest.mark.parametrize("depth", [0.008, 0.010])
+def test_every_frame_of_a_hollow_capture_converges_to_the_exact_distance(depth):
+    """The inverse-kinematics chapter's hollow captures: central targets inside a dent, where
+    a start from a far frame lands on another local minimum than the frame-by-frame loop.
+    Every frame converges, to the exact distance (the tracked points are the closest ones),
+    and the points reached do not depend on the last bits of the targets."""
+    from wristlib.section5 import joints_from_fits, reproduce
+    from wristlib.synth import simulate_capture
+
+    run = reproduce(*simulate_capture(depression_depth_m=depth, depression_width_rad=0.2),
+                    method="distance")
+    for joint, exact in zip(joints_from_fits(run.ellipsoid, run.sphere),
+                            (run.signed_ellipsoid, run.signed_sphere), strict=True):
+        results = [track(joint, run.targets * scale) for scale in (1.0, 1 + 1e-15)]
+        for r in results:
+            assert np.all(r.converged), (type(joint).__name__, np.flatnonzero(~r.converged))
+            signed = ik.signed_error(joint, r, run.targets)
+            np.testing.assert_allclose(signed, exact, atol=CLOSEST_ATOL)
+        # The same points; q may differ by the polar parametrisation's twin (-θ, φ + π), to
+        # which the grid guess of the first frame ties.
+        np.testing.assert_allclose(results[1].position, results[0].position,
+                                   atol=CLOSEST_ATOL)
+
+
 def test_warm_starts_take_few_iterations():
     targets, _ = flexion_targets(600)
     r = track(WRIST, targets)

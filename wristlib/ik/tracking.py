@@ -63,19 +63,17 @@ class _Tracker:
             self.start_q[part] = q
             self.source[part] = -1 if source is None else source[lo:lo + _TRACK_BATCH]
 
-    def seed(self, first: np.ndarray, stop: np.ndarray) -> None:
+    def seed(self, first: int, stop: int) -> None:
         """Answers for frames ``first + 1 .. stop - 1`` from frame ``first``'s, by halving.
 
         Frames at odd multiples of ``s`` past ``first`` start from the frame ``s`` before them,
         for ``s`` = the largest power of two down to 1: ``log2`` vectorised solves, and half the
-        frames start from the frame right before them. Several segments ``first[i] ..
-        stop[i]`` (disjoint) are seeded together, each as if alone.
+        frames start from the frame right before them.
         """
         span = stop - first
-        s = 1 << max(int(span.max()) - 1, 1).bit_length() - 1
+        s = 1 << max(span - 1, 1).bit_length() - 1
         while s >= 1:
-            index = np.concatenate([f + np.arange(s, n, 2 * s) for f, n in zip(first, span,
-                                                                              strict=True)])
+            index = first + np.arange(s, span, 2 * s)
             if index.size:
                 self.run(index, source=index - s)
             s //= 2
@@ -97,14 +95,16 @@ def _track_frames(joint, targets, start, options) -> _Tracker:
     re-solve, all at once, the frames whose start was not the present answer of the frame
     before them, until there are none. Each round makes at least one more frame final (the
     first pending one starts from a final answer), so this ends; on a smooth trajectory it
-    ends after one or two rounds. A frame whose answer jumps (another branch of the
-    parametrisation, another local minimum) re-seeds the frames after it from there, so that
-    a wrong guess does not take one round per frame to undo.
+    ends after one or two rounds. The first frame whose answer jumps (another branch of the
+    parametrisation, another local minimum) re-seeds all the frames after it from there, so
+    that a wrong guess does not take one round per frame to undo (re-seeding each jump only
+    up to the next one took a round per jump on the hollow captures of the
+    inverse-kinematics chapter, where far starts land on other local minima).
     """
     tracker = _Tracker(joint, targets, options, warm_state=True)
     n = len(targets)
     tracker.run(np.array([0]), q_start=start[None, :])
-    tracker.seed(np.array([0]), np.array([n]))
+    tracker.seed(0, n)
     for _ in range(n):
         pending = tracker.pending()
         if pending.size == 0:
@@ -113,7 +113,7 @@ def _track_frames(joint, targets, start, options) -> _Tracker:
         tracker.run(pending, source=pending - 1)
         jumped = pending[np.max(np.abs(tracker.state.q[pending] - before), axis=-1) > _JUMP]
         if jumped.size:
-            tracker.seed(jumped[:1], np.array([n]))
+            tracker.seed(int(jumped[0]), n)
     return tracker
 
 
