@@ -3,7 +3,8 @@
 ``run()`` returns, each timed in this one run (best of a few repeats):
 
 - ``fit_ellipsoid`` on 3600 points (the paper's capture size) against forming the 10x10
-  scatter matrix ``D^T D`` of those points, which any algebraic fit must do at least; and the
+  scatter matrix ``D^T D`` of those points (the design matrix once, then one BLAS product),
+  which any algebraic fit must do at least; and the
   algebraic part alone (``reduced_eigensystem``) against the same bound, since most of a fit's
   time goes into the exact orthogonal residuals it reports;
 - ``fit_ellipse`` against scikit-image's ``EllipseModel`` (the same Halir–Flusser reduction) on
@@ -39,6 +40,9 @@ N_DISTANCE = 100_000
 N_PEER = 2_000
 SUBDIVISIONS = 5
 REPEATS = 5
+# The millisecond entries (the fits, their bound, the peer) take the best of more repeats: on
+# a busy machine the best of five of a 1 ms call still carries the others' load.
+FAST_REPEATS = 50
 
 PAPER = Ellipsoid(center=[0.135, 0.018, 0.004], radii=[0.110, 0.0773, 0.0614],
                   axes=Rotation.from_rotvec([0.05, 0.04, 0.15]).as_matrix())
@@ -57,20 +61,26 @@ def run() -> dict:
                             seed=20090801)
     results = {}
 
-    ours = best_time(lambda: fit_ellipsoid(points), REPEATS)
-    scatter = best_time(lambda: design_matrix(points).T @ design_matrix(points), REPEATS)
+    def form_scatter():  # D once, then D^T D by one BLAS call, float64 like the fit
+        design = design_matrix(points)
+        return design.T @ design
+
+    ours = best_time(lambda: fit_ellipsoid(points), FAST_REPEATS)
+    scatter = best_time(form_scatter, FAST_REPEATS)
     results["fit_ellipsoid_3600"] = _entry(
         ours, scatter, "forming D^T D (lower bound)",
-        "checks, centring/scaling, the 6+4 reduction, eig, the result; the exact orthogonal "
+        "checks, centring/scaling, the 6+4 reduction (CholeskyQR2: two products with D), "
+        "eig, the result; the exact orthogonal "
         "residuals (rms, max_abs) are computed when first read, see the next entry")
     with_rms = best_time(lambda: fit_ellipsoid(points).rms, REPEATS)
     results["fit_ellipsoid_with_rms_3600"] = _entry(
         with_rms, scatter, "forming D^T D (lower bound)",
         "the fit and then its rms read: the exact distances of all 3600 points (Eberly)")
-    core = best_time(lambda: reduced_eigensystem(points), REPEATS)
+    core = best_time(lambda: reduced_eigensystem(points), FAST_REPEATS)
     results["li_griffiths_core_3600"] = _entry(
         core, scatter, "forming D^T D (lower bound)",
-        "the algebraic part alone (reduced_eigensystem): checks, QR, 6x6 eig; no residuals")
+        "the algebraic part alone (reduced_eigensystem): checks, CholeskyQR2, 6x6 eig; no "
+        "residuals")
 
     truth = Ellipse(center=[0.2, -0.1], semi_axes=[0.11, 0.0773], angle=0.3)
     rng = np.random.default_rng(7)
@@ -83,8 +93,8 @@ def run() -> dict:
     else:  # older scikit-image
         def peer_ellipse():
             return EllipseModel().estimate(xy)
-    ours = best_time(lambda: fit_ellipse(xy), REPEATS)
-    peer = best_time(peer_ellipse, REPEATS)
+    ours = best_time(lambda: fit_ellipse(xy), FAST_REPEATS)
+    peer = best_time(peer_ellipse, FAST_REPEATS)
     results["fit_ellipse_3600"] = _entry(
         ours, peer, "skimage EllipseModel",
         "both fit only; ours computes its exact orthogonal residuals when rms is read")

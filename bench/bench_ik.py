@@ -37,6 +37,13 @@ N_MR = 300  # frames of the modern_robotics loop that are timed
 N_SYMPY = 360  # configurations of the lambdified loop that are timed
 
 
+def _entry(ours: float, peer: float, name: str, note: str, frames: int | None = None) -> dict:
+    entry = {"ours_s": ours, "peer_s": peer, "ratio": peer / ours, "peer": name, "note": note}
+    if frames is not None:
+        entry["frames_per_s"] = frames / ours
+    return entry
+
+
 def _joints():
     points, valid = hand_in_forearm(read_capture(DATA))
     points = points[valid]
@@ -97,14 +104,11 @@ def run() -> dict:
     peer = best_time(lambda: _scipy_loop(wrist, points[:N_SCIPY], r.q[0]), 1) * (n / N_SCIPY)
     agree = float(np.max(np.abs(wrist.position(_scipy_loop(wrist, points[:N_SCIPY], r.q[0]))
                                 - r.position[:N_SCIPY])))
-    results["track_3600"] = {
-        "ours_s": ours, "peer_s": peer, "ratio": peer / ours,
-        "peer": "scipy.optimize.least_squares per-frame loop",
-        "frames_per_s": n / ours,
-        "note": f"{n} frames ({n / ours:.0f} frames/s); peer timed on {N_SCIPY} frames and "
-                f"scaled; both warm-started from the previous frame; max |Δ position| "
-                f"{agree:.1e} m; {int(np.count_nonzero(r.converged))}/{n} converged",
-    }
+    results["track_3600"] = _entry(
+        ours, peer, "scipy.optimize.least_squares per-frame loop",
+        f"{n} frames ({n / ours:.0f} frames/s); peer timed on {N_SCIPY} frames and "
+        f"scaled; both warm-started from the previous frame; max |Δ position| "
+        f"{agree:.1e} m; {int(np.count_nonzero(r.converged))}/{n} converged", frames=n)
 
     # ball joint: track vs modern_robotics.IKinBody on targets on the sphere ------------------
     c = sphere.center
@@ -116,14 +120,11 @@ def run() -> dict:
     peer_b = best_time(lambda: _mr_loop(mr, B, M, poses, rb.q[0]), 1) * (n / N_MR)
     q_mr, ok = _mr_loop(mr, B, M, poses, rb.q[0])
     agree_b = float(np.max(np.abs(ball.position(q_mr) - rb.position[:N_MR])))
-    results["track_ball_3600"] = {
-        "ours_s": ours_b, "peer_s": peer_b, "ratio": peer_b / ours_b,
-        "peer": "modern_robotics.IKinBody per-frame loop",
-        "frames_per_s": n / ours_b,
-        "note": f"targets on the fitted ball; IKinBody solves the 6-D pose, ours the 3-D "
-                f"position; peer timed on {N_MR} frames and scaled ({ok}/{N_MR} succeeded); "
-                f"max |Δ position| {agree_b:.1e} m",
-    }
+    results["track_ball_3600"] = _entry(
+        ours_b, peer_b, "modern_robotics.IKinBody per-frame loop",
+        f"targets on the fitted ball; IKinBody solves the 6-D pose, ours the 3-D position; "
+        f"peer timed on {N_MR} frames and scaled ({ok}/{N_MR} succeeded); max |Δ position| "
+        f"{agree_b:.1e} m", frames=n)
 
     # S(q) for 3600 configurations vs a lambdified SymPy loop ---------------------------------
     th, ph = sp.symbols("theta phi", real=True)
@@ -134,13 +135,11 @@ def run() -> dict:
     peer_s = best_time(lambda: [f(*qi) for qi in q[:N_SYMPY]], 1) * (len(q) / N_SYMPY)
     agree_s = float(np.max(np.abs(np.stack([np.asarray(f(*qi), dtype=float) for qi in q[:200]])
                                   - wrist.S(q[:200]))))
-    results["S_batch_3600"] = {
-        "ours_s": ours_s, "peer_s": peer_s, "ratio": peer_s / ours_s,
-        "peer": "loop over the SymPy-lambdified S(q) (normal ellipsoid joint)",
-        "note": f"{len(q)} configurations of the tracked trial; loop timed on {N_SYMPY} and "
-                f"scaled; lambdify (with common subexpressions) not timed; max |difference| "
-                f"on 200 of them {agree_s:.1e}",
-    }
+    results["S_batch_3600"] = _entry(
+        ours_s, peer_s, "loop over the SymPy-lambdified S(q) (normal ellipsoid joint)",
+        f"{len(q)} configurations of the tracked trial; loop timed on {N_SYMPY} and scaled; "
+        f"lambdify (with common subexpressions) not timed; max |difference| on 200 of them "
+        f"{agree_s:.1e}")
     return results
 
 
