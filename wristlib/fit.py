@@ -150,7 +150,11 @@ def constraint_matrix(k: float = 4.0) -> np.ndarray:
            [ 0.,  0.,  0.,  0., -4.,  0.],
            [ 0.,  0.,  0.,  0.,  0., -4.]])
     """
-    k = _check_k(k)
+    return _constraint(_check_k(k))
+
+
+def _constraint(k: float) -> np.ndarray:
+    """The kernel of :func:`constraint_matrix`, for a checked ``k``."""
     constraint = np.zeros((10, 10))
     constraint[:3, :3] = k / 2 - 1
     np.fill_diagonal(constraint[:3, :3], -1.0)
@@ -190,7 +194,7 @@ def _residual_stats(residuals: np.ndarray) -> dict:
 
 
 def _fit_unit(unit: np.ndarray, k: float) -> tuple[np.ndarray, float]:
-    return constrained_fit(_design_matrix(unit), 6, constraint_matrix(k)[:6, :6], "ellipsoid")
+    return constrained_fit(_design_matrix(unit), 6, _constraint(k)[:6, :6], "ellipsoid")
 
 
 @dataclass(frozen=True)

@@ -187,8 +187,9 @@ def central_inside(depth):
 
 
 def test_hollow_right_answer_passes(capsys):
-    # the check decides with exact distances; the student decides with the IK, as the chapter
-    # does: the IK must agree at the first depth found and at the one before it
+    # the check decides with exact distances, as the chapter's solution does
+    # (reproduce(..., method="distance")); tracking with the IK must agree with them at the
+    # first depth found and at the one before it
     inside = [_central_inside(d, HOLLOW_WIDTH, 2009) for d in HOLLOW_DEPTHS]
     k = inside.index(True)
     assert k > 0, "the list should start with depths too shallow to matter"
