@@ -15,10 +15,9 @@ from __future__ import annotations
 import numpy as np
 
 from ._direct import constrained_fit
-from ._points import prepare
+from ._points import prepare, rows
 from ._shapes import (
     Ellipse,
-    FitError,
     coefficient_vector,
     conic_matrices,
     ellipse_from_conic,
@@ -47,10 +46,7 @@ def conic_design_matrix(xy) -> np.ndarray:
         Row ``i`` dotted with the coefficients is the conic at point ``i`` (its algebraic
         distance).
     """
-    xy = np.asarray(xy, dtype=float)
-    if xy.ndim != 2 or xy.shape[1] != 2:
-        raise FitError(f"points in the plane must have shape (n, 2), got {xy.shape}")
-    return _conic_design(xy)
+    return _conic_design(rows(xy, 2, "points in the plane"))
 
 
 def _conic_design(xy: np.ndarray) -> np.ndarray:

@@ -68,15 +68,7 @@ def prepare(points, dim: int, min_points: int, what: str, nan_policy: str = "rai
     """
     if nan_policy not in NAN_POLICIES:
         raise FitError(f"nan_policy must be one of {NAN_POLICIES}, got {nan_policy!r}")
-    if np.iscomplexobj(points):
-        raise FitError(f"points for the {what} fit must be real numbers, got complex ones")
-    try:
-        array = np.asarray(points, dtype=float)
-    except (TypeError, ValueError) as err:
-        raise FitError(f"points for the {what} fit must be numbers: {err}") from None
-    if array.ndim != 2 or array.shape[1] != dim:
-        raise FitError(f"points for the {what} fit must have shape (n, {dim}), got "
-                       f"{array.shape}")
+    array = rows(points, dim, f"points for the {what} fit")
     n_bad = 0
     if not np.isfinite(array).all():
         finite = np.isfinite(array).all(axis=1)
@@ -106,6 +98,19 @@ def prepare(points, dim: int, min_points: int, what: str, nan_policy: str = "rai
     unit = centred / scale
     _check_spread(unit, dim, what, allow_flat)
     return Prepared(points=array, unit=unit, mean=mean, scale=scale, n_dropped=n_bad)
+
+
+def rows(points, dim: int, name: str) -> np.ndarray:
+    """``points`` as real floats of shape (n, ``dim``), or a FitError naming them ``name``."""
+    if np.iscomplexobj(points):
+        raise FitError(f"{name} must be real numbers, got complex ones")
+    try:
+        array = np.asarray(points, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise FitError(f"{name} must be numbers: {err}") from None
+    if array.ndim != 2 or array.shape[1] != dim:
+        raise FitError(f"{name} must have shape (n, {dim}), got {array.shape}")
+    return array
 
 
 def _check_distinct(array: np.ndarray, min_points: int, what: str) -> None:

@@ -33,7 +33,7 @@ from ._conic import (
 )
 from ._direct import choose, constrained_fit, eigensystem, reduce_linear_block
 from ._noise import noise_covariance
-from ._points import prepare
+from ._points import prepare, rows
 from ._shapes import (
     Ellipse,
     Ellipsoid,
@@ -101,10 +101,7 @@ def design_matrix(points) -> np.ndarray:
     >>> design_matrix([[1.0, 0, 0], [0, 0.6, 0.8], [0, 0, 0]]) @ a
     array([ 0.,  0., -1.])
     """
-    points = np.asarray(points, dtype=float)
-    if points.ndim != 2 or points.shape[1] != 3:
-        raise FitError(f"points must have shape (n, 3), got {points.shape}")
-    return _design_matrix(points)
+    return _design_matrix(rows(points, 3, "points"))
 
 
 def _design_matrix(points: np.ndarray) -> np.ndarray:

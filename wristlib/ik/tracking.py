@@ -7,7 +7,7 @@ import numpy as np
 from .. import _checks
 from ..errors import WristlibError
 from ._inputs import _as_points, _as_q, _check_finite_targets, _options
-from ._result import _CODES, _CONVERGED, _NAMES, _RUNNING, IKResult
+from ._result import _CODES, _RUNNING, IKResult, _result
 from .derivatives import _State
 from .guess import grid_guess
 from .solver import _first_q, _levenberg_marquardt
@@ -181,12 +181,9 @@ def track(joint, targets, q0=None, *, chunk: int | None = None, nan_policy: str 
     """
     dof, damping, tol, normal_tol, max_iterations, lower, upper = _options(
         joint, damping, tol, normal_tol, max_iterations, limits)
-    t = _as_points(targets, "targets")
-    if t.ndim != 2:
-        raise WristlibError(f"targets must have shape (n, 3), one point per frame; got "
-                            f"{t.shape}.")
-    if nan_policy not in ("raise", "omit"):
-        raise WristlibError(f"nan_policy must be 'raise' or 'omit'; got {nan_policy!r}.")
+    t = _checks.shaped(targets, (3,), "targets", "target points in metres, one per frame",
+                       leading=1, nan=True)
+    _checks.choice(nan_policy, "nan_policy", ("raise", "omit"))
     valid = np.all(np.isfinite(t), axis=-1)
     if nan_policy == "raise":
         _check_finite_targets(t, "targets")
@@ -214,10 +211,7 @@ def track(joint, targets, q0=None, *, chunk: int | None = None, nan_policy: str 
             tracker = _track_blocks(joint, tv, start, options, int(chunk))
         q_out[valid], p_out[valid] = tracker.state.q, tracker.state.p
         it_out[valid], code_out[valid] = tracker.iterations, tracker.code
-    r_error = np.linalg.norm(p_out - t, axis=-1)
-    reason = _NAMES[code_out]
-    return IKResult(q=q_out, position=p_out, error=r_error, iterations=it_out,
-                    converged=np.isin(reason, _CONVERGED), reason=reason.astype(str))
+    return _result(q_out, p_out, t, it_out, code_out)
 
 
 def signed_error(joint, result: IKResult, targets) -> np.ndarray:
