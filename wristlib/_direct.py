@@ -71,7 +71,7 @@ def cholesky_qr(a: np.ndarray, order: np.ndarray) -> np.ndarray | None:
     returns None and the caller takes :func:`tall_r_factor`. It costs two products with ``a``
     instead of a QR's many passes over it.
     """
-    gram = (a.T @ a)[np.ix_(order, order)]
+    gram = (a.T @ a)[order][:, order]
     try:
         r1 = np.linalg.cholesky(gram).T
     except np.linalg.LinAlgError:
@@ -107,7 +107,7 @@ def reduce_linear_block(design: np.ndarray, n_quadratic: int,
     # One QR of the columns reordered (linear, quadratic): R = [[R11, R12], [0, R22]]. Then
     # R22 is the triangular factor of what the linear columns cannot explain, so
     # S11 - S12 S22^-1 S21 = R22^T R22 and S22^-1 S21 = R11^-1 R12, without S^-1.
-    order = np.r_[n_quadratic:m, :n_quadratic]
+    order = np.roll(np.arange(m), -n_quadratic)
     r = cholesky_qr(design, order)
     if r is None:
         r = tall_r_factor(design[:, order])
