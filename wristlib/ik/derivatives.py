@@ -12,6 +12,10 @@ from ._inputs import _as_q, _check_joint
 # Step of the central differences of the Jacobian (rad): truncation ~h² ≈ 1e-10, rounding
 # ~ε/h ≈ 1e-11, both relative.
 _CURVATURE_STEP = 1e-5
+# A point that has moved more than this (rad, any coordinate) from where its second
+# derivatives were taken gets new ones for the Newton matrix; within it the step converges
+# at a rate of about this times the distance over the radius of curvature.
+_STALE = 0.05
 
 
 def _jacobian_from_S(joint, q: np.ndarray) -> np.ndarray:

@@ -9,12 +9,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from .derivatives import _curvature_term, _stale
+from .derivatives import _STALE, _curvature_term, _stale
 
 # A stationary point whose Hessian of ½‖e‖² has an eigenvalue below −_SADDLE_MARGIN · tr(JᵀJ)/dof
 # is not a minimum: the differences of the Jacobian are good to ~1e-10 relative, so this margin
 # is far above their noise and far below any real negative curvature of a joint surface.
 _SADDLE_MARGIN = 1e-6
+# Largest curvature term, relative to the smallest eigenvalue of JᵀJ, at which a D2 taken
+# nearby decides the second-order test (see _clear_minimum).
+_CLEAR = 0.25
 # Trial lengths (rad) of the step along the most negative curvature out of a saddle.
 _ESCAPE_STEPS = (1e-3, 1e-2, 1e-1, 0.3, 1.0)
 
@@ -51,12 +54,33 @@ def _escape_saddles(joint, targets, q, e, J, D2, cost, lower, upper):
     return not_minimum, escaped, q_new, p_new
 
 
+def _clear_minimum(state, targets, ids) -> np.ndarray:
+    """Rows of ``ids`` whose ``D2``, taken up to :data:`_STALE` rad away, settles the test.
+
+    Where the curvature term ``Σ e_i ∇²p_i`` is at most :data:`_CLEAR` of the smallest
+    eigenvalue of ``JᵀJ`` (Frobenius norm, which bounds the spectral one), the Hessian
+    ``JᵀJ − Σ e_i ∇²p_i`` stays positive definite unless the term grew fourfold since ``D2``
+    was taken: the point is a minimum, and ``D2`` need not be taken again there. (A target a
+    few millimetres off a wrist surface has a term of a few percent.) The others, and rows
+    whose ``D2`` was never taken or is farther, get a new one, so the decision near the
+    margin is made exactly as before.
+    """
+    # NaN (never taken) compares False.
+    taken = np.max(np.abs(state.q[ids] - state.qD2[ids]), axis=-1, initial=0.0) <= _STALE
+    J = state.J[ids]
+    term = _curvature_term(np.where(taken[:, None, None, None], state.D2[ids], 0.0),
+                           targets[ids] - state.p[ids])
+    smallest = np.linalg.eigvalsh(np.einsum("ikj,ikl->ijl", J, J))[:, 0]
+    return taken & (np.linalg.norm(term, axis=(1, 2)) <= _CLEAR * smallest)
+
+
 def _second_order(joint, state, targets, active, candidate, cost, lam, iterations, damping,
                   lower, upper, curvature):
     """Second-order test of the candidates; moves the escaped ones. Returns (saddle, escaped)."""
     sub = np.flatnonzero(candidate)
     ids = active[sub]
-    state.refresh(joint, ids[_stale(state, ids)], True)
+    stale = ids[_stale(state, ids)]
+    state.refresh(joint, stale[~_clear_minimum(state, targets, stale)], True)
     e = targets[ids] - state.p[ids]
     not_minimum, escaped, q_new, p_new = _escape_saddles(
         joint, targets[ids], state.q[ids], e, state.J[ids], state.D2[ids], cost[ids],

@@ -20,7 +20,7 @@ import numpy as np
 from ..errors import WristlibError
 from ._inputs import _as_points, _as_q, _check_finite_targets, _options
 from ._result import _CODES, _RUNNING, IKResult, _result
-from .derivatives import _curvature_term, _evaluate, _State
+from .derivatives import _STALE, _curvature_term, _evaluate, _State
 from .guess import grid_guess
 from .saddle import _second_order
 
@@ -41,10 +41,6 @@ _RANK_RATIO = 1e-6
 # The residual's rounding floor in the first-order test, in units of ε (‖p‖ + ‖t‖): the
 # cost test's slack uses 8; 16 leaves a factor of two.
 _NORMAL_ROUNDING = 16
-# A point that has moved more than this (rad, any coordinate) from where its second
-# derivatives were taken gets new ones for the Newton matrix; within it the step converges
-# at a rate of about this times the distance over the radius of curvature.
-_STALE = 0.05
 # Largest change of any coordinate in one step (rad): far from the target a Newton step can be
 # long enough to land on an equivalent parametrisation several turns away.
 _MAX_STEP = 0.5
