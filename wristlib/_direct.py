@@ -8,9 +8,10 @@ squares solution, ``v = -S22^-1 S21 u``, and what is left is the small generalis
     (S11 - S12 S22^-1 S21) u = lambda C1 u,
 
 whose eigenvalue ``lambda = ||D a||^2`` is the objective (Halir and Flusser's reduction). The
-Schur complement is formed from a QR factorisation of the linear block rather than from
-``S22^-1``: it is the Gram matrix of what the linear terms cannot explain, so it stays
-positive semi-definite in floating point.
+Schur complement is formed from a QR factorisation of the design matrix (CholeskyQR2, or a
+Householder QR where the points are nearly degenerate) rather than from ``S22^-1``: it is the
+Gram matrix of what the linear terms cannot explain, so it stays positive semi-definite in
+floating point, and no digits are lost to squaring ``D``.
 """
 
 from __future__ import annotations
