@@ -33,7 +33,7 @@ from ._conic import (
 )
 from ._direct import choose, constrained_fit, eigensystem, reduce_linear_block
 from ._noise import noise_covariance
-from ._points import prepare
+from ._points import prepare, rows
 from ._shapes import (
     Ellipse,
     Ellipsoid,
@@ -101,17 +101,23 @@ def design_matrix(points) -> np.ndarray:
     >>> design_matrix([[1.0, 0, 0], [0, 0.6, 0.8], [0, 0, 0]]) @ a
     array([ 0.,  0., -1.])
     """
-    points = np.asarray(points, dtype=float)
-    if points.ndim != 2 or points.shape[1] != 3:
-        raise FitError(f"points must have shape (n, 3), got {points.shape}")
-    return _design_matrix(points)
+    return _design_matrix(rows(points, 3, "points"))
 
 
 def _design_matrix(points: np.ndarray) -> np.ndarray:
-    """The kernel of :func:`design_matrix`: ``points`` (n, 3) checked floats."""
-    x, y, z = points.T
-    return np.column_stack([x * x, y * y, z * z, 2 * y * z, 2 * x * z, 2 * x * y,
-                            2 * x, 2 * y, 2 * z, np.ones_like(x)])
+    """The kernel of :func:`design_matrix`: ``points`` (n, 3) checked floats.
+
+    Filled column by column into Fortran order, so that ``D^T D`` is one BLAS call on
+    contiguous columns.
+    """
+    u = points.T
+    d = np.empty((10, len(points)))
+    np.multiply(u, u, out=d[:3])
+    np.multiply(u[[1, 0, 0]], u[[2, 2, 1]], out=d[3:6])
+    d[3:6] *= 2
+    np.multiply(u, 2, out=d[6:9])
+    d[9] = 1.0
+    return d.T
 
 
 def constraint_matrix(k: float = 4.0) -> np.ndarray:
@@ -141,7 +147,11 @@ def constraint_matrix(k: float = 4.0) -> np.ndarray:
            [ 0.,  0.,  0.,  0., -4.,  0.],
            [ 0.,  0.,  0.,  0.,  0., -4.]])
     """
-    k = _check_k(k)
+    return _constraint(_check_k(k))
+
+
+def _constraint(k: float) -> np.ndarray:
+    """The kernel of :func:`constraint_matrix`, for a checked ``k``."""
     constraint = np.zeros((10, 10))
     constraint[:3, :3] = k / 2 - 1
     np.fill_diagonal(constraint[:3, :3], -1.0)
@@ -181,7 +191,7 @@ def _residual_stats(residuals: np.ndarray) -> dict:
 
 
 def _fit_unit(unit: np.ndarray, k: float) -> tuple[np.ndarray, float]:
-    return constrained_fit(_design_matrix(unit), 6, constraint_matrix(k)[:6, :6], "ellipsoid")
+    return constrained_fit(_design_matrix(unit), 6, _constraint(k)[:6, :6], "ellipsoid")
 
 
 @dataclass(frozen=True)

@@ -7,7 +7,7 @@ import numpy as np
 from .. import _checks
 from ..errors import WristlibError
 from ._inputs import _as_points, _as_q, _check_finite_targets, _options
-from ._result import _CODES, _CONVERGED, _NAMES, _RUNNING, IKResult
+from ._result import _CODES, _RUNNING, IKResult, _result
 from .derivatives import _State
 from .guess import grid_guess
 from .solver import _first_q, _levenberg_marquardt
@@ -95,9 +95,11 @@ def _track_frames(joint, targets, start, options) -> _Tracker:
     re-solve, all at once, the frames whose start was not the present answer of the frame
     before them, until there are none. Each round makes at least one more frame final (the
     first pending one starts from a final answer), so this ends; on a smooth trajectory it
-    ends after one or two rounds. A frame whose answer jumps (another branch of the
-    parametrisation, another local minimum) re-seeds the frames after it from there, so that
-    a wrong guess does not take one round per frame to undo.
+    ends after one or two rounds. The first frame whose answer jumps (another branch of the
+    parametrisation, another local minimum) re-seeds all the frames after it from there, so
+    that a wrong guess does not take one round per frame to undo (re-seeding each jump only
+    up to the next one took a round per jump on the hollow captures of the
+    inverse-kinematics chapter, where far starts land on other local minima).
     """
     tracker = _Tracker(joint, targets, options, warm_state=True)
     n = len(targets)
@@ -111,9 +113,7 @@ def _track_frames(joint, targets, start, options) -> _Tracker:
         tracker.run(pending, source=pending - 1)
         jumped = pending[np.max(np.abs(tracker.state.q[pending] - before), axis=-1) > _JUMP]
         if jumped.size:
-            ends = np.append(jumped[1:], n)
-            for first, stop in zip(jumped, ends, strict=True):
-                tracker.seed(int(first), int(stop))
+            tracker.seed(int(jumped[0]), n)
     return tracker
 
 
@@ -181,12 +181,9 @@ def track(joint, targets, q0=None, *, chunk: int | None = None, nan_policy: str 
     """
     dof, damping, tol, normal_tol, max_iterations, lower, upper = _options(
         joint, damping, tol, normal_tol, max_iterations, limits)
-    t = _as_points(targets, "targets")
-    if t.ndim != 2:
-        raise WristlibError(f"targets must have shape (n, 3), one point per frame; got "
-                            f"{t.shape}.")
-    if nan_policy not in ("raise", "omit"):
-        raise WristlibError(f"nan_policy must be 'raise' or 'omit'; got {nan_policy!r}.")
+    t = _checks.shaped(targets, (3,), "targets", "target points in metres, one per frame",
+                       leading=1, nan=True)
+    _checks.choice(nan_policy, "nan_policy", ("raise", "omit"))
     valid = np.all(np.isfinite(t), axis=-1)
     if nan_policy == "raise":
         _check_finite_targets(t, "targets")
@@ -214,10 +211,7 @@ def track(joint, targets, q0=None, *, chunk: int | None = None, nan_policy: str 
             tracker = _track_blocks(joint, tv, start, options, int(chunk))
         q_out[valid], p_out[valid] = tracker.state.q, tracker.state.p
         it_out[valid], code_out[valid] = tracker.iterations, tracker.code
-    r_error = np.linalg.norm(p_out - t, axis=-1)
-    reason = _NAMES[code_out]
-    return IKResult(q=q_out, position=p_out, error=r_error, iterations=it_out,
-                    converged=np.isin(reason, _CONVERGED), reason=reason.astype(str))
+    return _result(q_out, p_out, t, it_out, code_out)
 
 
 def signed_error(joint, result: IKResult, targets) -> np.ndarray:
