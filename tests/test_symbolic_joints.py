@@ -142,11 +142,11 @@ def test_rotation_about_needs_an_axis_0_1_or_2(axis):
 
 def test_ellipsoid_radii_must_be_three_positive_semi_axes_not_a_string():
     th, ph = sp.symbols("theta phi")
-    with pytest.raises(WristlibError, match="not the string 'abc'"):
+    with pytest.raises(WristlibError, match="not a string.*; got 'abc'"):
         sj.ellipsoid(th, ph, "abc")  # iterated per character: the symbols a, b, c
-    with pytest.raises(WristlibError, match=r"radii\[1\] must be positive"):
+    with pytest.raises(WristlibError, match=r"three positive semi-axes.*got \[1, -1, 1\]"):
         sj.ellipsoid(th, ph, [1, -1, 1])
-    with pytest.raises(WristlibError, match=r"radii\[1\] must be positive"):
+    with pytest.raises(WristlibError, match=r"three positive semi-axes.*got \[1, 0, 1\]"):
         sj.ellipsoid(th, ph, [1, 0, 1])
     assert sj.ellipsoid(th, ph, [a, b, c]).shape == (4, 4)
 

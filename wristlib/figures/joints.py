@@ -489,6 +489,10 @@ def circumduction_animation(joint: EllipsoidJoint | SimbodyEllipsoidJoint | None
     spoke, = ax.plot([], [], [], "k--", lw=0.8)
     ax.set_title(f"{type(joint).__name__}, \"{getattr(joint, 'orientation', '')}\" frame",
                  fontsize=8)
+    # Lay the figure out once and keep it: constrained layout re-run for every 3-D frame was
+    # some 40 % of drawing it, and only the frame's lines change between frames.
+    fig.draw_without_rendering()
+    fig.set_layout_engine("none")
 
     def draw(i):
         o = G[i, :3, 3] * _CM

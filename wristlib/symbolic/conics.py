@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ._errors import WristlibError
+from ._args import WristlibError, matrix
 
 __all__ = [
     "QUADRIC_SYMBOLS",
@@ -38,23 +38,17 @@ CONIC_SYMBOLS = sp.symbols("a b c d e f", real=True)
 
 
 def _coefficients(coefficients, n: int, default) -> sp.Matrix:
-    values = default if coefficients is None else coefficients
-    column = sp.Matrix(list(values))
-    if column.shape != (n, 1):
-        raise WristlibError(f"expected {n} coefficients, got {column.shape[0]}")
-    return column
+    return matrix(list(default if coefficients is None else coefficients), (n, 1),
+                  "coefficients")
 
 
 def _three(values, name: str) -> list:
     """Three numbers or expressions (the three eigenvalues, the three radii)."""
-    if isinstance(values, str | bytes) or not hasattr(values, "__iter__"):
+    three = list(values) if hasattr(values, "__iter__") and not isinstance(values, str) else []
+    if len(three) != 3:
         raise WristlibError(f"{name} must be three numbers or SymPy expressions; got "
                             f"{values!r}.")
-    values = list(values)
-    if len(values) != 3:
-        raise WristlibError(f"{name} must be three numbers or SymPy expressions; got "
-                            f"{len(values)}.")
-    return values
+    return three
 
 
 def coefficient_vector(coefficients=None) -> sp.Matrix:
@@ -91,11 +85,12 @@ def constraint_matrix(k=4) -> sp.Matrix:
     """
     try:
         k = sp.sympify(k, strict=True)
+        bad = k.is_number and not (k.is_real and k > 3)
     except sp.SympifyError:
-        raise WristlibError(f"k must be a number or a SymPy expression; got {k!r}.") from None
-    if k.is_number and not (k.is_real and k > 3):
-        raise WristlibError(f"k must be a real number > 3, as in wristlib.fit.constraint_matrix; "
-                            f"got {k}. Pass a symbol to study every k.")
+        bad = True
+    if bad:
+        raise WristlibError(f"k must be a real number > 3, as in wristlib.fit.constraint_matrix, "
+                            f"or a SymPy symbol to study every k; got {k!r}.")
     C1 = sp.zeros(6, 6)
     for i in range(3):
         for j in range(3):

@@ -12,9 +12,9 @@ from collections.abc import Sequence
 
 import sympy as sp
 
-from wristlib.symbolic.lie import _check_pose, _matrix, inv_se3, twist_hat, twist_vee
-
-from ._errors import WristlibError
+from .. import _checks
+from ._args import matrix, rigid, symbols
+from .lie import inv_se3, twist_hat, twist_vee
 
 __all__ = [
     "simplify_matrix",
@@ -28,27 +28,12 @@ __all__ = [
 ]
 
 
+_TIME = "the SymPy symbol of time the poses depend on"
+_VARIABLES = "a SymPy symbol or a sequence of symbols (the joint variables)"
+
+
 def _pose(G, name: str) -> sp.Matrix:
-    M = _matrix(G, name, "a 4x4 SE(3) matrix")
-    if M.shape != (4, 4):
-        raise WristlibError(f"{name} must be a 4x4 SE(3) matrix (eq. 9); got shape {M.shape}.")
-    _check_pose(M, name)
-    return M
-
-
-def _symbols(q) -> list[sp.Symbol]:
-    qs = [q] if isinstance(q, sp.Symbol) else list(q)
-    if not qs or not all(isinstance(s, sp.Symbol) for s in qs):
-        raise WristlibError(f"q must be a SymPy symbol or a sequence of symbols (the joint "
-                            f"variables); got {q!r}.")
-    return qs
-
-
-def _time(t) -> sp.Symbol:
-    if not isinstance(t, sp.Symbol):  # SymPy's diff says only "First variable cannot be..."
-        raise WristlibError(f"t must be the SymPy symbol of time the poses depend on; got "
-                            f"{t!r}.")
-    return t
+    return rigid(matrix(G, (4, 4), name), name)
 
 
 def simplify_matrix(M, *, method: str = "trigsimp") -> sp.Matrix:
@@ -64,13 +49,20 @@ def simplify_matrix(M, *, method: str = "trigsimp") -> sp.Matrix:
     sympy.Matrix
     """
     M = sp.Matrix(M)
+    _checks.choice(method, "method", ("trigsimp", "simplify", "none"))
     if method == "none":
         return M
     if method == "trigsimp":
-        return M.applyfunc(lambda e: sp.trigsimp(sp.cancel(e)) if e.has(sp.Symbol) else e)
-    if method == "simplify":
-        return M.applyfunc(sp.simplify)
-    raise WristlibError(f"method must be 'trigsimp', 'simplify' or 'none'; got {method!r}.")
+        return M.applyfunc(lambda e: _trigsimp(e) if e.has(sp.Symbol) else e)
+    return M.applyfunc(sp.simplify)
+
+
+def _trigsimp(e: sp.Expr) -> sp.Expr:
+    # A polynomial in sines and cosines (the entries of a pose and of its derivatives) is
+    # simplified from its expansion, about twice as fast as from sp.cancel to the same form; a
+    # quotient or a root needs the cancellation.
+    quotient = any(p.exp.is_negative or not p.exp.is_integer for p in e.atoms(sp.Pow))
+    return sp.trigsimp(sp.cancel(e) if quotient else sp.expand(e))
 
 
 def body_twist(T, t: sp.Symbol, *, simplify: str = "trigsimp") -> sp.Matrix:
@@ -91,16 +83,18 @@ def body_twist(T, t: sp.Symbol, *, simplify: str = "trigsimp") -> sp.Matrix:
     sympy.Matrix, shape (6, 1)
     """
     T = _pose(T, "T")
-    t = _time(t)
-    X = simplify_matrix(inv_se3(T) * T.diff(t), method=simplify)
-    return twist_vee(X)
+    t = symbols(t, "t", _TIME, many=False)[0]
+    # The six entries of the twist are simplified, not the sixteen of T⁻¹ Ṫ: its diagonal and
+    # last row are zero, its other entries pairwise opposite.
+    return simplify_matrix(twist_vee(inv_se3(T) * T.diff(t)), method=simplify)
 
 
 def joint_jacobian_columns(G, q, *, simplify: str = "trigsimp") -> list[sp.Matrix]:
     """The matrices ``G⁻¹ ∂G/∂q_k`` of eq. (27), one per joint variable (each in se(3))."""
     G = _pose(G, "G")
     Ginv = inv_se3(G)
-    return [simplify_matrix(Ginv * G.diff(s), method=simplify) for s in _symbols(q)]
+    qs = symbols(q, "q", _VARIABLES)
+    return [simplify_matrix(Ginv * G.diff(s), method=simplify) for s in qs]
 
 
 def joint_jacobian(G, q, *, simplify: str = "trigsimp") -> sp.Matrix:
@@ -123,8 +117,10 @@ def joint_jacobian(G, q, *, simplify: str = "trigsimp") -> sp.Matrix:
     sympy.Matrix, shape (6, n)
         Twists (ω, v) in the child's frame.
     """
-    return sp.Matrix.hstack(*[twist_vee(X) for X in
-                              joint_jacobian_columns(G, q, simplify=simplify)])
+    G = _pose(G, "G")
+    Ginv = inv_se3(G)
+    S = sp.Matrix.hstack(*[twist_vee(Ginv * G.diff(s)) for s in symbols(q, "q", _VARIABLES)])
+    return simplify_matrix(S, method=simplify)  # the twists' entries, as in body_twist
 
 
 def position_jacobian(G, q, *, simplify: str = "trigsimp") -> sp.Matrix:
@@ -162,7 +158,7 @@ def chain_twist_residual(T_parent, G, t: sp.Symbol, *, simplify: str = "trigsimp
     """
     T = _pose(T_parent, "T_parent")
     G = _pose(G, "G")
-    t = _time(t)
+    t = symbols(t, "t", _TIME, many=False)[0]
     Ti = T * G
     lhs = inv_se3(Ti) * Ti.diff(t)
     rhs = inv_se3(G) * (inv_se3(T) * T.diff(t)) * G + inv_se3(G) * G.diff(t)
@@ -177,12 +173,9 @@ def lambdify_jacobian(G, q: Sequence[sp.Symbol] | sp.Symbol, params: Sequence = 
     subexpressions in the generated code, which for the unsimplified forms is many times
     faster both to generate and to call.
     """
-    parameters = list(params) if not isinstance(params, sp.Symbol) else [params]
     # Anything but symbols here ends up in the generated function's signature: a number gave
     # a SyntaxError from inside lambdify.
-    if not all(isinstance(p, sp.Symbol) for p in parameters):
-        raise WristlibError(f"params must be SymPy symbols (the parameters left in G, such as "
-                            f"radii); got {params!r}. Substitute numbers into G with G.subs "
-                            f"instead.")
+    parameters = symbols(params, "params", "SymPy symbols (the parameters left in G, such as "
+                         "radii; substitute numbers into G with G.subs instead)", minimum=0)
     S = joint_jacobian(G, q, simplify=simplify)
-    return sp.lambdify([*_symbols(q), *parameters], S, modules="numpy", cse=cse)
+    return sp.lambdify([*symbols(q, "q", _VARIABLES), *parameters], S, modules="numpy", cse=cse)

@@ -12,8 +12,9 @@ from __future__ import annotations
 
 import sympy as sp
 
+from .. import _checks
 from . import lie as slie
-from ._errors import WristlibError
+from ._args import WristlibError, symbols
 from .jacobian import joint_jacobian  # eq. (29), re-exported beside the joints it differentiates
 
 __all__ = [
@@ -51,11 +52,19 @@ def _col(i: int) -> sp.Matrix:
 
 
 def rotation_about(axis: int, angle) -> sp.Matrix:
-    """``e^{ê_axis angle}`` by Rodrigues' formula (eq. 12); ``axis`` 0, 1, 2 for x, y, z."""
+    """``e^{ê_axis angle}`` by Rodrigues' formula (eq. 12); ``axis`` 0, 1, 2 for x, y, z.
+
+    For a unit axis ``e`` eq. (12) is ``cos(angle) I + (1 - cos(angle)) e eᵀ + sin(angle) ê``
+    (with ``ê² = e eᵀ - I``): built in that form, the entries come out as ``cos``, ``±sin``, 0
+    and 1 without a simplification (which, for an angle such as eq. (17)'s ``atan2``, took a
+    large part of the chapters' time).
+    """
     # A Python index would take -1 as z silently and 3 as an IndexError.
-    if isinstance(axis, bool) or axis not in (0, 1, 2) or not float(axis).is_integer():
+    if not _checks.is_count(axis) or axis not in (0, 1, 2):
         raise WristlibError(f"axis must be 0, 1 or 2 (x, y or z); got {axis!r}.")
-    return sp.simplify(slie.exp_so3(_col(int(axis)), angle))
+    e = _col(int(axis))
+    c = sp.cos(angle)
+    return c * sp.eye(3) + (1 - c) * e * e.T + sp.sin(angle) * slie.hat(e)
 
 
 def hinge(q) -> sp.Matrix:
@@ -136,8 +145,7 @@ def ellipse(q, a, b, orientation: str = "normal") -> sp.Matrix:
     """
     angle = {"as_printed": scaled_point_angle_as_printed, "radial": scaled_point_angle,
              "normal": ellipse_normal_angle}
-    if orientation not in angle:
-        raise WristlibError(f"orientation must be one of {tuple(angle)}; got {orientation!r}.")
+    _checks.choice(orientation, "orientation", angle)
     return slie.se3(rotation_about(2, angle[orientation](q, a, b)), ellipse_translation(q, a, b))
 
 
@@ -161,9 +169,7 @@ def sphere(theta, phi, r, orientation: str = "radial") -> sp.Matrix:
 
     ``"radial"``: the book's ``Rz(φ) Ry(θ)``; ``"as_printed"``: eq. (20) as printed.
     """
-    if orientation not in ("radial", "as_printed"):
-        raise WristlibError(f"orientation must be 'radial' or 'as_printed'; got "
-                            f"{orientation!r}.")
+    _checks.choice(orientation, "orientation", ("radial", "as_printed"))
     R = (sphere_rotation if orientation == "radial" else sphere_rotation_as_printed)(theta, phi)
     return slie.se3(R, r * polar_direction(theta, phi))
 
@@ -180,23 +186,21 @@ def ellipsoid_normal(theta, phi, radii) -> sp.Matrix:
 
 
 def _radii(radii) -> list:
-    """Three semi-axes as SymPy objects (NumPy scalars carry a ``shape`` SymPy would misread)."""
-    if isinstance(radii, str | bytes):  # iterated per character, "abc" became a, b, c
-        raise WristlibError(f"radii must be three semi-axes (numbers or symbols), not the string "
-                            f"{radii!r}; for symbols use sp.symbols('a b c').")
-    try:
-        values = [sp.sympify(float(x)) if hasattr(x, "dtype") else sp.sympify(x) for x in radii]
-    except (TypeError, ValueError, sp.SympifyError) as err:
-        raise WristlibError(f"radii must be three semi-axes (numbers or symbols); got "
-                            f"{radii!r}: {err}") from None
-    if len(values) != 3:
-        raise WristlibError(f"radii must be three semi-axes; got {len(values)}.")
-    # Symbols are taken as given; a number must be a positive length, as in the numeric joint
-    # (a zero radius has no M⁻¹, a negative one mirrors the surface).
-    for i, value in enumerate(values):
-        if value.is_number and value.is_positive is not True:
-            raise WristlibError(f"radii[{i}] must be positive, as in wristlib.joints; got "
-                                f"{value}.")
+    """Three semi-axes as SymPy objects (NumPy scalars carry a ``shape`` SymPy would misread).
+
+    Symbols are taken as given; a number must be a positive length, as in the numeric joint
+    (a zero radius has no M⁻¹, a negative one mirrors the surface).
+    """
+    values = []
+    if not isinstance(radii, str | bytes):  # iterated per character, "abc" became a, b, c
+        try:
+            values = [sp.sympify(float(x) if hasattr(x, "dtype") else x) for x in radii]
+        except (TypeError, ValueError, sp.SympifyError):
+            pass
+    if len(values) != 3 or any(v.is_number and v.is_positive is not True for v in values):
+        raise WristlibError(f"radii must be three positive semi-axes, numbers or symbols (e.g. "
+                            f"sp.symbols('a b c'), not a string), as in wristlib.joints; got "
+                            f"{radii!r}.")
     return values
 
 
@@ -215,6 +219,7 @@ def ellipsoid(theta, phi, radii, orientation: str = "normal") -> sp.Matrix:
     ``∂p/∂θ`` made orthogonal to it (eq. 23*). The translation is ``M u`` in all four.
     """
     radii = _radii(radii)
+    _checks.choice(orientation, "orientation", ("normal", "radial", "sphere", "as_printed"))
     M = sp.diag(*radii)
     u = polar_direction(theta, phi)
     p = M * u
@@ -222,16 +227,12 @@ def ellipsoid(theta, phi, radii, orientation: str = "normal") -> sp.Matrix:
         R = ellipsoid_rotation_as_printed(theta, phi, radii[0], radii[1])
     elif orientation == "sphere":
         R = sphere_rotation(theta, phi)
-    elif orientation in ("radial", "normal"):
-        if not isinstance(theta, sp.Symbol):  # the frame needs ∂p/∂θ
-            raise WristlibError(f"theta must be a SymPy symbol for the {orientation!r} frame, "
-                                f"which differentiates p by θ; got {theta!r}. Substitute "
-                                f"numbers afterwards with .subs(theta, value).")
+    else:  # the frame needs ∂p/∂θ
+        symbols(theta, "theta", f"a SymPy symbol for the {orientation!r} frame, which "
+                "differentiates p by θ (substitute numbers afterwards with .subs(theta, value))",
+                many=False)
         n = p if orientation == "radial" else M.inv() * u
         R = _frame(n, p.diff(theta))
-    else:
-        raise WristlibError(f"orientation must be 'normal', 'radial', 'sphere' or "
-                            f"'as_printed'; got {orientation!r}.")
     return slie.se3(R, p)
 
 

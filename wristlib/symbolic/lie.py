@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ._errors import WristlibError
+from .. import _checks
+from ._args import matrix, rigid
 
 __all__ = [
     "hat",
@@ -26,80 +27,15 @@ __all__ = [
 ]
 
 
-def _matrix(x, name: str, what: str) -> sp.Matrix:
-    """``sp.Matrix(x)``, with SymPy's TypeError for a string or ``None`` turned into ours."""
-    if isinstance(x, str | bytes):  # sp.Matrix("abc") is a TypeError, not three symbols
-        raise WristlibError(f"{name} must be {what} of numbers or SymPy expressions, not the "
-                            f"string {x!r}; for symbols use sp.symbols(...).")
-    try:
-        return sp.Matrix(x)
-    except (TypeError, ValueError, sp.SympifyError) as err:
-        raise WristlibError(f"{name} must be {what} of numbers or SymPy expressions; got "
-                            f"{type(x).__name__}: {str(err).strip()}") from None
-
-
-def _vector(v, n: int, name: str) -> sp.Matrix:
-    m = _matrix(v, name, f"a {n}-vector")
-    if m.shape == (1, n):
-        m = m.T
-    if m.shape != (n, 1):
-        raise WristlibError(f"{name} must be a {n}-vector, got a matrix of shape {m.shape}.")
-    return m
-
-
-def _square(M, n: int, name: str) -> sp.Matrix:
-    m = _matrix(M, name, f"a {n}x{n} matrix")
-    if m.shape != (n, n):
-        raise WristlibError(f"{name} must be {n}x{n}, got shape {m.shape}.")
-    return m
-
-
-def _numeric_max(M: sp.Matrix):
-    """The largest absolute entry of a matrix without free symbols, as a float; else None."""
-    if M.free_symbols:
-        return None
-    try:
-        return max(abs(complex(sp.N(e))) for e in M)
-    except (TypeError, ValueError):
-        return None
-
-
-def _check_rotation(R: sp.Matrix, name: str) -> None:
-    """Refuse a numeric ``R`` that is not a rotation; symbolic ones cannot be decided cheaply.
-
-    The numeric ``wristlib.lie`` refuses ``2 I`` or a reflection as a rotation; the twins
-    do the same for matrices of numbers (to 1e-9, for floats), so that ``se3(2 I, p)`` does
-    not build a "pose" the numeric side would reject.
-    """
-    off = _numeric_max(R.T * R - sp.eye(3))
-    if off is None:
-        return
-    det = complex(sp.N(R.det()))
-    if off > 1e-9 or det.real <= 0:
-        raise WristlibError(f"{name} is not a rotation matrix: max |R^T R - I| = {off:.3g}, "
-                            f"det = {det.real:.6g}. A rotation is orthonormal with det +1.")
-
-
-def _check_pose(G: sp.Matrix, name: str) -> None:
-    """Refuse a ``G`` whose last row is not [0, 0, 0, 1] or whose numeric rotation is not one."""
-    # Not list(G[3, :]) == [0, 0, 0, 1]: SymPy's Float(0.0) does not equal the Integer 0, so a
-    # pose converted from NumPy would fail that. Floats may be off by rounding.
-    gap = G[3, :] - sp.Matrix([[0, 0, 0, 1]])
-    if not all(e.is_zero or (e.is_number and abs(complex(sp.N(e))) <= 1e-12) for e in gap):
-        raise WristlibError(f"{name} must have the last row [0, 0, 0, 1] of eq. (9); got "
-                            f"{list(G[3, :])}.")
-    _check_rotation(G[:3, :3], f"the rotation block of {name}")
-
-
 def hat(omega) -> sp.Matrix:
     """The skew matrix of eq. (11), symbolically."""
-    w1, w2, w3 = _vector(omega, 3, "omega")
+    w1, w2, w3 = matrix(omega, (3, 1), "omega")
     return sp.Matrix([[0, -w3, w2], [w3, 0, -w1], [-w2, w1, 0]])
 
 
 def vee(Omega) -> sp.Matrix:
     """The vector of a skew matrix (inverse of eq. 11), from its skew part."""
-    W = _square(Omega, 3, "Omega")
+    W = matrix(Omega, (3, 3), "Omega")
     return sp.Matrix([W[2, 1] - W[1, 2], W[0, 2] - W[2, 0], W[1, 0] - W[0, 1]]) / 2
 
 
@@ -111,7 +47,7 @@ def exp_so3(omega, theta=None) -> sp.Matrix:
     ``I + ω̂ sin(‖ω‖θ)/‖ω‖ + ω̂² (1 - cos(‖ω‖θ))/‖ω‖²``, the same matrix for the rotation
     vector ``ω θ`` but free of ``|θ|``, so a unit axis gives ``I + ω̂ sin θ + ω̂² (1 - cos θ)``.
     """
-    w = _vector(omega, 3, "omega")
+    w = matrix(omega, (3, 1), "omega")
     W = hat(w)
     n = sp.sqrt(w.dot(w))
     t = 1 if theta is None else theta
@@ -120,8 +56,7 @@ def exp_so3(omega, theta=None) -> sp.Matrix:
 
 def exp_so3_series(omega, terms: int, theta=1) -> sp.Matrix:
     """The partial sum of eq. (10) with ``terms`` terms: ``Σ_{k<terms} (ω̂θ)^k / k!``."""
-    if not isinstance(terms, int) or isinstance(terms, bool) or terms < 1:
-        raise WristlibError(f"terms must be an integer >= 1, got {terms!r}.")
+    terms = _checks.count(terms, "terms", "the number of terms of the series", minimum=1)
     W = hat(omega) * theta
     term = sp.eye(3)
     total = sp.eye(3)
@@ -138,8 +73,7 @@ def series_coefficients(terms: int, theta):
     power from 2 on is ``±ω̂²``. Returns ``(b, c)``: the partial sums of the series of
     ``sin θ`` and ``1 - cos θ`` up to degree ``terms - 1``; their limits give eq. (12).
     """
-    if not isinstance(terms, int) or isinstance(terms, bool) or terms < 1:
-        raise WristlibError(f"terms must be an integer >= 1, got {terms!r}.")
+    terms = _checks.count(terms, "terms", "the number of terms of the series", minimum=1)
     b = sp.Integer(0)
     c = sp.Integer(0)
     for k in range(1, terms):
@@ -155,21 +89,20 @@ def se3(R, p) -> sp.Matrix:
 
     A numeric ``R`` must be a rotation (to 1e-9); a symbolic one is taken as given.
     """
-    R = _square(R, 3, "R")
-    p = _vector(p, 3, "p")
-    _check_rotation(R, "R")
+    R = rigid(matrix(R, (3, 3), "R"), "R")
+    p = matrix(p, (3, 1), "p")
     return sp.Matrix.vstack(sp.Matrix.hstack(R, p), sp.Matrix([[0, 0, 0, 1]]))
 
 
 def twist_hat(xi) -> sp.Matrix:
     """The 4x4 matrix ``[[ω̂, v], [0, 0]]`` of a twist (ω, v), eq. (24)."""
-    x = _vector(xi, 6, "xi")
+    x = matrix(xi, (6, 1), "xi")
     return sp.Matrix.vstack(sp.Matrix.hstack(hat(x[:3, 0]), x[3:, 0]), sp.zeros(1, 4))
 
 
 def twist_vee(Xi) -> sp.Matrix:
     """The twist (ω, v) of ``[[ω̂, v], [0, 0]]`` (the vee of eqs. 24 and 26)."""
-    X = _square(Xi, 4, "Xi")
+    X = matrix(Xi, (4, 4), "Xi")
     return sp.Matrix.vstack(vee(X[:3, :3]), X[:3, 3])
 
 
@@ -180,7 +113,7 @@ def exp_se3(xi, theta=1) -> sp.Matrix:
     ``n = ‖ω‖`` and ``t = n θ``; written with ``t`` rather than ``|θ|`` so that it simplifies
     for a symbolic angle. Requires ω ≠ 0 (the closed form divides by ‖ω‖).
     """
-    x = _vector(xi, 6, "xi")
+    x = matrix(xi, (6, 1), "xi")
     w, v = x[:3, 0], x[3:, 0]
     W = hat(w)
     n = sp.sqrt(w.dot(w))
@@ -193,19 +126,17 @@ def inv_se3(G) -> sp.Matrix:
     """``[[Rᵀ, -Rᵀ p], [0, 1]]``, the inverse of an SE(3) matrix.
 
     A ``G`` whose last row is not [0, 0, 0, 1], or whose rotation block is numeric and not a
-    rotation, raises :class:`~wristlib.symbolic.WristlibError`: the formula is the inverse
+    rotation, raises :class:`~wristlib.errors.WristlibError`: the formula is the inverse
     of rigid transforms only.
     """
-    G = _square(G, 4, "G")
-    _check_pose(G, "G")
+    G = rigid(matrix(G, (4, 4), "G"), "G")
     R, p = G[:3, :3], G[:3, 3]
     return se3(R.T, -R.T * p)
 
 
 def adjoint(G) -> sp.Matrix:
     """``Ad_G = [[R, 0], [p̂ R, R]]`` acting on (ω, v) twists (``G`` checked as in inv_se3)."""
-    G = _square(G, 4, "G")
-    _check_pose(G, "G")
+    G = rigid(matrix(G, (4, 4), "G"), "G")
     R, p = G[:3, :3], G[:3, 3]
     return sp.Matrix.vstack(sp.Matrix.hstack(R, sp.zeros(3, 3)),
                             sp.Matrix.hstack(hat(p) * R, R))
