@@ -8,7 +8,7 @@ drawn in centimetres, angles in degrees.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 from matplotlib.animation import FuncAnimation
@@ -21,7 +21,6 @@ from ..joints import (
     CircleJoint,
     EllipseJoint,
     EllipsoidJoint,
-    Joint,
     SimbodyEllipsoidJoint,
     SphereJoint,
     ellipse_normal_angle,
@@ -108,10 +107,6 @@ def _semi_axis(value, name: str) -> float:
     return _checks.positive(value, name, "a semi-axis")
 
 
-def _unit_rows(v):
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
-
-
 # ---------------------------------------------------------------------------------------------
 # Figure 5
 
@@ -137,19 +132,16 @@ def figure5(a: float = 0.11, b: float = 0.06, n: int = 12, r: float | None = Non
     fig = Figure(figsize=(COLUMN_WIDTH_IN, 3.9), layout="constrained")
     ax1, ax2 = fig.subplots(1, 2, sharex=True, sharey=True)
     arrow = 0.35 * r * _CM
-    p = circle.position(q) * _CM
     ax1.plot(*(circle.position(t) * _CM)[:, :2].T, "k-", lw=1)
-    ax1.quiver(*p[:, :2].T, *(arrow * circle.child_axis(q))[:, :2].T, color="tab:green",
-               angles="xy", scale_units="xy", scale=1, width=0.006, label="normal = child x")
-    ax1.set_title(f"circle joint, eq. (14),\nr = {r * _CM:.3g} cm")
-    pe = ellipse.position(q) * _CM
     ax2.plot(*(ellipse.position(t) * _CM)[:, :2].T, "k-", lw=1)
-    ax2.quiver(*pe[:, :2].T, *(arrow * radial.child_axis(q))[:, :2].T, color="tab:purple",
-               angles="xy", scale_units="xy", scale=1, width=0.006,
-               label="$M\\mathbf{n}$: radial, eq. (17)")
-    ax2.quiver(*pe[:, :2].T, *(arrow * ellipse.surface_normal(q))[:, :2].T, color="tab:green",
-               angles="xy", scale_units="xy", scale=1, width=0.006,
-               label="$(M^{-1})^T\\mathbf{n}$: normal, eq. (16)")
+    for ax, joint, direction, colour, label in (
+            (ax1, circle, circle.child_axis(q), "tab:green", "normal = child x"),
+            (ax2, ellipse, radial.child_axis(q), "tab:purple", "$M\\mathbf{n}$: radial, eq. (17)"),
+            (ax2, ellipse, ellipse.surface_normal(q), "tab:green",
+             "$(M^{-1})^T\\mathbf{n}$: normal, eq. (16)")):
+        ax.quiver(*(joint.position(q) * _CM)[:, :2].T, *(arrow * direction)[:, :2].T,
+                  color=colour, angles="xy", scale_units="xy", scale=1, width=0.006, label=label)
+    ax1.set_title(f"circle joint, eq. (14),\nr = {r * _CM:.3g} cm")
     ax2.set_title(f"ellipse joint, eq. (15),\na = {a * _CM:.3g} cm, b = {b * _CM:.3g} cm")
     for ax in (ax1, ax2):
         ax.set_aspect("equal")
@@ -396,11 +388,6 @@ def figure8(radii: Sequence[float] = PAPER_RADII, orientation: str = "normal",
 # the conventions plot
 
 
-def _conventions(radii) -> Mapping[str, Joint]:
-    joints: dict[str, Joint] = {o: EllipsoidJoint(radii, o) for o in ELLIPSOID_ORIENTATIONS}
-    return joints
-
-
 def conventions_figure(radii: Sequence[float] = PAPER_RADII,
                        flexion_range=WRIST_FLEXION_RANGE,
                        deviation_range=WRIST_DEVIATION_RANGE, n: int = 181) -> Figure:
@@ -412,7 +399,7 @@ def conventions_figure(radii: Sequence[float] = PAPER_RADII,
     the number of samples along each curve, at least 2.
     """
     n = _checks.count(n, "n", "the samples along each curve", minimum=2)
-    joints = _conventions(radii)
+    joints = {o: EllipsoidJoint(radii, o) for o in ELLIPSOID_ORIENTATIONS}
     flexion = np.linspace(*flexion_range, n)
     q_fe = wrist_q(flexion, 0.0)
     q_c = circumduction_q(n, flexion_range, deviation_range)
