@@ -327,6 +327,22 @@ def test_refinement_is_invariant_to_units_and_origin():
     np.testing.assert_allclose(millimetres.radii / 1000, metres.radii, atol=1e-9)
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_refinement_is_determined_by_the_points_to_rounding(seed):
+    """Two nearly equal radii leave the turn about the third axis nearly free: a fit that
+    stopped on its cost's relative change (ftol) moved with a 1e-15 m nudge of the points by
+    up to 1e-10 m (seeds 0 and 3); converged to its step's rounding it moves by ~1e-14 m."""
+    nearly_round = Ellipsoid(center=PAPER.center, radii=[0.110, 0.1098, 0.0614], axes=PAPER.axes)
+    points = sample_surface(nearly_round, 1500, cap_half_angle=np.radians(60), noise=0.3e-3,
+                            seed=seed)
+    nudged = points + np.random.default_rng(seed).standard_normal(points.shape) * 1e-15
+    fitted, again = refine_ellipsoid(points), refine_ellipsoid(nudged)
+    probe = sample_surface(nearly_round, 300, noise=1e-3, seed=99)
+    moved = distance_to_ellipsoid(probe, fitted)[0] - distance_to_ellipsoid(probe, again)[0]
+    assert np.max(np.abs(moved)) < 1e-12
+    np.testing.assert_allclose(again.radii, fitted.radii, rtol=0, atol=1e-12)
+
+
 def test_refinement_jacobian_matches_finite_differences():
     from wristlib.fit import _OrthogonalDistance
 

@@ -495,6 +495,8 @@ def _refine(prepared, initial: Ellipsoid, max_nfev: int) -> Ellipsoid:
             f"largest radius had reached {largest:.3g} m, {largest / extent:.3g} times the "
             f"extent of the points ({extent:.3g} m): the points do not pin down an ellipsoid. "
             f"Keep the algebraic fit, or pass a larger max_nfev to see where it goes")
+    params = _polish(problem, params)
+    radii = np.exp(params[3:6])
     rotation = lie._exp_so3(params[6:]) @ initial.axes
     order = np.argsort(-radii, kind="stable")
     axes = rotation[:, order]
@@ -505,6 +507,28 @@ def _refine(prepared, initial: Ellipsoid, max_nfev: int) -> Ellipsoid:
                           n_points=len(prepared.points), n_dropped=prepared.n_dropped,
                           method="orthogonal distance")
     return _fitted(ellipsoid, prepared)
+
+
+def _polish(problem: _OrthogonalDistance, x: np.ndarray, max_steps: int = 100) -> np.ndarray:
+    """Gauss–Newton steps from ``x`` until the step stops shrinking: the minimum to rounding.
+
+    Levenberg–Marquardt stops on ``ftol`` first: the cost is flat to second order, so a
+    relative change of 1e-14 in it leaves the parameters free by up to about
+    ``sqrt(1e-14 cost) / s`` along the Jacobian's smallest singular value ``s``: with two
+    nearly equal radii, the turn about the third axis. On the two-axis capture that left a
+    held-out RMS following the rounding of the rotation kernel by 4e-7 of itself. The
+    gradient ``Jᵀr`` is exact and vanishes only at the minimum, so Gauss–Newton steps
+    converge to it (linearly: the residuals are not zero) until rounding makes the step stop
+    shrinking; that last step is not taken.
+    """
+    previous = np.inf
+    for _ in range(max_steps):
+        step = np.linalg.lstsq(problem.jacobian(x), -problem.residuals(x), rcond=None)[0]
+        size = float(np.linalg.norm(step))
+        if not size < previous:  # at rounding (or not contracting): keep x
+            break
+        x, previous = x + step, size
+    return x
 
 
 @dataclass(frozen=True)
