@@ -91,7 +91,10 @@ def _halfwidths(flexion: tuple[float, float], seed: int) -> tuple[float, ...]:
     """Half-widths of the radii's 95 % intervals (mm) for a capture with this flexion range."""
     capture, _ = simulate_capture(seed=seed, flexion_range_rad=flexion)
     points, valid = hand_in_forearm(capture)
-    ci = ellipsoid_intervals(points[valid])
+    # The bias correction moves an interval without changing its width (the same shift is
+    # taken from both ends), so the half-widths are those of the default intervals, at less
+    # than half the cost: the correction's two refits are skipped.
+    ci = ellipsoid_intervals(points[valid], correct_bias=False)
     return tuple(500 * float(hi - lo) for lo, hi in ci.radii)
 
 

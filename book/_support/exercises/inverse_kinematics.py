@@ -156,8 +156,9 @@ def check_hollow_depth(depth_inside, *, depths=HOLLOW_DEPTHS, width: float = HOL
             "|flexion| < 15°, for both joints at once; stop at the first that passes.")
     if depth_inside is Ellipsis:
         require_answer(depth_inside, "depth_inside")
-    inside = [_central_inside(float(d), width, seed) for d in depths]
-    first = next((float(d) for d, ok in zip(depths, inside, strict=True) if ok), None)
+    # depth by depth up to the first that is inside, as the exercise asks: the depths beyond
+    # it are simulated only if the answer names one of them
+    first = next((float(d) for d in depths if _central_inside(float(d), width, seed)), None)
     if depth_inside is None:
         if first is None:
             passed("no hollow in this list is deep enough; try wider or deeper ones.")
@@ -180,7 +181,7 @@ def check_hollow_depth(depth_inside, *, depths=HOLLOW_DEPTHS, width: float = HOL
     if first is None or d < first:
         raise ExerciseWrong("at that depth the central frames are not inside both surfaces "
                             "yet.", hint)
-    if inside[in_list.index(d)]:
+    if _central_inside(min(in_list, key=lambda x: abs(x - d)), width, seed):
         raise ExerciseWrong("that hollow is deep enough, but a shallower one in the list "
                             "already is: the exercise asks for the first.",
                             mistake="not the first")
