@@ -83,6 +83,11 @@ def test_long_radius_halfwidth_right_and_wrong(capsys):
     paper, _ = simulate_capture(seed=seed)
     pts, valid = hand_in_forearm(paper)
     full = ellipsoid_intervals(pts[valid]).radii[0]
+    # the check and the chapter's solution skip the bias correction: it moves an interval
+    # by the estimated bias, leaving its width as it is
+    uncorrected = ellipsoid_intervals(pts[valid], correct_bias=False).radii[0]
+    assert np.ptp(uncorrected) == pytest.approx(np.ptp(full), rel=1e-12)
+    assert not np.allclose(uncorrected, full, rtol=0, atol=1e-6), "the correction moves it"
     with pytest.raises(ExerciseWrong, match="full\nflexion|full flexion"):
         check_long_radius_halfwidth(500 * (full[1] - full[0]), fraction=fraction, seed=seed)
     with pytest.raises(ExerciseWrong, match="too small"):
