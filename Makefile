@@ -17,7 +17,7 @@ ALLOW_ROOT := $(if $(filter 0,$(shell id -u)),--allow-root)
 
 help:
 	@echo "make book     build the HTML book into $(HTML) (sets up $(VENV))"
-	@echo "make test     lint, tests, notebooks (nbval), strict book build, rendered-page check"
+	@echo "make test     lint, tests, every chapter executed, strict book build, rendered-page check"
 	@echo "make lab      open the chapters in JupyterLab"
 	@echo "make student  write the student notebooks and HTML book into _build/student"
 	@echo "make assignments  write the nbgrader course into _build/assignments"
@@ -37,7 +37,12 @@ $(STAMP_TEST): pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install --quiet -e '.[book,test,peers]'
 	touch $@ $(STAMP_BOOK)
 
+# The chapters the cache lacks are executed first, two kernels at a time (book/_support/execute.py:
+# jupyter-book 1 has no parallel execution of its own); the build then reads them from the cache.
+EXECUTE := PYTHONPATH=book $(BIN)/python -m _support.execute .
+
 book: $(STAMP_BOOK)
+	$(EXECUTE)
 	$(BIN)/jupyter-book build .
 	@echo "Open the book: file://$(CURDIR)/$(HTML)/index.html"
 
@@ -51,12 +56,15 @@ unit: $(STAMP_TEST)
 	# import its two conftest.py files as one module.
 	$(BIN)/python -m pytest -q --doctest-modules wristlib
 
+# Every chapter executed once, afresh, from an empty _build: a cell that raises fails here, as
+# under nbval (`pytest --nbval-lax`), with its traceback. The executed chapters go to the build's
+# cache, where the strict build, the student book and the PDF edition find them.
 notebooks: $(STAMP_TEST)
-	$(BIN)/python -m pytest --nbval-lax --nbval-current-env -q book
-
-# The strict build re-executes every chapter (no cache) and turns every warning into an error.
-book-strict: $(STAMP_TEST)
 	rm -rf _build/.jupyter_cache _build/html _build/.doctrees _build/jupyter_execute
+	$(EXECUTE)
+
+# The strict build of the chapters just executed, every warning an error.
+book-strict: notebooks
 	$(BIN)/jupyter-book build . -W -n --keep-going --all
 
 chromium:
@@ -86,6 +94,7 @@ lab: $(STAMP_TEST)
 # The student notebooks, then the student HTML book (the chapters executed as `make book` does,
 # from the same cache), without solutions.
 student: $(STAMP_TEST)
+	$(EXECUTE)
 	PYTHONPATH=book $(BIN)/python -m _support.student book _build/student
 	PYTHONPATH=book $(BIN)/python -m _support.student_book . _build/student/html
 	@echo "Student edition written to _build/student, its HTML book to _build/student/html"
@@ -97,6 +106,7 @@ assignments: $(STAMP_TEST)
 
 # A single-page HTML build (its chapters executed as `make book` does) printed by Chromium.
 pdf: $(STAMP_TEST) chromium
+	$(EXECUTE)
 	$(BIN)/jupyter-book build . --builder singlehtml
 	PYTHONPATH=book $(BIN)/python -m _support.pdf _build/singlehtml $(PDF) --page book/intro.html
 

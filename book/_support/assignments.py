@@ -30,10 +30,8 @@ runs the notebook from the assignment's folder.
 
 from __future__ import annotations
 
-import argparse
 import ast
 import shutil
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -48,6 +46,7 @@ from _support.student import (
     SOLUTION_START,
     SOLUTION_TAG,
     StudentEditionError,
+    edition_main,
     exercise_metadata,
     stub_source,
     without_cell_ids,
@@ -302,18 +301,8 @@ def write_course(book: Path, out: Path, data: Path | None = None) -> list[Path]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("book", type=Path, help="folder of the chapter notebooks (book/)")
-    parser.add_argument("out", type=Path, help="the course directory (_build/assignments)")
-    args = parser.parse_args(argv)
-    try:
-        written = write_course(args.book, args.out)
-    except StudentEditionError as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 1
-    for path in written:
-        print(path)
-    return 0
+    return edition_main(write_course, __doc__.splitlines()[0],
+                        "the course directory (_build/assignments)", argv)
 
 
 if __name__ == "__main__":

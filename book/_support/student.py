@@ -211,19 +211,26 @@ def write_student_edition(book: Path, out: Path, data: Path | None = None) -> li
     return written
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def edition_main(write, description: str, out_help: str, argv: list[str] | None) -> int:
+    """The command line of a writer of an edition (``BOOK OUT``): the paths it wrote printed, or
+    its error and exit status 1. Shared by this module and :mod:`_support.assignments`."""
+    parser = argparse.ArgumentParser(description=description)
     parser.add_argument("book", type=Path, help="folder of the chapter notebooks (book/)")
-    parser.add_argument("out", type=Path, help="where to write the edition (_build/student)")
+    parser.add_argument("out", type=Path, help=out_help)
     args = parser.parse_args(argv)
     try:
-        written = write_student_edition(args.book, args.out)
+        written = write(args.book, args.out)
     except StudentEditionError as err:
         print(f"error: {err}", file=sys.stderr)
         return 1
     for path in written:
         print(path)
     return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    return edition_main(write_student_edition, __doc__.splitlines()[0],
+                        "where to write the edition (_build/student)", argv)
 
 
 if __name__ == "__main__":
