@@ -50,8 +50,12 @@ lint: $(STAMP_TEST)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check --line-length 79 book/*.ipynb
 
+# Two workers, each test module on one of them (tests/conftest.py): on two cores about half the
+# time of one; `make unit XDIST=` runs them in one process.
+XDIST ?= -n 2 --dist loadgroup
+
 unit: $(STAMP_TEST)
-	$(BIN)/python -m pytest tests -q --ignore=tests/rendered
+	$(BIN)/python -m pytest tests -q --ignore=tests/rendered $(XDIST)
 	# The docstrings' examples; a run of their own, since doctest collection of tests/ would
 	# import its two conftest.py files as one module.
 	$(BIN)/python -m pytest -q --doctest-modules wristlib

@@ -55,3 +55,15 @@ def real_captures() -> Path:
 @pytest.fixture(scope="session")
 def repo() -> Path:
     return REPO
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(items):
+    """Under pytest-xdist (``make unit`` runs ``-n 2 --dist loadgroup``) a test module runs on
+    one worker, so that its module-scoped fixtures (simulated captures, fits, the student
+    edition) are computed once, as without xdist; a module may split off a slow part into a
+    group of its own (``@pytest.mark.xdist_group``) so that two slow parts can run side by side.
+    Without xdist the marks do nothing."""
+    for item in items:
+        if item.get_closest_marker("xdist_group") is None:
+            item.add_marker(pytest.mark.xdist_group(item.nodeid.split("::")[0]))

@@ -209,6 +209,9 @@ def executed_edition(edition) -> dict[str, nbformat.NotebookNode]:
     return out
 
 
+# The four slow parts of this module (a kernel over every chapter, two command runs of a chapter,
+# two Sphinx builds) each in a group of its own, so that pytest-xdist can run them side by side.
+@pytest.mark.xdist_group("student-edition-run")
 @pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.name)
 def test_untouched_student_chapter_fails_only_at_its_checks(executed_edition, path):
     """The second half: run the edition as a student receives it, cut to what its self-checks
@@ -237,6 +240,7 @@ def test_untouched_student_chapter_fails_only_at_its_checks(executed_edition, pa
     assert sorted(failures) == checks, f"{path.name}: a self-check passes on a stub"
 
 
+@pytest.mark.xdist_group("student-nbval")
 def test_nbval_fails_on_the_student_edition(edition):
     smallest = min(CHAPTERS, key=lambda p: p.stat().st_size, default=None)
     if smallest is None:
@@ -396,6 +400,7 @@ def _all_text(html: Path) -> str:
                      and p.suffix in {".html", ".js", ".ipynb", ".txt", ".md"})
 
 
+@pytest.mark.xdist_group("student-toy-books")
 def test_student_book_has_no_solution_and_no_check_output(toy_books):
     teacher, student = toy_books
     everything = _all_text(teacher)
@@ -408,6 +413,7 @@ def test_student_book_has_no_solution_and_no_check_output(toy_books):
     assert (student / "second.html").read_text().count("tag_check") == 3, "the self-checks stay"
 
 
+@pytest.mark.xdist_group("student-toy-books")
 def test_both_books_number_exercises_per_chapter(toy_books):
     for html in toy_books:
         second = (html / "second.html").read_text()
@@ -448,6 +454,7 @@ def test_grading_report_names_the_exercises(edition, tmp_path):
         exercise_results(nbformat.v4.new_notebook())
 
 
+@pytest.mark.xdist_group("student-grading")
 def test_grading_command_runs_a_returned_notebook(edition):
     """The command itself, on the untouched student edition of the smallest chapter."""
     path = min(CHAPTERS, key=lambda p: p.stat().st_size)
