@@ -63,7 +63,14 @@ def pytest_collection_modifyitems(items):
     one worker, so that its module-scoped fixtures (simulated captures, fits, the student
     edition) are computed once, as without xdist; a module may split off a slow part into a
     group of its own (``@pytest.mark.xdist_group``) so that two slow parts can run side by side.
-    Without xdist the marks do nothing."""
+    Without xdist the marks do nothing.
+
+    The exercises' test modules are one group: the self-checks keep what they compute in
+    ``functools.lru_cache`` (the fair test's intervals, the hollow captures), which the checks'
+    own tests and ``test_exercises_mistakes.py`` then share in one process."""
     for item in items:
         if item.get_closest_marker("xdist_group") is None:
-            item.add_marker(pytest.mark.xdist_group(item.nodeid.split("::")[0]))
+            module = item.nodeid.split("::")[0]
+            if module.startswith("tests/book/test_exercises_"):
+                module = "tests/book/test_exercises_*"
+            item.add_marker(pytest.mark.xdist_group(module))
