@@ -147,9 +147,10 @@ def track(joint, targets, q0=None, *, chunk: int | None = None, nan_policy: str 
     once: every frame gets a first answer from a frame a power of two before it, then the
     frames whose start was not the answer of the frame right before them are solved again
     from it, together, until none is left (the loop's answers are the fixed point of that
-    rest; see :func:`_track_frames`). That takes a few dozen vectorised solves whatever
-    ``n``. The reported ``iterations`` of a frame are those of its last solve, from the frame
-    before it.
+    rest; see :func:`_track_frames`). On a smooth trajectory that takes about log2(n) + 2
+    vectorised solves (13 for the book's 1200 frames of flexion), more where answers jump
+    between nearby closest points. The reported ``iterations`` of a frame are those of its
+    last solve, from the frame before it.
 
     With ``chunk``, the trajectory is instead cut into consecutive blocks of ``chunk`` frames:
     the first frames of the blocks are tracked in order, each warm-started from the first frame
