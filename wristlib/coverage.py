@@ -62,7 +62,7 @@ def capture_hits(seed: int, level: float = 0.95, method: str = "jacobian",
     return record
 
 
-def _summary(done: list[dict], key: str) -> dict:
+def _coverage_summary(done: list[dict], key: str) -> dict:
     hits = np.array([c[key] for c in done], dtype=float).reshape(-1, 3)
     z = np.array([c[f"{key}_z"] for c in done], dtype=float).reshape(-1, 3)
     count = max(len(hits), 1)
@@ -92,7 +92,7 @@ def coverage_study(n_captures: int = 100, first_seed: int = 10_000, level: float
     return {"level": level, "method": method, "correct_bias": bool(correct_bias),
             "first_seed": int(first_seed), "n_captures": int(n_captures),
             "n_failed": len(captures) - len(done),
-            "coverage": {key: _summary(done, key) for key in ("radii", "center")},
+            "coverage": {key: _coverage_summary(done, key) for key in ("radii", "center")},
             "captures": captures}
 
 

@@ -267,7 +267,7 @@ def run(args) -> int:
                "mesh": export_surface(best, args.mesh) if args.mesh else None}
     written["osim"], written["trc"] = _write_opensim(args, result, best)
     report = _report(args, result, best, written)
-    print(json.dumps(report, indent=2) if args.json else "\n".join(_summary(report, result)))
+    print(json.dumps(report, indent=2) if args.json else "\n".join(_lines(report, result)))
     return 0
 
 
@@ -309,7 +309,7 @@ def _report(args, result, best, written) -> dict:
     }
 
 
-def _summary(report: dict, result: dict) -> list[str]:
+def _lines(report: dict, result: dict) -> list[str]:
     """The lines ``wristlib fit`` prints: markers, frames, the fits, the files written."""
     refined = report["refined"]
     lines = [f"capture: {report['capture']}", f"markers: {result['markers'].describe()}",

@@ -26,7 +26,7 @@ __all__ = ["ellipsoid_mesh", "mesh_deviation", "export_surface", "sample_surface
 _FORMATS = {".glb": "glb", ".stl": "stl"}
 
 
-def _frame(shape) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _center_radii_axes(shape) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     if isinstance(shape, Sphere):
         return shape.center, shape.radii, np.eye(3)
     if isinstance(shape, Ellipsoid):
@@ -53,7 +53,7 @@ def ellipsoid_mesh(shape: Ellipsoid | Sphere, subdivisions: int = 4) -> trimesh.
     trimesh.Trimesh
         Vertices on the exact surface, in the units of ``shape``.
     """
-    center, radii, axes = _frame(shape)
+    center, radii, axes = _center_radii_axes(shape)
     sphere = _unit_icosphere(subdivisions)
     vertices = center + (sphere.vertices * radii) @ axes.T
     return trimesh.Trimesh(vertices=vertices, faces=sphere.faces, process=False)
@@ -74,7 +74,7 @@ def mesh_deviation(shape: Ellipsoid | Sphere, subdivisions: int = 4) -> float:
     float
         ``r_max (1 - cos(alpha_max))``, in the units of ``shape``.
     """
-    _, radii, _ = _frame(shape)
+    _, radii, _ = _center_radii_axes(shape)
     sphere = _unit_icosphere(subdivisions)
     triangles = sphere.vertices[sphere.faces]
     normals = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
@@ -139,7 +139,7 @@ def sample_surface(shape: Ellipsoid | Sphere, n: int, *, cap_half_angle: float =
     WristlibError
         If ``shape`` is not an Ellipsoid or a Sphere or an argument is out of its range.
     """
-    center, radii, axes = _frame(shape)
+    center, radii, axes = _center_radii_axes(shape)
     n = _checks.count(n, "n", "the number of points", minimum=1)
     cap_half_angle = _checks.number(cap_half_angle, "cap_half_angle", "radians")
     if not (0 < cap_half_angle <= np.pi):

@@ -414,7 +414,7 @@ def _direction(alpha, beta) -> np.ndarray:
                     -1)
 
 
-def _surface(alpha, beta, center, axes, radii, depth, width, middle):
+def _hollow_point(alpha, beta, center, axes, radii, depth, width, middle):
     point = ellipsoid_point(alpha, beta, center, axes, radii)
     if depth == 0:
         return point
@@ -479,9 +479,9 @@ def hand_surface(truth: CaptureTruth | TwoAxisTruth, flexion_rad, deviation_rad)
         return two_axis_point(flexion_rad, deviation_rad, truth.flexion_axis_point,
                               truth.flexion_axis, truth.deviation_axis_point,
                               truth.deviation_axis, truth.marker_rest)
-    return _surface(flexion_rad, deviation_rad, truth.center, truth.axes, truth.radii,
-                    truth.depression_depth_m, truth.depression_width_rad,
-                    truth.depression_center_rad)
+    return _hollow_point(flexion_rad, deviation_rad, truth.center, truth.axes, truth.radii,
+                         truth.depression_depth_m, truth.depression_width_rad,
+                         truth.depression_center_rad)
 
 
 def hand_path(truth: CaptureTruth) -> np.ndarray:
@@ -677,8 +677,8 @@ def simulate_capture(*, duration_s: float = 60.0, rate_hz: float = 60.0,
             deviation_axis_point=c2, deviation_axis=a2, marker_rest=m0, offset_m=float(offset_m),
             axes_angle_rad=float(np.arccos(np.clip(a1 @ a2, -1, 1))))
     else:
-        hand = _surface(alpha, beta, p["center"], p["axes"], p["radii"], p["depth"], p["width"],
-                        middle)
+        hand = _hollow_point(alpha, beta, p["center"], p["axes"], p["radii"], p["depth"],
+                             p["width"], middle)
         kind, own = CaptureTruth, dict(
             center=p["center"], axes=p["axes"], radii=p["radii"], depression_depth_m=p["depth"],
             depression_width_rad=p["width"], depression_center_rad=middle)

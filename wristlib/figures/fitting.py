@@ -35,7 +35,7 @@ def _scale(unit: str) -> float:
     return _UNITS[_checks.choice(unit, "unit", _UNITS)]
 
 
-def _surface(ax, surface, color, alpha, label):
+def _draw_surface(ax, surface, color, alpha, label):
     """Draw one triangulated surface of :func:`figure3_data` (already in the figure's unit)."""
     triangles = surface["vertices"][surface["faces"]]
     # Lambert shading from a light over the viewer's shoulder, so the shape reads as 3D.
@@ -144,10 +144,10 @@ def figure3(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *, unit:
     # Draw in the order given (surfaces, then points and axes) rather than by depth: the
     # trajectory lies on the surface and would otherwise vanish behind the facets.
     ax.computed_zorder = False
-    _surface(ax, data["ellipsoid"], "tab:orange", 0.30, "fitted ellipsoid")
+    _draw_surface(ax, data["ellipsoid"], "tab:orange", 0.30, "fitted ellipsoid")
     shown = [data["points"], data["ellipsoid"]["vertices"]]
     if data["sphere"] is not None:
-        _surface(ax, data["sphere"], "tab:gray", 0.12, "least-squares sphere")
+        _draw_surface(ax, data["sphere"], "tab:gray", 0.12, "least-squares sphere")
         shown.append(data["sphere"]["vertices"])
     ax.scatter(*data["points"].T, s=2, color="tab:blue", depthshade=False, zorder=3,
                label=f"hand trajectory ({len(data['points'])} frames shown)")

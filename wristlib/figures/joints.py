@@ -226,7 +226,7 @@ def figure6(a: float = 2.0, b: float = 1.0, theta: float = np.radians(50.0)) -> 
 # 3-D helpers
 
 
-def _frame(ax, G, length, lw=2.0, alpha=1.0, scale=_CM):
+def _draw_frame(ax, G, length, lw=2.0, alpha=1.0, scale=_CM):
     o = G[:3, 3] * scale
     for k in range(3):
         tip = o + length * G[:3, k]
@@ -301,8 +301,8 @@ def figure7(theta: float = np.radians(55.0), phi: float = np.radians(35.0),
         else:
             length = 0.8 * radius * _CM
             ax.plot(*np.stack([p, 1.9 * p]).T, "k:", lw=1.0)  # the radius, extended
-            _frame(ax, SphereJoint(radius, "as_printed").G(q), length, lw=1.5, alpha=0.35)
-            _frame(ax, SphereJoint(radius).G(q), length, lw=2.4)
+            _draw_frame(ax, SphereJoint(radius, "as_printed").G(q), length, lw=1.5, alpha=0.35)
+            _draw_frame(ax, SphereJoint(radius).G(q), length, lw=2.4)
             ax.set_title("child frames at that point\nfaint: Rx(θ)Rz(φ), eq. (20); "
                          "bold: Rz(φ)Ry(θ), eq. (22*)", fontsize=9)
     fig.suptitle(f"Figure 7: the polar parametrisation, θ = {np.degrees(theta):.0f}°, "
@@ -372,9 +372,9 @@ def figure8(radii: Sequence[float] = PAPER_RADII, orientation: str = "normal",
     ax.plot_wireframe(*data["wireframe"], color="0.75", lw=0.5, rstride=1, cstride=1)
     ax.plot(*data["path"].T, color="k", lw=1.2, label="circumduction")
     length = data["length"]
-    _frame(ax, np.eye(4), 1.5 * length, scale=1.0)
+    _draw_frame(ax, np.eye(4), 1.5 * length, scale=1.0)
     for G in data["frames"]:
-        _frame(ax, G, length, scale=1.0)
+        _draw_frame(ax, G, length, scale=1.0)
     _box(ax, data["radii"] / _CM)
     ax.view_init(elev=22, azim=-35)
     r = data["radii"]

@@ -142,7 +142,7 @@ def _check_frame_count(path: Path, layout: Layout, frames: int, c3d, strict: boo
                    f"; {fix}")
 
 
-def _marker_names(point: dict, count: int) -> tuple[list[str], set[str]]:
+def _c3d_marker_names(point: dict, count: int) -> tuple[list[str], set[str]]:
     """The names of the ``count`` points, and those of points that are not positions.
 
     A label given twice gets ``_2``, ``_3`` ... after its later uses, an empty one ``point<i>``.
@@ -226,7 +226,7 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
     xyz[missing] = np.nan
     _check_frame_count(path, structure, xyz.shape[1], c3d, strict)
     first = int(c3d["header"]["points"].get("first_frame", 0))
-    names, excluded = _marker_names(point, data.shape[1])
+    names, excluded = _c3d_marker_names(point, data.shape[1])
     markers = {name: xyz[i] for i, name in enumerate(names) if name not in excluded}
     require(markers, f"{path}: no marker positions: its {len(names)} points are all model "
             "outputs (angles, forces, moments, powers, scalars)")

@@ -70,7 +70,7 @@ def _header(path: Path, lines: list[str]) -> tuple[dict[str, str], int]:
     raise FileFormatError(f"{path}: no header row (a line starting with 'time,') was found")
 
 
-def _marker_names(path: Path, columns: list[str], line: int) -> list[str]:
+def _csv_marker_names(path: Path, columns: list[str], line: int) -> list[str]:
     """The marker names of the header row ``time,<name>_x,<name>_y,<name>_z,...``."""
     where = f"{path}, line {line}"
     require(columns and columns[0].strip().lower() == "time",
@@ -120,7 +120,7 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
         rows = list(csv.reader(lines[start - 1:]))
     except csv.Error as err:  # e.g. a field over csv's size limit: binary data, not a capture
         raise FileFormatError(f"{path}: not readable as CSV ({err})") from None
-    names = _marker_names(path, rows[0], start)
+    names = _csv_marker_names(path, rows[0], start)
     values = numbers(path, [(start + i, row) for i, row in enumerate(rows[1:], start=1)
                             if "".join(row).strip()], 1 + 3 * len(names),
                      "time and x, y, z of each marker", "the file looks truncated or damaged")

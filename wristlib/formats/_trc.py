@@ -111,7 +111,7 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
             f"DataRate, NumFrames and NumMarkers must be numbers, got {values}")
     rate, frames, declared = float(values[0]), int(float(values[1])), int(float(values[2]))
     scale, unit = file_units(path, header.get("Units"), units, ", line 3: Units")
-    names = _marker_names(path, lines, delimiter, declared, strict)
+    names = _trc_marker_names(path, lines, delimiter, declared, strict)
     table = numbers(path, [(i, f) for i, line in enumerate(lines[5:], start=6)
                            if "".join(f := line.split(delimiter)).strip()], 2 + 3 * len(names),
                     f"Frame#, Time and x, y, z of {len(names)} markers",
@@ -127,7 +127,7 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
     return Recording(table[:, 1], markers, rate, unit, f"TRC file {path.name}")
 
 
-def _marker_names(path: Path, lines: list[str], delimiter: str, declared: int,
+def _trc_marker_names(path: Path, lines: list[str], delimiter: str, declared: int,
                   strict: bool) -> list[str]:
     """The markers' names: line 4, every third column from the third, as BTK reads them.
 

@@ -204,7 +204,7 @@ def _radii(radii) -> list:
     return values
 
 
-def _frame(n: sp.Matrix, t: sp.Matrix) -> sp.Matrix:
+def _frame_from_normal(n: sp.Matrix, t: sp.Matrix) -> sp.Matrix:
     e3 = n / sp.sqrt(n.dot(n))
     w = t - e3 * t.dot(e3)
     e1 = w / sp.sqrt(w.dot(w))
@@ -232,7 +232,7 @@ def ellipsoid(theta, phi, radii, orientation: str = "normal") -> sp.Matrix:
                 "differentiates p by θ (substitute numbers afterwards with .subs(theta, value))",
                 many=False)
         n = p if orientation == "radial" else M.inv() * u
-        R = _frame(n, p.diff(theta))
+        R = _frame_from_normal(n, p.diff(theta))
     return slie.se3(R, p)
 
 
