@@ -108,3 +108,29 @@ def test_joint_names_what_is_missing():
 def test_mapping_refuses_a_list():
     with pytest.raises(WristlibError, match="mapping of label to metres"):
         checks.mapping([1], "m", "metres")
+
+
+def test_require_raises_the_given_class_with_the_given_message_only_when_false():
+    checks.require(True, "never raised")
+    with pytest.raises(WristlibError, match="^the frame rate must be positive$") as raised:
+        checks.require(False, "the frame rate must be positive")
+    assert type(raised.value) is WristlibError
+    with pytest.raises(errors.FileFormatError, match="line 3: expected 7 fields"):
+        checks.require(np.False_, "line 3: expected 7 fields", errors.FileFormatError)
+
+
+def test_lengths_needs_the_exact_shape_and_positive_entries():
+    assert checks.lengths([0.11, 0.08, 0.06], (3,), "radii").tolist() == [0.11, 0.08, 0.06]
+    assert checks.lengths([0.0, 1.0], (2,), "offsets", zero=True).tolist() == [0.0, 1.0]
+    with pytest.raises(WristlibError, match=r"radii must be positive \(> 0\)"):
+        checks.lengths([0.11, 0.0, 0.06], (3,), "radii")
+    with pytest.raises(WristlibError, match=r"offsets must be non-negative \(>= 0\)"):
+        checks.lengths([-1.0, 1.0], (2,), "offsets", zero=True)
+    with pytest.raises(WristlibError, match="radii"):
+        checks.lengths([[0.11, 0.08, 0.06]], (3,), "radii")
+
+
+def test_broadcast_names_the_shapes_that_do_not_fit():
+    assert checks.broadcast(q=(5,), targets=(1,)) == (5,)
+    with pytest.raises(WristlibError, match=r"q \(5,\), targets \(4,\)"):
+        checks.broadcast(q=(5,), targets=(4,))
