@@ -74,15 +74,12 @@ def _plain(joint) -> bool:
 def _evaluate(joint, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``p(q)`` (..., 3) and ``J = ∂p/∂q`` (..., 3, dof), from one evaluation of the joint.
 
-    A joint of :mod:`wristlib.joints` computes its local pose and its derivatives together
-    (``_local``), so both come from one call: ``p = R0 p_local + t0`` and ``∂p/∂q_k = R0
-    ∂p_local/∂q_k`` with ``G0 = (R0, t0)``, the translations of ``G`` and ``∂G/∂q_k``.
-    Any other joint is asked for ``position`` and ``dG`` (or ``S``).
+    A joint of :mod:`wristlib.joints` computes its local pose and its derivatives together,
+    so both come from one call (``Joint._position_and_jacobian``). Any other joint, or one
+    that redefines its pose, is asked for ``position`` and ``dG`` (or ``S``).
     """
     if _plain(joint):
-        _, p, _, dp = joint._local(q)
-        rotation = joint._G0[:3, :3]
-        return p @ rotation.T + joint._G0[:3, 3], np.swapaxes(dp @ rotation.T, -1, -2)
+        return joint._position_and_jacobian(q)
     return np.asarray(joint.position(q), dtype=float), _jacobian_from_dG(joint, q)
 
 

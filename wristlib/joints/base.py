@@ -220,6 +220,16 @@ class Joint:
         """
         return self.G(q)[..., :3, 3]
 
+    def _position_and_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``p(q)`` (..., 3) and ``∂p/∂q`` (..., 3, dof) from one ``_local``, ``q`` unchecked.
+
+        The translations of ``G`` and ``∂G/∂q_k``: ``p = R0 p_local + t0`` and
+        ``∂p/∂q_k = R0 ∂p_local/∂q_k`` with ``G0 = (R0, t0)``; the kernel of the IK's steps.
+        """
+        _, p, _, dp = self._local(q)
+        rotation = self._G0[:3, :3]
+        return p @ rotation.T + self._G0[:3, 3], np.swapaxes(dp @ rotation.T, -1, -2)
+
     def rotation(self, q) -> np.ndarray:
         """The child's orientation, the rotation block of ``G(q)``, shape (..., 3, 3)."""
         return self.G(q)[..., :3, :3]
