@@ -40,8 +40,7 @@ from .errors import (
     MarkerNotFoundError,
     WristlibError,
 )
-from .formats import LENGTH_UNITS, format_for, metres_per_unit
-from .formats._common import warn
+from .formats import LENGTH_UNITS, format_for, metres_per_unit, warn
 
 __all__ = ["Capture", "LENGTH_UNITS", "metres_per_unit", "forearm_frame", "to_forearm",
            "hand_in_forearm", "nan_runs", "read_capture", "write_capture"]
@@ -144,10 +143,9 @@ class Capture:
         for name, value in self.markers.items():
             require(isinstance(name, str) and name.strip(),
                     f"marker names must be non-empty strings, got {name!r}")
-            array = np.array(_checks.points(value, f"marker {name!r}", "x, y, z in metres",
+            array = np.array(_checks.shaped(value, (time.size, 3), f"marker {name!r}",
+                                            "x, y, z in metres, a row per time", leading=0,
                                             nan=True))
-            require(array.shape == (time.size, 3), f"marker {name!r} must have shape "
-                    f"({time.size}, 3) to match time, got {array.shape}")
             # A marker with one coordinate missing is missing: keep no half-known points.
             array[np.isnan(array).any(axis=1)] = np.nan
             array.flags.writeable = False
@@ -232,13 +230,11 @@ class Capture:
         source: dict[str, str] = {}  # new name -> full name
         for name in names:
             full = self.resolve(name)
-            key = name if name in rename else full
-            new = _marker_name(rename[key], f"the new name of {name!r}") if key in rename \
-                else full
+            new = _marker_name(rename.pop(name if name in rename else full, full),
+                               f"the new name of {name!r}")
             require(new not in source, f"marker {new!r} would appear twice in the selection "
                     f"(from {source.get(new)!r} and {full!r}); give each a different name")
             source[new] = full
-            rename.pop(key, None)
         require(not rename, f"rename names marker(s) {sorted(rename, key=str)} that are not "
                 f"selected; selected: {list(source.values())}")
         return Capture(self.time, {new: self.markers[full] for new, full in source.items()},
@@ -315,19 +311,15 @@ def _frame_options(caller: str, options: Mapping) -> dict:
     require(0 < sine < 1 and separation >= 0, "min_sine must be finite with 0 < min_sine < 1 "
             f"and min_separation_m finite with 0 <= min_separation_m; got min_sine = "
             f"{options['min_sine']!r}, min_separation_m = {options['min_separation_m']!r}")
-    return {"on_degenerate": options["on_degenerate"], "min_sine": sine,
-            "min_separation_m": separation}
+    return {**options, "min_sine": sine, "min_separation_m": separation}
 
 
 def _forearm_points(q1, q2, q3) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The three forearm markers as (..., 3) arrays of one broadcast shape (NaN allowed)."""
     points = [_checks.points(q, name, "x, y, z in metres", nan=True)
               for q, name in ((q1, "q1"), (q2, "q2"), (q3, "q3"))]
-    try:
-        return tuple(np.broadcast_arrays(*points))
-    except ValueError:
-        shapes = ", ".join(str(q.shape) for q in points)
-        raise WristlibError(f"q1, q2, q3 shapes {shapes} do not broadcast together") from None
+    _checks.broadcast(q1=points[0].shape[:-1], q2=points[1].shape[:-1], q3=points[2].shape[:-1])
+    return tuple(np.broadcast_arrays(*points))
 
 
 def _forearm_rotation(a, b, c, on_degenerate, min_sine, min_separation_m):
@@ -385,13 +377,10 @@ def to_forearm(p, q1, q2, q3, **frame_options) -> np.ndarray:
     """
     options = _frame_options("to_forearm", frame_options)
     point = _checks.points(p, "p", "x, y, z in metres", nan=True)
-    rotation, origin = _forearm_rotation(*_forearm_points(q1, q2, q3), **options)
-    try:
-        offset = point - origin
-    except ValueError:
-        raise WristlibError(f"p shape {point.shape} does not broadcast with the forearm markers "
-                            f"{origin.shape}") from None
-    return np.einsum("...ij,...j->...i", rotation, offset)
+    q1, q2, q3 = _forearm_points(q1, q2, q3)
+    _checks.broadcast(p=point.shape[:-1], **{"q1, q2, q3": q1.shape[:-1]})
+    rotation, origin = _forearm_rotation(q1, q2, q3, **options)
+    return np.einsum("...ij,...j->...i", rotation, point - origin)
 
 
 def hand_in_forearm(capture: Capture, forearm: Sequence[str] = ("q1", "q2", "q3"),

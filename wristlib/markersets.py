@@ -47,7 +47,7 @@ import numpy as np
 from ._checks import require
 from .capture import Capture, hand_in_forearm, to_forearm
 from .errors import MarkerNotFoundError, WristlibWarning
-from .formats._common import warn
+from .formats import warn
 
 __all__ = ["MARKER_SETS", "RIGID_SPREAD_M", "WristMarkers", "explicit", "forearm_rigidity",
            "hand_points", "matching_sets", "resolve", "wrist_angles"]

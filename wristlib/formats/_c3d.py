@@ -46,8 +46,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import FileFormatError
-from ._c3d_layout import BLOCK, Layout, layout
-from ._common import (
+from . import (
     Recording,
     check_names,
     file_units,
@@ -56,8 +55,7 @@ from ._common import (
     require,
     warn_dropouts,
 )
-
-__all__ = ["read", "write"]
+from ._c3d_layout import BLOCK, Layout, layout
 
 _NOT_POSITIONS = ("ANGLES", "FORCES", "MOMENTS", "POWERS", "SCALARS", "REACTIONS")
 _LAST_FRAME_MAX = 0xFFFF  # header frame numbers are 16-bit; longer files saturate here
@@ -192,7 +190,7 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
 
     Parameters
     ----------
-    path : str or Path
+    path : Path
     strict : bool
         Refuse (instead of warning about) a file whose frames disagree with its header.
     units : str, optional
@@ -206,14 +204,12 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
         wristlib does not read, missing or unknown units, a rate that is not a positive number
         of hertz, or no marker positions.
     """
-    path = Path(path)
     structure = layout(path)
     c3d, rate = _decode(path, structure)
     point = c3d["parameters"].get("POINT", {})
     data = np.asarray(c3d["data"]["points"], dtype=float)
-    require(data.ndim == 3 and data.shape[1] and data.shape[2], f"{path}: the C3D file holds "
-            f"no marker data (POINT:USED = {_first_value(point, 'USED')}, "
-            f"{data.shape[-1] if data.ndim == 3 else 0} frames)")
+    require(data.shape[1] and data.shape[2], f"{path}: the C3D file holds no marker data "
+            f"(POINT:USED = {_first_value(point, 'USED')}, {data.shape[2]} frames)")
     stated = [str(u) for u in point.get("UNITS", {}).get("value", [])]
     scale, unit = file_units(path, stated[0] if stated else None, units, ": POINT:UNITS")
     # A missing sample: NaN from ezc3d, a negative residual (the C3D convention for an invalid
@@ -283,7 +279,6 @@ def write(path, capture, *, units: str = "mm") -> None:
     """
     import ezc3d
 
-    path = Path(path)
     scale = metres_per_unit(units)
     check_names(capture, "C3D", "")
     first = _first_frame(path, capture)

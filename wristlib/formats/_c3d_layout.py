@@ -32,9 +32,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import FileFormatError
-from ._common import require
-
-__all__ = ["BLOCK", "Layout", "layout"]
+from . import require
 
 BLOCK = 512  # bytes: the header is one block, the parameter section whole blocks
 _KEY = 0x50  # byte 2 of every C3D file

@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import FileFormatError
-from ._common import (
+from . import (
     Recording,
     check_names,
     check_rate,
@@ -46,8 +46,6 @@ from ._common import (
     require,
     write_table,
 )
-
-__all__ = ["read", "write"]
 
 
 def _header(path: Path, lines: list[str]) -> tuple[dict[str, str], int]:
@@ -94,7 +92,7 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
 
     Parameters
     ----------
-    path : str or Path
+    path : Path
     strict : bool
         Refuse (instead of warning about) a ``rate_hz`` that disagrees with the time column.
     units : str, optional
@@ -106,7 +104,6 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
     FileFormatError
         For a file that is not UTF-8 or breaks the format; the message names the line.
     """
-    path = Path(path)
     lines = read_text(path, "CSV")
     meta, start = _header(path, lines)
     rate, frames = meta.get("rate_hz"), meta.get("frames")
@@ -121,8 +118,7 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
     except csv.Error as err:  # e.g. a field over csv's size limit: binary data, not a capture
         raise FileFormatError(f"{path}: not readable as CSV ({err})") from None
     names = _csv_marker_names(path, rows[0], start)
-    values = numbers(path, [(start + i, row) for i, row in enumerate(rows[1:], start=1)
-                            if "".join(row).strip()], 1 + 3 * len(names),
+    values = numbers(path, enumerate(rows[1:], start=start + 1), 1 + 3 * len(names),
                      "time and x, y, z of each marker", "the file looks truncated or damaged")
     require(frames is None or int(frames) == len(values), f"{path}: the header says {frames} "
             f"frames but {len(values)} rows follow; the file looks truncated")
@@ -137,7 +133,7 @@ def write(path, capture, *, units: str = "m", decimals: int | None = None) -> No
 
     Parameters
     ----------
-    path : str or Path
+    path : Path
     capture : Capture
     units : str
         Length unit of the file (``m`` by default).

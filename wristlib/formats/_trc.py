@@ -44,7 +44,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._common import (
+from . import (
     Recording,
     check_names,
     check_rate,
@@ -57,8 +57,6 @@ from ._common import (
     warn_dropouts,
     write_table,
 )
-
-__all__ = ["read", "write"]
 
 _HEADER_KEYS = ("DataRate", "CameraRate", "NumFrames", "NumMarkers", "Units", "OrigDataRate",
                 "OrigDataStartFrame", "OrigNumFrames")
@@ -77,7 +75,7 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
 
     Parameters
     ----------
-    path : str or Path
+    path : Path
     strict : bool
         Refuse (instead of warning about) a frame count or marker count that disagrees with
         the file's rows or names, unnamed markers, a comma-separated file, a blank line 5, and
@@ -91,7 +89,6 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
     FileFormatError
         For a file that is not UTF-8 or breaks the format; the message names the line.
     """
-    path = Path(path)
     lines = read_text(path, "TRC")
     require(len(lines) >= 5, f"{path}: a TRC file has five header lines; this one has "
             f"{len(lines)} lines in all")
@@ -112,9 +109,8 @@ def read(path, *, strict: bool = False, units: str | None = None) -> Recording:
     rate, frames, declared = float(values[0]), int(float(values[1])), int(float(values[2]))
     scale, unit = file_units(path, header.get("Units"), units, ", line 3: Units")
     names = _trc_marker_names(path, lines, delimiter, declared, strict)
-    table = numbers(path, [(i, f) for i, line in enumerate(lines[5:], start=6)
-                           if "".join(f := line.split(delimiter)).strip()], 2 + 3 * len(names),
-                    f"Frame#, Time and x, y, z of {len(names)} markers",
+    table = numbers(path, enumerate((line.split(delimiter) for line in lines[5:]), start=6),
+                    2 + 3 * len(names), f"Frame#, Time and x, y, z of {len(names)} markers",
                     "columns are missing or extra, or the row is cut short")
     if len(table) != frames:
         refuse_or_warn(strict, f"{path}: the header says NumFrames = {frames} but "
@@ -135,8 +131,7 @@ def _trc_marker_names(path: Path, lines: list[str], delimiter: str, declared: in
     them, else that of the names; an unnamed one gets ``Unlabeled<i>``, and a NumMarkers that
     disagrees is said so. Each departure warns, or is refused when ``strict``.
     """
-    raw = lines[3].split(delimiter)
-    require(len(raw) >= 2 and raw[0].strip() == "Frame#",
+    require(delimiter in lines[3] and lines[3].split(delimiter)[0].strip() == "Frame#",
             f"{path}, line 4: expected 'Frame#', 'Time', marker names")
     labels = _fields(lines[4], delimiter)
     require(not any(is_number(f) for f in labels[:3] if f), f"{path}, line 5: expected the "
@@ -196,7 +191,7 @@ def write(path, capture, *, units: str = "mm", decimals: int | None = None) -> N
     n, m = capture.n_frames, len(capture.names)
     rate = np.format_float_positional(capture.rate_hz, trim="-")
     head = [
-        f"PathFileType\t4\t(X/Y/Z)\t{Path(path).name}",
+        f"PathFileType\t4\t(X/Y/Z)\t{path.name}",
         "\t".join(_HEADER_KEYS),
         "\t".join([rate, rate, str(n), str(m), units, rate, "1", str(n)]),
         "\t".join(["Frame#", "Time"] + [f"{name}\t\t" for name in capture.names]).rstrip("\t"),
