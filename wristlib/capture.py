@@ -69,21 +69,18 @@ def nan_runs(missing: np.ndarray) -> list[tuple[int, int]]:
         2-D array would otherwise be read as a mask and give runs that mean nothing.
     """
     array = np.asarray(missing)
-    if array.dtype != bool or array.ndim != 1:
-        raise WristlibError(
-            f"nan_runs needs a 1-D boolean mask (True = missing frame), got "
-            f"{type(missing).__name__} of dtype {array.dtype} and shape {array.shape}; pass "
-            "for example capture.missing(name) or np.isnan(xyz).any(axis=1)")
-    edges = np.diff(np.concatenate(([0], array.astype(np.int8), [0])))
-    starts, stops = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
-    return [(int(a), int(b)) for a, b in zip(starts, stops, strict=True)]
+    require(array.dtype == bool and array.ndim == 1, "nan_runs needs a 1-D boolean mask (True "
+            f"= missing frame), got {type(missing).__name__} of dtype {array.dtype} and shape "
+            f"{array.shape}; pass for example capture.missing(name) or np.isnan(xyz).any(axis=1)")
+    # The changes of the mask, padded with False at both ends, alternate: start, stop, ...
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], array.astype(np.int8), [0]))))
+    return [(int(a), int(b)) for a, b in edges.reshape(-1, 2)]
 
 
 def _marker_name(name, what: str = "marker name") -> str:
     """``name`` if it is a string; a clear WristlibError otherwise (not a TypeError from str)."""
-    if not isinstance(name, str):
-        raise WristlibError(f"{what} must be a string (a marker name or a unique suffix of one), "
-                            f"got {type(name).__name__} {name!r}")
+    require(isinstance(name, str), f"{what} must be a string (a marker name or a unique suffix "
+            f"of one), got {type(name).__name__} {name!r}")
     return name
 
 

@@ -258,10 +258,10 @@ def write_table(path, capture, head: list[str], units: str, decimals, *, separat
     decimals = _checks.count(decimals, "decimals", "a whole number of decimal places",
                              maximum=17)
     clock = max(6, int(np.ceil(np.log10(capture.rate_hz))) + 2)
-    number, clock = f"{{:.{decimals}f}}", f"{{:.{clock}f}}"
     table = np.column_stack([capture.markers[name] / scale for name in capture.names])
-    lines = list(head)
-    for frame, (t, row) in enumerate(zip(capture.time, table, strict=True), start=1):
-        cells = [nan if np.isnan(v) else number.format(v) for v in row]
-        lines.append(separator.join([str(frame)] * frame_numbers + [clock.format(t)] + cells))
-    Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
+    row = separator.join(["{}"] * frame_numbers + [f"{{:.{clock}f}}"]
+                         + [f"{{:.{decimals}f}}"] * table.shape[1])
+    # Python writes NaN as "nan" whatever its sign; the format may want another text.
+    rows = (row.format(*[frame] * frame_numbers, t, *values).replace("nan", nan)
+            for frame, (t, values) in enumerate(zip(capture.time, table, strict=True), start=1))
+    Path(path).write_text("\n".join([*head, *rows]) + "\n", encoding="utf-8")
