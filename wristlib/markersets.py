@@ -132,8 +132,7 @@ def _spread(capture: Capture, a: str, b: str) -> float:
     distance = distance[np.isfinite(distance)]
     if distance.size < 2:
         return float("nan")
-    low, high = np.percentile(distance, [5, 95])
-    return float(high - low)
+    return float(np.ptp(np.percentile(distance, [5, 95])))
 
 
 def forearm_rigidity(capture: Capture, forearm: Sequence[str]) -> dict:

@@ -173,8 +173,7 @@ def _decode(path: Path, structure: Layout):
     except Exception as err:  # ezc3d raises bare RuntimeError/IOError on what it cannot read
         raise FileFormatError(f"{path}: the C3D decoder (ezc3d) could not read this file: "
                               f"{err}") from None
-    rate = _first_value(c3d["parameters"].get("POINT", {}), "RATE")
-    source = "POINT:RATE"
+    rate, source = _first_value(c3d["parameters"].get("POINT", {}), "RATE"), "POINT:RATE"
     if ("POINT", "RATE") not in structure.parameters or rate is None:
         # ezc3d fills in POINT:RATE = 0 when a file has none; the header has a rate too.
         rate = c3d["header"]["points"]["frame_rate"]

@@ -110,8 +110,8 @@ def layout(path: Path) -> Layout:
                 "format that wristlib does not support (its C3D decoder, ezc3d, cannot read "
                 "it); convert the file to Intel byte order first, or export it as TRC")
         # Intel and DEC both store integers little-endian (DEC differs only in its floats).
-        first_frame, last_frame = struct.unpack("<HH", header[6:10])
-        data_start = struct.unpack("<H", header[16:18])[0]
+        # Header words 4, 5 (first and last frame) and 9 (the data start).
+        first_frame, last_frame, data_start = struct.unpack("<6xHH6xH", header[:18])
         # The records end at the data start or the counted blocks, the further one.
         end = max(start + blocks * BLOCK if blocks else 0,
                   (data_start - 1) * BLOCK if data_start >= 2 else 0)
