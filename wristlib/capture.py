@@ -182,8 +182,7 @@ class Capture:
         """
         if _marker_name(name) in self.markers:
             return name
-        matches = [m for m in self.markers
-                   if m.endswith(name) and len(m) > len(name) and m[-len(name) - 1] in ":_./ "]
+        matches = [m for m in self.markers if any(m.endswith(s + name) for s in ":_./ ")]
         if len(matches) == 1:
             return matches[0]
         raise MarkerNotFoundError(
