@@ -108,6 +108,10 @@ MALFORMED_CSV = [
     (CSV_HEAD + "time,a_x,a_y,a_z\n", "no data rows"),
     (CSV_HEAD, "no header row"),
     (CSV_HEAD + "time,a_x,a_y,a_z\n1,1,2,3\n0,1,2,3\n", "strictly increasing"),
+    (CSV_HEAD + "time,a_x,a_y,a_z\n0,1,2,3\n,1,2,3\n", "the time column has empty fields"),
+    (CSV_HEAD + "# frames: many\ntime,a_x,a_y,a_z\n0,1,2,3\n", "frames 'many' is not an integer"),
+    # A field over the csv module's size limit: binary data, not a capture.
+    (CSV_HEAD + "time,a_x,a_y,a_z\n" + "1" * 140000 + "\n", "not readable as CSV"),
 ]
 
 
@@ -174,6 +178,7 @@ MALFORMED_TRC = [
     (_trc(["1\t0.00\t1\t2\t3\t4\t5\tsix"], frames=1), "'six' is not a number"),
     (_trc(["1\t0.00\t1\t2\t3\t4\t5\t6\t7"], frames=1), r"9 field\(s\), expected 8"),
     (_trc([]), "no data rows"),
+    (_trc([GOOD_ROWS[0], "2\t\t1\t2\t3\t4\t5\t6"]), "the Time column has empty fields"),
     ("PathFileType\t4\n", "five header lines"),
     ("Hello\n" * 6, "starts with 'PathFileType'"),
 ]
