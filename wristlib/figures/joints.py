@@ -13,15 +13,14 @@ from collections.abc import Sequence
 import numpy as np
 from matplotlib.animation import FuncAnimation
 from matplotlib.figure import Figure
+from matplotlib.layout_engine import ConstrainedLayoutEngine
 
 from .. import _checks
-from ..errors import WristlibError
 from ..joints import (
     ELLIPSOID_ORIENTATIONS,
     CircleJoint,
     EllipseJoint,
     EllipsoidJoint,
-    SimbodyEllipsoidJoint,
     SphereJoint,
     ellipse_normal_angle,
     scaled_point_angle,
@@ -30,19 +29,9 @@ from ..joints import (
 )
 from ._style import COLUMN_WIDTH_IN, LEGEND_PT
 
-__all__ = [
-    "PAPER_RADII",
-    "WRIST_FLEXION_RANGE",
-    "WRIST_DEVIATION_RANGE",
-    "circumduction_q",
-    "figure5",
-    "figure6",
-    "figure7",
-    "figure8",
-    "figure8_data",
-    "conventions_figure",
-    "circumduction_animation",
-]
+__all__ = ["PAPER_RADII", "WRIST_FLEXION_RANGE", "WRIST_DEVIATION_RANGE", "circumduction_q",
+           "figure5", "figure6", "figure7", "figure8", "figure8_data", "conventions_figure",
+           "circumduction_animation"]
 
 #: The paper's fitted semi-axes (Section 3.3), metres.
 PAPER_RADII = (0.110, 0.0773, 0.0614)
@@ -88,19 +77,13 @@ def circumduction_q(n: int = 36, flexion_range=WRIST_FLEXION_RANGE,
     return wrist_q(flexion, deviation)
 
 
-def _angle_range(value, name: str) -> tuple[float, float]:
+def _angle_range(value, name: str) -> np.ndarray:
     """``(low, high)`` in radians; an angle beyond ±π is a wrist range given in degrees."""
-    try:
-        low, high = value
-    except (TypeError, ValueError):
-        raise WristlibError(f"{name} must be a pair (low, high) of angles in radians; got "
-                            f"{value!r}.") from None
-    low = _checks.number(low, f"{name}[0]", "an angle in radians")
-    high = _checks.number(high, f"{name}[1]", "an angle in radians")
-    if max(abs(low), abs(high)) > np.pi:
-        raise WristlibError(f"{name} = ({low:g}, {high:g}) goes beyond ±π; were degrees passed? "
-                            f"Convert with np.radians.")
-    return low, high
+    pair = _checks.shaped(value, (2,), name, "a pair (low, high) of finite numbers, angles in "
+                          "radians", leading=0)
+    _checks.require(np.abs(pair).max() <= np.pi, f"{name} = ({pair[0]:g}, {pair[1]:g}) goes "
+                    f"beyond ±π; were degrees passed? Convert with np.radians.")
+    return pair
 
 
 def _semi_axis(value, name: str) -> float:
@@ -108,7 +91,7 @@ def _semi_axis(value, name: str) -> float:
 
 
 # ---------------------------------------------------------------------------------------------
-# Figure 5
+# Figures 5 and 6
 
 
 def figure5(a: float = 0.11, b: float = 0.06, n: int = 12, r: float | None = None) -> Figure:
@@ -124,39 +107,36 @@ def figure5(a: float = 0.11, b: float = 0.06, n: int = 12, r: float | None = Non
     """
     a, b = _semi_axis(a, "a"), _semi_axis(b, "b")
     n = _checks.count(n, "n", "the number of normals drawn", minimum=1)
-    q = np.linspace(0, 2 * np.pi, n, endpoint=False)[:, None]
     r = min(a, b) if r is None else _semi_axis(r, "r")
-    circle, ellipse = CircleJoint(r), EllipseJoint(a, b, "normal")
-    radial = EllipseJoint(a, b, "radial")
+    q = np.linspace(0, 2 * np.pi, n, endpoint=False)[:, None]
     t = np.linspace(0, 2 * np.pi, 200)[:, None]
+    circle, ellipse = CircleJoint(r), EllipseJoint(a, b, "normal")
+    # Per panel: the joint, its title and the arrows drawn at its points (direction, colour,
+    # label).
+    panels = ((circle, f"circle joint, eq. (14),\nr = {r * _CM:.3g} cm",
+               [(circle.child_axis(q), "tab:green", "normal = child x")]),
+              (ellipse, f"ellipse joint, eq. (15),\na = {a * _CM:.3g} cm, b = {b * _CM:.3g} cm",
+               [(EllipseJoint(a, b, "radial").child_axis(q), "tab:purple",
+                 "$M\\mathbf{n}$: radial, eq. (17)"),
+                (ellipse.surface_normal(q), "tab:green",
+                 "$(M^{-1})^T\\mathbf{n}$: normal, eq. (16)")]))
     fig = Figure(figsize=(COLUMN_WIDTH_IN, 3.9), layout="constrained")
-    ax1, ax2 = fig.subplots(1, 2, sharex=True, sharey=True)
+    axes = fig.subplots(1, 2, sharex=True, sharey=True)
     arrow = 0.35 * r * _CM
-    ax1.plot(*(circle.position(t) * _CM)[:, :2].T, "k-", lw=1)
-    ax2.plot(*(ellipse.position(t) * _CM)[:, :2].T, "k-", lw=1)
-    for ax, joint, direction, colour, label in (
-            (ax1, circle, circle.child_axis(q), "tab:green", "normal = child x"),
-            (ax2, ellipse, radial.child_axis(q), "tab:purple", "$M\\mathbf{n}$: radial, eq. (17)"),
-            (ax2, ellipse, ellipse.surface_normal(q), "tab:green",
-             "$(M^{-1})^T\\mathbf{n}$: normal, eq. (16)")):
-        ax.quiver(*(joint.position(q) * _CM)[:, :2].T, *(arrow * direction)[:, :2].T,
-                  color=colour, angles="xy", scale_units="xy", scale=1, width=0.006, label=label)
-    ax1.set_title(f"circle joint, eq. (14),\nr = {r * _CM:.3g} cm")
-    ax2.set_title(f"ellipse joint, eq. (15),\na = {a * _CM:.3g} cm, b = {b * _CM:.3g} cm")
-    for ax in (ax1, ax2):
-        ax.set_aspect("equal")
-        ax.set_xlabel("x (cm)")
+    for ax, (joint, title, arrows) in zip(axes, panels, strict=True):
+        ax.plot(*(joint.position(t) * _CM)[:, :2].T, "k-", lw=1)
+        for direction, colour, label in arrows:
+            ax.quiver(*(joint.position(q) * _CM)[:, :2].T, *(arrow * direction)[:, :2].T,
+                      color=colour, angles="xy", scale_units="xy", scale=1, width=0.006,
+                      label=label)
+        ax.set(title=title, aspect="equal", xlabel="x (cm)")
         ax.legend(loc="lower center", fontsize=LEGEND_PT)
         ax.plot(0, 0, "k+")
-    ax1.set_ylabel("y (cm)")
-    ax1.set_xlim(-1.45 * a * _CM, 1.45 * a * _CM)
-    ax1.set_ylim(-2.7 * b * _CM, 1.9 * b * _CM)  # room for the legends below
+    # room for the legends below
+    axes[0].set(ylabel="y (cm)", xlim=(-1.45 * a * _CM, 1.45 * a * _CM),
+                ylim=(-2.7 * b * _CM, 1.9 * b * _CM))
     fig.suptitle("Figure 5: scaling a circle joint into an ellipse joint")
     return fig
-
-
-# ---------------------------------------------------------------------------------------------
-# Figure 6
 
 
 def figure6(a: float = 2.0, b: float = 1.0, theta: float = np.radians(50.0)) -> Figure:
@@ -180,44 +160,40 @@ def figure6(a: float = 2.0, b: float = 1.0, theta: float = np.radians(50.0)) -> 
     pe = np.array([a * c, b * s])
     prime = float(scaled_point_angle(theta, a, b))
     psi = float(ellipse_normal_angle(theta, a, b))
+    normal = np.array([np.cos(psi), np.sin(psi)])
     ax1.plot([0, c], [0, s], color="0.4", ls="--")
     ax1.plot([0, pe[0]], [0, pe[1]], color="tab:purple")
     ax1.plot([c, pe[0]], [s, pe[1]], "k:", lw=0.8)
-    ax1.annotate("", pe + 0.8 * np.array([np.cos(psi), np.sin(psi)]), pe,
+    ax1.annotate("", pe + 0.8 * normal, pe,
                  arrowprops=dict(arrowstyle="->", color="tab:green", lw=1.8))
     ax1.annotate("", np.array([c, s]) * 1.6, np.array([c, s]),
                  arrowprops=dict(arrowstyle="->", color="0.4", lw=1.2))
-    for angle, radius, colour, name in ((theta, 0.35, "0.4", "θ"), (prime, 0.6, "tab:purple",
-                                                                     "θ′"),):
+    for angle, radius, colour, name in ((theta, 0.35, "0.4", "θ"),
+                                        (prime, 0.6, "tab:purple", "θ′")):
         arc = np.linspace(0, angle, 40)
         ax1.plot(radius * np.cos(arc), radius * np.sin(arc), color=colour)
         ax1.text(1.12 * radius * np.cos(angle / 2), 1.12 * radius * np.sin(angle / 2), name,
                  color=colour)
-    ax1.text(*(pe + 0.85 * np.array([np.cos(psi), np.sin(psi)])),
-             f" normal, ψ = {np.degrees(psi):.0f}°", color="tab:green")
-    ax1.set_title(f"θ = {np.degrees(theta):.0f}°, θ′ = {np.degrees(prime):.1f}°, "
-                  f"ψ = {np.degrees(psi):.1f}°")
-    ax1.set_aspect("equal")
-    ax1.set_xlim(-a - 0.3, a + 1.2)
-    ax1.set_ylim(-b - 0.3, b + 1.3)
+    ax1.text(*(pe + 0.85 * normal), f" normal, ψ = {np.degrees(psi):.0f}°", color="tab:green")
+    ax1.set(title=f"θ = {np.degrees(theta):.0f}°, θ′ = {np.degrees(prime):.1f}°, "
+                  f"ψ = {np.degrees(psi):.1f}°",
+            aspect="equal", xlim=(-a - 0.3, a + 1.2), ylim=(-b - 0.3, b + 1.3))
     ax1.legend(loc="upper left", fontsize=LEGEND_PT)
     th = np.linspace(-np.pi, np.pi, 721)
-    ax2.plot(np.degrees(th), np.degrees(th), color="0.6", label="θ (circle's normal)")
-    ax2.plot(np.degrees(th), np.degrees(scaled_point_angle(th, a, b)), color="tab:purple",
-             label="θ′, atan2 (radial)")
     printed = np.degrees(scaled_point_angle_as_printed(th, a, b))
     printed[np.abs(np.diff(printed, prepend=printed[0])) > 90] = np.nan  # break the jumps
-    ax2.plot(np.degrees(th), printed, color="tab:red", ls="--", label="θ′, atan as printed")
-    ax2.plot(np.degrees(th), np.degrees(ellipse_normal_angle(th, a, b)), color="tab:green",
-             label="ψ, the ellipse's normal")
-    ax2.set_xlabel("θ (degrees)")
-    ax2.set_ylabel("angle (degrees)")
-    ax2.set_xticks(np.arange(-180, 181, 90))
-    ax2.set_yticks(np.arange(-180, 181, 90))
+    for angles, colour, style, label in (
+            (np.degrees(th), "0.6", "-", "θ (circle's normal)"),
+            (np.degrees(scaled_point_angle(th, a, b)), "tab:purple", "-", "θ′, atan2 (radial)"),
+            (printed, "tab:red", "--", "θ′, atan as printed"),
+            (np.degrees(ellipse_normal_angle(th, a, b)), "tab:green", "-",
+             "ψ, the ellipse's normal")):
+        ax2.plot(np.degrees(th), angles, color=colour, ls=style, label=label)
+    ax2.set(xlabel="θ (degrees)", ylabel="angle (degrees)", xticks=np.arange(-180, 181, 90),
+            yticks=np.arange(-180, 181, 90), title=f"a/b = {a / b:g}")
     ax2.grid(alpha=0.3)
     fig.legend(*ax2.get_legend_handles_labels(), loc="outside lower center", ncols=2,
                fontsize=LEGEND_PT)
-    ax2.set_title(f"a/b = {a / b:g}")
     fig.suptitle("Figure 6: the angle under scaling, eq. (17)")
     return fig
 
@@ -227,31 +203,37 @@ def figure6(a: float = 2.0, b: float = 1.0, theta: float = np.radians(50.0)) -> 
 
 
 def _draw_frame(ax, G, length, lw=2.0, alpha=1.0, scale=_CM):
+    """Draw the x, y, z axes of frame ``G`` (translation scaled by ``scale``), red, green, blue."""
     o = G[:3, 3] * scale
     for k in range(3):
         tip = o + length * G[:3, k]
         ax.plot(*np.stack([o, tip]).T, color=_AXIS_COLOURS[k], lw=lw, alpha=alpha)
 
 
-def _wireframe(ax, radii, centre=(0, 0, 0), colour="0.75", n=13):
-    x, y, z = _wireframe_grid(radii, n)
-    ax.plot_wireframe(x + centre[0], y + centre[1], z + centre[2], color=colour, lw=0.5,
-                      rstride=1, cstride=1)
+def _wireframe_grid(radii, n=13):
+    """The ellipsoid's meridian/parallel grid, (x, y, z) arrays of shape (2n + 1, n), cm."""
+    u = np.linspace(0, 2 * np.pi, 2 * n + 1)
+    v = np.linspace(0, np.pi, n)
+    return (radii[0] * np.outer(np.cos(u), np.sin(v)) * _CM,
+            radii[1] * np.outer(np.sin(u), np.sin(v)) * _CM,
+            radii[2] * np.outer(np.ones_like(u), np.cos(v)) * _CM)
 
 
-def _box(ax, radii, pad=1.25):
+def _ellipsoid_axes(ax, radii, grid, view, colour="0.75", pad=1.25):
+    """Draw the wireframe ``grid`` (cm) and frame ``ax`` round the ellipsoid of ``radii`` (m).
+
+    Equal scales on the three axes, labelled in cm, seen from ``view = (elev, azim)``.
+    """
+    ax.plot_wireframe(*grid, color=colour, lw=0.5, rstride=1, cstride=1)
     r = np.asarray(radii) * _CM * pad
-    ax.set_xlim(-r[0], r[0])
-    ax.set_ylim(-r[1], r[1])
-    ax.set_zlim(-r[2], r[2])
+    ax.set(xlim=(-r[0], r[0]), ylim=(-r[1], r[1]), zlim=(-r[2], r[2]), xlabel="x (cm)",
+           ylabel="y (cm)", zlabel="z (cm)")
     ax.set_box_aspect(r)
-    ax.set_xlabel("x (cm)")
-    ax.set_ylabel("y (cm)")
-    ax.set_zlabel("z (cm)")
+    ax.view_init(*view)
 
 
 # ---------------------------------------------------------------------------------------------
-# Figure 7
+# Figures 7 and 8
 
 
 def figure7(theta: float = np.radians(55.0), phi: float = np.radians(35.0),
@@ -267,60 +249,39 @@ def figure7(theta: float = np.radians(55.0), phi: float = np.radians(35.0),
     theta = _checks.number(theta, "theta", "an angle in radians")
     phi = _checks.number(phi, "phi", "an angle in radians")
     radius = _semi_axis(radius, "radius")
+    q, radii, r = np.array([theta, phi]), (radius,) * 3, radius * _CM
+    p = SphereJoint(radius).position(q) * _CM
     fig = Figure(figsize=(9, 4.4), layout="constrained")
-    q = np.array([theta, phi])
-    radii = (radius,) * 3
-    for index, title in ((1, "polar angles of eq. (22)"), (2, "")):
-        ax = fig.add_subplot(1, 2, index, projection="3d")
-        _wireframe(ax, radii, colour="0.85", n=9)
-        _box(ax, radii, pad=1.35)
-        ax.view_init(elev=20, azim=-50 if index == 1 else 5)
-        if title:
-            ax.set_title(title, fontsize=10)
-        p = SphereJoint(radius).position(q) * _CM
+    ax1, ax2 = (fig.add_subplot(1, 2, index, projection="3d") for index in (1, 2))
+    for ax, azim in ((ax1, -50), (ax2, 5)):
+        _ellipsoid_axes(ax, radii, _wireframe_grid(radii, 9), (20, azim), "0.85", pad=1.35)
         ax.plot(*np.stack([np.zeros(3), p]).T, "k-", lw=1.2)
         ax.scatter(*p, color="k", s=12)
-        if index == 1:
-            r = radius * _CM
-            arc = np.linspace(0, theta, 30)
-            ax.plot(0.5 * r * np.sin(arc) * np.cos(phi), 0.5 * r * np.sin(arc) * np.sin(phi),
-                    0.5 * r * np.cos(arc), color="tab:blue")
-            ax.text(0.55 * r * np.sin(theta / 2) * np.cos(phi),
-                    0.55 * r * np.sin(theta / 2) * np.sin(phi), 0.6 * r * np.cos(theta / 2),
-                    "θ", color="tab:blue")
-            arc = np.linspace(0, phi, 30)
-            ax.plot(0.6 * r * np.cos(arc), 0.6 * r * np.sin(arc), 0 * arc, color="tab:orange")
-            ax.text(0.7 * r * np.cos(phi / 2), 0.7 * r * np.sin(phi / 2), 0, "φ",
-                    color="tab:orange")
-            ax.plot([0, p[0]], [0, p[1]], [0, 0], "k:", lw=0.8)
-            ax.plot([p[0], p[0]], [p[1], p[1]], [0, p[2]], "k:", lw=0.8)
-            for k, name in enumerate("xyz"):
-                tip = np.eye(3)[k] * r * 1.3
-                ax.plot(*np.stack([np.zeros(3), tip]).T, color=_AXIS_COLOURS[k], lw=1)
-                ax.text(*tip, name)
-        else:
-            length = 0.8 * radius * _CM
-            ax.plot(*np.stack([p, 1.9 * p]).T, "k:", lw=1.0)  # the radius, extended
-            _draw_frame(ax, SphereJoint(radius, "as_printed").G(q), length, lw=1.5, alpha=0.35)
-            _draw_frame(ax, SphereJoint(radius).G(q), length, lw=2.4)
-            ax.set_title("child frames at that point\nfaint: Rx(θ)Rz(φ), eq. (20); "
-                         "bold: Rz(φ)Ry(θ), eq. (22*)", fontsize=9)
+    # Left: the angles, their arcs and the point's projections.
+    ax1.set_title("polar angles of eq. (22)", fontsize=10)
+    arc = np.linspace(0, theta, 30)
+    ax1.plot(0.5 * r * np.sin(arc) * np.cos(phi), 0.5 * r * np.sin(arc) * np.sin(phi),
+             0.5 * r * np.cos(arc), color="tab:blue")
+    ax1.text(0.55 * r * np.sin(theta / 2) * np.cos(phi), 0.55 * r * np.sin(theta / 2) * np.sin(phi),
+             0.6 * r * np.cos(theta / 2), "θ", color="tab:blue")
+    arc = np.linspace(0, phi, 30)
+    ax1.plot(0.6 * r * np.cos(arc), 0.6 * r * np.sin(arc), 0 * arc, color="tab:orange")
+    ax1.text(0.7 * r * np.cos(phi / 2), 0.7 * r * np.sin(phi / 2), 0, "φ", color="tab:orange")
+    ax1.plot([0, p[0]], [0, p[1]], [0, 0], "k:", lw=0.8)
+    ax1.plot([p[0], p[0]], [p[1], p[1]], [0, p[2]], "k:", lw=0.8)
+    _draw_frame(ax1, np.eye(4), 1.3 * r, lw=1.0)
+    for name, tip in zip("xyz", 1.3 * r * np.eye(3), strict=True):
+        ax1.text(*tip, name)
+    # Right: the two child frames at that point.
+    length = 0.8 * radius * _CM
+    ax2.plot(*np.stack([p, 1.9 * p]).T, "k:", lw=1.0)  # the radius, extended
+    _draw_frame(ax2, SphereJoint(radius, "as_printed").G(q), length, lw=1.5, alpha=0.35)
+    _draw_frame(ax2, SphereJoint(radius).G(q), length, lw=2.4)
+    ax2.set_title("child frames at that point\nfaint: Rx(θ)Rz(φ), eq. (20); "
+                  "bold: Rz(φ)Ry(θ), eq. (22*)", fontsize=9)
     fig.suptitle(f"Figure 7: the polar parametrisation, θ = {np.degrees(theta):.0f}°, "
                  f"φ = {np.degrees(phi):.0f}°")
     return fig
-
-
-# ---------------------------------------------------------------------------------------------
-# Figure 8
-
-
-def _wireframe_grid(radii, n=13):
-    """The ellipsoid's meridian/parallel grid, (x, y, z) arrays of shape (2n + 1, n), cm."""
-    u = np.linspace(0, 2 * np.pi, 2 * n + 1)
-    v = np.linspace(0, np.pi, n)
-    return (radii[0] * np.outer(np.cos(u), np.sin(v)) * _CM,
-            radii[1] * np.outer(np.sin(u), np.sin(v)) * _CM,
-            radii[2] * np.outer(np.ones_like(u), np.cos(v)) * _CM)
 
 
 def figure8_data(radii: Sequence[float] = PAPER_RADII, orientation: str = "normal",
@@ -369,15 +330,12 @@ def figure8(radii: Sequence[float] = PAPER_RADII, orientation: str = "normal",
     data = figure8_data(radii, orientation, n_frames)
     fig = Figure(figsize=(6.5, 5), layout="constrained")
     ax = fig.add_subplot(projection="3d")
-    ax.plot_wireframe(*data["wireframe"], color="0.75", lw=0.5, rstride=1, cstride=1)
-    ax.plot(*data["path"].T, color="k", lw=1.2, label="circumduction")
-    length = data["length"]
-    _draw_frame(ax, np.eye(4), 1.5 * length, scale=1.0)
-    for G in data["frames"]:
-        _draw_frame(ax, G, length, scale=1.0)
-    _box(ax, data["radii"] / _CM)
-    ax.view_init(elev=22, azim=-35)
     r = data["radii"]
+    _ellipsoid_axes(ax, r / _CM, data["wireframe"], (22, -35))
+    ax.plot(*data["path"].T, color="k", lw=1.2, label="circumduction")
+    _draw_frame(ax, np.eye(4), 1.5 * data["length"], scale=1.0)
+    for G in data["frames"]:
+        _draw_frame(ax, G, data["length"], scale=1.0)
     ax.set_title(f"radii ({r[0]:.2f}, {r[1]:.2f}, {r[2]:.2f}) cm, child frames "
                  f"\"{orientation}\" (x red, y green, z blue)", fontsize=9)
     fig.suptitle("Figure 8: the ellipsoid joint")
@@ -385,7 +343,7 @@ def figure8(radii: Sequence[float] = PAPER_RADII, orientation: str = "normal",
 
 
 # ---------------------------------------------------------------------------------------------
-# the conventions plot
+# the conventions plot and the animation
 
 
 def conventions_figure(radii: Sequence[float] = PAPER_RADII,
@@ -399,25 +357,25 @@ def conventions_figure(radii: Sequence[float] = PAPER_RADII,
     the number of samples along each curve, at least 2.
     """
     n = _checks.count(n, "n", "the samples along each curve", minimum=2)
-    joints = {o: EllipsoidJoint(radii, o) for o in ELLIPSOID_ORIENTATIONS}
     flexion = np.linspace(*flexion_range, n)
     q_fe = wrist_q(flexion, 0.0)
     q_c = circumduction_q(n, flexion_range, deviation_range)
     s = np.linspace(0, 360, n, endpoint=False)
     fig = Figure(figsize=(COLUMN_WIDTH_IN, 4.6), layout="constrained")
     ax1, ax2 = fig.subplots(1, 2, sharey=True)
-    for name, joint in joints.items():
+    for name in ELLIPSOID_ORIENTATIONS:
+        joint = EllipsoidJoint(radii, name)
         style = dict(color=_CONVENTION_COLOURS[name], lw=2 if name == "normal" else 1.5)
         label = f"{name} (OpenSim, Pinocchio)" if name == "sphere" else name
         ax1.plot(np.degrees(flexion), np.degrees(joint.normal_deviation(q_fe)), label=label,
                  **style)
         ax2.plot(s, np.degrees(joint.normal_deviation(q_c)), **style)
-    ax1.set_xlabel("flexion–extension φ (degrees), deviation 0")
+    ax1.set(xlabel="flexion–extension φ (degrees), deviation 0",
+            ylabel="child z axis to surface normal (degrees)")
     ax2.set_xlabel("position round the circumduction (degrees)")
-    ax1.set_ylabel("child z axis to surface normal (degrees)")
     ax1.set_yscale("symlog", linthresh=1.0)
-    ax1.set_yticks([0, 1, 2, 5, 10, 20, 50, 90, 180])
-    ax1.set_yticklabels(["0", "1", "2", "5", "10", "20", "50", "90", "180"])
+    ticks = [0, 1, 2, 5, 10, 20, 50, 90, 180]
+    ax1.set_yticks(ticks, labels=[str(t) for t in ticks])
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3)
     fig.legend(loc="outside lower center", ncols=2, fontsize=LEGEND_PT)
@@ -427,12 +385,8 @@ def conventions_figure(radii: Sequence[float] = PAPER_RADII,
     return fig
 
 
-# ---------------------------------------------------------------------------------------------
-# the animation
-
-
-def circumduction_animation(joint: EllipsoidJoint | SimbodyEllipsoidJoint | None = None,
-                            n_frames: int = 36, interval_ms: int = 80) -> FuncAnimation:
+def circumduction_animation(joint: EllipsoidJoint | None = None, n_frames: int = 36,
+                            interval_ms: int = 80) -> FuncAnimation:
     """The ellipsoid joint going once round a circumduction, its child frame drawn.
 
     Show it in a notebook with ``HTML(animation_html(a))`` (from
@@ -452,41 +406,35 @@ def circumduction_animation(joint: EllipsoidJoint | SimbodyEllipsoidJoint | None
     -------
     matplotlib.animation.FuncAnimation
     """
-    if joint is None:
-        joint = EllipsoidJoint(PAPER_RADII)
+    joint = EllipsoidJoint(PAPER_RADII) if joint is None else joint
     # int(2.9) used to draw 2 frames silently: a count that is not an integer is refused.
     n_frames = _checks.count(n_frames, "n_frames",
                              "frames of an animation embedded in the page, so between 2 and 40",
                              minimum=2, maximum=40)
     interval_ms = _checks.positive(interval_ms, "interval_ms", "the delay between frames in ms")
-    if not isinstance(joint, EllipsoidJoint):  # Simbody's has 3 variables; others no radii
-        raise WristlibError(f"circumduction_animation draws two-variable ellipsoid joints; pass "
-                            f"an EllipsoidJoint, got {type(joint).__name__}.")
-    q = circumduction_q(n_frames)
-    G = joint.G(q)
-    path = joint.position(circumduction_q(120)) * _CM
-    fig = Figure(figsize=(3.6, 3.3), dpi=72, layout="constrained")
+    # Simbody's ellipsoid joint has 3 variables, the other joints no radii.
+    _checks.require(isinstance(joint, EllipsoidJoint), f"circumduction_animation draws "
+                    f"two-variable ellipsoid joints; pass an EllipsoidJoint, got "
+                    f"{type(joint).__name__}.")
+    G = joint.G(circumduction_q(n_frames))
+    fig = Figure(figsize=(3.6, 3.3), dpi=72, layout="none")
     ax = fig.add_subplot(projection="3d")
-    _wireframe(ax, joint.radii, n=9)
-    ax.plot(*path.T, color="0.3", lw=1)
-    _box(ax, joint.radii)
-    ax.view_init(elev=22, azim=-35)
+    _ellipsoid_axes(ax, joint.radii, _wireframe_grid(joint.radii, 9), (22, -35))
+    ax.plot(*(joint.position(circumduction_q(120)) * _CM).T, color="0.3", lw=1)
     length = 0.5 * joint.radii.min() * _CM
     lines = [ax.plot([], [], [], color=c, lw=2.5)[0] for c in _AXIS_COLOURS]
     spoke, = ax.plot([], [], [], "k--", lw=0.8)
-    ax.set_title(f"{type(joint).__name__}, \"{getattr(joint, 'orientation', '')}\" frame",
-                 fontsize=8)
-    # Lay the figure out once and keep it: constrained layout re-run for every 3-D frame was
-    # some 40 % of drawing it, and only the frame's lines change between frames.
-    fig.draw_without_rendering()
-    fig.set_layout_engine("none")
+    ax.set_title(f"{type(joint).__name__}, \"{joint.orientation}\" frame", fontsize=8)
+    # Laid out once, by hand: constrained layout re-run for every 3-D frame was some 40 % of
+    # drawing it, and a figure that has a layout engine (even "none" after one, a placeholder)
+    # is drawn twice per saved frame, once to lay it out; this one has none.
+    ConstrainedLayoutEngine().execute(fig)
 
     def draw(i):
         o = G[i, :3, 3] * _CM
         for k, line in enumerate(lines):
-            tip = o + length * G[i, :3, k]
-            line.set_data_3d(*np.stack([o, tip]).T)
+            line.set_data_3d(*np.stack([o, o + length * G[i, :3, k]]).T)
         spoke.set_data_3d(*np.stack([np.zeros(3), o]).T)
         return [*lines, spoke]
 
-    return FuncAnimation(fig, draw, frames=len(q), interval=interval_ms, blit=False)
+    return FuncAnimation(fig, draw, frames=len(G), interval=interval_ms, blit=False)
