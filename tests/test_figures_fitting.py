@@ -66,6 +66,8 @@ def test_the_other_plots_return_figures():
     assert len(fig.axes[0].get_legend().get_texts()) == 2
     fig = bias_figure([30, 60, 90], [0.1, 0.5], np.zeros((2, 3)), refined_mm=np.ones((2, 3)))
     assert len(fig.axes[0].get_lines()) == 5  # 2 x 2 curves and the zero line
+    # the quantity drawn, not the shape check's description of the array (as it once was)
+    assert fig.axes[0].get_ylabel() == "error of the longest radius (mm)"
     t = np.linspace(-0.5, 0.5, 40)
     xy = np.column_stack([3 * np.cos(t), np.sin(t)]) + rng.normal(scale=0.05, size=(40, 2))
     fig = conic_figure(xy, ellipse=Ellipse([0, 0], [3, 1], 0), conic=fit_conic(xy),

@@ -29,6 +29,8 @@ PAPER_RADII_CM = (11.0, 7.73, 6.14)
 PAPER_RADII_PRINTED_CM = ("11.0", "7.73", "6.14")
 
 _UNITS = {"m": 1.0, "cm": 100.0, "mm": 1000.0}
+# Lambert shading from a light over the viewer's shoulder, so the shape reads as 3D.
+_LIGHT = np.array([0.4, -0.5, 0.75]) / np.linalg.norm([0.4, -0.5, 0.75])
 
 
 def _scale(unit: str) -> float:
@@ -37,16 +39,10 @@ def _scale(unit: str) -> float:
 
 def _draw_surface(ax, surface, color, alpha, label):
     """Draw one triangulated surface of :func:`figure3_data` (already in the figure's unit)."""
-    triangles = surface["vertices"][surface["faces"]]
-    # Lambert shading from a light over the viewer's shoulder, so the shape reads as 3D.
-    light = np.array([0.4, -0.5, 0.75]) / np.linalg.norm([0.4, -0.5, 0.75])
-    intensity = 0.55 + 0.45 * np.clip(surface["face_normals"] @ light, 0.0, 1.0)
-    colors = np.empty((len(triangles), 4))
-    colors[:, :3] = np.asarray(to_rgb(color)) * intensity[:, None]
-    colors[:, 3] = alpha
-    collection = Poly3DCollection(triangles, facecolors=colors, edgecolors="none", zorder=1,
-                                  label=label)
-    ax.add_collection3d(collection)
+    intensity = 0.55 + 0.45 * np.clip(surface["face_normals"] @ _LIGHT, 0.0, 1.0)
+    colors = np.column_stack([np.outer(intensity, to_rgb(color)), np.full(len(intensity), alpha)])
+    ax.add_collection3d(Poly3DCollection(surface["vertices"][surface["faces"]], facecolors=colors,
+                                         edgecolors="none", zorder=1, label=label))
 
 
 def _mesh(shape, scale, subdivisions) -> dict:
@@ -84,9 +80,8 @@ def figure3_data(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *,
     seed = _checks.count(seed, "seed", "the seed of the subset drawn", minimum=0)
     points = points[np.isfinite(points).all(axis=1)]
     if max_points is not None and len(points) > max_points:
-        keep = np.sort(np.random.default_rng(seed).choice(len(points), max_points,
-                                                          replace=False))
-        points = points[keep]
+        rng = np.random.default_rng(seed)
+        points = points[np.sort(rng.choice(len(points), max_points, replace=False))]
     center = ellipsoid.center * scale
     axes = [(name, center + ellipsoid.axes[:, j] * ellipsoid.radii[j] * scale,
              float(ellipsoid.radii[j] * scale)) for j, name in enumerate("xyz")]
@@ -144,11 +139,11 @@ def figure3(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *, unit:
     # Draw in the order given (surfaces, then points and axes) rather than by depth: the
     # trajectory lies on the surface and would otherwise vanish behind the facets.
     ax.computed_zorder = False
-    _draw_surface(ax, data["ellipsoid"], "tab:orange", 0.30, "fitted ellipsoid")
-    shown = [data["points"], data["ellipsoid"]["vertices"]]
-    if data["sphere"] is not None:
-        _draw_surface(ax, data["sphere"], "tab:gray", 0.12, "least-squares sphere")
-        shown.append(data["sphere"]["vertices"])
+    surfaces = [(data["ellipsoid"], "tab:orange", 0.30, "fitted ellipsoid"),
+                (data["sphere"], "tab:gray", 0.12, "least-squares sphere")]
+    surfaces = [entry for entry in surfaces if entry[0] is not None]
+    for surface, colour, alpha, label in surfaces:
+        _draw_surface(ax, surface, colour, alpha, label)
     ax.scatter(*data["points"].T, s=2, color="tab:blue", depthshade=False, zorder=3,
                label=f"hand trajectory ({len(data['points'])} frames shown)")
     center = data["center"]
@@ -157,7 +152,7 @@ def figure3(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *, unit:
         ax.plot(*np.column_stack([center, tip]), color=color, linewidth=2, zorder=4,
                 label=f"{name}: r = {radius:.3g} {unit}")
     ax.scatter(*center, color="black", s=20, zorder=4, label="ellipsoid centre")
-    everything = np.vstack(shown)
+    everything = np.vstack([data["points"]] + [surface["vertices"] for surface, *_ in surfaces])
     low, high = everything.min(axis=0), everything.max(axis=0)
     middle, half = (low + high) / 2, np.max(high - low) / 2
     # A cube about the middle, so that the ellipsoid's proportions are seen undistorted.
@@ -169,13 +164,6 @@ def figure3(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *, unit:
     ax.view_init(elev=elev, azim=azim)
     ax.legend(loc="upper left", fontsize=LEGEND_PT)
     return fig
-
-
-def _radii_of(name, value) -> np.ndarray:
-    if isinstance(value, Ellipsoid | Sphere):
-        return np.asarray(value.radii, dtype=float)
-    return _checks.shaped(value, (3,), f"columns[{name!r}]",
-                          "an Ellipsoid, a Sphere or three radii", leading=0, nan=True)
 
 
 def radii_table(columns: Mapping[str, object], *, unit: str = "cm", digits: int = 2,
@@ -204,28 +192,26 @@ def radii_table(columns: Mapping[str, object], *, unit: str = "cm", digits: int 
     digits = _checks.count(digits, "digits", "decimals shown", minimum=0, maximum=15)
     scale = _scale(unit)
     units_of = dict(_checks.mapping(units_of or {}, "units_of", "a unit"))
-    header = "| semi-axis | " + " | ".join(str(name) for name in columns) + " |"
-    rule = "|---|" + "---:|" * len(columns)
-    values = []
-    for name, value in columns.items():
-        if _printed(value):
-            values.append(tuple(value))  # as printed, in the table's unit
-            continue
-        radii = _radii_of(name, value)
-        values.append(radii * scale / _scale(units_of.get(name, "m")))
-    rows = [header, rule]
+    cells = [_radii_cells(name, value, scale, units_of, digits) for name, value in columns.items()]
+    rows = ["| semi-axis | " + " | ".join(str(name) for name in columns) + " |",
+            "|---|" + "---:|" * len(columns)]
     for i, label in enumerate(("r1 (x, longest)", "r2 (y, flexion-extension)",
                                "r3 (z, abduction-adduction)")):
-        cells = " | ".join(v[i] if isinstance(v, tuple) else f"{v[i]:.{digits}f}"
-                           for v in values)
-        rows.append(f"| {label} ({unit}) | {cells} |")
+        rows.append(f"| {label} ({unit}) | {' | '.join(column[i] for column in cells)} |")
     return "\n".join(rows)
 
 
-def _printed(value) -> bool:
-    """Three strings: numbers quoted as a source prints them, so 11.0 stays 11.0."""
-    return (isinstance(value, tuple | list) and len(value) == 3
-            and all(isinstance(v, str) for v in value))
+def _radii_cells(name, value, scale, units_of, digits) -> tuple[str, ...]:
+    """One column of :func:`radii_table`: three radii in the table's unit, as text."""
+    if isinstance(value, tuple | list) and len(value) == 3 and all(isinstance(v, str)
+                                                                   for v in value):
+        return tuple(value)  # numbers quoted as a source prints them, so 11.0 stays 11.0
+    if isinstance(value, Ellipsoid | Sphere):
+        radii = np.asarray(value.radii, dtype=float)
+    else:
+        radii = _checks.shaped(value, (3,), f"columns[{name!r}]",
+                               "an Ellipsoid, a Sphere or three radii", leading=0, nan=True)
+    return tuple(f"{r:.{digits}f}" for r in radii * scale / _scale(units_of.get(name, "m")))
 
 
 def residuals_figure(residuals: Mapping[str, np.ndarray], *, unit: str = "mm",
@@ -236,14 +222,14 @@ def residuals_figure(residuals: Mapping[str, np.ndarray], *, unit: str = "mm",
     _checks.require(residuals, "residuals is empty; give at least one surface's distances, e.g. "
                                "{'ellipsoid': distances}")
     bins = _checks.count(bins, "bins", "the number of histogram bins", minimum=1)
-    finite = []
+    finite = {}
     for name, r in residuals.items():
         r = _checks.real_array(r, f"residuals[{name!r}]", "signed distances in metres").ravel()
-        finite.append(r[np.isfinite(r)] * scale)
-    edges = np.histogram_bin_edges(np.concatenate(finite), bins=bins)
+        finite[name] = r[np.isfinite(r)] * scale
+    edges = np.histogram_bin_edges(np.concatenate(list(finite.values())), bins=bins)
     fig = Figure(figsize=(COLUMN_WIDTH_IN, 3.5), layout="constrained")
     ax = fig.add_subplot()
-    for (name, _), values in zip(residuals.items(), finite, strict=True):
+    for name, values in finite.items():
         rms = np.sqrt(np.mean(values**2))
         ax.hist(values, bins=edges, histtype="step", linewidth=1.5,
                 label=f"{name} (RMS {rms:.3g} {unit})")
@@ -277,12 +263,11 @@ def bias_figure(cap_angles_deg, noises_mm, errors_mm, *, refined_mm=None,
                                leading=1)
     # One row per noise level and one column per cap: extra rows used to be ignored and
     # missing ones gave an IndexError.
-    expected = (len(noises_mm), len(cap_angles_deg))
-    what = "errors in millimetres, one row per noise level, one column per cap"
-    errors_mm = _checks.shaped(errors_mm, expected, "errors_mm", what, leading=0, nan=True)
+    shape = (len(noises_mm), len(cap_angles_deg))
+    rows = "errors in millimetres, one row per noise level, one column per cap"
+    errors_mm = _checks.shaped(errors_mm, shape, "errors_mm", rows, leading=0, nan=True)
     if refined_mm is not None:
-        refined_mm = _checks.shaped(refined_mm, expected, "refined_mm", what, leading=0,
-                                    nan=True)
+        refined_mm = _checks.shaped(refined_mm, shape, "refined_mm", rows, leading=0, nan=True)
     fig = Figure(figsize=(COLUMN_WIDTH_IN, 4.0), layout="constrained")
     ax = fig.add_subplot()
     for i, noise in enumerate(noises_mm):
@@ -325,21 +310,18 @@ def conic_figure(xy, *, ellipse: Ellipse | None = None, conic=None, truth: Ellip
     ax.plot(*xy.T, ".", color="tab:blue", markersize=4, label="points")
     extent = [xy]
     t = np.linspace(0, 2 * np.pi, 400)
+    circle = np.column_stack([np.cos(t), np.sin(t)])
     for shape, style, color, label in ((truth, ":", "0.35", "true ellipse"),
                                        (ellipse, "-", "tab:orange", "Fitzgibbon fit")):
-        if shape is None:
-            continue
-        curve = shape.center + (np.column_stack([np.cos(t), np.sin(t)]) * shape.semi_axes) \
-            @ shape.axes.T
-        ax.plot(*curve.T, style, color=color, linewidth=2, label=label)
-        extent.append(curve)
+        if shape is not None:
+            extent.append(shape.center + (circle * shape.semi_axes) @ shape.axes.T)
+            ax.plot(*extent[-1].T, style, color=color, linewidth=2, label=label)
     everything = np.vstack(extent)
     low, high = everything.min(axis=0), everything.max(axis=0)
-    pad = margin * (high - low)
-    low, high = low - pad, high + pad
+    low, high = low - margin * (high - low), high + margin * (high - low)
     if conic is not None:
-        a, b, c, d, e, f = conic
         gx, gy = np.meshgrid(np.linspace(low[0], high[0], 400), np.linspace(low[1], high[1], 400))
+        a, b, c, d, e, f = conic
         values = a * gx**2 + b * gx * gy + c * gy**2 + d * gx + e * gy + f
         ax.contour(gx, gy, values, levels=[0.0], colors="tab:red", linewidths=2)
         ax.plot([], [], color="tab:red", linewidth=2, label="general conic fit")
