@@ -7,52 +7,47 @@ objects made without ``pyplot``. Lengths are drawn in millimetres (errors) or ce
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 
 import numpy as np
+from matplotlib.colors import TABLEAU_COLORS
 from matplotlib.figure import Figure
 
 from .. import _checks
-from ..errors import WristlibError
 from ._style import COLUMN_WIDTH_IN, LEGEND_PT
 
 __all__ = ["figure9", "straight_path_figure", "convergence_figure"]
 
 _MM = 1000.0
 _CM = 100.0
-_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown",
-            "tab:pink", "tab:gray", "tab:olive", "tab:cyan")
+_COLOURS = tuple(TABLEAU_COLORS)  # "tab:blue", "tab:orange", ... (ten)
 # More bins than a median line can show; also what keeps a tiny bin_deg from running for hours.
 _MAX_BINS = 10_000
 
 
-def series_style(index: int, colours: tuple[str, ...]) -> tuple[str, str]:
+def series_style(index: int) -> tuple[str, str]:
     """Colour and line style of the ``index``-th series: colours cycle, then the style changes.
 
     So that a sixth series is drawn (the colours used to be zipped with the series, which
     dropped every series past the fifth) and still tells itself apart from the first.
     """
-    cycle, position = divmod(index, len(colours))
-    return colours[position], ("-", "--", ":", "-.")[cycle % 4]
+    cycle, position = divmod(index, len(_COLOURS))
+    return _COLOURS[position], ("-", "--", ":", "-.")[cycle % 4]
 
 
 def _binned_median(x: np.ndarray, y: np.ndarray, width: float):
-    """Medians of ``y`` in bins of ``width`` along ``x``, for bins holding 3 points or more."""
-    if x.size == 0:
-        return np.empty(0), np.empty(0)
+    """Medians of ``y`` in bins of ``width`` along ``x`` (not empty), in bins of 3 or more."""
     edges = np.arange(np.floor(x.min() / width) * width, x.max() + width, width)
     # Bin k holds edges[k] <= x < edges[k+1]. One sort instead of a pass over every point per
-    # bin: the loop below visits only the occupied bins.
+    # bin: the median is then taken of each occupied bin's slice.
     index = np.searchsorted(edges, x, side="right") - 1
     keep = (index >= 0) & (index < len(edges) - 1)
-    index, values = index[keep], y[keep]
-    order = np.lexsort((values, index))
-    index, values = index[order], values[order]
+    order = np.argsort(index[keep], kind="stable")
+    index, values = index[keep][order], y[keep][order]
     bins, starts, counts = np.unique(index, return_index=True, return_counts=True)
+    medians = np.array([np.median(v) for v in np.split(values, starts[1:])])
     full = counts >= 3
-    medians = [np.median(v) for v, ok in zip(np.split(values, starts[1:]), full, strict=True)
-               if ok]
-    return 0.5 * (edges[bins] + edges[bins + 1])[full], np.array(medians)
+    return 0.5 * (edges[bins] + edges[bins + 1])[full], medians[full]
 
 
 def figure9(flexion_rad, errors: Mapping[str, np.ndarray], *, signed: bool = True,
@@ -89,11 +84,11 @@ def figure9(flexion_rad, errors: Mapping[str, np.ndarray], *, signed: bool = Tru
                              "flexion angles in radians, one per frame", leading=1, nan=True)
     errors = _checks.mapping(errors, "errors", "per-frame distances (m)")
     bin_deg = _checks.positive(bin_deg, "bin_deg", "the width of the median's bins in degrees")
+    x = np.degrees(flexion)
     finite = flexion[np.isfinite(flexion)]
-    largest = np.max(np.abs(finite)) if finite.size else 0.0
+    largest = np.abs(finite).max(initial=0.0)
     _checks.require(largest <= 2 * np.pi, f"flexion_rad reaches {largest:.3g}, more than a turn "
                     f"in radians; were degrees passed? Convert with np.radians.")
-    x = np.degrees(flexion)
     span = float(np.ptp(x[np.isfinite(x)])) if finite.size else 0.0
     _checks.require(span / bin_deg <= _MAX_BINS, f"bin_deg={bin_deg:g} cuts the {span:.3g}° of "
                     f"flexion into {span / bin_deg:.3g} bins, more than {_MAX_BINS}; use a width "
@@ -101,11 +96,10 @@ def figure9(flexion_rad, errors: Mapping[str, np.ndarray], *, signed: bool = Tru
     fig = Figure(figsize=(COLUMN_WIDTH_IN, 4.0), layout="constrained")
     ax = fig.add_subplot()
     for i, (label, err) in enumerate(errors.items()):
-        colour, style = series_style(i, _COLOURS)
+        colour, style = series_style(i)
         y = _checks.shaped(err, x.shape, f"errors[{label!r}]", "distances in metres, one per "
                            "flexion angle", leading=0, nan=True) * _MM
-        if not signed:
-            y = np.abs(y)
+        y = y if signed else np.abs(y)
         ok = np.isfinite(x) & np.isfinite(y)
         if not ok.any():  # say so in the legend rather than draw an empty series silently
             ax.plot([], [], color=colour, ls=style, lw=2, label=f"{label} (no finite frames)")
@@ -116,10 +110,9 @@ def figure9(flexion_rad, errors: Mapping[str, np.ndarray], *, signed: bool = Tru
         ax.plot(cx, cy, color=colour, ls=style, lw=2, label=f"{label} (RMS {rms:.2f} mm)")
     if signed:
         ax.axhline(0.0, color="k", lw=0.8)
-        ax.set_ylabel("signed distance at convergence (mm)\n← inside   outside →")
-    else:
-        ax.set_ylabel("distance at convergence (mm)")
     ax.set(xlabel="flexion–extension angle (°)",
+           ylabel="signed distance at convergence (mm)\n← inside   outside →" if signed
+           else "distance at convergence (mm)",
            title=title or "Figure 9: error of the inverse kinematics over flexion–extension")
     ax.legend(loc="best", fontsize=LEGEND_PT)
     ax.grid(alpha=0.3)
@@ -153,15 +146,11 @@ def straight_path_figure(targets, reached, *, start=None, surface=None,
     WristlibError
         For arrays of the wrong shape or a ``plane`` that is not two coordinates.
     """
-    try:
-        i, j = plane
-        i = _checks.count(i, "plane[0]", "a coordinate: 0 for x, 1 for y, 2 for z", minimum=0,
-                          maximum=2)
-        j = _checks.count(j, "plane[1]", "a coordinate: 0 for x, 1 for y, 2 for z", minimum=0,
-                          maximum=2)
-    except (TypeError, ValueError) as err:
-        raise WristlibError(f"plane must be a pair of distinct coordinates 0, 1, 2 (x, y, z), "
-                            f"e.g. (0, 1); got {plane!r}. {err}") from None
+    pair = tuple(plane) if isinstance(plane, Iterable) else ()
+    _checks.require(len(pair) == 2 and all(_checks.is_count(k) and 0 <= k <= 2 for k in pair),
+                    f"plane must be a pair of distinct coordinates 0, 1, 2 (x, y, z), e.g. "
+                    f"(0, 1); got {plane!r}.")
+    i, j = pair
     _checks.require(i != j, f"plane must name two different coordinates; got {plane!r}.")
     t = _checks.shaped(targets, (3,), "targets", "sub-targets in metres", leading=1, nan=True) * _CM
     r = _checks.shaped(reached, (len(t), 3), "reached", "positions reached in metres, one row "
@@ -208,7 +197,7 @@ def convergence_figure(histories: Mapping[str, np.ndarray], *, ylabel: str = "er
     fig = Figure(figsize=(6.0, 3.8), layout="constrained")
     ax = fig.add_subplot()
     for i, (label, h) in enumerate(histories.items()):
-        colour, style = series_style(i, _COLOURS)
+        colour, style = series_style(i)
         h = _checks.shaped(h, (), f"histories[{label!r}]", "one value per iteration",
                            leading=1, nan=True)
         ax.semilogy(np.arange(len(h)), np.maximum(h, 1e-18), marker="o", ls=style, ms=3,
