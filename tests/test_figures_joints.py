@@ -69,3 +69,16 @@ def test_the_other_figures_check_their_arguments():
         figures.figure8(n_frames=-2)
     with pytest.raises(WristlibError, match="n must be an integer >= 2"):
         figures.conventions_figure(n=1)
+
+
+def test_animation_draws_each_frame_once(monkeypatch):
+    """Saved frames used to be drawn twice each: savefig lays out (a draw) a figure that has a
+    layout engine, even the placeholder "none" leaves, before it draws the frame."""
+    from matplotlib.figure import Figure
+
+    draws = []
+    draw = Figure.draw
+    monkeypatch.setattr(Figure, "draw", lambda fig, renderer: draws.append(draw(fig, renderer)))
+    animation = figures.circumduction_animation(n_frames=3)
+    html = animation.to_jshtml()
+    assert html.count("data:image/png;base64") == 3 and len(draws) == 3

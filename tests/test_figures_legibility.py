@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from wristlib.figures import joints as fig_joints
-from wristlib.figures._style import COLUMN_WIDTH_IN, LEGEND_PT, shown_size_px
+from wristlib.figures._style import COLUMN_WIDTH_IN, LEGEND_PT
 from wristlib.figures.fitting import bias_figure, residuals_figure
 from wristlib.figures.tracking import convergence_figure, figure9
 
@@ -24,6 +24,16 @@ FIGURES = {
                                                        "ball": np.ones(20) * 1e-3}),
     "convergence": lambda: convergence_figure({"plain": [1.0, 0.1], "curved": [1.0, 1e-3]}),
 }
+
+
+def shown_size_px(size_pt: float, width_in: float, dpi: float = 100.0,
+                  column_px: float = 688.0) -> float:
+    """The height in CSS px of ``size_pt`` text in a figure ``width_in`` wide, in the column.
+
+    The notebooks' inline backend draws at 100 dpi and the book's column is 688 px wide at a
+    1280 px window: a figure wider than that is scaled down, its text with it.
+    """
+    return size_pt * dpi / 72 * min(1.0, column_px / (width_in * dpi))
 
 
 def legend_texts(fig):

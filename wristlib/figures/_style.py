@@ -12,9 +12,3 @@ from __future__ import annotations
 COLUMN_WIDTH_IN = 6.8
 #: The legends' font size (points).
 LEGEND_PT = 10.5
-
-
-def shown_size_px(size_pt: float, width_in: float, dpi: float = 100.0,
-                  column_px: float = 688.0) -> float:
-    """The height in CSS px of ``size_pt`` text in a figure ``width_in`` wide, in the column."""
-    return size_pt * dpi / 72 * min(1.0, column_px / (width_in * dpi))

@@ -389,9 +389,10 @@ def circumduction_animation(joint: EllipsoidJoint | None = None, n_frames: int =
                             interval_ms: int = 80) -> FuncAnimation:
     """The ellipsoid joint going once round a circumduction, its child frame drawn.
 
-    Show it in a notebook with ``HTML(animation_html(a))`` (from
-    :mod:`wristlib.figures.offline_html`): the frames are embedded in the page and the player
-    links nothing outside it, so it plays offline. At most 40 frames keep the page light.
+    ``a.to_jshtml()`` embeds every frame in the page (at most 40 keep it light); the book shows
+    it with ``_support.offline_html.animation_html``, whose player also links nothing outside
+    the page, so it plays offline. Each frame is drawn once: the figure is laid out once and
+    has no layout engine that would draw it again before saving.
 
     Parameters
     ----------

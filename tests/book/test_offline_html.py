@@ -8,9 +8,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from _support.offline_html import animation_html  # noqa: E402
 from matplotlib.animation import FuncAnimation  # noqa: E402
-
-from wristlib.figures.offline_html import animation_html  # noqa: E402
 
 
 def _small_animation() -> FuncAnimation:

@@ -11,8 +11,6 @@ import re
 
 from matplotlib.animation import Animation
 
-from .._checks import require
-
 __all__ = ["animation_html"]
 
 _REMOTE_STYLESHEET = re.compile(r"<link[^>]*href=\"https?://[^\"]*\"[^>]*>", re.DOTALL)
@@ -49,13 +47,14 @@ def animation_html(animation: Animation, **kwargs) -> str:
 
     def symbol(match: re.Match) -> str:
         glyph = _SYMBOLS.get(match[1])
-        require(glyph is not None, f"the animation player uses an icon {match[1]!r} that has "
-                                   "no offline symbol; add one to wristlib.figures.offline_html")
+        if glyph is None:
+            raise ValueError(f"the animation player uses an icon {match[1]!r} that has no "
+                             "offline symbol; add one to book/_support/offline_html.py")
         if "fa-flip-horizontal" in match[0]:
             glyph = "\u25c0"
         return f"<span aria-hidden=\"true\">{glyph}</span>"
 
     html = _ICON.sub(symbol, html)
-    require(not re.search(r"(src|href)=\"https?://", html),
-            "the animation HTML still refers to the network")
+    if re.search(r"(src|href)=\"https?://", html):
+        raise ValueError("the animation HTML still refers to the network")
     return html
