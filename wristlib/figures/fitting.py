@@ -134,8 +134,7 @@ def figure3(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *, unit:
                         max_points=max_points, seed=seed)
     elev = _checks.number(elev, "elev", "the viewing elevation in degrees")
     azim = _checks.number(azim, "azim", "the viewing azimuth in degrees")
-    fig = Figure(figsize=(COLUMN_WIDTH_IN, 6.0), layout="constrained")
-    ax = fig.add_subplot(projection="3d")
+    ax = Figure(figsize=(COLUMN_WIDTH_IN, 6.0), layout="constrained").add_subplot(projection="3d")
     # Draw in the order given (surfaces, then points and axes) rather than by depth: the
     # trajectory lies on the surface and would otherwise vanish behind the facets.
     ax.computed_zorder = False
@@ -163,7 +162,7 @@ def figure3(points, ellipsoid: Ellipsoid, sphere: Sphere | None = None, *, unit:
     ax.set_box_aspect((1, 1, 1))
     ax.view_init(elev=elev, azim=azim)
     ax.legend(loc="upper left", fontsize=LEGEND_PT)
-    return fig
+    return ax.figure
 
 
 def radii_table(columns: Mapping[str, object], *, unit: str = "cm", digits: int = 2,
@@ -227,15 +226,14 @@ def residuals_figure(residuals: Mapping[str, np.ndarray], *, unit: str = "mm",
         r = _checks.real_array(r, f"residuals[{name!r}]", "signed distances in metres").ravel()
         finite[name] = r[np.isfinite(r)] * scale
     edges = np.histogram_bin_edges(np.concatenate(list(finite.values())), bins=bins)
-    fig = Figure(figsize=(COLUMN_WIDTH_IN, 3.5), layout="constrained")
-    ax = fig.add_subplot()
+    ax = Figure(figsize=(COLUMN_WIDTH_IN, 3.5), layout="constrained").add_subplot()
     for name, values in finite.items():
         rms = np.sqrt(np.mean(values**2))
         ax.hist(values, bins=edges, histtype="step", linewidth=1.5,
                 label=f"{name} (RMS {rms:.3g} {unit})")
     ax.set(xlabel=f"signed distance to the surface ({unit}), negative inside", ylabel="frames")
     ax.legend(fontsize=LEGEND_PT)
-    return fig
+    return ax.figure
 
 
 def bias_figure(cap_angles_deg, noises_mm, errors_mm, *, refined_mm=None,
@@ -268,8 +266,7 @@ def bias_figure(cap_angles_deg, noises_mm, errors_mm, *, refined_mm=None,
     errors_mm = _checks.shaped(errors_mm, shape, "errors_mm", rows, leading=0, nan=True)
     if refined_mm is not None:
         refined_mm = _checks.shaped(refined_mm, shape, "refined_mm", rows, leading=0, nan=True)
-    fig = Figure(figsize=(COLUMN_WIDTH_IN, 4.0), layout="constrained")
-    ax = fig.add_subplot()
+    ax = Figure(figsize=(COLUMN_WIDTH_IN, 4.0), layout="constrained").add_subplot()
     for i, noise in enumerate(noises_mm):
         line, = ax.plot(cap_angles_deg, errors_mm[i], marker="o",
                         label=f"algebraic, noise {noise:g} mm")
@@ -279,7 +276,7 @@ def bias_figure(cap_angles_deg, noises_mm, errors_mm, *, refined_mm=None,
     ax.axhline(0.0, color="black", linewidth=0.8)
     ax.set(xlabel="half-angle of the captured cap (degrees)", ylabel=f"{what} (mm)")
     ax.legend(fontsize=LEGEND_PT, ncol=2)
-    return fig
+    return ax.figure
 
 
 def conic_figure(xy, *, ellipse: Ellipse | None = None, conic=None, truth: Ellipse | None = None,
@@ -305,8 +302,7 @@ def conic_figure(xy, *, ellipse: Ellipse | None = None, conic=None, truth: Ellip
     if conic is not None:
         conic = _checks.shaped(conic, (6,), "conic", "six finite coefficients (a, b, c, d, e, f)",
                                leading=0)
-    fig = Figure(figsize=(6.0, 5.0), layout="constrained")
-    ax = fig.add_subplot()
+    ax = Figure(figsize=(6.0, 5.0), layout="constrained").add_subplot()
     ax.plot(*xy.T, ".", color="tab:blue", markersize=4, label="points")
     extent = [xy]
     t = np.linspace(0, 2 * np.pi, 400)
@@ -328,4 +324,4 @@ def conic_figure(xy, *, ellipse: Ellipse | None = None, conic=None, truth: Ellip
     ax.set(xlim=(low[0], high[0]), ylim=(low[1], high[1]), aspect="equal", xlabel="x",
            ylabel="y", title=title or "")
     ax.legend(fontsize=LEGEND_PT)
-    return fig
+    return ax.figure

@@ -43,7 +43,7 @@ WRIST_DEVIATION_RANGE = (np.radians(-25.0), np.radians(15.0))
 _CM = 100.0
 _AXIS_COLOURS = ("tab:red", "tab:green", "tab:blue")
 _CONVENTION_COLOURS = {"as_printed": "tab:red", "sphere": "tab:orange", "radial": "tab:purple",
-                       "normal": "tab:green", "simbody": "k"}
+                       "normal": "tab:green"}
 
 
 def circumduction_q(n: int = 36, flexion_range=WRIST_FLEXION_RANGE,
@@ -358,27 +358,27 @@ def conventions_figure(radii: Sequence[float] = PAPER_RADII,
     """
     n = _checks.count(n, "n", "the samples along each curve", minimum=2)
     flexion = np.linspace(*flexion_range, n)
-    q_fe = wrist_q(flexion, 0.0)
-    q_c = circumduction_q(n, flexion_range, deviation_range)
-    s = np.linspace(0, 360, n, endpoint=False)
     fig = Figure(figsize=(COLUMN_WIDTH_IN, 4.6), layout="constrained")
     ax1, ax2 = fig.subplots(1, 2, sharey=True)
-    for name in ELLIPSOID_ORIENTATIONS:
-        joint = EllipsoidJoint(radii, name)
-        style = dict(color=_CONVENTION_COLOURS[name], lw=2 if name == "normal" else 1.5)
-        label = f"{name} (OpenSim, Pinocchio)" if name == "sphere" else name
-        ax1.plot(np.degrees(flexion), np.degrees(joint.normal_deviation(q_fe)), label=label,
-                 **style)
-        ax2.plot(s, np.degrees(joint.normal_deviation(q_c)), **style)
-    ax1.set(xlabel="flexion–extension φ (degrees), deviation 0",
-            ylabel="child z axis to surface normal (degrees)")
-    ax2.set_xlabel("position round the circumduction (degrees)")
+    # Per panel: the abscissa, the postures and what the abscissa is.
+    panels = ((ax1, np.degrees(flexion), wrist_q(flexion, 0.0),
+               "flexion–extension φ (degrees), deviation 0"),
+              (ax2, np.linspace(0, 360, n, endpoint=False),
+               circumduction_q(n, flexion_range, deviation_range),
+               "position round the circumduction (degrees)"))
+    for ax, x, q, xlabel in panels:
+        for name in ELLIPSOID_ORIENTATIONS:
+            label = f"{name} (OpenSim, Pinocchio)" if name == "sphere" else name
+            ax.plot(x, np.degrees(EllipsoidJoint(radii, name).normal_deviation(q)), label=label,
+                    color=_CONVENTION_COLOURS[name], lw=2 if name == "normal" else 1.5)
+        ax.set_xlabel(xlabel)
+        ax.grid(alpha=0.3)
+    ax1.set_ylabel("child z axis to surface normal (degrees)")
     ax1.set_yscale("symlog", linthresh=1.0)
     ticks = [0, 1, 2, 5, 10, 20, 50, 90, 180]
     ax1.set_yticks(ticks, labels=[str(t) for t in ticks])
-    for ax in (ax1, ax2):
-        ax.grid(alpha=0.3)
-    fig.legend(loc="outside lower center", ncols=2, fontsize=LEGEND_PT)
+    fig.legend(*ax1.get_legend_handles_labels(), loc="outside lower center", ncols=2,
+               fontsize=LEGEND_PT)
     r = np.asarray(radii) * _CM
     fig.suptitle(f"Orientation conventions of the ellipsoid joint, radii ({r[0]:.2f}, "
                  f"{r[1]:.2f}, {r[2]:.2f}) cm")

@@ -93,8 +93,7 @@ def figure9(flexion_rad, errors: Mapping[str, np.ndarray], *, signed: bool = Tru
     _checks.require(span / bin_deg <= _MAX_BINS, f"bin_deg={bin_deg:g} cuts the {span:.3g}° of "
                     f"flexion into {span / bin_deg:.3g} bins, more than {_MAX_BINS}; use a width "
                     f"of at least {span / _MAX_BINS:.3g}° (the default is 5°).")
-    fig = Figure(figsize=(COLUMN_WIDTH_IN, 4.0), layout="constrained")
-    ax = fig.add_subplot()
+    ax = Figure(figsize=(COLUMN_WIDTH_IN, 4.0), layout="constrained").add_subplot()
     for i, (label, err) in enumerate(errors.items()):
         colour, style = series_style(i)
         y = _checks.shaped(err, x.shape, f"errors[{label!r}]", "distances in metres, one per "
@@ -116,7 +115,7 @@ def figure9(flexion_rad, errors: Mapping[str, np.ndarray], *, signed: bool = Tru
            title=title or "Figure 9: error of the inverse kinematics over flexion–extension")
     ax.legend(loc="best", fontsize=LEGEND_PT)
     ax.grid(alpha=0.3)
-    return fig
+    return ax.figure
 
 
 def straight_path_figure(targets, reached, *, start=None, surface=None,
@@ -156,9 +155,8 @@ def straight_path_figure(targets, reached, *, start=None, surface=None,
     r = _checks.shaped(reached, (len(t), 3), "reached", "positions reached in metres, one row "
                        "per target", leading=0, nan=True) * _CM
     if start is not None:
-        start = _checks.shaped(start, (3,), "start", "a position in metres", leading=0)
-    fig = Figure(figsize=(5.5, 5.0), layout="constrained")
-    ax = fig.add_subplot()
+        start = _checks.shaped(start, (3,), "start", "a position in metres", leading=0) * _CM
+    ax = Figure(figsize=(5.5, 5.0), layout="constrained").add_subplot()
     if surface is not None:
         s = _checks.shaped(surface, (3,), "surface", "surface points in metres", leading=1,
                            nan=True) * _CM
@@ -168,14 +166,13 @@ def straight_path_figure(targets, reached, *, start=None, surface=None,
     for a, b in zip(t, r, strict=True):
         ax.plot([a[i], b[i]], [a[j], b[j]], color="0.5", lw=0.5)
     if start is not None:
-        p = np.asarray(start, dtype=float) * _CM
-        ax.plot(p[i], p[j], "ks", ms=6, label="start")
+        ax.plot(start[i], start[j], "ks", ms=6, label="start")
     ax.set(xlabel=f"{'xyz'[i]} (cm)", ylabel=f"{'xyz'[j]} (cm)",
            title=title or "Moving to a target along a straight line")
     ax.set_aspect("equal", adjustable="datalim")
     ax.legend(fontsize=LEGEND_PT)
     ax.grid(alpha=0.3)
-    return fig
+    return ax.figure
 
 
 def convergence_figure(histories: Mapping[str, np.ndarray], *, ylabel: str = "error (m)",
@@ -194,8 +191,7 @@ def convergence_figure(histories: Mapping[str, np.ndarray], *, ylabel: str = "er
     matplotlib.figure.Figure
     """
     histories = _checks.mapping(histories, "histories", "a quantity per iteration")
-    fig = Figure(figsize=(6.0, 3.8), layout="constrained")
-    ax = fig.add_subplot()
+    ax = Figure(figsize=(6.0, 3.8), layout="constrained").add_subplot()
     for i, (label, h) in enumerate(histories.items()):
         colour, style = series_style(i)
         h = _checks.shaped(h, (), f"histories[{label!r}]", "one value per iteration",
@@ -205,4 +201,4 @@ def convergence_figure(histories: Mapping[str, np.ndarray], *, ylabel: str = "er
     ax.set(xlabel="iterations", ylabel=ylabel, title=title or "Convergence")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=LEGEND_PT)
-    return fig
+    return ax.figure
