@@ -17,6 +17,7 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 from .. import _checks
 from .._shapes import Ellipse, Ellipsoid, Sphere
+from ..fit import conic_design_matrix
 from ..mesh import ellipsoid_mesh
 from ._style import COLUMN_WIDTH_IN, LEGEND_PT
 
@@ -317,8 +318,8 @@ def conic_figure(xy, *, ellipse: Ellipse | None = None, conic=None, truth: Ellip
     low, high = low - margin * (high - low), high + margin * (high - low)
     if conic is not None:
         gx, gy = np.meshgrid(np.linspace(low[0], high[0], 400), np.linspace(low[1], high[1], 400))
-        a, b, c, d, e, f = conic
-        values = a * gx**2 + b * gx * gy + c * gy**2 + d * gx + e * gy + f
+        grid = np.column_stack([gx.ravel(), gy.ravel()])
+        values = (conic_design_matrix(grid) @ conic).reshape(gx.shape)
         ax.contour(gx, gy, values, levels=[0.0], colors="tab:red", linewidths=2)
         ax.plot([], [], color="tab:red", linewidth=2, label="general conic fit")
     ax.set(xlim=(low[0], high[0]), ylim=(low[1], high[1]), aspect="equal", xlabel="x",

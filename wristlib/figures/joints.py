@@ -328,8 +328,7 @@ def figure8(radii: Sequence[float] = PAPER_RADII, orientation: str = "normal",
     figure8_data : the numbers drawn, for an interactive rendering of the same figure.
     """
     data = figure8_data(radii, orientation, n_frames)
-    fig = Figure(figsize=(6.5, 5), layout="constrained")
-    ax = fig.add_subplot(projection="3d")
+    ax = Figure(figsize=(6.5, 5), layout="constrained").add_subplot(projection="3d")
     r = data["radii"]
     _ellipsoid_axes(ax, r / _CM, data["wireframe"], (22, -35))
     ax.plot(*data["path"].T, color="k", lw=1.2, label="circumduction")
@@ -338,8 +337,8 @@ def figure8(radii: Sequence[float] = PAPER_RADII, orientation: str = "normal",
         _draw_frame(ax, G, data["length"], scale=1.0)
     ax.set_title(f"radii ({r[0]:.2f}, {r[1]:.2f}, {r[2]:.2f}) cm, child frames "
                  f"\"{orientation}\" (x red, y green, z blue)", fontsize=9)
-    fig.suptitle("Figure 8: the ellipsoid joint")
-    return fig
+    ax.figure.suptitle("Figure 8: the ellipsoid joint")
+    return ax.figure
 
 
 # ---------------------------------------------------------------------------------------------
@@ -418,8 +417,7 @@ def circumduction_animation(joint: EllipsoidJoint | None = None, n_frames: int =
                     f"two-variable ellipsoid joints; pass an EllipsoidJoint, got "
                     f"{type(joint).__name__}.")
     G = joint.G(circumduction_q(n_frames))
-    fig = Figure(figsize=(3.6, 3.3), dpi=72, layout="none")
-    ax = fig.add_subplot(projection="3d")
+    ax = Figure(figsize=(3.6, 3.3), dpi=72, layout="none").add_subplot(projection="3d")
     _ellipsoid_axes(ax, joint.radii, _wireframe_grid(joint.radii, 9), (22, -35))
     ax.plot(*(joint.position(circumduction_q(120)) * _CM).T, color="0.3", lw=1)
     length = 0.5 * joint.radii.min() * _CM
@@ -429,7 +427,7 @@ def circumduction_animation(joint: EllipsoidJoint | None = None, n_frames: int =
     # Laid out once, by hand: constrained layout re-run for every 3-D frame was some 40 % of
     # drawing it, and a figure that has a layout engine (even "none" after one, a placeholder)
     # is drawn twice per saved frame, once to lay it out; this one has none.
-    ConstrainedLayoutEngine().execute(fig)
+    ConstrainedLayoutEngine().execute(ax.figure)
 
     def draw(i):
         o = G[i, :3, 3] * _CM
@@ -438,4 +436,4 @@ def circumduction_animation(joint: EllipsoidJoint | None = None, n_frames: int =
         spoke.set_data_3d(*np.stack([np.zeros(3), o]).T)
         return [*lines, spoke]
 
-    return FuncAnimation(fig, draw, frames=len(G), interval=interval_ms, blit=False)
+    return FuncAnimation(ax.figure, draw, frames=len(G), interval=interval_ms, blit=False)

@@ -163,8 +163,7 @@ def straight_path_figure(targets, reached, *, start=None, surface=None,
         ax.plot(s[:, i], s[:, j], color="0.7", lw=1, label="joint surface")
     ax.plot(t[:, i], t[:, j], "o-", ms=3, color="tab:red", lw=1, label="targets (straight line)")
     ax.plot(r[:, i], r[:, j], "o-", ms=3, color="tab:blue", lw=1.5, label="reached")
-    for a, b in zip(t, r, strict=True):
-        ax.plot([a[i], b[i]], [a[j], b[j]], color="0.5", lw=0.5)
+    ax.plot(np.stack([t[:, i], r[:, i]]), np.stack([t[:, j], r[:, j]]), color="0.5", lw=0.5)
     if start is not None:
         ax.plot(start[i], start[j], "ks", ms=6, label="start")
     ax.set(xlabel=f"{'xyz'[i]} (cm)", ylabel=f"{'xyz'[j]} (cm)",
