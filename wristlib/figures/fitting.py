@@ -206,11 +206,9 @@ def _radii_cells(name, value, scale, units_of, digits) -> tuple[str, ...]:
     if isinstance(value, tuple | list) and len(value) == 3 and all(isinstance(v, str)
                                                                    for v in value):
         return tuple(value)  # numbers quoted as a source prints them, so 11.0 stays 11.0
-    if isinstance(value, Ellipsoid | Sphere):
-        radii = np.asarray(value.radii, dtype=float)
-    else:
-        radii = _checks.shaped(value, (3,), f"columns[{name!r}]",
-                               "an Ellipsoid, a Sphere or three radii", leading=0, nan=True)
+    radii = value.radii if isinstance(value, Ellipsoid | Sphere) else value
+    radii = _checks.shaped(radii, (3,), f"columns[{name!r}]",
+                           "an Ellipsoid, a Sphere or three radii", leading=0, nan=True)
     return tuple(f"{r:.{digits}f}" for r in radii * scale / _scale(units_of.get(name, "m")))
 
 
