@@ -261,10 +261,11 @@ def bias_figure(cap_angles_deg, noises_mm, errors_mm, *, refined_mm=None,
     # One row per noise level and one column per cap: extra rows used to be ignored and
     # missing ones gave an IndexError.
     shape = (len(noises_mm), len(cap_angles_deg))
-    rows = "errors in millimetres, one row per noise level, one column per cap"
-    errors_mm = _checks.shaped(errors_mm, shape, "errors_mm", rows, leading=0, nan=True)
+    contents = "errors in millimetres, one row per noise level, one column per cap"
+    errors_mm = _checks.shaped(errors_mm, shape, "errors_mm", contents, leading=0, nan=True)
     if refined_mm is not None:
-        refined_mm = _checks.shaped(refined_mm, shape, "refined_mm", rows, leading=0, nan=True)
+        refined_mm = _checks.shaped(refined_mm, shape, "refined_mm", contents, leading=0,
+                                    nan=True)
     ax = Figure(figsize=(COLUMN_WIDTH_IN, 4.0), layout="constrained").add_subplot()
     for i, noise in enumerate(noises_mm):
         line, = ax.plot(cap_angles_deg, errors_mm[i], marker="o",

@@ -111,8 +111,7 @@ def figure5(a: float = 0.11, b: float = 0.06, n: int = 12, r: float | None = Non
     q = np.linspace(0, 2 * np.pi, n, endpoint=False)[:, None]
     t = np.linspace(0, 2 * np.pi, 200)[:, None]
     circle, ellipse = CircleJoint(r), EllipseJoint(a, b, "normal")
-    # Per panel: the joint, its title and the arrows drawn at its points (direction, colour,
-    # label).
+    # Per panel: the joint, its title and the arrows at its points (direction, colour, label).
     panels = ((circle, f"circle joint, eq. (14),\nr = {r * _CM:.3g} cm",
                [(circle.child_axis(q), "tab:green", "normal = child x")]),
               (ellipse, f"ellipse joint, eq. (15),\na = {a * _CM:.3g} cm, b = {b * _CM:.3g} cm",
@@ -132,7 +131,7 @@ def figure5(a: float = 0.11, b: float = 0.06, n: int = 12, r: float | None = Non
         ax.set(title=title, aspect="equal", xlabel="x (cm)")
         ax.legend(loc="lower center", fontsize=LEGEND_PT)
         ax.plot(0, 0, "k+")
-    # room for the legends below
+    # the axes are shared; the lower limit leaves room for the legends below the curves
     axes[0].set(ylabel="y (cm)", xlim=(-1.45 * a * _CM, 1.45 * a * _CM),
                 ylim=(-2.7 * b * _CM, 1.9 * b * _CM))
     fig.suptitle("Figure 5: scaling a circle joint into an ellipse joint")
