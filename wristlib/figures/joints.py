@@ -163,10 +163,10 @@ def figure6(a: float = 2.0, b: float = 1.0, theta: float = np.radians(50.0)) -> 
     ax1.plot([0, c], [0, s], color="0.4", ls="--")
     ax1.plot([0, pe[0]], [0, pe[1]], color="tab:purple")
     ax1.plot([c, pe[0]], [s, pe[1]], "k:", lw=0.8)
-    ax1.annotate("", pe + 0.8 * normal, pe,
-                 arrowprops=dict(arrowstyle="->", color="tab:green", lw=1.8))
-    ax1.annotate("", np.array([c, s]) * 1.6, np.array([c, s]),
-                 arrowprops=dict(arrowstyle="->", color="0.4", lw=1.2))
+    # the ellipse's normal at the scaled point, and the circle's at the point
+    for start, end, colour, lw in ((pe, pe + 0.8 * normal, "tab:green", 1.8),
+                                   (np.array([c, s]), np.array([c, s]) * 1.6, "0.4", 1.2)):
+        ax1.annotate("", end, start, arrowprops=dict(arrowstyle="->", color=colour, lw=lw))
     for angle, radius, colour, name in ((theta, 0.35, "0.4", "θ"),
                                         (prime, 0.6, "tab:purple", "θ′")):
         arc = np.linspace(0, angle, 40)
@@ -205,8 +205,7 @@ def _draw_frame(ax, G, length, lw=2.0, alpha=1.0, scale=_CM):
     """Draw the x, y, z axes of frame ``G`` (translation scaled by ``scale``), red, green, blue."""
     o = G[:3, 3] * scale
     for k in range(3):
-        tip = o + length * G[:3, k]
-        ax.plot(*np.stack([o, tip]).T, color=_AXIS_COLOURS[k], lw=lw, alpha=alpha)
+        ax.plot(*np.stack([o, o + length * G[:3, k]]).T, color=_AXIS_COLOURS[k], lw=lw, alpha=alpha)
 
 
 def _wireframe_grid(radii, n=13):
