@@ -18,9 +18,9 @@ from ._direct import constrained_fit
 from ._points import prepare, rows
 from ._shapes import (
     Ellipse,
+    _ellipse_geometry,
     coefficient_vector,
     conic_matrices,
-    ellipse_from_conic,
     pending_residuals,
 )
 
@@ -149,11 +149,11 @@ def fit_ellipse(xy, *, nan_policy: str = "raise") -> Ellipse:
         Wrong shape, NaN, fewer than 5 points, collinear points.
     """
     prepared = prepare(xy, 2, 5, "ellipse", nan_policy)
-    unit_coefficients, _ = constrained_fit(
+    unit_coefficients = constrained_fit(
         _conic_design(prepared.unit), 3, ellipse_constraint_matrix()[:3, :3], "ellipse")
-    unit = ellipse_from_conic(unit_coefficients)
-    ellipse = Ellipse(center=prepared.mean + prepared.scale * unit.center,
-                      semi_axes=prepared.scale * unit.semi_axes, angle=unit.angle,
+    center, semi, angle = _ellipse_geometry(unit_coefficients)
+    ellipse = Ellipse(center=prepared.mean + prepared.scale * center,
+                      semi_axes=prepared.scale * semi, angle=angle,
                       n_points=len(prepared.unit), n_dropped=prepared.n_dropped,
                       method="fitzgibbon direct")
-    return pending_residuals(ellipse, prepared.points)
+    return pending_residuals(ellipse, prepared)

@@ -8,17 +8,16 @@ squares solution, ``v = -S22^-1 S21 u``, and what is left is the small generalis
     (S11 - S12 S22^-1 S21) u = lambda C1 u,
 
 whose eigenvalue ``lambda = ||D a||^2`` is the objective (Halir and Flusser's reduction). The
-Schur complement is formed from a QR factorisation of the design matrix (CholeskyQR2, or a
-Householder QR where the points are nearly degenerate) rather than from ``S22^-1``: it is the
-Gram matrix of what the linear terms cannot explain, so it stays positive semi-definite in
-floating point, and no digits are lost to squaring ``D``.
+points are centred and scaled first, so that the scatter matrix ``S = D^T D`` carries the
+digits the fit needs; nearly degenerate points are decided by a QR of ``D`` instead.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from scipy.linalg import lapack
 
-from ._shapes import FitError
+from ._shapes import FitError, _eigh
 
 # Relative size of the second-smallest singular value of the reduced design below which the
 # points lie on more than one quadric (a space curve, e.g. a pure flexion arc), so that the
@@ -26,10 +25,12 @@ from ._shapes import FitError
 CURVE_TOLERANCE = 1e-10
 
 
-# Condition number of a matrix above which CholeskyQR2 is not trusted (it is accurate below
-# about 1e8; a fit's design matrix on centred, scaled points is far below that unless the
-# points are nearly degenerate, when the Householder QR decides).
-_CHOLESKY_COND = 1e6
+# Relative singular value above which a Gram matrix decides alone: it carries singular values
+# to about 1e-8 of the largest (the same floor as the flatness test of the points).
+_GRAM_FLOOR = 1e-6
+# Condition number of the linear columns' Gram matrix ``S22`` up to which it is inverted
+# (on a joint's cap it is about 1e2; nearly flat points go to the QR).
+_LINEAR_COND = 1e8
 
 # Rows of the blocks of tall_r_factor: below the size at which OpenBLAS runs LAPACK's QR on
 # several threads.
@@ -62,37 +63,24 @@ def tall_r_factor(a: np.ndarray) -> np.ndarray:
     return np.linalg.qr(a, mode="r")
 
 
-def cholesky_qr(a: np.ndarray, order: np.ndarray) -> np.ndarray | None:
-    """``R`` of ``a[:, order] = Q R`` by CholeskyQR2, or None where it would not be accurate.
-
-    ``a^T a = R1^T R1`` (one BLAS call and a Cholesky factor), ``Q1 = a R1^-1``, and once more
-    on ``Q1``: the second pass restores the digits the Gram matrix squared away, so that ``R``
-    is as accurate as a Householder QR's whenever the condition number of ``a`` is below about
-    ``1e8`` (Fukaya, Nakatsukasa et al., *CholeskyQR2*, 2014); above :data:`_CHOLESKY_COND` it
-    returns None and the caller takes :func:`tall_r_factor`. It costs two products with ``a``
-    instead of a QR's many passes over it.
-    """
-    gram = (a.T @ a)[order][:, order]
-    try:
-        r1 = np.linalg.cholesky(gram).T
-    except np.linalg.LinAlgError:
-        return None
-    singular = np.linalg.svd(r1, compute_uv=False)
-    if not singular[-1] > singular[0] / _CHOLESKY_COND:
-        return None
-    back = np.empty_like(r1)
-    back[order] = np.linalg.inv(r1)  # a[:, order] R1^-1 = a (P R1^-1)
-    q = a @ back
-    return np.linalg.cholesky(q.T @ q).T @ r1
-
-
 def reduce_linear_block(design: np.ndarray, n_quadratic: int,
                         what: str) -> tuple[np.ndarray, np.ndarray]:
     """Eliminate the linear coefficients: the Schur complement and ``T`` with ``v = -T u``.
 
+    From the scatter matrix ``S = D^T D`` of the centred and scaled points (one product, the
+    least any algebraic fit does): ``T = S22^-1 S21`` from the eigen-decomposition of the
+    small ``S22``, and the Schur complement ``S11 - S12 T``. Squaring ``D`` loses digits
+    only in proportion to ``||S11|| / ||S11 - S12 T||``, which the centring and scaling keep
+    small: on noisy caps of 30 to 70 degrees and on real captures the fitted ellipsoid agrees
+    with a QR of ``D`` to far below what the noise moves it (``tests/test_fit.py``). Where
+    ``S22`` is ill conditioned (nearly flat points) or the Gram matrix cannot tell whether the
+    points lie on a curve, a Householder QR of ``D`` decides, as exactly as floating point
+    allows (:func:`_reduce_by_qr`).
+
     Parameters
     ----------
     design : ndarray, shape (n, m)
+        Best in Fortran order (contiguous columns), as the fits lay it out.
     n_quadratic : int
     what : str
 
@@ -103,23 +91,34 @@ def reduce_linear_block(design: np.ndarray, n_quadratic: int,
     t : ndarray, shape (m - n_quadratic, n_quadratic)
         ``S22^-1 S21``.
     """
-    m = design.shape[1]
-    n_linear = m - n_quadratic
-    # One QR of the columns reordered (linear, quadratic): R = [[R11, R12], [0, R22]]. Then
-    # R22 is the triangular factor of what the linear columns cannot explain, so
-    # S11 - S12 S22^-1 S21 = R22^T R22 and S22^-1 S21 = R11^-1 R12, without S^-1.
-    order = np.roll(np.arange(m), -n_quadratic)
-    r = cholesky_qr(design, order)
-    if r is None:
-        r = tall_r_factor(design[:, order])
-    r11 = r[:n_linear, :n_linear]
-    r12 = r[:n_linear, n_linear:]
-    r22 = r[n_linear:, n_linear:]
+    scatter = design.T @ design
+    s12, s22 = scatter[:n_quadratic, n_quadratic:], scatter[n_quadratic:, n_quadratic:]
+    values, vectors = _eigh(s22)
+    if values[0] * _LINEAR_COND > values[-1]:
+        t = vectors @ ((vectors.T @ s12.T) / values[:, None])
+        schur = scatter[:n_quadratic, :n_quadratic] - s12 @ t
+        schur = (schur + schur.T) / 2
+        spread = _eigh(schur, vectors=False)
+        if spread[1] > _GRAM_FLOOR**2 * spread[-1]:  # singular values: not on a curve
+            return schur, t
+    return _reduce_by_qr(design, n_quadratic, what)
+
+
+def _reduce_by_qr(design: np.ndarray, n_quadratic: int, what: str):
+    """:func:`reduce_linear_block` from one Householder QR of ``D``, for nearly degenerate points.
+
+    With the columns reordered (linear, quadratic), ``R = [[R11, R12], [0, R22]]``: ``R22`` is
+    the triangular factor of what the linear columns cannot explain, so
+    ``S11 - S12 S22^-1 S21 = R22^T R22`` and ``S22^-1 S21 = R11^-1 R12``, without ``S^-1``,
+    and the singular values of ``R22`` say to rounding whether the points lie on a curve.
+    """
+    n_linear = design.shape[1] - n_quadratic
+    r = tall_r_factor(design[:, np.roll(np.arange(design.shape[1]), -n_quadratic)])
+    r11, r12, r22 = r[:n_linear, :n_linear], r[:n_linear, n_linear:], r[n_linear:, n_linear:]
     diag = np.abs(np.diag(r11))
     if diag.min() <= 1e-12 * diag.max():
         raise FitError(f"the linear part of the {what} design matrix is singular: the points "
                        "do not span the space (all on a line or a plane?)")
-    t = np.linalg.solve(r11, r12)
     singular = np.linalg.svd(r22, compute_uv=False)
     # With fewer rows than columns (9 points for 10 coefficients) R22 is short and wide; its
     # missing singular values are zeros.
@@ -129,48 +128,52 @@ def reduce_linear_block(design: np.ndarray, n_quadratic: int,
                        f"single arc of motion), so no unique {what} passes through them; "
                        f"record motion that sweeps a surface")
     schur = r22.T @ r22
-    return (schur + schur.T) / 2, t
+    return (schur + schur.T) / 2, np.linalg.solve(r11, r12)
 
 
 def eigensystem(schur: np.ndarray, constraint: np.ndarray):
-    """Eigenvectors of ``C1^-1 schur`` with their eigenvalues, ``u^T C1 u`` and ``u^T S u``.
+    """Eigenvectors of ``C1^-1 schur`` with their eigenvalues and ``u^T C1 u``.
 
     Returns
     -------
     eigenvalues : ndarray, shape (k,)
-        Real parts of the eigenvalues as ``numpy.linalg.eig`` returns them.
+        Real parts of the eigenvalues, as ``numpy.linalg.eig`` returns them. Each is
+        ``u^T S u / u^T C1 u`` of its vector, the objective of eq. (5) per unit constraint.
     vectors : ndarray, shape (k, k)
         Unit eigenvectors (columns), real parts.
     constraint_values : ndarray, shape (k,)
         ``u^T C1 u`` of each column.
-    objectives : ndarray, shape (k,)
-        ``u^T (S11 - S12 S22^-1 S21) u`` of each column.
     """
-    eigenvalues, vectors = np.linalg.eig(np.linalg.solve(constraint, schur))
-    vectors = np.real(vectors)
-    vectors = vectors / np.linalg.norm(vectors, axis=0)
-    constraint_values = np.einsum("ij,ik,kj->j", vectors, constraint, vectors)
-    objectives = np.einsum("ij,ik,kj->j", vectors, schur, vectors)
-    return np.real(eigenvalues), vectors, constraint_values, objectives
+    # LAPACK's dgeev directly: numpy's eig wrapper costs twice the 6 x 6 solve.
+    eigenvalues, imaginary, _, vectors, info = lapack.dgeev(
+        lapack.dgesv(constraint, schur)[2], compute_vl=0)
+    if info:
+        raise np.linalg.LinAlgError(f"the eigensolver did not converge ({info})")
+    if imaginary.any():  # a complex pair: both columns take its real part, as numpy's would
+        pairs = np.flatnonzero(imaginary > 0)
+        vectors[:, pairs + 1] = vectors[:, pairs]
+        vectors /= np.linalg.norm(vectors, axis=0)
+    return eigenvalues, vectors, np.sum(vectors * (constraint @ vectors), axis=0)
 
 
-def choose(constraint_values: np.ndarray, objectives: np.ndarray, what: str) -> int:
-    """Index of the admissible eigenvector: ``u^T C1 u > 0`` and the smallest objective.
+def choose(eigenvalues: np.ndarray, constraint_values: np.ndarray, what: str) -> int:
+    """Index of the admissible eigenvector: ``u^T C1 u > 0`` and the smallest eigenvalue.
 
     On exact data the wanted eigenvalue is 0 up to rounding and may come out of ``eig`` with
     either sign, so the sign of the eigenvalue is not a safe test; the sign of the constraint
-    is, and among any candidates the smallest ``||D a||^2 / (a^T C a)`` minimises eq. (5).
+    is, and among any candidates the smallest eigenvalue ``||D a||^2 / (a^T C a)`` minimises
+    eq. (5).
     """
-    candidates = np.flatnonzero(constraint_values > 1e-12)
-    if candidates.size == 0:
+    values = eigenvalues.tolist()
+    candidates = [j for j, c in enumerate(constraint_values.tolist()) if c > 1e-12]
+    if not candidates:
         raise FitError(f"no eigenvector satisfies the {what} constraint: the points are "
                        "degenerate for this fit")
-    ratios = objectives[candidates] / constraint_values[candidates]
-    return int(candidates[np.argmin(ratios)])
+    return min(candidates, key=values.__getitem__)
 
 
 def constrained_fit(design: np.ndarray, n_quadratic: int, constraint: np.ndarray,
-                    what: str) -> tuple[np.ndarray, float]:
+                    what: str) -> np.ndarray:
     """Minimise ``||D a||^2`` subject to ``a^T C a = 1`` with ``C`` nonzero in one block.
 
     Parameters
@@ -186,14 +189,11 @@ def constrained_fit(design: np.ndarray, n_quadratic: int, constraint: np.ndarray
 
     Returns
     -------
-    a : ndarray, shape (m,)
-        The minimiser, scaled so that ``a^T C a = 1``.
-    objective : float
-        ``||D a||^2`` at the minimiser (the eigenvalue ``lambda``), >= 0 up to rounding.
+    ndarray, shape (m,)
+        The minimiser ``a``, scaled so that ``a^T C a = 1``.
     """
     schur, t = reduce_linear_block(design, n_quadratic, what)
-    _, vectors, constraint_values, objectives = eigensystem(schur, constraint)
-    best = choose(constraint_values, objectives, what)
+    eigenvalues, vectors, constraint_values = eigensystem(schur, constraint)
+    best = choose(eigenvalues, constraint_values, what)
     u = vectors[:, best] / np.sqrt(constraint_values[best])
-    a = np.concatenate([u, -t @ u])
-    return a, float(max(objectives[best] / constraint_values[best], 0.0))
+    return np.concatenate([u, -t @ u])

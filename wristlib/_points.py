@@ -9,12 +9,14 @@ in ``x**2`` otherwise.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from ._direct import tall_r_factor
-from ._shapes import FitError, _query
+from ._checks import require
+from ._direct import _GRAM_FLOOR, tall_r_factor
+from ._shapes import FitError, _eigh, _query
 
 NAN_POLICIES = ("raise", "omit")
 
@@ -22,9 +24,10 @@ NAN_POLICIES = ("raise", "omit")
 # are treated as lying on a plane (or a line): float64 data on a true plane gives ~1e-16,
 # a real surface patch of a few millimetres on a 10 cm joint gives ~1e-2.
 FLAT_TOLERANCE = 1e-9
-# Relative singular value of the points above which their Gram matrix decides the flatness
-# test alone: it carries singular values to about 1e-8 of the largest.
-_GRAM_FLOOR = 1e-6
+
+
+# The direction of the projections in _check_distinct (any with unrelated components).
+_KEY = np.array([1.0, np.sqrt(2.0), np.sqrt(3.0)])
 
 
 def _article(word: str) -> str:
@@ -42,9 +45,14 @@ class Prepared:
     n_dropped: int
 
 
-def prepare(points, dim: int, min_points: int, what: str, nan_policy: str = "raise",
-            *, allow_flat: bool = False) -> Prepared:
+def prepare(points, dim: int, min_points: int, what: str,
+            nan_policy: str = "raise") -> Prepared:
     """Validate ``points`` (n, dim) for fitting ``what`` and normalise them.
+
+    The coordinates are copied once into rows (``dim`` x n, contiguous), where the sums, the
+    centring, the Gram matrix of the spread test and the fits' design matrices are single
+    passes; ``unit`` is the transposed view of those rows. NaN or infinity anywhere makes a
+    coordinate's sum non-finite, so the rows are inspected one by one only then.
 
     Parameters
     ----------
@@ -57,8 +65,6 @@ def prepare(points, dim: int, min_points: int, what: str, nan_policy: str = "rai
         Name of the shape, for the messages.
     nan_policy : {"raise", "omit"}
         ``"raise"`` refuses rows with NaN or infinity; ``"omit"`` drops them and counts them.
-    allow_flat : bool
-        Accept points on a hyperplane (in 2D a line is the degenerate case; never allowed).
 
     Raises
     ------
@@ -66,50 +72,57 @@ def prepare(points, dim: int, min_points: int, what: str, nan_policy: str = "rai
         Wrong shape, non-numeric or complex, NaN (with ``"raise"``), too few (distinct)
         points, points on a line or a plane.
     """
-    if nan_policy not in NAN_POLICIES:
-        raise FitError(f"nan_policy must be one of {NAN_POLICIES}, got {nan_policy!r}")
+    require(nan_policy in NAN_POLICIES,
+            f"nan_policy must be one of {NAN_POLICIES}, got {nan_policy!r}", FitError)
     array = rows(points, dim, f"points for the {what} fit")
+    coordinates = array.T.copy()
+    total = coordinates.sum(axis=1)
     n_bad = 0
-    if not np.isfinite(array).all():
+    if not math.isfinite(sum(total.tolist())):
         finite = np.isfinite(array).all(axis=1)
         n_bad = len(array) - int(np.count_nonzero(finite))
-        if nan_policy == "raise":
-            raise FitError(f"{n_bad} of {len(array)} rows contain NaN or infinity (marker "
-                           f"drop-outs?); drop them, e.g. "
-                           f"points[np.isfinite(points).all(axis=1)], or pass nan_policy='omit'")
+        require(nan_policy == "omit" or n_bad == 0,
+                f"{n_bad} of {len(array)} rows contain NaN or infinity (marker drop-outs?); "
+                f"drop them, e.g. points[np.isfinite(points).all(axis=1)], or pass "
+                f"nan_policy='omit'", FitError)
         array = array[finite]
+        coordinates = array.T.copy()
+        total = coordinates.sum(axis=1)
     n = len(array)
-    if n < min_points:
-        raise FitError(f"{_article(what)} {what} has {min_points} free parameters, so it needs "
-                       f"at least {min_points} points; got {n}"
-                       + (f" after dropping {n_bad} rows with NaN" if n_bad else ""))
+    require(n >= min_points, f"{_article(what)} {what} has {min_points} free parameters, so "
+            f"it needs at least {min_points} points; got {n}"
+            + (f" after dropping {n_bad} rows with NaN" if n_bad else ""), FitError)
     _check_distinct(array, min_points, what)
-    if np.abs(array).max() > 1e100:
-        raise FitError(f"coordinates up to {np.max(np.abs(array)):.3g} cannot be squared in "
-                       f"floating point; are the points in metres?")
-    # (A BLAS mean would be faster, but its rounding differs, and the stored comparisons
-    # are sensitive to it at their nine digits.)
-    mean = array.mean(axis=0)
-    centred = array - mean
-    scale = float(np.sqrt(np.mean(np.sum(centred**2, axis=1))))
-    if scale == 0 or not np.isfinite(scale):
-        raise FitError(f"all {n} points coincide: {_article(what)} {what} cannot be fitted to "
-                       f"one point")
-    unit = centred / scale
-    _check_spread(unit, dim, what, allow_flat)
-    return Prepared(points=array, unit=unit, mean=mean, scale=scale, n_dropped=n_bad)
+    mean = total / n
+    coordinates -= mean[:, None]
+    with np.errstate(over="ignore", invalid="ignore"):  # huge coordinates are refused below
+        gram = coordinates @ coordinates.T
+        # The RMS distance from the mean, added up point by point: the geometric sphere stops
+        # on its cost's relative change, free to about 1e-9 of itself, and the stored
+        # comparisons (data/compare_*.json, to nine digits) follow the last digit of the scale.
+        scale = math.sqrt(float(np.mean((coordinates * coordinates).sum(axis=0))))
+    # |x| <= |mean| + sqrt(n) scale bounds every coordinate; only past it are they searched.
+    if not max(map(abs, mean.tolist())) + math.sqrt(n) * scale <= 1e100:
+        largest = float(np.max(np.abs(array)))
+        require(largest <= 1e100, f"coordinates up to {largest:.3g} cannot be squared in "
+                f"floating point; are the points in metres?", FitError)
+    require(scale > 0, f"all {n} points coincide: {_article(what)} {what} cannot be fitted to "
+            f"one point", FitError)
+    coordinates /= scale
+    _check_spread(gram, coordinates, what)
+    return Prepared(points=array, unit=coordinates.T, mean=mean, scale=scale, n_dropped=n_bad)
 
 
 def rows(points, dim: int, name: str) -> np.ndarray:
     """``points`` as real floats of shape (n, ``dim``), or a FitError naming them ``name``."""
-    if np.iscomplexobj(points):
-        raise FitError(f"{name} must be real numbers, got complex ones")
+    require(not np.iscomplexobj(points), f"{name} must be real numbers, got complex ones",
+            FitError)
     try:
         array = np.asarray(points, dtype=float)
     except (TypeError, ValueError) as err:
         raise FitError(f"{name} must be numbers: {err}") from None
-    if array.ndim != 2 or array.shape[1] != dim:
-        raise FitError(f"{name} must have shape (n, {dim}), got {array.shape}")
+    require(array.ndim == 2 and array.shape[1] == dim,
+            f"{name} must have shape (n, {dim}), got {array.shape}", FitError)
     return array
 
 
@@ -118,43 +131,39 @@ def _check_distinct(array: np.ndarray, min_points: int, what: str) -> None:
 
     Repeated rows (a marker frozen by a tracker, a copied block) add no information: the
     shape must be determined by distinct points, or the fit returns one of a whole family of
-    curves with a residual of zero. The first rows nearly always settle it (as raw bytes,
-    cheaply; ``+ 0.0`` makes -0.0 the same as 0.0); only when they do not is the whole cloud
-    sorted.
+    curves with a residual of zero. The first rows nearly always settle it, cheaply: equal rows
+    have equal projections on a fixed direction, so distinct projections count distinct rows
+    (or fewer, when two rows happen to project alike); only when they are too few is the whole
+    cloud sorted.
     """
-    head = np.ascontiguousarray(array[:4 * min_points] + 0.0)
-    distinct = len(np.unique(head.view(np.dtype((np.void, head.itemsize * head.shape[1])))))
+    distinct = len(set((array[:4 * min_points] @ _KEY[:array.shape[1]]).tolist()))
     if distinct < min_points:
         distinct = len(np.unique(array, axis=0))
-    if distinct == 1:
-        raise FitError(f"all {len(array)} points coincide: {_article(what)} {what} cannot be "
-                       f"fitted to one point")
-    if distinct < min_points:
-        raise FitError(f"only {distinct} distinct points among {len(array)}; {_article(what)} "
-                       f"{what} has {min_points} free parameters, so it needs at least "
-                       f"{min_points} distinct points")
+    require(distinct > 1, f"all {len(array)} points coincide: {_article(what)} {what} cannot "
+            f"be fitted to one point", FitError)
+    require(distinct >= min_points, f"only {distinct} distinct points among {len(array)}; "
+            f"{_article(what)} {what} has {min_points} free parameters, so it needs at least "
+            f"{min_points} distinct points", FitError)
 
 
-def _check_spread(unit: np.ndarray, dim: int, what: str, allow_flat: bool) -> None:
-    """Refuse points on a line (or, in 3D unless ``allow_flat``, a plane).
+def _check_spread(gram: np.ndarray, coordinates: np.ndarray, what: str) -> None:
+    """Refuse points on a line (or, in 3D, a plane).
 
-    The singular values of the points come from their Gram matrix when it leaves no doubt
-    (relative values above :data:`_GRAM_FLOOR`: the Gram matrix carries them to ~1e-8), and
-    otherwise from the triangular factor of the points themselves (cheap; see there).
+    The singular values of the points come from their Gram matrix ``gram`` when it leaves no
+    doubt (relative values above :data:`_GRAM_FLOOR`: the Gram matrix carries them to ~1e-8),
+    and otherwise from the triangular factor of the ``coordinates`` (dim x n) themselves.
     """
-    singular = np.sqrt(np.clip(np.linalg.eigvalsh(unit.T @ unit)[::-1], 0.0, None))
-    ratio = singular / singular[0]
-    if ratio[-1] < _GRAM_FLOOR:
-        singular = np.linalg.svd(tall_r_factor(unit), compute_uv=False)
-        ratio = singular / singular[0]
-    if dim >= 2 and ratio[1] < FLAT_TOLERANCE:
+    singular = [math.sqrt(max(value, 0.0)) for value in _eigh(gram, False).tolist()[::-1]]
+    if singular[-1] < _GRAM_FLOOR * singular[0]:
+        singular = np.linalg.svd(tall_r_factor(coordinates.T), compute_uv=False).tolist()
+    ratio = [value / singular[0] for value in singular]
+    if ratio[1] < FLAT_TOLERANCE:  # (not require: the message prints an array, which is slow)
         raise FitError(f"the points lie on a line (singular values of the centred points "
                        f"{singular}); {_article(what)} {what} needs points spread over a "
-                       + ("curve" if dim == 2 else "surface"))
-    if dim == 3 and not allow_flat and ratio[2] < FLAT_TOLERANCE:
-        raise FitError(f"the points lie on a plane (relative thickness {ratio[2]:.2g}); an "
-                       f"{what} through them is not unique. Record motion that leaves the "
-                       f"plane (e.g. both flexion-extension and radial-ulnar deviation)")
+                       + ("curve" if len(gram) == 2 else "surface"))
+    require(ratio[-1] >= FLAT_TOLERANCE, f"the points lie on a plane (relative thickness "
+            f"{ratio[-1]:.2g}); an {what} through them is not unique. Record motion that leaves "
+            f"the plane (e.g. both flexion-extension and radial-ulnar deviation)", FitError)
 
 
 def as_query_points(points, dim: int) -> np.ndarray:

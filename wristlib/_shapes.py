@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, fields
 
 import numpy as np
+from scipy.linalg import lapack
 
 from . import _checks
 from .errors import FitError, WristlibError
@@ -44,18 +45,27 @@ def _frozen(array) -> np.ndarray:
 
 
 def _canonical_axes(axes: np.ndarray) -> np.ndarray:
-    """Fix the sign ambiguity of eigenvectors: the largest component of each of the first
-    columns is positive and the last column completes a right-handed frame."""
-    axes = np.array(axes, dtype=float)
-    dim = axes.shape[0]
-    for j in range(dim - 1):
-        if axes[np.argmax(np.abs(axes[:, j])), j] < 0:
-            axes[:, j] = -axes[:, j]
-    if dim == 3:
-        axes[:, 2] = np.cross(axes[:, 0], axes[:, 1])
-    elif np.linalg.det(axes) < 0:
-        axes[:, 1] = -axes[:, 1]
-    return axes
+    """Fix the sign ambiguity of 3D eigenvectors: the largest component of each of the first
+    two columns is positive and the third is their cross product (a right-handed frame)."""
+    # In Python floats: on 3 x 3, numpy's per-call cost is most of the time (np.cross alone
+    # takes 20 µs); the products are np.cross's, term by term.
+    u, v, _ = np.asarray(axes, dtype=float).T.tolist()
+    u = [-x for x in u] if max(u, key=abs) < 0 else u
+    v = [-x for x in v] if max(v, key=abs) < 0 else v
+    return np.array([u, v, [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                            u[0] * v[1] - u[1] * v[0]]]).T
+
+
+def _eigh(a: np.ndarray, vectors: bool = True):
+    """``numpy.linalg.eigh`` of a small symmetric matrix, by LAPACK's ``dsyevd`` directly.
+
+    A fit solves several 3 x 3 to 6 x 6 eigenproblems, and numpy's wrapper costs three times
+    the solve itself.
+    """
+    values, v, info = lapack.dsyevd(a, compute_v=vectors)
+    if info:
+        raise np.linalg.LinAlgError(f"the symmetric eigensolver did not converge ({info})")
+    return (values, v) if vectors else values
 
 
 def _axes_rotation(axes, dim: int, name: str) -> np.ndarray:
@@ -72,31 +82,25 @@ class _Shape:
         return {f.name: (value.tolist() if isinstance(value := getattr(self, f.name), np.ndarray)
                          else value) for f in fields(self)}
 
+    def _residuals(self, points: np.ndarray) -> np.ndarray:
+        """Signed orthogonal distances of ``points`` (n, dim), by the shape's own function."""
+        from . import distance  # distance builds on this module
+
+        return getattr(distance, f"distance_to_{type(self).__name__.lower()}")(points, self)[0]
+
     def _implicit(self, points, semi: np.ndarray) -> np.ndarray:
         local = (_query(points, len(semi)) - self.center) @ self.axes / semi
         return np.sum(local**2, axis=-1) - 1.0
-
-
-class _Pending:
-    """Marks residuals that a fit left to be computed on first access (see ``_Residual``)."""
-
-    def __reduce__(self):  # one marker, also after pickling
-        return "_PENDING"
-
-    def __repr__(self) -> str:
-        return "<pending>"
-
-
-_PENDING = _Pending()
 
 
 class _Residual:
     """A residual field (``rms``, ``max_abs``) of a fitted shape, computed when first read.
 
     The exact orthogonal distances of the fitted points take most of a fit's time (far more
-    than the algebraic fit), and many callers never look at them. A fit stores its points
-    with :func:`pending_residuals`; the first read of either field computes both, once, from
-    the shape's own ``_residuals(points)``. A value given to the constructor is kept as given.
+    than the algebraic fit), and many callers never look at them. A fit leaves both fields
+    unset and keeps its prepared points (:func:`pending_residuals`); the first read of either
+    computes both, once, from the shape's own ``_residuals(points)``. A value given to the
+    constructor is kept as given.
     """
 
     def __set_name__(self, owner, name):
@@ -105,23 +109,21 @@ class _Residual:
     def __get__(self, obj, objtype=None):
         if obj is None:
             return float("nan")  # the dataclass default: "not fitted"
-        value = obj.__dict__[self.name]
-        if value is _PENDING:
-            points = obj.__dict__.pop("_residual_points")
-            distances = obj._residuals(points)
+        if self.name not in obj.__dict__:
+            distances = obj._residuals(obj.__dict__["_prepared"].points)
             obj.__dict__["rms"] = float(np.sqrt(np.mean(distances**2)))
             obj.__dict__["max_abs"] = float(np.max(np.abs(distances)))
-            value = obj.__dict__[self.name]
-        return value
+        return obj.__dict__[self.name]
 
     def __set__(self, obj, value):
         obj.__dict__[self.name] = value
 
 
-def pending_residuals(shape, points: np.ndarray):
-    """``shape`` with ``rms`` and ``max_abs`` to be computed from ``points`` when first read."""
-    shape.__dict__["_residual_points"] = points
-    shape.__dict__["rms"] = shape.__dict__["max_abs"] = _PENDING
+def pending_residuals(shape, prepared):
+    """``shape`` fitted to ``prepared`` points: kept for a refinement, residuals on first read."""
+    shape.__dict__.pop("rms", None)
+    shape.__dict__.pop("max_abs", None)
+    shape.__dict__["_prepared"] = prepared
     return shape
 
 
@@ -177,11 +179,22 @@ class Ellipsoid(_Shape):
             axes = axes[:, order]
             if np.linalg.det(axes) < 0:
                 axes[:, 2] = -axes[:, 2]
-        object.__setattr__(self, "center", _frozen(center))
-        object.__setattr__(self, "radii", _frozen(radii))
-        object.__setattr__(self, "axes", _frozen(axes))
-        object.__setattr__(self, "coefficients",
-                           _frozen(_quadric_from_geometry(center, radii, axes)))
+        self._set(center, radii, axes)
+
+    def _set(self, center, radii, axes):
+        self.__dict__.update(center=_frozen(center), radii=_frozen(radii), axes=_frozen(axes),
+                             coefficients=_frozen(_quadric_from_geometry(center, radii, axes)))
+
+    @classmethod
+    def _fitted(cls, center, radii, axes, prepared, **diagnostics) -> Ellipsoid:
+        """A fit's result, unchecked: radii longest first, ``axes`` a right-handed rotation.
+
+        The residuals are pending on the ``prepared`` points (see :func:`pending_residuals`).
+        """
+        ellipsoid = object.__new__(cls)
+        ellipsoid.__dict__.update(diagnostics)
+        ellipsoid._set(center, radii, axes)
+        return pending_residuals(ellipsoid, prepared)
 
     @property
     def shape_matrix(self) -> np.ndarray:
@@ -200,11 +213,6 @@ class Ellipsoid(_Shape):
         ndarray, shape (...,)
         """
         return self._implicit(points, self.radii)
-
-    def _residuals(self, points: np.ndarray) -> np.ndarray:
-        from .distance import distance_to_ellipsoid  # distance builds on this module
-
-        return distance_to_ellipsoid(points, self)[0]
 
     def replace(self, **changes) -> Ellipsoid:
         """A copy with some fields changed (the coefficients are recomputed)."""
@@ -258,11 +266,6 @@ class Ellipse(_Shape):
         object.__setattr__(self, "coefficients",
                            _frozen(_conic_from_geometry(center, semi, angle)))
 
-    def _residuals(self, points: np.ndarray) -> np.ndarray:
-        from .distance import distance_to_ellipse  # distance builds on this module
-
-        return distance_to_ellipse(points, self)[0]
-
     @property
     def axes(self) -> np.ndarray:
         """Columns: unit directions of the major and minor axes, shape (2, 2)."""
@@ -282,7 +285,8 @@ class Sphere(_Shape):
     center : ndarray, shape (3,)
     radius : float
     rms, max_abs : float
-        Orthogonal-distance residuals of the fitted points (m); NaN when not fitted.
+        Orthogonal-distance residuals of the fitted points (m); NaN when not fitted. A fit
+        computes them when first read.
     n_points, n_dropped : int
     method : str
         ``"algebraic"`` or ``"geometric"`` for a fit.
@@ -290,8 +294,8 @@ class Sphere(_Shape):
 
     center: np.ndarray
     radius: float
-    rms: float = float("nan")
-    max_abs: float = float("nan")
+    rms: float = _Residual()
+    max_abs: float = _Residual()
     n_points: int = 0
     n_dropped: int = 0
     method: str = "given"
@@ -345,9 +349,13 @@ def quadric_matrices(coefficients) -> tuple[np.ndarray, np.ndarray, float]:
     >>> A.tolist(), b.tolist(), d
     ([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], [-1.0, 0.0, 0.0], -3.0)
     """
-    a, b, c, f, g, h, p, q, r, d = coefficient_vector(coefficients, 10, "quadric")
-    A = np.array([[a, h, g], [h, b, f], [g, f, c]])
-    return A, np.array([p, q, r]), float(d)
+    return _quadric_parts(coefficient_vector(coefficients, 10, "quadric"))
+
+
+def _quadric_parts(coefficients: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    """The kernel of :func:`quadric_matrices`, for checked coefficients (10,)."""
+    A = coefficients[[0, 5, 4, 5, 1, 3, 4, 3, 2]].reshape(3, 3)
+    return A, coefficients[6:9], float(coefficients[9])
 
 
 def conic_matrices(coefficients) -> tuple[np.ndarray, np.ndarray, float]:
@@ -362,8 +370,7 @@ def conic_matrices(coefficients) -> tuple[np.ndarray, np.ndarray, float]:
 def _quadric_from_geometry(center, radii, axes) -> np.ndarray:
     A = (axes / radii**2) @ axes.T
     b = -A @ center
-    d = float(center @ A @ center) - 1.0
-    return np.array([A[0, 0], A[1, 1], A[2, 2], A[1, 2], A[0, 2], A[0, 1], *b, d])
+    return np.concatenate([A[[0, 1, 2, 1, 0, 0], [0, 1, 2, 2, 2, 1]], b, [-b @ center - 1.0]])
 
 
 def _conic_from_geometry(center, semi, angle) -> np.ndarray:
@@ -383,21 +390,21 @@ def _center_and_axes(A: np.ndarray, half_linear: np.ndarray, const: float, what:
     without a quadratic part, hyperbolic, parabolic, imaginary); each refusal is a FitError.
     """
     shape, flat, hyperbolic, parabolic, imaginary = names
-    eigenvalues, vectors = np.linalg.eigh(A)
-    scale = np.max(np.abs(eigenvalues))
+    eigenvalues, vectors = _eigh(A)
+    values = eigenvalues.tolist()  # the tests in Python floats: cheaper than numpy's on 2 or 3
+    scale = max(map(abs, values))
     if scale == 0:
         raise FitError(f"the {what} has no quadratic part: it is {flat}, not {shape}")
-    degenerate = np.min(np.abs(eigenvalues)) < 1e-13 * scale
-    if eigenvalues[0] * eigenvalues[-1] <= 0 or degenerate:
-        kind = hyperbolic if eigenvalues[0] * eigenvalues[-1] < 0 and not degenerate else parabolic
+    degenerate = min(map(abs, values)) < 1e-13 * scale
+    if values[0] * values[-1] <= 0 or degenerate:
+        kind = hyperbolic if values[0] * values[-1] < 0 and not degenerate else parabolic
         raise FitError(f"the {what} is {kind} (eigenvalues of its quadratic part "
                        f"{eigenvalues}), not {shape}")
-    if eigenvalues[0] < 0:  # the same curve or surface with the opposite sign
+    if values[0] < 0:  # the same curve or surface with the opposite sign
         eigenvalues, vectors, half_linear, const = -eigenvalues[::-1], vectors[:, ::-1], \
             -half_linear, -const
-        A = -A
-    center = -np.linalg.solve(A, half_linear)  # A is definite here
-    rho = float(center @ A @ center) - const
+    center = -vectors @ ((vectors.T @ half_linear) / eigenvalues)  # A is definite here
+    rho = -float(center @ half_linear) - const  # c^T A c - d, as A c = -b
     if not rho > 0:
         raise FitError(f"the {what} is {imaginary} or a single point (no real points): the "
                        f"points are not near any {shape.split()[-1]}")
@@ -421,11 +428,18 @@ def ellipsoid_from_quadric(coefficients, **diagnostics) -> Ellipsoid:
         If the quadric is not an ellipsoid (a hyperboloid, a paraboloid, an imaginary
         ellipsoid or a point), naming which.
     """
-    A, b, d = quadric_matrices(coefficients)
+    center, radii, axes = _ellipsoid_geometry(coefficient_vector(coefficients, 10, "quadric"))
+    return Ellipsoid(center=center, radii=radii, axes=axes, **diagnostics)
+
+
+def _ellipsoid_geometry(coefficients: np.ndarray):
+    """Centre, radii (longest first) and right-handed axes of a quadric (checked coefficients
+    (10,)), or a FitError."""
     center, radii, vectors = _center_and_axes(
-        A, b, d, "quadric", ("an ellipsoid", "a plane", "a hyperboloid",
-                             "a paraboloid or cylinder", "an imaginary ellipsoid"))
-    return Ellipsoid(center=center, radii=radii, axes=_canonical_axes(vectors), **diagnostics)
+        *_quadric_parts(coefficients), "quadric", ("an ellipsoid", "a plane", "a hyperboloid",
+                                                   "a paraboloid or cylinder",
+                                                   "an imaginary ellipsoid"))
+    return center, radii, _canonical_axes(vectors)
 
 
 def ellipse_from_conic(coefficients, **diagnostics) -> Ellipse:
@@ -436,9 +450,14 @@ def ellipse_from_conic(coefficients, **diagnostics) -> Ellipse:
     FitError
         If the conic is a hyperbola, a parabola or an imaginary ellipse, naming which.
     """
+    center, semi, angle = _ellipse_geometry(coefficients)
+    return Ellipse(center=center, semi_axes=semi, angle=angle, **diagnostics)
+
+
+def _ellipse_geometry(coefficients):
+    """Centre, semi-axes (major first) and angle of the major axis of a conic, or a FitError."""
     A, lin, f = conic_matrices(coefficients)
     center, semi, vectors = _center_and_axes(
         A, lin / 2, f, "conic", ("an ellipse", "a line", "a hyperbola", "a parabola",
                                  "an imaginary ellipse"))
-    angle = float(np.arctan2(vectors[1, 0], vectors[0, 0]))
-    return Ellipse(center=center, semi_axes=semi, angle=angle, **diagnostics)
+    return center, semi, float(np.arctan2(vectors[1, 0], vectors[0, 0]))

@@ -24,6 +24,7 @@ from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
 from . import lie
+from ._checks import is_count, require
 from ._conic import (
     conic_design_matrix,
     conic_type,
@@ -40,13 +41,14 @@ from ._shapes import (
     FitError,
     Sphere,
     _canonical_axes,
+    _ellipsoid_geometry,
     coefficient_vector,
     ellipse_from_conic,
     ellipsoid_from_quadric,
     pending_residuals,
     quadric_matrices,
 )
-from .distance import _closest_in_frame, distance_to_ellipsoid, distance_to_sphere
+from .distance import _closest_in_frame, distance_to_ellipsoid
 
 __all__ = [
     "FitError",
@@ -147,16 +149,17 @@ def constraint_matrix(k: float = 4.0) -> np.ndarray:
            [ 0.,  0.,  0.,  0., -4.,  0.],
            [ 0.,  0.,  0.,  0.,  0., -4.]])
     """
-    return _constraint(_check_k(k))
+    constraint = np.zeros((10, 10))
+    constraint[:6, :6] = _constraint(_check_k(k))
+    return constraint
 
 
 def _constraint(k: float) -> np.ndarray:
-    """The kernel of :func:`constraint_matrix`, for a checked ``k``."""
-    constraint = np.zeros((10, 10))
-    constraint[:3, :3] = k / 2 - 1
-    np.fill_diagonal(constraint[:3, :3], -1.0)
-    constraint[3:6, 3:6] = -k * np.eye(3)
-    return constraint
+    """The block ``C1`` (6, 6) of :func:`constraint_matrix`, for a checked ``k``."""
+    block = np.zeros((6, 6))
+    block[:3, :3] = k / 2 - 1
+    block[range(6), range(6)] = -1.0, -1.0, -1.0, -k, -k, -k
+    return block
 
 
 def quadric_invariants(coefficients) -> tuple[float, float]:
@@ -179,19 +182,13 @@ def _check_k(k) -> float:
         k = float(k)
     except (TypeError, ValueError):
         raise FitError(f"k must be a number > 3 or 'search', got {k!r}") from None
-    if not (np.isfinite(k) and k > 3):
-        raise FitError(f"k must be > 3 (for k <= 3 the constraint kJ - I^2 = 1 has no "
-                       f"ellipsoid), got {k}")
+    require(np.isfinite(k) and k > 3, f"k must be > 3 (for k <= 3 the constraint "
+            f"kJ - I^2 = 1 has no ellipsoid), got {k}", FitError)
     return k
 
 
-def _residual_stats(residuals: np.ndarray) -> dict:
-    return {"rms": float(np.sqrt(np.mean(residuals**2))),
-            "max_abs": float(np.max(np.abs(residuals)))}
-
-
-def _fit_unit(unit: np.ndarray, k: float) -> tuple[np.ndarray, float]:
-    return constrained_fit(_design_matrix(unit), 6, _constraint(k)[:6, :6], "ellipsoid")
+def _fit_unit(unit: np.ndarray, k: float) -> np.ndarray:
+    return constrained_fit(_design_matrix(unit), 6, _constraint(k), "ellipsoid")
 
 
 @dataclass(frozen=True)
@@ -241,18 +238,19 @@ def reduced_eigensystem(points, k: float = 4.0, *, nan_policy: str = "raise"):
     ReducedEigensystem
     """
     prepared = prepare(points, 3, 9, "ellipsoid", nan_policy)
-    constraint = constraint_matrix(k)[:6, :6]
+    constraint = _constraint(_check_k(k))
     schur, _ = reduce_linear_block(_design_matrix(prepared.unit), 6, "ellipsoid")
-    eigenvalues, vectors, constraint_values, objectives = eigensystem(schur, constraint)
+    eigenvalues, vectors, constraint_values = eigensystem(schur, constraint)
     return ReducedEigensystem(eigenvalues=eigenvalues, vectors=vectors,
-                              constraint_values=constraint_values, objectives=objectives,
-                              chosen=choose(constraint_values, objectives, "ellipsoid"),
+                              constraint_values=constraint_values,
+                              objectives=np.sum(vectors * (schur @ vectors), axis=0),
+                              chosen=choose(eigenvalues, constraint_values, "ellipsoid"),
                               mean=prepared.mean, scale=prepared.scale)
 
 
 def _is_ellipsoid(coefficients: np.ndarray) -> bool:
     try:
-        ellipsoid_from_quadric(coefficients)
+        _ellipsoid_geometry(coefficients)
     except FitError:
         return False
     return True
@@ -266,23 +264,23 @@ def _search_k(unit: np.ndarray, k_max: float) -> tuple[np.ndarray, float]:
     through, but it no longer guarantees one. Halve ``k`` from ``k_max`` until the fit is an
     ellipsoid (``k = 4`` always is), then bisect between that ``k`` and the next failure.
     """
-    coefficients, _ = _fit_unit(unit, k_max)
+    coefficients = _fit_unit(unit, k_max)
     if _is_ellipsoid(coefficients):
         return coefficients, k_max
     good, bad = k_max, k_max
     while good > 4:
         bad = good
         good = max(good / 2, 4.0)
-        coefficients, _ = _fit_unit(unit, good)
+        coefficients = _fit_unit(unit, good)
         if _is_ellipsoid(coefficients):
             break
     else:
-        return _fit_unit(unit, 4.0)[0], 4.0
+        return _fit_unit(unit, 4.0), 4.0
     best = coefficients
     # A relative bracket of 1e-3 is far finer than the change of the fit with k.
     while bad - good > 1e-3 * good:
         middle = 0.5 * (good + bad)
-        trial, _ = _fit_unit(unit, middle)
+        trial = _fit_unit(unit, middle)
         if _is_ellipsoid(trial):
             good, best = middle, trial
         else:
@@ -346,30 +344,21 @@ def fit_ellipsoid(points, k: float | str = 4.0, *, nan_policy: str = "raise",
 def _fit_ellipsoid(prepared, k, k_max) -> Ellipsoid:
     """The kernel of :func:`fit_ellipsoid` on checked, centred and scaled points."""
     if isinstance(k, str):
-        if k != "search":
-            raise FitError(f"k must be a number > 3 or 'search', got {k!r}")
+        require(k == "search", f"k must be a number > 3 or 'search', got {k!r}", FitError)
         unit_coefficients, k_used = _search_k(prepared.unit, _check_k(k_max))
     else:
         k_used = _check_k(k)
-        unit_coefficients, _ = _fit_unit(prepared.unit, k_used)
+        unit_coefficients = _fit_unit(prepared.unit, k_used)
     try:
-        unit = ellipsoid_from_quadric(unit_coefficients)
+        center, radii, axes = _ellipsoid_geometry(unit_coefficients)
     except FitError as err:
         raise FitError(f"the Li–Griffiths fit with k={k_used:g} is not an ellipsoid: {err}"
                        + (". Only k=4 guarantees an ellipsoid; use k=4 or k='search'"
                           if k_used != 4 else "")) from None
-    center = prepared.mean + prepared.scale * unit.center
-    radii = prepared.scale * unit.radii
-    ellipsoid = Ellipsoid(center=center, radii=radii, axes=unit.axes,
-                          n_points=len(prepared.points), n_dropped=prepared.n_dropped,
-                          method=f"li-griffiths k={k_used:g}", k=k_used)
-    return _fitted(ellipsoid, prepared)
-
-
-def _fitted(ellipsoid: Ellipsoid, prepared) -> Ellipsoid:
-    """``ellipsoid`` remembering the prepared points it was fitted to, for the refinement."""
-    ellipsoid.__dict__["_prepared"] = prepared
-    return pending_residuals(ellipsoid, prepared.points)
+    return Ellipsoid._fitted(prepared.mean + prepared.scale * center, prepared.scale * radii,
+                             axes, prepared, n_points=len(prepared.points),
+                             n_dropped=prepared.n_dropped, method=f"li-griffiths k={k_used:g}",
+                             k=k_used)
 
 
 def _left_jacobian_so3(w: np.ndarray) -> np.ndarray:
@@ -452,11 +441,10 @@ def refine_ellipsoid(points=None, initial: Ellipsoid | None = None, *,
         without bound: the points do not enclose any ellipsoid cap), or one that has not
         converged after ``max_nfev`` evaluations (the message gives how far it had drifted).
     """
-    if isinstance(max_nfev, bool) or not isinstance(max_nfev, int | np.integer) or max_nfev < 1:
-        raise FitError(f"max_nfev must be a positive integer (evaluations of the distances); "
-                       f"got {max_nfev!r}")
-    if initial is not None and not isinstance(initial, Ellipsoid):
-        raise FitError(f"initial must be an Ellipsoid, got {type(initial).__name__}")
+    require(is_count(max_nfev) and max_nfev >= 1, f"max_nfev must be a positive integer "
+            f"(evaluations of the distances); got {max_nfev!r}", FitError)
+    require(initial is None or isinstance(initial, Ellipsoid),
+            f"initial must be an Ellipsoid, got {type(initial).__name__}", FitError)
     if points is not None:
         prepared = prepare(points, 3, 9, "ellipsoid", nan_policy)
     elif initial is not None and "_prepared" in initial.__dict__:
@@ -502,11 +490,10 @@ def _refine(prepared, initial: Ellipsoid, max_nfev: int) -> Ellipsoid:
     axes = rotation[:, order]
     if np.linalg.det(axes) < 0:
         axes[:, 2] = -axes[:, 2]
-    ellipsoid = Ellipsoid(center=prepared.mean + prepared.scale * params[:3],
-                          radii=prepared.scale * radii[order], axes=_canonical_axes(axes),
-                          n_points=len(prepared.points), n_dropped=prepared.n_dropped,
-                          method="orthogonal distance")
-    return _fitted(ellipsoid, prepared)
+    return Ellipsoid._fitted(prepared.mean + prepared.scale * params[:3],
+                             prepared.scale * radii[order], _canonical_axes(axes), prepared,
+                             n_points=len(prepared.points), n_dropped=prepared.n_dropped,
+                             method="orthogonal distance")
 
 
 def _polish(problem: _OrthogonalDistance, x: np.ndarray, max_steps: int = 100) -> np.ndarray:
@@ -649,16 +636,14 @@ def ellipsoid_intervals(points, ellipsoid: Ellipsoid | None = None, *, level: fl
         of the bootstrap refits fail, a refit of the bias correction fails, or the points
         have no four consecutive frames to estimate the noise from.
     """
-    if method not in ("jacobian", "bootstrap"):
-        raise FitError(f"method must be 'jacobian' or 'bootstrap', got {method!r}")
-    if not 0 < level < 1:
-        raise FitError(f"level must be in (0, 1), e.g. 0.95; got {level!r}")
-    if isinstance(bias_pairs, bool) or not isinstance(bias_pairs, int | np.integer) \
-            or bias_pairs < 1:
-        raise FitError(f"bias_pairs must be a positive integer, got {bias_pairs!r}")
+    require(method in ("jacobian", "bootstrap"),
+            f"method must be 'jacobian' or 'bootstrap', got {method!r}", FitError)
+    require(0 < level < 1, f"level must be in (0, 1), e.g. 0.95; got {level!r}", FitError)
+    require(is_count(bias_pairs) and bias_pairs >= 1,
+            f"bias_pairs must be a positive integer, got {bias_pairs!r}", FitError)
     prepared = prepare(points, 3, 10, "ellipsoid", "omit")
     if ellipsoid is None:
-        ellipsoid = refine_ellipsoid(prepared.points, fit_ellipsoid(prepared.points))
+        ellipsoid = _refine(prepared, _fit_ellipsoid(prepared, 4.0, K_SEARCH_MAX), 200)
     bias = np.zeros(6)
     if correct_bias:
         raw = np.asarray(points, dtype=float)
@@ -771,17 +756,16 @@ def fit_sphere(points, method: str = "geometric", *, nan_policy: str = "raise") 
     FitError
         Wrong shape, NaN, fewer than 4 points, points on a line or a plane.
     """
-    if method not in ("geometric", "algebraic"):
-        raise FitError(f"method must be 'geometric' or 'algebraic', got {method!r}")
+    require(method in ("geometric", "algebraic"),
+            f"method must be 'geometric' or 'algebraic', got {method!r}", FitError)
     prepared = prepare(points, 3, 4, "sphere", nan_policy)
     unit = prepared.unit
     system = np.column_stack([2 * unit, np.ones(len(unit))])
     solution, *_ = np.linalg.lstsq(system, np.sum(unit**2, axis=1), rcond=None)
     center = solution[:3]
     radius_sq = solution[3] + center @ center
-    if not radius_sq > 0:
-        raise FitError("the algebraic sphere fit has no real radius: the points are not near "
-                       "a sphere")
+    require(radius_sq > 0, "the algebraic sphere fit has no real radius: the points are not "
+            "near a sphere", FitError)
     radius = np.sqrt(radius_sq)
     if method == "geometric":
         def residuals(p):
@@ -797,7 +781,6 @@ def fit_sphere(points, method: str = "geometric", *, nan_policy: str = "raise") 
                                xtol=1e-14, ftol=1e-14, gtol=1e-14)
         center, radius = result.x[:3], abs(result.x[3])
     sphere = Sphere(center=prepared.mean + prepared.scale * center,
-                    radius=prepared.scale * radius)
-    distances, _ = distance_to_sphere(prepared.points, sphere)
-    return Sphere(center=sphere.center, radius=sphere.radius, **_residual_stats(distances),
-                  n_points=len(unit), n_dropped=prepared.n_dropped, method=method)
+                    radius=prepared.scale * radius, n_points=len(unit),
+                    n_dropped=prepared.n_dropped, method=method)
+    return pending_residuals(sphere, prepared)
