@@ -266,6 +266,69 @@ def test_points_on_a_space_curve_shared_by_two_quadrics_are_refused():
         fit_ellipsoid(curve)
 
 
+def _fit_both_ways(points, monkeypatch):
+    """The fit as it runs (one DᵀD), and with the 6+4 reduction by a Householder QR of D."""
+    import wristlib._direct as direct
+
+    fast = fit_ellipsoid(points)
+    with monkeypatch.context() as patched:
+        patched.setattr(direct, "reduce_linear_block", direct._reduce_by_qr)
+        return fast, fit_ellipsoid(points)
+
+
+def _largest_difference(a: Ellipsoid, b: Ellipsoid) -> float:
+    return float(max(np.abs(a.radii - b.radii).max(), np.abs(a.center - b.center).max()))
+
+
+@pytest.mark.parametrize("half_angle_deg", [30, 45, 70])
+def test_the_scatter_matrix_gives_the_qr_fit_far_below_what_the_noise_moves(half_angle_deg,
+                                                                            monkeypatch):
+    """Squaring D loses digits, but on centred and scaled points not ones that matter: on
+    noisy partial caps the two reductions agree to ~1e-14 m (measured), the noise moves the
+    fit by ~1e-4 m between seeds."""
+    fits, gaps = [], []
+    for seed in range(4):
+        points = sample_surface(PAPER, 2000, cap_half_angle=np.radians(half_angle_deg),
+                                noise=0.3e-3, seed=seed)
+        fast, qr = _fit_both_ways(points, monkeypatch)
+        fits.append(np.concatenate([fast.radii, fast.center]))
+        gaps.append(_largest_difference(fast, qr))
+    spread = np.std(fits, axis=0).max()
+    assert spread > 1e-5
+    assert max(gaps) < 1e-11 and max(gaps) < 1e-7 * spread
+
+
+def test_the_scatter_matrix_gives_the_qr_fit_on_real_hand_paths(real_captures, monkeypatch):
+    """Two real hand paths in the forearm frame: the reductions agree to ~1e-15 m (measured),
+    while fitting the even and the odd frames apart moves the fit by millimetres."""
+    import warnings
+
+    from wristlib.capture import hand_in_forearm, read_capture
+
+    for name, forearm, hand in [("kinematics_racing_full.c3d",
+                                 ("ForearmR1", "ForearmR2", "ForearmR3"), "GloveR1"),
+                                ("kinematics_tennis_serve.c3d", ("RWRA", "RWRB", "RFRM"),
+                                 "RFIN")]:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            points, valid = hand_in_forearm(read_capture(real_captures / name), forearm, hand)
+        points = points[valid]
+        fast, qr = _fit_both_ways(points, monkeypatch)
+        halves = _largest_difference(fit_ellipsoid(points[::2]), fit_ellipsoid(points[1::2]))
+        assert halves > 1e-3
+        assert _largest_difference(fast, qr) < 1e-11
+
+
+@pytest.mark.parametrize("noise", [0.0, 1e-13, 1e-11])
+def test_points_within_rounding_of_a_space_curve_are_refused_by_the_qr(noise):
+    """The scatter matrix cannot tell singular values below ~1e-8 apart; the QR decides."""
+    t = np.linspace(0, 4 * np.pi, 200, endpoint=False)
+    curve = np.column_stack([(1 + np.cos(t)) / 2, np.sin(t) / 2, np.sin(t / 2)])
+    curve += np.random.default_rng(0).normal(scale=noise, size=curve.shape)
+    with pytest.raises(FitError, match="curve shared by several quadrics"):
+        fit_ellipsoid(curve)
+
+
 def test_non_ellipsoidal_points_give_an_ellipsoid_and_say_how_bad_it_is():
     # A patch of the hyperboloid x^2 + y^2 - z^2 = 1: k = 4 still answers with an ellipsoid
     # (finite radii), and the residuals show it does not fit.
