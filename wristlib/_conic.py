@@ -24,14 +24,6 @@ from ._shapes import (
     pending_residuals,
 )
 
-__all__ = [
-    "conic_design_matrix",
-    "ellipse_constraint_matrix",
-    "fit_conic",
-    "fit_ellipse",
-    "conic_type",
-]
-
 
 def conic_design_matrix(xy) -> np.ndarray:
     """Design vectors ``(x^2, xy, y^2, x, y, 1)`` of points in the plane (Fitzgibbon's order).

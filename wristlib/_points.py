@@ -166,9 +166,6 @@ def _check_spread(gram: np.ndarray, coordinates: np.ndarray, what: str) -> None:
             f"the plane (e.g. both flexion-extension and radial-ulnar deviation)", FitError)
 
 
-def as_query_points(points, dim: int) -> np.ndarray:
-    """Points for a distance query: shape (..., dim), any number of leading axes; NaN allowed.
-
-    The same check as a shape's own evaluation points (a :class:`WristlibError`, a ValueError).
-    """
-    return _query(points, dim)
+# Points for a distance query: shape (..., dim), any number of leading axes, NaN and infinity
+# allowed; the same check as a shape's own evaluation points (a WristlibError, a ValueError).
+as_query_points = _query

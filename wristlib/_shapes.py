@@ -18,17 +18,6 @@ from scipy.linalg import lapack
 from . import _checks
 from .errors import FitError, WristlibError
 
-__all__ = [
-    "FitError",
-    "Ellipse",
-    "Ellipsoid",
-    "Sphere",
-    "quadric_matrices",
-    "conic_matrices",
-    "ellipsoid_from_quadric",
-    "ellipse_from_conic",
-]
-
 
 def _query(points, dim: int) -> np.ndarray:
     """Points at which to evaluate a shape: shape (..., dim) of real numbers; NaN allowed."""

@@ -264,28 +264,21 @@ def _search_k(unit: np.ndarray, k_max: float) -> tuple[np.ndarray, float]:
     through, but it no longer guarantees one. Halve ``k`` from ``k_max`` until the fit is an
     ellipsoid (``k = 4`` always is), then bisect between that ``k`` and the next failure.
     """
-    coefficients = _fit_unit(unit, k_max)
-    if _is_ellipsoid(coefficients):
-        return coefficients, k_max
-    good, bad = k_max, k_max
-    while good > 4:
-        bad = good
-        good = max(good / 2, 4.0)
+    coefficients, good, bad = _fit_unit(unit, k_max), k_max, k_max
+    while good > 4 and not _is_ellipsoid(coefficients):
+        bad, good = good, max(good / 2, 4.0)
         coefficients = _fit_unit(unit, good)
-        if _is_ellipsoid(coefficients):
-            break
-    else:
-        return _fit_unit(unit, 4.0), 4.0
-    best = coefficients
+    if not _is_ellipsoid(coefficients):  # not even k = 4: the caller says why
+        return coefficients, good
     # A relative bracket of 1e-3 is far finer than the change of the fit with k.
     while bad - good > 1e-3 * good:
         middle = 0.5 * (good + bad)
         trial = _fit_unit(unit, middle)
         if _is_ellipsoid(trial):
-            good, best = middle, trial
+            good, coefficients = middle, trial
         else:
             bad = middle
-    return best, good
+    return coefficients, good
 
 
 def fit_ellipsoid(points, k: float | str = 4.0, *, nan_policy: str = "raise",
@@ -445,13 +438,10 @@ def refine_ellipsoid(points=None, initial: Ellipsoid | None = None, *,
             f"(evaluations of the distances); got {max_nfev!r}", FitError)
     require(initial is None or isinstance(initial, Ellipsoid),
             f"initial must be an Ellipsoid, got {type(initial).__name__}", FitError)
-    if points is not None:
-        prepared = prepare(points, 3, 9, "ellipsoid", nan_policy)
-    elif initial is not None and "_prepared" in initial.__dict__:
-        prepared = initial.__dict__["_prepared"]
-    else:
-        raise FitError("refine_ellipsoid needs the points, or an initial Ellipsoid returned by "
-                       "fit_ellipsoid (whose points it then refines)")
+    prepared = (prepare(points, 3, 9, "ellipsoid", nan_policy) if points is not None
+                else getattr(initial, "__dict__", {}).get("_prepared"))
+    require(prepared is not None, "refine_ellipsoid needs the points, or an initial Ellipsoid "
+            "returned by fit_ellipsoid (whose points it then refines)", FitError)
     if initial is None:
         initial = _fit_ellipsoid(prepared, 4.0, K_SEARCH_MAX)
     return _refine(prepared, initial, max_nfev)
@@ -459,10 +449,9 @@ def refine_ellipsoid(points=None, initial: Ellipsoid | None = None, *,
 
 def _refine(prepared, initial: Ellipsoid, max_nfev: int) -> Ellipsoid:
     """The kernel of :func:`refine_ellipsoid`: orthogonal distances from ``initial``."""
-    center0 = (initial.center - prepared.mean) / prepared.scale
-    radii0 = initial.radii / prepared.scale
     problem = _OrthogonalDistance(prepared.unit, np.array(initial.axes))
-    x0 = np.concatenate([center0, np.log(radii0), np.zeros(3)])
+    x0 = np.concatenate([(initial.center - prepared.mean) / prepared.scale,
+                         np.log(initial.radii / prepared.scale), np.zeros(3)])
     # Tolerances near machine precision: the scaled problem is O(1), and on exact data the
     # residuals go to rounding level, which the invariance tests check to 1e-9 m.
     result = least_squares(problem.residuals, x0, jac=problem.jacobian, method="lm",
@@ -486,12 +475,10 @@ def _refine(prepared, initial: Ellipsoid, max_nfev: int) -> Ellipsoid:
     params = _polish(problem, params)
     radii = np.exp(params[3:6])
     rotation = lie._exp_so3(params[6:]) @ initial.axes
-    order = np.argsort(-radii, kind="stable")
-    axes = rotation[:, order]
-    if np.linalg.det(axes) < 0:
-        axes[:, 2] = -axes[:, 2]
+    order = np.argsort(-radii, kind="stable")  # (_canonical_axes makes them right-handed)
     return Ellipsoid._fitted(prepared.mean + prepared.scale * params[:3],
-                             prepared.scale * radii[order], _canonical_axes(axes), prepared,
+                             prepared.scale * radii[order], _canonical_axes(rotation[:, order]),
+                             prepared,
                              n_points=len(prepared.points), n_dropped=prepared.n_dropped,
                              method="orthogonal distance")
 
@@ -647,9 +634,8 @@ def ellipsoid_intervals(points, ellipsoid: Ellipsoid | None = None, *, level: fl
     bias = np.zeros(6)
     if correct_bias:
         raw = np.asarray(points, dtype=float)
-        finite = np.isfinite(raw).all(axis=1)
         try:
-            covariance = noise_covariance(raw)[finite]
+            covariance = noise_covariance(raw)[np.isfinite(raw).all(axis=1)]
         except ValueError as err:
             raise FitError(f"no bias correction: {err}; pass correct_bias=False") from None
         bias = _refinement_bias(prepared.points, ellipsoid, covariance, int(bias_pairs), seed)
