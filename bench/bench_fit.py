@@ -69,9 +69,9 @@ def run() -> dict:
     scatter = best_time(form_scatter, FAST_REPEATS)
     results["fit_ellipsoid_3600"] = _entry(
         ours, scatter, "forming D^T D (lower bound)",
-        "checks, centring/scaling, the 6+4 reduction (CholeskyQR2: two products with D), "
-        "eig, the result; the exact orthogonal "
-        "residuals (rms, max_abs) are computed when first read, see the next entry")
+        "checks, centring/scaling, D and one D^T D (the bound's own work), the 6+4 "
+        "reduction and 6x6 eig, the result; the exact orthogonal residuals (rms, max_abs) "
+        "are computed when first read, see the next entry")
     with_rms = best_time(lambda: fit_ellipsoid(points).rms, REPEATS)
     results["fit_ellipsoid_with_rms_3600"] = _entry(
         with_rms, scatter, "forming D^T D (lower bound)",
@@ -79,8 +79,8 @@ def run() -> dict:
     core = best_time(lambda: reduced_eigensystem(points), FAST_REPEATS)
     results["li_griffiths_core_3600"] = _entry(
         core, scatter, "forming D^T D (lower bound)",
-        "the algebraic part alone (reduced_eigensystem): checks, CholeskyQR2, 6x6 eig; no "
-        "residuals")
+        "the algebraic part alone (reduced_eigensystem): checks, D^T D, the 6+4 reduction, "
+        "6x6 eig; no residuals")
 
     truth = Ellipse(center=[0.2, -0.1], semi_axes=[0.11, 0.0773], angle=0.3)
     rng = np.random.default_rng(7)

@@ -100,7 +100,7 @@ def prepare(points, dim: int, min_points: int, what: str,
         # The RMS distance from the mean, added up point by point: the geometric sphere stops
         # on its cost's relative change, free to about 1e-9 of itself, and the stored
         # comparisons (data/compare_*.json, to nine digits) follow the last digit of the scale.
-        scale = math.sqrt(float(np.mean((coordinates * coordinates).sum(axis=0))))
+        scale = math.sqrt((coordinates * coordinates).sum(axis=0).sum() / n)
     # |x| <= |mean| + sqrt(n) scale bounds every coordinate; only past it are they searched.
     if not max(map(abs, mean.tolist())) + math.sqrt(n) * scale <= 1e100:
         largest = float(np.max(np.abs(array)))

@@ -168,11 +168,14 @@ class Ellipsoid(_Shape):
             axes = axes[:, order]
             if np.linalg.det(axes) < 0:
                 axes[:, 2] = -axes[:, 2]
-        self._set(center, radii, axes)
+        self._set(_frozen(center), _frozen(radii), _frozen(axes))
 
     def _set(self, center, radii, axes):
-        self.__dict__.update(center=_frozen(center), radii=_frozen(radii), axes=_frozen(axes),
-                             coefficients=_frozen(_quadric_from_geometry(center, radii, axes)))
+        """Store the geometry (arrays of this object's own, made read-only here)."""
+        coefficients = _quadric_from_geometry(center, radii, axes)
+        for array in (center, radii, axes, coefficients):
+            array.setflags(write=False)
+        self.__dict__.update(center=center, radii=radii, axes=axes, coefficients=coefficients)
 
     @classmethod
     def _fitted(cls, center, radii, axes, prepared, **diagnostics) -> Ellipsoid:

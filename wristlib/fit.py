@@ -18,6 +18,7 @@ Radii are reported longest first; the axes are the columns of a right-handed rot
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 from scipy.optimize import least_squares
@@ -154,11 +155,13 @@ def constraint_matrix(k: float = 4.0) -> np.ndarray:
     return constraint
 
 
+@lru_cache(maxsize=64)  # a fit asks for the same few k (4, or those of its search)
 def _constraint(k: float) -> np.ndarray:
-    """The block ``C1`` (6, 6) of :func:`constraint_matrix`, for a checked ``k``."""
+    """The block ``C1`` (6, 6) of :func:`constraint_matrix`, for a checked ``k``; read-only."""
     block = np.zeros((6, 6))
     block[:3, :3] = k / 2 - 1
     block[range(6), range(6)] = -1.0, -1.0, -1.0, -k, -k, -k
+    block.setflags(write=False)
     return block
 
 
