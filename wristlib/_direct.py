@@ -137,7 +137,7 @@ def eigensystem(schur: np.ndarray, constraint: np.ndarray):
     Returns
     -------
     eigenvalues : ndarray, shape (k,)
-        Real parts of the eigenvalues, as ``numpy.linalg.eig`` returns them. Each is
+        Real parts of the eigenvalues, in the order of LAPACK's dgeev (as numpy's eig). Each is
         ``u^T S u / u^T C1 u`` of its vector, the objective of eq. (5) per unit constraint.
     vectors : ndarray, shape (k, k)
         Unit eigenvectors (columns), real parts.

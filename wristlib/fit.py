@@ -201,7 +201,7 @@ class ReducedEigensystem:
     Attributes
     ----------
     eigenvalues : ndarray, shape (6,)
-        Eigenvalues of ``C1^-1 (S11 - S12 S22^-1 S21)`` as ``numpy.linalg.eig`` returns them.
+        Eigenvalues of ``C1^-1 (S11 - S12 S22^-1 S21)`` in dgeev's order (numpy's eig).
     vectors : ndarray, shape (6, 6)
         Unit eigenvectors ``u`` (columns): the quadratic coefficients ``a, b, c, f, g, h``.
     constraint_values : ndarray, shape (6,)
