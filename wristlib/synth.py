@@ -153,6 +153,18 @@ MAX_CROSSTALK_RAD = 0.5
 MAX_FRAMES = 10_000_000
 
 
+def _tolist(value):
+    """An array (or NumPy scalar) as the list (or number) JSON writes."""
+    return value.tolist()
+
+
+# How a truth file's fields that are neither arrays nor floats are read (by key).
+_CONVERT = {"seed": int, "n_frames": int, "mechanism": str, "parametrisation": str,
+            "segments": lambda value: tuple(dict(seg) for seg in value),
+            "forearm_markers": lambda value: {str(name): np.asarray(xyz, float).reshape(3)
+                                              for name, xyz in value.items()}}
+
+
 @dataclass(frozen=True, eq=False)
 class _Truth:
     """What the two truths share: their common fields, reading by key, JSON and its checks.
@@ -196,18 +208,10 @@ class _Truth:
         return key in self.keys()
 
     def to_dict(self) -> dict:
-        """Plain JSON-able values (lists for arrays)."""
-        out = {}
-        for key in self.keys():
-            value = getattr(self, key)
-            if isinstance(value, np.ndarray):
-                value = value.tolist()
-            elif key == "forearm_markers":
-                value = {name: np.asarray(xyz, float).tolist() for name, xyz in value.items()}
-            elif key == "segments":
-                value = [dict(seg) for seg in value]
-            out[key] = value
-        return out
+        """Plain JSON-able values (lists for arrays), in the order of the truth file."""
+        # Through JSON text and back: floats survive it exactly, tuples become lists.
+        values = {key: getattr(self, key) for key in self.keys()}
+        return json.loads(json.dumps(values, default=_tolist))
 
     @classmethod
     def from_dict(cls, data: dict):
@@ -218,19 +222,23 @@ class _Truth:
         WristlibError
             A field missing, of the wrong type or shape, or inconsistent with the others.
         """
-        _checks.require(isinstance(data, dict), f"a truth is a JSON object of fields; got "
-                                                f"{type(data).__name__}")
+        require = _checks.require
+        require(isinstance(data, dict), f"a truth is a JSON object of fields; got "
+                                        f"{type(data).__name__}")
         names = {f.name for f in fields(cls)}
         missing = sorted(names - set(data) - {"parametrisation"})
         kind = "two-axis truth" if cls is TwoAxisTruth else "truth"
-        _checks.require(not missing, f"the {kind} lacks the field(s) {missing}")
+        require(not missing, f"the {kind} lacks the field(s) {missing}")
         values = {key: cls._field(key, data[key]) for key in names & set(data)}
-        _checks.require(values["rate_hz"] > 0,
-                        f"the truth's rate_hz must be positive, got {values['rate_hz']}")
+        require(values["rate_hz"] > 0, f"the truth's rate_hz must be positive, got "
+                                       f"{values['rate_hz']}")
         n = values["n_frames"]
         for key in ("flexion_rad", "deviation_rad"):
-            _checks.require(len(values[key]) == n, f"the truth has n_frames = {n} but "
-                                                   f"{len(values[key])} values of {key}")
+            require(len(values[key]) == n, f"the truth has n_frames = {n} but "
+                                           f"{len(values[key])} values of {key}")
+        for seg in values["segments"]:
+            require({"name", "start_s", "stop_s"} <= set(seg), f"each segment of the truth "
+                    f"needs name, start_s and stop_s; got {seg}")
         cls._check(values)
         return cls(**values)
 
@@ -244,21 +252,8 @@ class _Truth:
         if shape is not None:
             return _checks.shaped(value, shape, f"the truth's {key}", "SI units", leading=0)
         try:
-            if key == "forearm_markers":
-                return {str(name): np.asarray(xyz, float).reshape(3)
-                        for name, xyz in value.items()}
-            if key == "segments":
-                segments = tuple(dict(seg) for seg in value)
-                for seg in segments:
-                    _checks.require({"name", "start_s", "stop_s"} <= set(seg), f"each segment "
-                                    f"of the truth needs name, start_s and stop_s; got {seg}")
-                return segments
-            if key in ("seed", "n_frames"):
-                return int(value)
-            return value if key in ("mechanism", "parametrisation") else float(value)
+            return _CONVERT.get(key, float)(value)
         except (TypeError, ValueError, AttributeError) as err:
-            if isinstance(err, WristlibError):
-                raise
             raise WristlibError(f"the truth's field {key!r} is malformed ({value!r:.60}): "
                                 f"{err}") from None
 
@@ -453,14 +448,17 @@ def two_axis_point(flexion_rad, deviation_rad, flexion_axis_point, flexion_axis,
     return c1 + (lie.exp_so3(a1, alpha) @ inner[..., None])[..., 0]
 
 
-def _two_axis_geometry(center, axes, offset, skew, lever):
-    """``c1, a1, c2, a2, m0`` of the two-axis wrist placed in the ellipsoid truth's frame."""
+def _two_axis_geometry(center, axes, offset, skew) -> dict:
+    """The two-axis truth's own fields, its wrist placed in the ellipsoid truth's frame."""
     e1, e2, e3 = axes.T
     # Flexion (α > 0) turns the distal marker towards +e2 (palmar), so it is about +e3; radial
     # deviation (β > 0) towards +e3, so about -e2. Tilting a2 towards e3 keeps it normal to
     # e1, so the offset along e1 stays the common perpendicular of the two lines.
     a2 = -np.cos(skew) * e2 + np.sin(skew) * e3
-    return center, e3, center + offset * e1, a2, center + lever * e1
+    return dict(flexion_axis_point=center, flexion_axis=e3,
+                deviation_axis_point=center + offset * e1, deviation_axis=a2,
+                marker_rest=center + TWO_AXIS_LEVER_M * e1,
+                axes_angle_rad=float(np.arccos(np.clip(e3 @ a2, -1, 1))))
 
 
 def hand_surface(truth: CaptureTruth | TwoAxisTruth, flexion_rad, deviation_rad) -> np.ndarray:
@@ -517,37 +515,29 @@ def _smootherstep(x):
 
 def _angles(time, duration, flex_range, dev_range, crosstalk):
     """Per-frame wrist angles and the segments (module docstring)."""
-    alpha = np.zeros_like(time)
-    beta = np.zeros_like(time)
+    alpha, beta = np.zeros_like(time), np.zeros_like(time)
     flex_mid, flex_amp = flex_range.mean(), np.ptp(flex_range) / 2
     dev_mid, dev_amp = dev_range.mean(), np.ptp(dev_range) / 2
-    segments = []
-    start = 0.0
+    segments, start = [], 0.0
     for name, share, period in zip(SEGMENT_NAMES, _SEGMENT_SHARE, _SEGMENT_PERIOD_S, strict=True):
-        stop = duration if name == SEGMENT_NAMES[-1] else start + share * duration
+        last = name == SEGMENT_NAMES[-1]
+        stop = duration if last else start + share * duration
         length = stop - start
-        cycles = max(1, round(length / period))
-        inside = (time >= start) & ((time < stop) | (name == SEGMENT_NAMES[-1]))
+        inside = (time >= start) & ((time < stop) | last)
         s = (time[inside] - start) / length
-        phase = 2 * np.pi * cycles * s
+        phase = 2 * np.pi * max(1, round(length / period)) * s
+        sin, cos = np.sin(phase), np.cos(phase)
+        # (flexion, deviation) of each segment. Extension comes with radial, flexion with ulnar
+        # deviation (the dart-thrower's coupling of the real wrist).
+        a, b = {"flexion_extension": (flex_mid + flex_amp * sin, -crosstalk * sin),
+                "radial_ulnar_deviation": (crosstalk * sin, dev_mid + dev_amp * sin),
+                "circumduction": (flex_mid + flex_amp * sin, dev_mid + dev_amp * cos)}[name]
         # Each segment starts and ends at the neutral posture with zero velocity, so segments
         # join smoothly: the envelope rises over the first and falls over the last second
         # (a quarter of the segment if it is shorter than 4 s).
         ramp = min(1.0, length / 4) / length
         envelope = _smootherstep(s / ramp) * _smootherstep((1 - s) / ramp)
-        if name == "flexion_extension":
-            a = flex_mid + flex_amp * np.sin(phase)
-            # Extension comes with radial, flexion with ulnar deviation (the dart-thrower's
-            # coupling of the real wrist).
-            b = -crosstalk * np.sin(phase)
-        elif name == "radial_ulnar_deviation":
-            b = dev_mid + dev_amp * np.sin(phase)
-            a = crosstalk * np.sin(phase)
-        else:
-            a = flex_mid + flex_amp * np.sin(phase)
-            b = dev_mid + dev_amp * np.cos(phase)
-        alpha[inside] = envelope * a
-        beta[inside] = envelope * b
+        alpha[inside], beta[inside] = envelope * a, envelope * b
         segments.append({"name": name, "start_s": float(start), "stop_s": float(stop)})
         start = stop
     return alpha, beta, tuple(segments)
@@ -588,18 +578,13 @@ def _dropouts(n, fraction, mean_run, rng):
         count += int(run.size - np.count_nonzero(run))
         run[:] = True
     # Trim the last run so that exactly the target is missing: the fraction is a promise.
-    excess = int(missing.sum()) - target
-    if excess > 0:
-        idx = np.flatnonzero(missing)[-excess:]
-        missing[idx] = False
+    missing[np.flatnonzero(missing)[target:]] = False
     return missing
 
 
-def simulate_capture(*, duration_s: float = 60.0, rate_hz: float = 60.0,
-                     radii_m=PAPER_RADII_M, center_m=DEFAULT_CENTER_M, axes=None,
-                     flexion_range_rad=FLEXION_RANGE_RAD,
-                     deviation_range_rad=DEVIATION_RANGE_RAD,
-                     crosstalk_rad: float = CROSSTALK_RAD,
+def simulate_capture(*, duration_s: float = 60.0, rate_hz: float = 60.0, radii_m=PAPER_RADII_M,
+                     center_m=DEFAULT_CENTER_M, axes=None, flexion_range_rad=FLEXION_RANGE_RAD,
+                     deviation_range_rad=DEVIATION_RANGE_RAD, crosstalk_rad: float = CROSSTALK_RAD,
                      noise_m: float = PAPER_NOISE_M, soft_tissue_m: float = 0.0,
                      dropout_fraction: float = 0.0, dropout_mean_run_s: float = 0.2,
                      depression_depth_m: float = 0.0,
@@ -658,133 +643,130 @@ def simulate_capture(*, duration_s: float = 60.0, rate_hz: float = 60.0,
     truth : CaptureTruth or TwoAxisTruth
         The model behind it, in the forearm frame of eq. (1).
     """
-    mechanism = _check_mechanism(mechanism, radii_m, depression_depth_m, offset_m, skew_rad)
-    p = _check_parameters(duration_s, rate_hz, radii_m, center_m, axes, flexion_range_rad,
-                          deviation_range_rad, crosstalk_rad, noise_m, soft_tissue_m,
-                          dropout_fraction, dropout_mean_run_s, depression_depth_m,
-                          depression_width_rad, forearm_motion, seed)
-    n, rate = p["n"], p["rate"]
-    time = np.arange(n) / rate
-    alpha, beta, segments = _angles(time, n / rate, p["flex_range"], p["dev_range"],
-                                    p["crosstalk"])
-    middle = np.array([p["flex_range"].mean(), p["dev_range"].mean()])
-    if mechanism == "two_axis":
-        c1, a1, c2, a2, m0 = _two_axis_geometry(p["center"], p["axes"], float(offset_m),
-                                                float(skew_rad), TWO_AXIS_LEVER_M)
-        hand = two_axis_point(alpha, beta, c1, a1, c2, a2, m0)
-        kind, own = TwoAxisTruth, dict(
-            mechanism="two_axis", flexion_axis_point=c1, flexion_axis=a1,
-            deviation_axis_point=c2, deviation_axis=a2, marker_rest=m0, offset_m=float(offset_m),
-            axes_angle_rad=float(np.arccos(np.clip(a1 @ a2, -1, 1))))
+    p = _parameters(dict(locals()))  # the arguments by name, checked
+    time = np.arange(p["n_frames"]) / p["rate_hz"]
+    p["flexion_rad"], p["deviation_rad"], p["segments"] = _angles(
+        time, p["duration_s"], p["flexion_range_rad"], p["deviation_range_rad"], p["crosstalk_rad"])
+    if p["mechanism"] == "two_axis":
+        kind = TwoAxisTruth
+        p |= _two_axis_geometry(p["center"], p["axes"], p["offset_m"], p["skew_rad"])
     else:
-        hand = _hollow_point(alpha, beta, p["center"], p["axes"], p["radii"], p["depth"],
-                             p["width"], middle)
-        kind, own = CaptureTruth, dict(
-            center=p["center"], axes=p["axes"], radii=p["radii"], depression_depth_m=p["depth"],
-            depression_width_rad=p["width"], depression_center_rad=middle)
-    truth = kind(**own, noise_m=p["noise"], seed=p["seed"], rate_hz=rate, duration_s=n / rate,
-                 n_frames=n, segments=segments, flexion_rad=alpha, deviation_rad=beta,
-                 flexion_range_rad=p["flex_range"], deviation_range_rad=p["dev_range"],
-                 crosstalk_rad=p["crosstalk"], soft_tissue_m=p["soft"],
-                 forearm_markers={m: np.asarray(xyz, float)
-                                  for m, xyz in FOREARM_MARKERS_M.items()},
-                 dropout_fraction=p["fraction"], forearm_motion=p["motion"])
-    return _capture(time, hand, alpha, beta, p, mechanism), truth
+        kind = CaptureTruth
+        p["depression_center_rad"] = np.array([p["flexion_range_rad"].mean(),
+                                               p["deviation_range_rad"].mean()])
+    truth = kind(**{f.name: p[f.name] for f in fields(kind) if f.name in p})
+    return _capture(truth, p["dropout_mean_run_s"] * p["rate_hz"]), truth
 
 
-def _capture(time, hand, alpha, beta, p: dict, mechanism: str) -> Capture:
-    """The four markers in the laboratory: sway, soft tissue, noise and drop-outs added."""
-    n = time.size
+def _capture(truth: _Truth, mean_run: float) -> Capture:
+    """The truth's four markers in the laboratory: sway, soft tissue, noise and drop-outs added.
+
+    ``mean_run`` is the mean length of a run of drop-outs, in frames.
+    """
+    n, rate = truth.n_frames, truth.rate_hz
+    time = np.arange(n) / rate
     sway_rng, noise_rng, soft_rng, drop_rng = (np.random.default_rng(s) for s in
-                                               np.random.SeedSequence(p["seed"]).spawn(4))
+                                               np.random.SeedSequence(truth.seed).spawn(4))
     names = ("q1", "q2", "q3", "p")
     local = np.stack([np.broadcast_to(FOREARM_MARKERS_M[m], (n, 3)) for m in names[:3]]
-                     + [hand])
-    if p["soft"] > 0:
-        local = local + _soft_tissue(alpha, beta, p["flex_range"], p["dev_range"], p["soft"],
-                                     soft_rng, 4)
-    rotation, origin = _forearm_pose(time, p["motion"], sway_rng)
+                     + [hand_path(truth)])
+    if truth.soft_tissue_m > 0:
+        local = local + _soft_tissue(truth.flexion_rad, truth.deviation_rad,
+                                     truth.flexion_range_rad, truth.deviation_range_rad,
+                                     truth.soft_tissue_m, soft_rng, 4)
+    rotation, origin = _forearm_pose(time, truth.forearm_motion, sway_rng)
     lab = np.einsum("nij,mnj->mni", rotation, local) + origin
-    lab = lab + noise_rng.normal(scale=p["noise"], size=lab.shape) if p["noise"] > 0 else lab
-    if p["fraction"] > 0:
+    if truth.noise_m > 0:
+        lab = lab + noise_rng.normal(scale=truth.noise_m, size=lab.shape)
+    if truth.dropout_fraction > 0:
         for m in range(len(names)):
-            lab[m, _dropouts(n, p["fraction"], p["mean_run"], drop_rng)] = np.nan
-    kind = "two-axis " if mechanism == "two_axis" else ""
-    return Capture(time, dict(zip(names, lab, strict=True)), p["rate"], source_units="m",
+            lab[m, _dropouts(n, truth.dropout_fraction, mean_run, drop_rng)] = np.nan
+    kind = "two-axis " if isinstance(truth, TwoAxisTruth) else ""
+    return Capture(time, dict(zip(names, lab, strict=True)), rate, source_units="m",
                    description=f"simulated {kind}wrist capture (wristlib.synth, seed "
-                               f"{p['seed']})")
+                               f"{truth.seed})")
 
 
-def _check_parameters(duration_s, rate_hz, radii_m, center_m, axes, flexion_range_rad,
-                      deviation_range_rad, crosstalk_rad, noise_m, soft_tissue_m,
-                      dropout_fraction, dropout_mean_run_s, depression_depth_m,
-                      depression_width_rad, forearm_motion, seed) -> dict:
-    """The parameters of :func:`simulate_capture`, checked, by short name."""
+# The scalar parameters of simulate_capture: (name, what it holds, whether 0 is allowed).
+_SCALARS = (("crosstalk_rad", "radians", True), ("noise_m", "metres", True),
+            ("soft_tissue_m", "metres", True), ("dropout_fraction", "a share of the frames", True),
+            ("depression_depth_m", "metres", True), ("depression_width_rad", "radians", False),
+            ("forearm_motion", "a scale", True), ("dropout_mean_run_s", "seconds", False))
+
+
+def _parameters(a: dict) -> dict:
+    """The arguments ``a`` of :func:`simulate_capture`, checked, under the truth's field names.
+
+    Also ``n_frames``, ``duration_s`` (of whole frames) and ``forearm_markers``.
+    """
     require, positive = _checks.require, _checks.positive
-    rate = positive(rate_hz, "rate_hz", "hertz")
-    n = int(round(positive(duration_s, "duration_s", "seconds") * rate))
+    p = _mechanism(a)
+    rate = p["rate_hz"] = positive(a["rate_hz"], "rate_hz", "hertz")
+    n = p["n_frames"] = int(round(positive(a["duration_s"], "duration_s", "seconds") * rate))
     require(n >= 10, f"duration_s * rate_hz gives {n} frames; at least 10 are needed")
     require(n <= MAX_FRAMES, f"duration_s * rate_hz gives {n:.3g} frames; at most "
                              f"{MAX_FRAMES:.0e} are simulated (4 markers of {n:.3g} frames "
                              f"would take {n * 96 / 1e9:.3g} GB)")
-    radii = _checks.shaped(radii_m, (3,), "radii_m", "three lengths in metres", leading=0)
+    p["duration_s"] = n / rate
+    radii = p["radii"] = _checks.shaped(a["radii_m"], (3,), "radii_m", "three lengths in metres",
+                                        leading=0)
     require(np.all(radii > 0), f"radii_m must be three positive lengths in metres, got "
-                               f"{radii_m!r}")
+                               f"{a['radii_m']!r}")
     require(np.all(radii <= MAX_RADIUS_M), f"radii_m={tuple(radii.tolist())} m is not a wrist "
             f"(semi-axes of at most {MAX_RADIUS_M} m); did you give millimetres?")
-    center = _checks.shaped(center_m, (3,), "center_m", "a point in metres", leading=0)
+    center = p["center"] = _checks.shaped(a["center_m"], (3,), "center_m", "a point in metres",
+                                          leading=0)
     distance = np.linalg.norm(center)
     require(distance <= MAX_CENTER_M, f"center_m={tuple(center.tolist())} m puts the joint "
             f"{distance:.3g} m from the forearm markers; did you give millimetres?")
-    axes = _checks.rotation(_checks.shaped(DEFAULT_AXES if axes is None else axes, (3, 3),
-                                           "axes", "a rotation matrix", leading=0),
-                            "axes", "its columns are the ellipsoid's unit axes")
-    crosstalk = positive(crosstalk_rad, "crosstalk_rad", "radians", zero=True)
-    require(crosstalk <= MAX_CROSSTALK_RAD, f"crosstalk_rad={crosstalk!r} is more than "
-            f"{MAX_CROSSTALK_RAD:.3g} rad; did you give degrees?")
-    noise = positive(noise_m, "noise_m", "metres", zero=True)
-    soft = positive(soft_tissue_m, "soft_tissue_m", "metres", zero=True)
-    for name, value in (("noise_m", noise), ("soft_tissue_m", soft)):
-        require(value < radii.min() / 2, f"{name}={value!r} m is not small against the "
+    axes = _checks.shaped(DEFAULT_AXES if a["axes"] is None else a["axes"], (3, 3), "axes",
+                          "a rotation matrix", leading=0)
+    p["axes"] = _checks.rotation(axes, "axes", "its columns are the ellipsoid's unit axes")
+    p |= {name: positive(a[name], name, what, zero=zero) for name, what, zero in _SCALARS}
+    require(p["crosstalk_rad"] <= MAX_CROSSTALK_RAD, f"crosstalk_rad={p['crosstalk_rad']!r} is "
+            f"more than {MAX_CROSSTALK_RAD:.3g} rad; did you give degrees?")
+    for name in ("noise_m", "soft_tissue_m"):
+        require(p[name] < radii.min() / 2, f"{name}={p[name]!r} m is not small against the "
                 f"wrist's smallest radius {radii.min()} m; did you give millimetres?")
-    fraction = positive(dropout_fraction, "dropout_fraction", "a share of the frames", zero=True)
+    fraction = p["dropout_fraction"]
     require(fraction < 1 and int(round(fraction * n)) < n, f"dropout_fraction must be below 1 "
-            f"and leave some frames: {dropout_fraction!r} of {n} frames rounds to all of them")
-    depth = positive(depression_depth_m, "depression_depth_m", "metres", zero=True)
-    require(depth < radii.min(), f"depression_depth_m {depth} m must be smaller than the "
-                                 f"smallest radius {radii.min()} m")
-    width = positive(depression_width_rad, "depression_width_rad", "radians")
-    require(width < np.pi, f"depression_width_rad={width!r} is wider than the whole range of "
-                           f"motion (pi rad); did you give degrees?")
-    motion = positive(forearm_motion, "forearm_motion", "a scale", zero=True)
-    require(motion <= 3, f"forearm_motion {motion} is beyond 3 times a natural sway; the "
-                         f"forearm would turn over")
-    return dict(n=n, rate=rate, radii=radii, center=center, axes=axes, crosstalk=crosstalk,
-                flex_range=_check_range("flexion_range_rad", flexion_range_rad),
-                dev_range=_check_range("deviation_range_rad", deviation_range_rad),
-                noise=noise, soft=soft, fraction=fraction, depth=depth, width=width,
-                motion=motion, seed=_checks.count(seed, "seed", "a non-negative integer"),
-                mean_run=positive(dropout_mean_run_s, "dropout_mean_run_s", "seconds") * rate)
+            f"and leave some frames: {a['dropout_fraction']!r} of {n} frames rounds to all of "
+            f"them")
+    require(p["depression_depth_m"] < radii.min(), f"depression_depth_m "
+            f"{p['depression_depth_m']} m must be smaller than the smallest radius "
+            f"{radii.min()} m")
+    require(p["depression_width_rad"] < np.pi, f"depression_width_rad="
+            f"{p['depression_width_rad']!r} is wider than the whole range of motion (pi rad); "
+            f"did you give degrees?")
+    require(p["forearm_motion"] <= 3, f"forearm_motion {p['forearm_motion']} is beyond 3 times "
+                                      f"a natural sway; the forearm would turn over")
+    for name in ("flexion_range_rad", "deviation_range_rad"):
+        p[name] = _check_range(name, a[name])
+    p["seed"] = _checks.count(a["seed"], "seed", "a non-negative integer")
+    p["forearm_markers"] = {m: np.asarray(xyz, float) for m, xyz in FOREARM_MARKERS_M.items()}
+    return p
 
 
-def _check_mechanism(mechanism, radii_m, depression_depth_m, offset_m, skew_rad) -> str:
-    """The mechanism's canonical name; parameters of the other mechanism are refused."""
-    name = mechanism.replace("-", "_") if isinstance(mechanism, str) else mechanism
+def _mechanism(a: dict) -> dict:
+    """The mechanism's canonical name and offset and skew; the other one's parameters refused."""
+    name = a["mechanism"].replace("-", "_") if isinstance(a["mechanism"], str) else a["mechanism"]
     _checks.require(name in MECHANISMS, f"mechanism must be one of {', '.join(MECHANISMS)} (or "
-                                        f"two-axis), got {mechanism!r}")
+                                        f"two-axis), got {a['mechanism']!r}")
     if name == "ellipsoid":
-        _checks.require(offset_m == TWO_AXIS_OFFSET_M and skew_rad == TWO_AXIS_SKEW_RAD,
+        _checks.require(a["offset_m"] == TWO_AXIS_OFFSET_M and a["skew_rad"] == TWO_AXIS_SKEW_RAD,
                         "offset_m and skew_rad describe the two-axis wrist; pass "
                         "mechanism='two_axis' to use them")
-        return name
-    _checks.require(np.allclose(np.asarray(radii_m, float), PAPER_RADII_M)
-                    and depression_depth_m == 0, "radii_m and depression_depth_m describe the "
-                    "ellipsoid; the two-axis wrist is set by offset_m and skew_rad")
-    for label, value, bound in (("offset_m", offset_m, 0.05), ("skew_rad", skew_rad, np.pi / 6)):
-        _checks.require(abs(_checks.number(value, label, "SI units")) < bound, f"{label} must be "
-                        f"a finite number of magnitude below {bound:.3g} (SI units), got "
-                        f"{value!r}; did you give millimetres or degrees?")
-    return name
+        return {"mechanism": name}
+    _checks.require(np.allclose(np.asarray(a["radii_m"], float), PAPER_RADII_M)
+                    and a["depression_depth_m"] == 0, "radii_m and depression_depth_m describe "
+                    "the ellipsoid; the two-axis wrist is set by offset_m and skew_rad")
+    out = {"mechanism": name}
+    for label, bound in (("offset_m", 0.05), ("skew_rad", np.pi / 6)):
+        out[label] = _checks.number(a[label], label, "SI units")
+        _checks.require(abs(out[label]) < bound, f"{label} must be a finite number of magnitude "
+                        f"below {bound:.3g} (SI units), got {a[label]!r}; did you give "
+                        f"millimetres or degrees?")
+    return out
 
 
 def save_truth(path, truth: CaptureTruth | TwoAxisTruth) -> Path:
