@@ -55,34 +55,38 @@ def _folder_exists(path, what: str = "") -> None:
     require(folder.is_dir(), f"the folder {folder}{what} does not exist; create it first")
 
 
-def _simulate(args) -> int:
-    from .capture import write_capture
-    from .formats import format_for
-    from .synth import save_truth, simulate_capture
+def arg_type(parse, message: str):
+    """An argparse ``type``: ``parse(text)``, or an error ``message.format(text)`` when that
+    raises a ValueError or gives None (e.g. ``"--k must be ..., got {!r}"``)."""
 
-    # Every check on the two output paths comes before anything is simulated or written, so
-    # that a wrong --truth never leaves a capture without its truth (or overwrites it).
-    out = Path(args.out)
-    format_for(out)  # an unknown extension is refused here, naming the formats
-    _folder_exists(out)
-    truth_path = Path(args.truth) if args.truth else truth_path_for(out)
-    require(truth_path.resolve() != out.resolve(), f"--truth {truth_path} is the output capture "
-            "itself; the truth would overwrite the capture: give the truth a different file name")
-    _folder_exists(truth_path, " of --truth")
-    for path in (out, truth_path):
-        require(not path.is_dir(), f"{path} is a folder; give a file name")
-    options = {name: getattr(args, name) for name, *_ in _SIMULATE_OPTIONS}
-    for name in [name for name in options if name.endswith(("_mm", "_deg"))]:
-        value = options.pop(name)
-        if value is not None:
-            si = value * 1e-3 if name.endswith("_mm") else float(np.deg2rad(value))
-            options[name.replace("_mm", "_m").replace("_deg", "_rad")] = si
-    capture, truth = simulate_capture(**options, **_mechanism_options(args))
-    write_capture(out, capture)
-    save_truth(truth_path, truth)
-    print(f"wrote {out} ({capture.n_frames} frames at {capture.rate_hz:g} Hz, markers "
-          f"{', '.join(capture.names)}) and its truth {truth_path}")
-    return 0
+    def convert(text: str):
+        try:
+            value = parse(text)
+        except ValueError:
+            value = None
+        if value is None:
+            raise argparse.ArgumentTypeError(message.format(text))
+        return value
+
+    return convert
+
+
+def add_units_argument(parser) -> None:
+    """``--units``, for a capture file whose length unit is missing or unknown."""
+    parser.add_argument("--units", metavar="UNIT", help="length unit of the file's coordinates "
+                        "(m, cm, mm, um), for a file without a known unit")
+
+
+def _add_options(parser, rows) -> None:
+    """``--name`` options from ``(name, default, help)`` rows: of the default's type (float for
+    None), a flag for a default of False."""
+    for name, default, text in rows:
+        flag = "--" + name.replace("_", "-")
+        if default is False:
+            parser.add_argument(flag, action="store_true", help=text)
+        else:
+            kind = float if default is None else type(default)
+            parser.add_argument(flag, type=kind, default=default, help=text)
 
 
 # simulate's options: (name, default, help); the unit is in the name, converted to SI.
@@ -103,18 +107,6 @@ _SIMULATE_OPTIONS = (
 )
 
 
-def _mechanism_options(args) -> dict:
-    """``simulate_capture``'s mechanism keyword, once each option is checked to belong to it."""
-    mechanism = args.mechanism.replace("-", "_")
-    if mechanism == "ellipsoid":
-        require(args.offset_mm is None and args.skew_deg is None, "--offset-mm and --skew-deg "
-                "describe the two-axis wrist; add --mechanism two-axis")
-    else:
-        require(not args.depression_depth_mm, "--depression-depth-mm belongs to the ellipsoid; "
-                "the two-axis wrist has no hollow")
-    return {"mechanism": mechanism}
-
-
 def _add_simulate(sim) -> None:
     sim.add_argument("out", metavar="OUT", help="output capture: .csv, .trc or .c3d")
     sim.add_argument("--truth", metavar="PATH", help="where to write the truth JSON "
@@ -125,20 +117,39 @@ def _add_simulate(sim) -> None:
                      "or two offset revolute axes")
 
 
-def _info(args) -> int:
-    from .capture import read_capture
-    from .markersets import matching_sets
+def _simulate(args) -> int:
+    from .capture import write_capture
+    from .formats import format_for
+    from .synth import save_truth, simulate_capture
 
-    capture = read_capture(args.file, **({"units": args.units} if args.units else {}))
-    print(f"file: {args.file}")
-    if capture.description:
-        print(f"description: {capture.description}")
-    print(capture.summary())
-    sets = matching_sets(capture)
-    print("marker sets: " + ("none of the known ones (plugingait, isb); name the markers with "
-                             "wristlib fit --forearm A,B,C --hand P" if not sets else ""))
-    for description in sets:
-        print(f"  {description}")
+    # Every check on the two output paths and the options comes before anything is simulated
+    # or written, so that a wrong --truth never leaves a capture without its truth (or
+    # overwrites it).
+    out = Path(args.out)
+    format_for(out)  # an unknown extension is refused here, naming the formats
+    truth_path = Path(args.truth) if args.truth else truth_path_for(out)
+    require(truth_path.resolve() != out.resolve(), f"--truth {truth_path} is the output capture "
+            "itself; the truth would overwrite the capture: give the truth a different file name")
+    for path, what in ((out, ""), (truth_path, " of --truth")):
+        _folder_exists(path, what)
+        require(not path.is_dir(), f"{path} is a folder; give a file name")
+    if args.mechanism == "ellipsoid":
+        require(args.offset_mm is None and args.skew_deg is None, "--offset-mm and --skew-deg "
+                "describe the two-axis wrist; add --mechanism two-axis")
+    else:
+        require(not args.depression_depth_mm, "--depression-depth-mm belongs to the ellipsoid; "
+                "the two-axis wrist has no hollow")
+    options = {name: getattr(args, name) for name, *_ in _SIMULATE_OPTIONS}
+    for name in [name for name in options if name.endswith(("_mm", "_deg"))]:
+        value = options.pop(name)
+        if value is not None:
+            si = value * 1e-3 if name.endswith("_mm") else float(np.deg2rad(value))
+            options[name.replace("_mm", "_m").replace("_deg", "_rad")] = si
+    capture, truth = simulate_capture(**options, mechanism=args.mechanism)
+    write_capture(out, capture)
+    save_truth(truth_path, truth)
+    print(f"wrote {out} ({capture.n_frames} frames at {capture.rate_hz:g} Hz, markers "
+          f"{', '.join(capture.names)}) and its truth {truth_path}")
     return 0
 
 
@@ -147,11 +158,30 @@ def _add_info(info) -> None:
     add_units_argument(info)
 
 
-def add_units_argument(parser) -> None:
-    """``--units``, for a capture file whose length unit is missing or unknown."""
-    parser.add_argument("--units", default=None, metavar="UNIT",
-                        help="length unit of the file's coordinates (m, cm, mm, um), for a file "
-                             "without a known unit")
+def _info(args) -> int:
+    from .capture import read_capture
+    from .markersets import matching_sets
+
+    capture = read_capture(args.file, units=args.units)
+    print(f"file: {args.file}")
+    if capture.description:
+        print(f"description: {capture.description}")
+    print(capture.summary())
+    sets = matching_sets(capture)
+    print("marker sets: " + ("" if sets else "none of the known ones (plugingait, isb); name the "
+                             "markers with wristlib fit --forearm A,B,C --hand P"))
+    for description in sets:
+        print(f"  {description}")
+    return 0
+
+
+def _add_coverage(cov) -> None:
+    cov.add_argument("out", metavar="OUT.json")
+    _add_options(cov, (("captures", 100, "captures (default 100)"),
+                       ("first_seed", 10_000, "first seed (10000)"),
+                       ("level", 0.95, "interval level (0.95)"),
+                       ("no_bias_correction", False,
+                        "the intervals about the uncorrected refined fit")))
 
 
 def _coverage(args) -> int:
@@ -168,25 +198,10 @@ def _coverage(args) -> int:
     return 0
 
 
-def _add_options(parser, rows) -> None:
-    """``--name`` options from ``(name, default, help)`` rows: of the default's type (float for
-    None), a flag for a default of False."""
-    for name, default, text in rows:
-        flag = "--" + name.replace("_", "-")
-        if default is False:
-            parser.add_argument(flag, action="store_true", help=text)
-        else:
-            kind = float if default is None else type(default)
-            parser.add_argument(flag, type=kind, default=default, help=text)
-
-
-def _add_coverage(cov) -> None:
-    cov.add_argument("out", metavar="OUT.json")
-    _add_options(cov, (("captures", 100, "captures (default 100)"),
-                       ("first_seed", 10_000, "first seed (10000)"),
-                       ("level", 0.95, "interval level (0.95)"),
-                       ("no_bias_correction", False,
-                        "the intervals about the uncorrected refined fit")))
+def _add_design(design) -> None:
+    design.add_argument("out", metavar="OUT.json")
+    _add_options(design, (("captures", 1, "captures per protocol (1)"),
+                          ("seed", 2009, "first seed (2009)")))
 
 
 def _design(args) -> int:
@@ -202,12 +217,6 @@ def _design(args) -> int:
     failed = sum(row["captures"] == 0 for row in chart["rows"])
     print(f"wrote {args.out} ({len(chart['rows'])} protocols, {failed} not fitted)")
     return 0
-
-
-def _add_design(design) -> None:
-    design.add_argument("out", metavar="OUT.json")
-    _add_options(design, (("captures", 1, "captures per protocol (1)"),
-                          ("seed", 2009, "first seed (2009)")))
 
 
 def _command_module(name: str):
