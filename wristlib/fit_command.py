@@ -22,31 +22,25 @@ from pathlib import Path
 import numpy as np
 
 from ._checks import require
+from .cli import add_units_argument, arg_type
 from .errors import FitError
 
 __all__ = ["add_arguments", "add_marker_arguments", "run", "fit_capture", "read_wrist",
            "marker_fields"]
 
 
-def _k(text: str):
-    if text == "search":
-        return text
-    try:
-        return float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"--k must be a number > 3 or 'search', got {text!r}") from None
+def _names(text: str) -> tuple[str, str, str] | None:
+    names = tuple(part.strip() for part in text.split(","))
+    return names if len(names) == len(set(names)) == 3 and all(names) else None
 
 
-def _level(text: str) -> float:
-    try:
-        level = float(text)
-    except ValueError:
-        level = float("nan")
-    if not 0 < level < 1:
-        raise argparse.ArgumentTypeError(f"--ci needs a level between 0 and 1 (e.g. 0.95), "
-                                         f"got {text!r}")
-    return level
+# The options' argparse types: the value, or the message when the text is not one.
+_forearm = arg_type(_names, "--forearm needs three different marker names separated by commas "
+                            "(q1,q2,q3: a plane needs three points), got {!r}")
+_k = arg_type(lambda text: text if text == "search" else float(text),
+              "--k must be a number > 3 or 'search', got {!r}")
+_level = arg_type(lambda text: float(text) if 0 < float(text) < 1 else None,
+                  "--ci needs a level between 0 and 1 (e.g. 0.95), got {!r}")
 
 
 def _intervals(result: dict, level: float) -> tuple[dict | None, str | None]:
@@ -57,37 +51,24 @@ def _intervals(result: dict, level: float) -> tuple[dict | None, str | None]:
         return None, (f"no interval: the refinement failed ({result['refine_error']}), so the "
                       f"data do not determine the ellipsoid")
     try:
-        ci = ellipsoid_intervals(result["points"], result["refined"],
-                                 level=level)
+        ci = ellipsoid_intervals(result["points"], result["refined"], level=level)
     except FitError as err:
         return None, f"no interval: {err}"
     return {"radii_ci": ci.radii.tolist(), "center_ci": ci.center.tolist(),
             "ci_level": level, "ci_method": ci.method}, None
 
 
-def _names(text: str) -> tuple[str, str, str]:
-    names = tuple(part.strip() for part in text.split(","))
-    if len(names) != 3 or not all(names) or len(set(names)) != 3:
-        raise argparse.ArgumentTypeError(
-            f"--forearm needs three different marker names separated by commas (q1,q2,q3: a "
-            f"plane needs three points), got {text!r}")
-    return names
-
-
 def add_marker_arguments(parser: argparse.ArgumentParser) -> None:
     """Add CAPTURE and the options that pick its markers (also those of ``wristlib compare``)."""
-    from .cli import add_units_argument
-
     parser.add_argument("capture", metavar="CAPTURE", help="capture file: .csv, .trc or .c3d")
-    parser.add_argument("--forearm", type=_names, default=None, metavar="A,B,C",
+    parser.add_argument("--forearm", type=_forearm, metavar="A,B,C",
                         help="the three forearm markers playing q1, q2, q3 of eq. (1) "
                              "(default q1,q2,q3)")
-    parser.add_argument("--hand", default=None, metavar="P",
-                        help="the hand marker playing p (default p)")
-    parser.add_argument("--markerset", choices=("plugingait", "isb"), default=None,
+    parser.add_argument("--hand", metavar="P", help="the hand marker playing p (default p)")
+    parser.add_argument("--markerset", choices=("plugingait", "isb"),
                         help="take the markers from a named marker set instead of --forearm "
                              "and --hand (needs --side)")
-    parser.add_argument("--side", choices=("R", "L"), default=None,
+    parser.add_argument("--side", choices=("R", "L"),
                         help="the arm for --markerset; L is mirrored so that the axes mean the "
                              "same as on a right arm")
     add_units_argument(parser)
@@ -106,7 +87,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-figure", action="store_true", help="do not write Figure 3")
     parser.add_argument("--mesh", metavar="PATH",
                         help="also export the refined joint surface as .glb or .stl")
-    parser.add_argument("--ci", type=_level, default=None, metavar="LEVEL",
+    parser.add_argument("--ci", type=_level, metavar="LEVEL",
                         help="confidence intervals of the refined radii and centre at LEVEL "
                              "(e.g. 0.95; linearised least squares, wristlib.fit."
                              "ellipsoid_intervals)")
@@ -146,7 +127,7 @@ def read_wrist(path, forearm=None, hand=None, markerset=None, side=None, units=N
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        capture = read_capture(path, **({"units": units} if units is not None else {}))
+        capture = read_capture(path, units=units)
         markers = _choose_markers(capture, forearm, hand, markerset, side)
         require(markers.hand not in markers.forearm, f"the hand marker {markers.hand!r} is one "
                 f"of the forearm markers; it does not move relative to the forearm", FitError)
@@ -291,13 +272,9 @@ def _report(args, result, best, written) -> dict:
     n_frames, n_used = len(result["valid"]), int(np.count_nonzero(result["valid"]))
     intervals, ci_error = _intervals(result, args.ci) if args.ci else (None, None)
     return {
-        "capture": str(args.capture),
-        **marker_fields(result["markers"]),
-        "frames": n_frames,
-        "frames_used": n_used,
-        "frames_skipped": n_frames - n_used,
-        "dropouts": result["dropouts"],
-        "warnings": result["warnings"],
+        "capture": str(args.capture), **marker_fields(result["markers"]),
+        "frames": n_frames, "frames_used": n_used, "frames_skipped": n_frames - n_used,
+        "dropouts": result["dropouts"], "warnings": result["warnings"],
         "algebraic": result["algebraic"].as_dict(),
         "refined": None if refined is None else refined.as_dict() | (intervals or {}),
         "refine_error": result["refine_error"],
@@ -322,9 +299,9 @@ def _lines(report: dict, result: dict) -> list[str]:
     if refined is not None:
         lines += _describe("ellipsoid, refined", refined)
     else:
-        lines.append(f"ellipsoid, refined: failed ({report['refine_error']})")
-        lines.append("why the data do not determine a refined ellipsoid:")
-        lines += ["  " + line for line in result["diagnosis"].summary().splitlines()]
+        lines += [f"ellipsoid, refined: failed ({report['refine_error']})",
+                  "why the data do not determine a refined ellipsoid:",
+                  *("  " + line for line in result["diagnosis"].summary().splitlines())]
     if refined is not None and "radii_ci" in refined:
         lines.append(f"  {100 * refined['ci_level']:g} % intervals (cm): radii "
                      f"{_cm(refined['radii_ci'])}; centre {_cm(refined['center_ci'])}")
@@ -336,17 +313,14 @@ def _lines(report: dict, result: dict) -> list[str]:
     return lines + _written(report, result["markers"])
 
 
-def _written(written: dict, markers) -> list[str]:
+def _written(report: dict, markers) -> list[str]:
     """One line per file written."""
     where = " in the left arm's own forearm frame, unmirrored" if markers.mirrored else ""
-    says = {"figure": "Figure 3", "mesh": "the joint surface",
-            "osim": "the OpenSim model", "trc": "the capture as TRC"}
-    lines = []
-    for key, what in says.items():
-        if written[key]:
-            note = f"{where} (masses and inertias are placeholders)" if key == "osim" else ""
-            lines.append(f"wrote {what} to {written[key]}{note}")
-    return lines
+    says = {"figure": ("Figure 3", ""), "mesh": ("the joint surface", ""),
+            "osim": ("the OpenSim model", f"{where} (masses and inertias are placeholders)"),
+            "trc": ("the capture as TRC", "")}
+    return [f"wrote {what} to {report[key]}{note}" for key, (what, note) in says.items()
+            if report[key]]
 
 
 # A left arm is fitted mirrored, y' -> -y' (wristlib.markersets).
@@ -369,18 +343,15 @@ def _write_opensim(args, result, best):
     """``--osim`` and ``--trc``: the OpenSim model of the fit and the capture beside it."""
     from .osim import wrist_model, write_osim, write_trc
 
+    markers, points = result["markers"], result["points"]
     osim_path = trc_path = None
-    markers = result["markers"]
-    if getattr(args, "osim", None):
-        points = result["points"]
+    if args.osim:
         if markers.mirrored:
             best, points = _unmirrored(best), points * _MIRROR
-        model = wrist_model(best, result["capture"], points,
-                            forearm=markers.forearm, hand=markers.hand)
+        model = wrist_model(best, result["capture"], points, markers.forearm, markers.hand)
         osim_path = write_osim(args.osim, model)
-    if getattr(args, "trc", None):
+    if args.trc:
         # The markers the model carries, not the whole capture: a capture's other markers
         # (a stick, a puck) may have names that OpenSim refuses.
-        used = result["capture"].select([*markers.forearm, markers.hand])
-        trc_path = write_trc(args.trc, used)
+        trc_path = write_trc(args.trc, result["capture"].select([*markers.forearm, markers.hand]))
     return osim_path, trc_path
