@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from ._checks import require
+from .cli import arg_type, truth_path_for
 from .errors import WristlibError
 from .fit_command import add_marker_arguments, marker_fields, read_wrist
 
@@ -34,26 +35,19 @@ DEFAULT_BLOCKS = 5
 MODEL_NAMES = ("sphere", "ellipsoid_k4", "ellipsoid", "two_axis")
 
 
-def _folds(text: str):
-    if text == "segments":
-        return text
-    try:
-        k = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"--folds must be 'segments' or a number of blocks >= 2, got {text!r}") from None
-    if k < 2:
-        raise argparse.ArgumentTypeError(f"--folds needs at least 2 blocks, got {k}")
-    return k
+def _fold_choice(text: str):
+    return text if text == "segments" else (int(text) if int(text) >= 2 else None)
 
 
-def _models(text: str) -> tuple[str, ...]:
+def _model_names(text: str) -> tuple[str, ...] | None:
     names = tuple(part.strip() for part in text.split(",") if part.strip())
-    unknown = [name for name in names if name not in MODEL_NAMES]
-    if not names or unknown:
-        raise argparse.ArgumentTypeError(f"--models takes a comma-separated list of "
-                                         f"{', '.join(MODEL_NAMES)}; got {text!r}")
-    return names
+    return names if names and set(names) <= set(MODEL_NAMES) else None
+
+
+# The options' argparse types: the value, or the message when the text is not one.
+_folds = arg_type(_fold_choice, "--folds must be 'segments' or a number of blocks >= 2, got {!r}")
+_models = arg_type(_model_names, f"--models takes a comma-separated list of "
+                                 f"{', '.join(MODEL_NAMES)}; got {{!r}}")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -70,15 +64,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _segments_beside(path: Path):
     """The segments of the truth file beside the capture, or None."""
-    from .cli import truth_path_for
     from .synth import _read_json
 
     try:
         data = _read_json(truth_path_for(path), "truth file")
     except (OSError, WristlibError):
         return None
-    segments = data.get("segments") if isinstance(data, dict) else None
-    return segments or None
+    return (data.get("segments") if isinstance(data, dict) else None) or None
 
 
 def compare_capture(path, forearm=None, hand=None, folds=None, models=None, *, markerset=None,
@@ -90,13 +82,8 @@ def compare_capture(path, forearm=None, hand=None, folds=None, models=None, *, m
     is passed to the reader. The reader's and the rigidity check's warnings are in
     ``"warnings"``.
     """
-    from .evaluate import (
-        MODELS,
-        N_RESAMPLES,
-        block_folds,
-        cross_validate,
-        segment_folds,
-    )
+    from .evaluate import MODELS, N_RESAMPLES, block_folds, cross_validate, segment_folds
+
     path = Path(path)
     capture, markers, points, valid, messages = read_wrist(path, forearm, hand, markerset, side,
                                                            units)
@@ -112,17 +99,13 @@ def compare_capture(path, forearm=None, hand=None, folds=None, models=None, *, m
     block_frames = max(1, int(round(capture.rate_hz)))
     scores = cross_validate(points, chosen, tuple(models or MODELS), block_frames=block_frames)
     return {
-        "capture": str(path),
-        **marker_fields(markers),
-        "markers": markers.describe(),
-        "warnings": messages,
-        "frames": int(capture.n_frames),
+        "capture": str(path), **marker_fields(markers), "markers": markers.describe(),
+        "warnings": messages, "frames": int(capture.n_frames),
         "frames_used": int(np.count_nonzero(valid)),
         "folds": [{"name": f.name, "frames": int(np.count_nonzero(f.test & valid))}
                   for f in chosen],
         "resampling": {"what": "contiguous sub-blocks of held-out frames, with replacement",
-                       "block_frames": block_frames, "n_resamples": N_RESAMPLES,
-                       "level": 0.95},
+                       "block_frames": block_frames, "n_resamples": N_RESAMPLES, "level": 0.95},
         "models": {name: _model_json(score) for name, score in scores.items()},
     }
 
