@@ -152,11 +152,7 @@ def xyz_angles(R) -> np.ndarray:
 def forearm_pose(forearm_q) -> np.ndarray:
     """The forearm's pose in ground for FreeJoint coordinates (…, 6), shape (…, 4, 4)."""
     q = np.asarray(forearm_q, dtype=float)
-    G = np.zeros(q.shape[:-1] + (4, 4))
-    G[..., :3, :3] = xyz_rotation(q[..., :3])
-    G[..., :3, 3] = q[..., 3:]
-    G[..., 3, 3] = 1.0
-    return G
+    return lie._se3(xyz_rotation(q[..., :3]), q[..., 3:])
 
 
 def joint_axes(ellipsoid: Ellipsoid, points) -> tuple[np.ndarray, np.ndarray]:
@@ -183,14 +179,10 @@ def joint_axes(ellipsoid: Ellipsoid, points) -> tuple[np.ndarray, np.ndarray]:
     d /= np.linalg.norm(d, axis=1, keepdims=True)
     mean = d.mean(axis=0)
     k = int(np.argmax(np.abs(mean)))
-    others = [i for i in range(3) if i != k]
-    i = min(others, key=lambda j: float(np.max(np.abs(d[:, j]))))
-    j = others[0] if others[1] == i else others[1]
-    z = np.sign(mean[k]) * ellipsoid.axes[:, k]
-    x = ellipsoid.axes[:, i]
-    y = np.cross(z, x)
-    return np.array([ellipsoid.radii[i], ellipsoid.radii[j], ellipsoid.radii[k]]), \
-        np.column_stack([x, y, z])
+    # x: of the two other axes, the one the hand comes least close to (the first on a tie)
+    i, j = sorted((i for i in range(3) if i != k), key=lambda j: float(np.max(np.abs(d[:, j]))))
+    x, z = ellipsoid.axes[:, i], np.sign(mean[k]) * ellipsoid.axes[:, k]
+    return ellipsoid.radii[[i, j, k]], np.column_stack([x, np.cross(z, x), z])
 
 
 def forearm_markers(capture: Capture, forearm: Sequence[str]) -> dict[str, np.ndarray]:
@@ -252,8 +244,7 @@ def wrist_model(ellipsoid: Ellipsoid, capture: Capture, points,
     for name in (*markers, hand_name):
         _check_name(name)
     radii, axes = joint_axes(ellipsoid, points)
-    G0 = np.eye(4)
-    G0[:3, :3], G0[:3, 3] = axes, ellipsoid.center
+    G0 = lie._se3(axes, ellipsoid.center)
     for array in (radii, G0, default):
         array.flags.writeable = False
     return WristModel(radii=radii, joint_frame=G0, markers=MappingProxyType(markers),
@@ -378,11 +369,10 @@ def ik_weights(model: WristModel, ratio: float = IK_LEVEL_RATIO) -> dict[str, fl
 def read_motion(path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """Time (n,) and coordinates (radians, metres) of an OpenSim ``.mot`` motion file."""
     lines = Path(path).read_text(encoding="utf-8").splitlines()
-    try:
-        end = next(i for i, line in enumerate(lines) if line.strip() == "endheader")
-    except StopIteration:
-        raise FileFormatError(f"{path}: no 'endheader' line, so not an OpenSim motion "
-                              "file") from None
+    stripped = [line.strip() for line in lines]
+    require("endheader" in stripped, f"{path}: no 'endheader' line, so not an OpenSim motion "
+                                     "file", FileFormatError)
+    end = stripped.index("endheader")
     degrees = any(line.replace(" ", "") == "inDegrees=yes" for line in lines[:end])
     labels = lines[end + 1].split("\t")
     table = np.loadtxt(lines[end + 2:], ndmin=2)
