@@ -27,7 +27,6 @@ from wristlib.synth import (
     save_truth,
     segment_mask,
     simulate_capture,
-    truth_angles,
 )
 
 
@@ -69,8 +68,7 @@ def test_truth_has_the_contracted_fields_by_key_and_attribute(default):
     assert np.linalg.det(truth.axes) == pytest.approx(1.0)
     with pytest.raises(KeyError, match="no field 'centre'"):
         truth["centre"]
-    alpha, beta = truth_angles(truth)
-    assert alpha.shape == beta.shape == (3600,)
+    assert truth.flexion_rad.shape == truth.deviation_rad.shape == (3600,)
 
 
 def test_without_noise_eq_1_recovers_the_true_path_exactly(clean):

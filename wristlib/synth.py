@@ -87,7 +87,7 @@ __all__ = ["PAPER_RADII_M", "PAPER_NOISE_M", "DEFAULT_SEED", "DEFAULT_CENTER_M",
            "DEPRESSION_WIDTH_RAD", "SEGMENT_NAMES", "MECHANISMS", "TWO_AXIS_OFFSET_M",
            "TWO_AXIS_SKEW_RAD", "TWO_AXIS_LEVER_M", "CaptureTruth", "TwoAxisTruth",
            "two_axis_point", "simulate_capture", "ellipsoid_point", "hand_surface", "hand_path",
-           "segment_mask", "truth_angles", "load_truth", "save_truth"]
+           "segment_mask", "load_truth", "save_truth"]
 
 #: Semi-axes of the paper's estimated wrist ellipsoid (Section 3.3), metres.
 PAPER_RADII_M = (0.110, 0.0773, 0.0614)
@@ -409,18 +409,6 @@ def _direction(alpha, beta) -> np.ndarray:
                     -1)
 
 
-def _hollow_point(alpha, beta, center, axes, radii, depth, width, middle):
-    point = ellipsoid_point(alpha, beta, center, axes, radii)
-    if depth == 0:
-        return point
-    u = _direction(alpha, beta)
-    # The outward normal of x^T A^-2 x = 1 at axes·diag(r)·u is axes·diag(1/r)·u.
-    normal = (u / np.asarray(radii, float)) @ np.asarray(axes, float).T
-    normal /= np.linalg.norm(normal, axis=-1, keepdims=True)
-    bump = depth * np.exp(-((alpha - middle[0]) ** 2 + (beta - middle[1]) ** 2) / (2 * width**2))
-    return point - bump[..., None] * normal
-
-
 def two_axis_point(flexion_rad, deviation_rad, flexion_axis_point, flexion_axis,
                    deviation_axis_point, deviation_axis, marker_rest) -> np.ndarray:
     """The hand marker of the two-axis wrist (module docstring).
@@ -477,19 +465,22 @@ def hand_surface(truth: CaptureTruth | TwoAxisTruth, flexion_rad, deviation_rad)
         return two_axis_point(flexion_rad, deviation_rad, truth.flexion_axis_point,
                               truth.flexion_axis, truth.deviation_axis_point,
                               truth.deviation_axis, truth.marker_rest)
-    return _hollow_point(flexion_rad, deviation_rad, truth.center, truth.axes, truth.radii,
-                         truth.depression_depth_m, truth.depression_width_rad,
-                         truth.depression_center_rad)
+    alpha, beta = flexion_rad, deviation_rad
+    point = ellipsoid_point(alpha, beta, truth.center, truth.axes, truth.radii)
+    if truth.depression_depth_m == 0:
+        return point
+    # The outward normal of x^T A^-2 x = 1 at axes·diag(r)·u is axes·diag(1/r)·u.
+    normal = (_direction(alpha, beta) / truth.radii) @ truth.axes.T
+    normal /= np.linalg.norm(normal, axis=-1, keepdims=True)
+    (a0, b0), width = truth.depression_center_rad, truth.depression_width_rad
+    bump = truth.depression_depth_m * np.exp(-((alpha - a0) ** 2 + (beta - b0) ** 2)
+                                             / (2 * width**2))
+    return point - bump[..., None] * normal
 
 
 def hand_path(truth: CaptureTruth) -> np.ndarray:
     """The noise-free hand marker of every frame in the forearm frame, (n_frames, 3) m."""
     return hand_surface(truth, truth.flexion_rad, truth.deviation_rad)
-
-
-def truth_angles(truth: CaptureTruth) -> tuple[np.ndarray, np.ndarray]:
-    """The per-frame ``(flexion_rad, deviation_rad)`` stored in the truth, each (n_frames,)."""
-    return truth.flexion_rad, truth.deviation_rad
 
 
 def segment_mask(truth: CaptureTruth, name: str) -> np.ndarray:
@@ -555,15 +546,15 @@ def _forearm_pose(time, scale, rng):
     return rotation, origin
 
 
-def _soft_tissue(alpha, beta, flex_range, dev_range, amplitude, rng, count):
+def _soft_tissue(truth: _Truth, rng, count):
     """(count, n, 3) smooth marker slides in the forearm frame, following the wrist angles."""
     directions = rng.normal(size=(count, 2, 3))
     directions /= np.linalg.norm(directions, axis=-1, keepdims=True)
-    a = alpha / np.max(np.abs(flex_range))
-    b = beta / np.max(np.abs(dev_range))
-    # Half of the amplitude per angle, so the slide never exceeds `amplitude`.
-    return 0.5 * amplitude * (a[None, :, None] * directions[:, None, 0]
-                              + b[None, :, None] * directions[:, None, 1])
+    a = truth.flexion_rad / np.max(np.abs(truth.flexion_range_rad))
+    b = truth.deviation_rad / np.max(np.abs(truth.deviation_range_rad))
+    # Half of the amplitude per angle, so the slide never exceeds `soft_tissue_m`.
+    return 0.5 * truth.soft_tissue_m * (a[None, :, None] * directions[:, None, 0]
+                                        + b[None, :, None] * directions[:, None, 1])
 
 
 def _dropouts(n, fraction, mean_run, rng):
@@ -671,9 +662,7 @@ def _capture(truth: _Truth, mean_run: float) -> Capture:
     local = np.stack([np.broadcast_to(FOREARM_MARKERS_M[m], (n, 3)) for m in names[:3]]
                      + [hand_path(truth)])
     if truth.soft_tissue_m > 0:
-        local = local + _soft_tissue(truth.flexion_rad, truth.deviation_rad,
-                                     truth.flexion_range_rad, truth.deviation_range_rad,
-                                     truth.soft_tissue_m, soft_rng, 4)
+        local = local + _soft_tissue(truth, soft_rng, 4)
     rotation, origin = _forearm_pose(time, truth.forearm_motion, sway_rng)
     lab = np.einsum("nij,mnj->mni", rotation, local) + origin
     if truth.noise_m > 0:
