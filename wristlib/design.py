@@ -26,18 +26,12 @@ import itertools
 
 import numpy as np
 
-from . import _checks
+from . import _checks, synth
 from .capture import hand_in_forearm
 from .coverage import write_study as write_chart
-from .errors import FitError, WristlibError
+from .errors import WristlibError
 from .fit import ellipsoid_intervals
-from .synth import (
-    DEVIATION_RANGE_RAD,
-    FLEXION_RANGE_RAD,
-    _read_json,
-    segment_mask,
-    simulate_capture,
-)
+from .synth import DEVIATION_RANGE_RAD, FLEXION_RANGE_RAD, segment_mask, simulate_capture
 
 __all__ = ["DEFAULT_GRID", "WristlibError", "protocol_halfwidths", "design_chart", "write_chart",
            "load_chart", "row_seed"]
@@ -118,13 +112,12 @@ def protocol_halfwidths(flexion_span_deg, deviation_span_deg, circumduction: boo
         try:
             points = _capture_points(*protocol, int(seed) + k)
             ci = ellipsoid_intervals(points, level=level, correct_bias=False)
-        except (FitError, WristlibError) as err:
+        except WristlibError as err:  # a FitError too
             errors.append(str(err))
-            continue
-        widths.append(np.ptp(ci.radii, axis=1) / 2)
-    half = np.mean(widths, axis=0) * 1e3 if widths else None
-    return {"radii_halfwidth_mm": None if half is None else half.tolist(),
-            "captures": len(widths), "errors": errors}
+        else:
+            widths.append(np.ptp(ci.radii, axis=1) / 2)
+    half = (np.mean(widths, axis=0) * 1e3).tolist() if widths else None
+    return {"radii_halfwidth_mm": half, "captures": len(widths), "errors": errors}
 
 
 def row_seed(seed: int, index: int, captures: int) -> int:
@@ -135,12 +128,10 @@ def row_seed(seed: int, index: int, captures: int) -> int:
 def _check_grid(grid) -> dict:
     _checks.require(isinstance(grid, dict) and set(grid) == set(_KEYS),
                     f"a grid must have exactly the keys {', '.join(_KEYS)}")
-    out = {}
-    for key in _KEYS:
-        values = list(grid[key])
-        _checks.require(values, f"the grid's {key} is empty")
-        out[key] = [bool(v) for v in values] if key == "circumduction" else \
-            [float(v) for v in values]
+    out = {key: [(bool if key == "circumduction" else float)(v) for v in grid[key]]
+           for key in _KEYS}
+    empty = [key for key in _KEYS if not out[key]]
+    _checks.require(not empty, f"the grid's {', '.join(empty)} is empty")
     return out
 
 
@@ -165,15 +156,12 @@ def design_chart(grid=None, *, captures: int = 1, seed: int = DEFAULT_SEED,
     """
     grid = _check_grid(DEFAULT_GRID if grid is None else grid)
     product = list(itertools.product(*(grid[k] for k in _KEYS)))
-    wanted = range(len(product)) if rows is None else rows
     out = []
-    for index in wanted:
-        protocol = product[index]
-        result = protocol_halfwidths(*protocol, captures=captures,
+    for index in range(len(product)) if rows is None else rows:
+        result = protocol_halfwidths(*product[index], captures=captures,
                                      seed=row_seed(seed, index, captures))
-        out.append(dict(zip(_KEYS, protocol, strict=True))
-                   | {"radii_halfwidth_mm": result["radii_halfwidth_mm"],
-                      "captures": result["captures"]})
+        del result["errors"]  # a chart keeps the half-widths and how many captures gave them
+        out.append(dict(zip(_KEYS, product[index], strict=True)) | result)
     return {"grid": grid, "rows": out, "command": None, "seed": int(seed)}
 
 
@@ -195,7 +183,7 @@ def load_chart(path) -> dict:
     WristlibError
         The file is missing, not JSON or not a chart.
     """
-    chart = _read_json(path, "design chart", f"; make one with 'wristlib design {path}'")
+    chart = synth._read_json(path, "design chart", f"; make one with 'wristlib design {path}'")
     _checks.require(isinstance(chart, dict) and set(chart) == {"grid", "rows", "command", "seed"},
                     f"{path} is not a design chart: it needs exactly the keys grid, rows, "
                     f"command, seed")
