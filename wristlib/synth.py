@@ -397,6 +397,14 @@ def ellipsoid_point(flexion_rad, deviation_rad, center, axes, radii) -> np.ndarr
     Returns
     -------
     (..., 3) array, m
+
+    Examples
+    --------
+    At rest (``α = β = 0``) the marker is one radius along the first axis:
+
+    >>> import numpy as np
+    >>> ellipsoid_point(0.0, 0.0, [0, 0, 0], np.eye(3), [0.11, 0.08, 0.06])
+    array([0.11, 0.  , 0.  ])
     """
     u = _direction(flexion_rad, deviation_rad)
     return np.asarray(center, float) + (u * np.asarray(radii, float)) @ np.asarray(axes, float).T
@@ -633,6 +641,14 @@ def simulate_capture(*, duration_s: float = 60.0, rate_hz: float = 60.0, radii_m
         Markers ``q1``, ``q2``, ``q3``, ``p`` in laboratory coordinates, metres.
     truth : CaptureTruth or TwoAxisTruth
         The model behind it, in the forearm frame of eq. (1).
+
+    Examples
+    --------
+    >>> capture, truth = simulate_capture(duration_s=1.0, seed=1)
+    >>> capture.names, capture.n_frames
+    (['q1', 'q2', 'q3', 'p'], 60)
+    >>> truth.radii
+    array([0.11  , 0.0773, 0.0614])
     """
     p = _parameters(dict(locals()))  # the arguments by name, checked
     time = np.arange(p["n_frames"]) / p["rate_hz"]
