@@ -276,8 +276,8 @@ def main(argv=None) -> int:
         return int(exit_.code or 0)
     # Warnings are recorded, not left to Python's default display, so that they can be shown
     # before an error: a warning (degenerate frames, a file cut short) often explains the
-    # error that follows it. A command passes on the warnings it recorded itself by warning
-    # them again.
+    # error that follows it. A command that records warnings itself, for its JSON (fit,
+    # compare), prints them with print_warnings.
     with warnings.catch_warnings(record=True) as caught:
         # wristlib's own warnings are all UserWarnings; other categories (a library's
         # DeprecationWarning) keep the filters they had, so no new noise is shown.
@@ -290,23 +290,23 @@ def main(argv=None) -> int:
             if isinstance(err, MemoryError):
                 err = (f"not enough memory for this request ({err}); ask for less (fewer "
                        "frames, a shorter capture)")
-            _print_warnings(caught)
+            print_warnings(_texts(caught))
             print(f"wristlib: error: {err}", file=sys.stderr)
             return 1
-    _print_warnings(caught)
+    print_warnings(_texts(caught))
     return status
 
 
-def _print_warnings(caught) -> None:
-    """Each recorded warning once, in order, as ``wristlib: warning: ...`` on stderr."""
-    seen = set()
-    for warning in caught:
-        text = str(warning.message)
-        if not issubclass(warning.category, UserWarning):
-            text = f"{warning.category.__name__}: {text}"
-        if text not in seen:
-            seen.add(text)
-            print(f"wristlib: warning: {text}", file=sys.stderr)
+def print_warnings(texts) -> None:
+    """Each warning text once, in order, as ``wristlib: warning: ...`` on stderr."""
+    for text in dict.fromkeys(texts):
+        print(f"wristlib: warning: {text}", file=sys.stderr)
+
+
+def _texts(caught) -> list[str]:
+    """The recorded warnings' messages, a category other than UserWarning named."""
+    return [str(w.message) if issubclass(w.category, UserWarning)
+            else f"{w.category.__name__}: {w.message}" for w in caught]
 
 
 if __name__ == "__main__":  # pragma: no cover
