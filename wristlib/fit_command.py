@@ -15,14 +15,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import warnings
 from pathlib import Path
 
 import numpy as np
 
 from ._checks import require
-from .cli import add_units_argument, arg_type
+from .cli import add_units_argument, arg_type, print_warnings
 from .errors import FitError
 
 __all__ = ["add_arguments", "add_marker_arguments", "run", "fit_capture", "read_wrist",
@@ -179,8 +178,7 @@ def fit_capture(path, forearm=None, hand=None, k=4.0, *, markerset=None, side=No
     try:
         result["refined"] = refine_ellipsoid(initial=algebraic)
     except FitError as err:
-        result["refine_error"] = str(err)
-        result["diagnosis"] = diagnose(points)
+        result["refine_error"], result["diagnosis"] = str(err), diagnose(points)
     result["sphere"] = fit_sphere(points, nan_policy="omit")
     return result
 
@@ -241,8 +239,7 @@ def run(args) -> int:
 
     result = fit_capture(args.capture, forearm=args.forearm, hand=args.hand, k=args.k,
                          markerset=args.markerset, side=args.side, units=args.units)
-    for message in result["warnings"]:
-        print(f"wristlib: warning: {message}", file=sys.stderr)
+    print_warnings(result["warnings"])
     best = result["refined"] if result["refined"] is not None else result["algebraic"]
     written = {"figure": _write_figure(args, result, best),
                "mesh": export_surface(best, args.mesh) if args.mesh else None}
