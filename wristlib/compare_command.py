@@ -16,13 +16,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
 
 from ._checks import require
-from .cli import arg_type, truth_path_for
+from .cli import arg_type, print_warnings, truth_path_for
 from .errors import WristlibError
 from .fit_command import add_marker_arguments, marker_fields, read_wrist
 
@@ -125,8 +124,7 @@ def run(args) -> int:
     """Run ``wristlib compare`` with parsed ``args``; returns the exit status."""
     result = compare_capture(args.capture, args.forearm, args.hand, args.folds, args.models,
                              markerset=args.markerset, side=args.side, units=args.units)
-    for message in result["warnings"]:
-        print(f"wristlib: warning: {message}", file=sys.stderr)
+    print_warnings(result["warnings"])
     if args.json:
         print(json.dumps(result, indent=2))
         return 0
