@@ -378,10 +378,9 @@ def read_motion(path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     table = np.loadtxt(lines[end + 2:], ndmin=2)
     columns = {label.strip(): table[:, k] for k, label in enumerate(labels)}
     time = columns.pop("time")
-    if degrees:  # rotational coordinates are in degrees; the translations are metres
-        for name in (*FOREARM_COORDINATES[:3], *WRIST_COORDINATES):
-            if name in columns:
-                columns[name] = np.radians(columns[name])
+    # With inDegrees=yes the rotational coordinates are in degrees; translations are metres.
+    rotational = {*FOREARM_COORDINATES[:3], *WRIST_COORDINATES} & set(columns) if degrees else ()
+    columns |= {name: np.radians(columns[name]) for name in rotational}
     return time, columns
 
 
