@@ -73,9 +73,12 @@ def _solve_secular(numerators: np.ndarray, offsets: np.ndarray, lower: np.ndarra
         new = t + step
         outside = ~((new > t0) & (new < t1))
         middle = 0.5 * (t0 + t1)
-        new = np.where(outside, middle, new)
-        done = ((F == 1) | (np.abs(new - t) <= 2 * eps * np.abs(new))
-                | (middle == t0) | (middle == t1))
+        # A Newton step below rounding ends the row: from the left of the root Newton
+        # converges monotonically, and its last step may land on t0, which must not restart
+        # a bisection of the whole bracket (30 more steps on a quarter of a cap's points).
+        small = np.abs(step) <= 2 * eps * t
+        new = np.where(outside & ~small, middle, new)
+        done = small | (middle == t0) | (middle == t1)
         t = new
         if done.any():
             root[index[done]] = t[done]
