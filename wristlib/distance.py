@@ -40,7 +40,7 @@ _MAX_STEPS = 1100
 
 
 def _solve_secular(numerators: np.ndarray, offsets: np.ndarray, lower: np.ndarray,
-                   upper: np.ndarray) -> np.ndarray:
+                   upper: np.ndarray, start: np.ndarray) -> np.ndarray:
     """Root of ``F(t) = sum_i (n_i / (t + d_i))^2 = 1`` in ``[lower, upper]``, per row.
 
     ``numerators`` has shape (m, k) and ``offsets`` ``d`` shape (k,), ``d >= 0`` and
@@ -49,6 +49,7 @@ def _solve_secular(numerators: np.ndarray, offsets: np.ndarray, lower: np.ndarra
     in ``t`` when one term dominates and nearly so otherwise, unless that step would leave the
     current bracket, in which case it is a bisection. A row is done when its step is below
     rounding or its bracket has shrunk to adjacent floats; finished rows leave the arrays.
+    The steps start at ``start``, a point of the bracket.
     """
     eps = np.finfo(float).eps
     root = np.empty(len(lower))
@@ -56,7 +57,7 @@ def _solve_secular(numerators: np.ndarray, offsets: np.ndarray, lower: np.ndarra
     columns = [np.ascontiguousarray(numerators[:, i]) for i in range(numerators.shape[1])]
     t0 = np.array(lower, dtype=float)
     t1 = np.array(upper, dtype=float)
-    t = t0.copy()
+    t = np.array(start, dtype=float)
     for _ in range(_MAX_STEPS):
         with np.errstate(over="ignore", invalid="ignore"):
             # For a point almost on a principal plane, t starts near 0 and a term of F can
@@ -112,10 +113,12 @@ def _secular_closest(e: np.ndarray, y: np.ndarray) -> np.ndarray:
     ratios = (e / e_min) ** 2
     numerators = z * ratios
     # t = z_min makes the last term 1 (g >= 0); t = 1 (s = 0) is the surface itself, which
-    # bounds the root for inside points; |n| bounds it for outside points.
-    lower = z[:, -1]
+    # bounds the root from above for inside points and from below for outside points; |n|
+    # bounds it for outside points. The points of a fit lie near the surface, so Newton
+    # starts at t = 1: two or three steps instead of the five to nine from z_min.
+    lower = np.where(g < 0, z[:, -1], np.maximum(z[:, -1], 1.0))
     upper = np.where(g < 0, 1.0, _robust_norm(numerators))
-    t = _solve_secular(numerators, offsets, lower, upper)
+    t = _solve_secular(numerators, offsets, lower, upper, np.clip(1.0, lower, upper))
     t = np.where(g == 0, 1.0, t)
     return ratios * y / (t[:, None] + offsets)
 
