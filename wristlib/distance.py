@@ -64,13 +64,11 @@ def _solve_secular(numerators: np.ndarray, offsets: np.ndarray, lower: np.ndarra
             # overflow: then F = inf > 1 places t left of the root, correctly, and the Newton
             # step is NaN, which the bracket test below turns into a bisection.
             F, G = _secular_terms(columns, offsets, t)
-        root_F = np.sqrt(F)
+            # Newton on H - 1: t + (1 - H) / H' with H' = F^(-3/2) G.
+            step = (np.sqrt(F) - 1.0) * F / G
         # F > 1 (H < 1): t is left of the root; F < 1: right of it.
-        t0 = np.where(F >= 1, t, t0)
-        t1 = np.where(F <= 1, t, t1)
-        # Newton on H - 1: t + (1 - H) / H' with H' = F^(-3/2) G.
-        with np.errstate(over="ignore", invalid="ignore"):
-            step = (root_F - 1.0) * F / G
+        np.copyto(t0, t, where=F >= 1)
+        np.copyto(t1, t, where=F <= 1)
         new = t + step
         outside = ~((new > t0) & (new < t1))
         middle = 0.5 * (t0 + t1)
@@ -98,7 +96,8 @@ def _secular_terms(columns, offsets, t):
     G = 0.0
     for column, offset in zip(columns, offsets, strict=True):
         shifted = t + offset
-        term = (column / shifted) ** 2
+        term = column / shifted
+        term *= term
         F = F + term
         G = G + term / shifted
     return F, G
@@ -108,7 +107,7 @@ def _secular_closest(e: np.ndarray, y: np.ndarray) -> np.ndarray:
     """Closest point for points ``y > 0`` (m, k) on the ellipse/ellipsoid ``e`` (descending)."""
     e_min = e[-1]
     z = y / e
-    g = np.sum(z**2, axis=1) - 1.0
+    g = _sum_columns(z**2) - 1.0
     offsets = (e**2 - e_min**2) / e_min**2
     ratios = (e / e_min) ** 2
     numerators = z * ratios
@@ -127,7 +126,15 @@ def _robust_norm(v: np.ndarray) -> np.ndarray:
     """Euclidean norm along the last axis without overflow (Eberly's RobustLength)."""
     big = np.max(np.abs(v), axis=-1)
     safe = np.where(big > 0, big, 1.0)
-    return big * np.sqrt(np.sum((v / safe[..., None]) ** 2, axis=-1))
+    return big * np.sqrt(_sum_columns((v / safe[..., None]) ** 2))
+
+
+def _sum_columns(v: np.ndarray) -> np.ndarray:
+    """``v.sum(axis=1)`` for an (m, k) array with small k, column by column (faster)."""
+    total = v[:, 0].copy()
+    for i in range(1, v.shape[1]):
+        total += v[:, i]
+    return total
 
 
 def _ellipse_octant(e0: float, e1: float, y: np.ndarray) -> np.ndarray:
@@ -163,6 +170,8 @@ def _ellipsoid_octant(e: np.ndarray, y: np.ndarray) -> np.ndarray:
     positive = y > 0
 
     idx = np.flatnonzero(positive.all(axis=1))
+    if idx.size == len(y):  # the common case: no point on a principal plane
+        return _secular_closest(e, y)
     if idx.size:
         x[idx] = _secular_closest(e, y[idx])
 
@@ -201,15 +210,17 @@ def _ellipsoid_octant(e: np.ndarray, y: np.ndarray) -> np.ndarray:
 def _closest_in_frame(local: np.ndarray, semi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Signed distance and closest point for points ``local`` (m, k) in the shape's frame."""
     order = np.argsort(-semi, kind="stable")
-    inverse = np.argsort(order)
+    sorted_already = np.array_equal(order, np.arange(len(semi)))  # a fit's radii usually are
     e = semi[order]
-    y = local[:, order]
-    signs = np.where(y < 0, -1.0, 1.0)
+    y = local if sorted_already else local[:, order]
     ya = np.abs(y)
     x = _ellipse_octant(e[0], e[1], ya) if len(e) == 2 else _ellipsoid_octant(e, ya)
-    x = (x * signs)[:, inverse]
-    dist = np.linalg.norm(local - x, axis=1)
-    inside = np.sum((local / semi) ** 2, axis=1) < 1.0
+    x[y < 0] *= -1.0
+    if not sorted_already:
+        x = x[:, np.argsort(order)]
+    offset = local - x
+    dist = np.sqrt(_sum_columns(offset * offset))
+    inside = _sum_columns((local / semi) ** 2) < 1.0
     return np.where(inside, -dist, dist), x
 
 
