@@ -190,8 +190,8 @@ def test_hollow_right_answer_passes(capsys):
     # the check decides with exact distances, as the chapter's solution does
     # (reproduce(..., method="distance")); tracking with the IK must agree with them at the
     # first depth found and at the one before it
-    inside = [_central_inside(d, HOLLOW_WIDTH, 2009) for d in HOLLOW_DEPTHS]
-    k = inside.index(True)
+    # depth by depth up to the first inside, as the check goes (the deeper ones are not needed)
+    k = next(i for i, d in enumerate(HOLLOW_DEPTHS) if _central_inside(d, HOLLOW_WIDTH, 2009))
     assert k > 0, "the list should start with depths too shallow to matter"
     assert central_inside(HOLLOW_DEPTHS[k]) and not central_inside(HOLLOW_DEPTHS[k - 1])
     check_hollow_depth(HOLLOW_DEPTHS[k])

@@ -4,7 +4,9 @@
 Each check recomputes the answer with :mod:`wristlib.fit`, :mod:`wristlib.distance`,
 :mod:`wristlib.evaluate` and :mod:`wristlib.synth`, names the usual mistakes, and never
 prints the expected value. The slow recomputations (an interval, a refined fit) are
-cached, so that a student who checks twice waits once.
+cached, so that a student who checks twice waits once, and the values of the mistakes that
+need a fit of their own are computed only for an answer that is not the right one (the
+checks hand ``require_close`` a generator, which it reads only then).
 """
 
 from __future__ import annotations
@@ -33,21 +35,26 @@ __all__ = [
 # exercise 1: a held-out error by hand
 
 
-def _sphere_errors(points, fold: int, k: int) -> dict[str, float]:
-    """The right held-out RMS of the sphere and the values of the usual mistakes, m."""
+def _sphere_errors(points, fold: int, k: int) -> tuple[dict, np.ndarray, np.ndarray]:
+    """The right held-out RMS of the sphere and the cheap mistakes (m), and the held-out
+    frames and all valid frames, for the mistake that needs a fit of its own."""
     points = np.asarray(points, dtype=float)
     valid = np.all(np.isfinite(points), axis=1)
     test = block_folds(len(points), k)[fold].test
     train, held = points[valid & ~test], points[valid & test]
     sphere = fit_sphere(train)
     distance = distance_to_sphere(held, sphere)[0]
-    on_all = distance_to_sphere(held, fit_sphere(points[valid]))[0]
-    return {
+    errors = {
         "right": float(np.sqrt(np.mean(distance**2))),
         "training": float(sphere.rms),
-        "not held out": float(np.sqrt(np.mean(on_all**2))),
         "mean": float(np.mean(np.abs(distance))),
     }
+    return errors, held, points[valid]
+
+
+def _not_held_out(held, every) -> float:
+    """The block scored against the sphere fitted to every frame, the block included, m."""
+    return float(np.sqrt(np.mean(distance_to_sphere(held, fit_sphere(every))[0] ** 2)))
 
 
 def check_heldout_sphere(heldout_sphere_m, *, points, fold: int, k: int) -> None:
@@ -55,22 +62,23 @@ def check_heldout_sphere(heldout_sphere_m, *, points, fold: int, k: int) -> None
     hint = ("the sphere is fitted to every frame but the block's, and scored on the block's "
             "frames alone, as a root mean square in metres.")
     value = require_number(heldout_sphere_m, "heldout_sphere_m", hint, "m")
-    errors = _sphere_errors(points, fold, k)
-    mistakes = [
-        Mistake("millimetres", 1000 * errors["right"],
-                "`heldout_sphere_m` is in millimetres; give it in metres."),
-        Mistake("training", errors["training"],
-                "`heldout_sphere_m` is the sphere's RMS on the frames it was fitted to (its "
-                "`.rms`): that is the score the fair test replaces."),
-        Mistake("not held out", errors["not held out"],
-                "`heldout_sphere_m` scores the block against the sphere fitted to every frame, "
-                "the block included: fit it without the block."),
-        Mistake("mean", errors["mean"],
-                "`heldout_sphere_m` is the mean absolute distance; the exercise asks for the "
-                "root mean square, as cross_validate reports."),
-    ]
+    errors, held, every = _sphere_errors(points, fold, k)
+
+    def mistakes():
+        yield Mistake("millimetres", 1000 * errors["right"],
+                      "`heldout_sphere_m` is in millimetres; give it in metres.")
+        yield Mistake("training", errors["training"],
+                      "`heldout_sphere_m` is the sphere's RMS on the frames it was fitted to "
+                      "(its `.rms`): that is the score the fair test replaces.")
+        yield Mistake("not held out", _not_held_out(held, every),
+                      "`heldout_sphere_m` scores the block against the sphere fitted to every "
+                      "frame, the block included: fit it without the block.")
+        yield Mistake("mean", errors["mean"],
+                      "`heldout_sphere_m` is the mean absolute distance; the exercise asks for "
+                      "the root mean square, as cross_validate reports.")
+
     require_close(value, errors["right"], "heldout_sphere_m", hint, atol=0.0, rtol=1e-6,
-                  what="held-out RMS", mistakes=mistakes)
+                  what="held-out RMS", mistakes=mistakes())
     ratio = errors["right"] / errors["training"]
     passed(f"held out, the sphere's RMS on this block is {ratio:.2f} times its RMS on the "
            "frames it was fitted to.")
@@ -104,21 +112,23 @@ def check_long_radius_halfwidth(halfwidth_mm, *, fraction: float, seed: int) -> 
             "the ± of 'radius ± half-width' for the longest radius, in millimetres.")
     value = require_number(halfwidth_mm, "halfwidth_mm", hint, "mm")
     narrow = _halfwidths(narrow_flexion_range(float(fraction)), int(seed))
-    mistakes = [
-        Mistake("full width", 2 * narrow[0], "`halfwidth_mm` is the interval's full width "
-                "(high - low); the half-width is half of it, the ± of 'radius ± half-width'."),
-        Mistake("metres", narrow[0] / 1000, "`halfwidth_mm` is in metres; give it in "
-                "millimetres."),
-        Mistake("shorter radius", narrow[1], "`halfwidth_mm` is the interval of a shorter "
-                "radius: .radii lists the radii longest first, so the long radius is row 0."),
-        Mistake("shortest radius", narrow[2], "`halfwidth_mm` is the interval of a shorter "
-                "radius: .radii lists the radii longest first, so the long radius is row 0."),
-        Mistake("full flexion", _halfwidths(FLEXION_RANGE_RAD, int(seed))[0],
-                "`halfwidth_mm` is the long radius's half-width on the paper's full flexion "
-                "range; simulate with the narrowed range."),
-    ]
+
+    def mistakes():
+        yield Mistake("full width", 2 * narrow[0], "`halfwidth_mm` is the interval's full "
+                      "width (high - low); the half-width is half of it, the ± of 'radius ± "
+                      "half-width'.")
+        yield Mistake("metres", narrow[0] / 1000, "`halfwidth_mm` is in metres; give it in "
+                      "millimetres.")
+        for name, i in (("shorter radius", 1), ("shortest radius", 2)):
+            yield Mistake(name, narrow[i], "`halfwidth_mm` is the interval of a shorter "
+                          "radius: .radii lists the radii longest first, so the long radius "
+                          "is row 0.")
+        yield Mistake("full flexion", _halfwidths(FLEXION_RANGE_RAD, int(seed))[0],
+                      "`halfwidth_mm` is the long radius's half-width on the paper's full "
+                      "flexion range; simulate with the narrowed range.")
+
     require_close(value, narrow[0], "halfwidth_mm", hint, atol=0.0, rtol=1e-4,
-                  what="half-width", mistakes=mistakes)
+                  what="half-width", mistakes=mistakes())
     passed("with less flexion every radius is known over a shorter arc; compare the half-width "
            "with the paper's protocol in the chapter's table, and with the design chart.")
 
@@ -138,15 +148,19 @@ def _two_axis_points(offset_m, deviation_deg, noise_m):
 
 @lru_cache(maxsize=8)
 def _misfits(offset_m: float, deviation_deg: float) -> dict[str, float]:
-    """The refined ellipsoid's RMS on the noise-free path, and the usual mistakes', m."""
+    """The refined ellipsoid's RMS on the noise-free path and the algebraic one's, m."""
+    clean = _two_axis_points(offset_m, deviation_deg, 0.0)
+    first = fit_ellipsoid(clean)
+    return {"right": float(refine_ellipsoid(clean, first).rms), "k4": float(first.rms)}
+
+
+@lru_cache(maxsize=8)
+def _other_misfits(offset_m: float, deviation_deg: float) -> dict[str, float]:
+    """The mistakes that need fits of their own: the sphere's RMS, the noisy path's, m."""
     clean = _two_axis_points(offset_m, deviation_deg, 0.0)
     noisy = _two_axis_points(offset_m, deviation_deg, 0.0002)
-    return {
-        "right": float(refine_ellipsoid(clean, fit_ellipsoid(clean)).rms),
-        "k4": float(fit_ellipsoid(clean).rms),
-        "sphere": float(fit_sphere(clean).rms),
-        "noisy": float(refine_ellipsoid(noisy, fit_ellipsoid(noisy)).rms),
-    }
+    return {"sphere": float(fit_sphere(clean).rms),
+            "noisy": float(refine_ellipsoid(noisy, fit_ellipsoid(noisy)).rms)}
 
 
 def check_two_axis_misfit(misfit_m, *, offset_m: float, deviation_deg: float,
@@ -156,20 +170,22 @@ def check_two_axis_misfit(misfit_m, *, offset_m: float, deviation_deg: float,
             "ellipsoid is the refined (orthogonal-distance) one; its RMS is in metres.")
     value = require_number(misfit_m, "misfit_m", hint, "m")
     misfits = _misfits(float(offset_m), float(deviation_deg))
-    mistakes = [
-        Mistake("micrometres", 1e6 * misfits["right"], "`misfit_m` is in micrometres; give it "
-                "in metres."),
-        Mistake("millimetres", 1e3 * misfits["right"], "`misfit_m` is in millimetres; give it "
-                "in metres."),
-        Mistake("noisy", misfits["noisy"], "`misfit_m` is measured on a noisy path: what it "
-                "shows is the noise, not the shape. Simulate with noise_m=0.0."),
-        Mistake("sphere", misfits["sphere"], "`misfit_m` is the sphere's RMS; the question is "
-                "how far the path is from an ellipsoid."),
-        Mistake("k = 4", misfits["k4"], "`misfit_m` is the algebraic (k = 4) fit's RMS, which "
-                "minimises eq. (5), not the distances: refine it."),
-    ]
+
+    def mistakes():
+        yield Mistake("micrometres", 1e6 * misfits["right"], "`misfit_m` is in micrometres; "
+                      "give it in metres.")
+        yield Mistake("millimetres", 1e3 * misfits["right"], "`misfit_m` is in millimetres; "
+                      "give it in metres.")
+        other = _other_misfits(float(offset_m), float(deviation_deg))
+        yield Mistake("noisy", other["noisy"], "`misfit_m` is measured on a noisy path: what "
+                      "it shows is the noise, not the shape. Simulate with noise_m=0.0.")
+        yield Mistake("sphere", other["sphere"], "`misfit_m` is the sphere's RMS; the question "
+                      "is how far the path is from an ellipsoid.")
+        yield Mistake("k = 4", misfits["k4"], "`misfit_m` is the algebraic (k = 4) fit's RMS, "
+                      "which minimises eq. (5), not the distances: refine it.")
+
     require_close(value, misfits["right"], "misfit_m", hint, atol=0.0, rtol=1e-3,
-                  what="misfit", mistakes=mistakes)
+                  what="misfit", mistakes=mistakes())
     verdict = "above" if misfits["right"] > threshold_m else "below"
     passed(f"{1000 * offset_m:g} mm of offset and ±{deviation_deg:g}° of deviation put the "
            f"path {verdict} the misfit the noise lets a held-out test see.")

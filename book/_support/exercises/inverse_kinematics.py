@@ -107,6 +107,14 @@ def check_closest_point(ik_error, closest, *, target, ellipsoid) -> None:
 RMS_DIGITS = 3
 
 
+@lru_cache(maxsize=8)  # deterministic in its arguments; checks are re-run while answering
+def _signed_errors(noise_m: float | None, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """Signed distances of both joints (m) on a capture at ``noise_m`` (None: the paper's)."""
+    options = {} if noise_m is None else {"noise_m": noise_m}
+    r = reproduce(*simulate_capture(seed=seed, **options), method="distance")
+    return r.signed_ellipsoid, r.signed_sphere
+
+
 def check_noise_study(rms_ellipsoid, rms_sphere, *, noise_m: float, seed: int) -> None:
     """Exercise 3: RMS IK error of both joints over flexion–extension at another noise level."""
     hint = ("the error of each frame is the signed distance `reproduce` reports, per joint; "
@@ -115,26 +123,22 @@ def check_noise_study(rms_ellipsoid, rms_sphere, *, noise_m: float, seed: int) -
     require_answer(rms_sphere, "rms_sphere")
     mine = np.array([require_number(rms_ellipsoid, "rms_ellipsoid", hint, "metres"),
                      require_number(rms_sphere, "rms_sphere", hint, "metres")])
-    cap, truth = simulate_capture(noise_m=noise_m, seed=seed)
-    r = reproduce(cap, truth, method="distance")
-    errors = (r.signed_ellipsoid, r.signed_sphere)
+    errors = _signed_errors(noise_m, seed)
     expected = np.array([np.sqrt(np.mean(x**2)) for x in errors])
-    cap0, truth0 = simulate_capture(seed=seed)
-    r0 = reproduce(cap0, truth0, method="distance")
+
+    def mistakes():  # read by require_close only for a wrong answer: the last needs a run
+        yield Mistake("swapped", expected[::-1], "the two values are swapped.")
+        yield Mistake("millimetres", 1000 * expected, "the values look like millimetres; the "
+                      "answer is in metres.")
+        yield Mistake("mean", np.array([np.mean(np.abs(x)) for x in errors]),
+                      "that is the mean absolute error, not the root mean square.")
+        yield Mistake("noise level", np.array([np.sqrt(np.mean(x**2)) for x in
+                                               _signed_errors(None, seed)]),
+                      "those are the errors at the paper's noise; simulate with `noise_m`.")
+
     require_close(mine, expected, "the RMS errors", hint, atol=1e-9, rtol=0.0,
                   digits=RMS_DIGITS, what="pair of errors",
-                  labels=["`rms_ellipsoid`", "`rms_sphere`"], mistakes=[
-                      Mistake("swapped", expected[::-1], "the two values are swapped."),
-                      Mistake("millimetres", 1000 * expected, "the values look like "
-                              "millimetres; the answer is in metres."),
-                      Mistake("mean", np.array([np.mean(np.abs(x)) for x in errors]),
-                              "that is the mean absolute error, not the root mean square."),
-                      Mistake("noise level", np.array([
-                          np.sqrt(np.mean(r0.signed_ellipsoid**2)),
-                          np.sqrt(np.mean(r0.signed_sphere**2))]),
-                              "those are the errors at the paper's noise; simulate with "
-                              "`noise_m`."),
-                  ])
+                  labels=["`rms_ellipsoid`", "`rms_sphere`"], mistakes=mistakes())
     passed(f"at {noise_m * 1000:g} mm of noise. Compare with the chapter's numbers at "
            f"0.2 mm: which joint's error is mostly noise, and which mostly shape?")
 
