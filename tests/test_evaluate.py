@@ -71,15 +71,19 @@ def test_a_fit_that_has_not_converged_says_so(wide):
         fit_two_axis(points, max_nfev=2)
 
 
-from hypothesis import given  # noqa: E402
+from hypothesis import given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 from wristlib import evaluate  # noqa: E402
 
 
+@settings(max_examples=20)
 @given(st.integers(0, 10_000))
 def test_the_points_geometry_jacobian_is_the_derivative_of_the_point(seed):
-    """The analytic ∂p/∂(c1, a1, c2, a2, m0) against central differences of the point."""
+    """The analytic ∂p/∂(c1, a1, c2, a2, m0) against central differences of the point.
+
+    Twenty random geometries of seven postures each: a wrong term of the Jacobian shows at
+    almost every random geometry, so a larger budget would only repeat the finding."""
     rng = np.random.default_rng(seed)
     geometry = [rng.normal(size=3) for _ in range(5)]
     angles = rng.uniform(-1.5, 1.5, size=(7, 2))

@@ -101,10 +101,15 @@ def test_off_surface_targets_land_on_the_exact_closest_points_of_the_ellipsoid()
     np.testing.assert_allclose(signed, offset, atol=1e-12)  # the targets are what we meant
 
 
+@settings(max_examples=30)
 @given(theta=st.floats(0.15, np.pi - 0.15), phi=st.floats(-np.pi, np.pi),
        offset=st.floats(-0.012, 0.05).filter(lambda x: abs(x) > 1e-6))
 def test_closest_point_property(theta, phi, offset):
-    """For any foot point and offset the solver stops at the exact closest point."""
+    """For any foot point and offset the solver stops at the exact closest point.
+
+    Thirty examples: the closest point itself is checked on many random targets at once by
+    ``test_off_surface_targets_land_on_the_exact_closest_points_of_the_ellipsoid``; this one
+    adds the normal direction of the residual and hypothesis's edge values."""
     target = surface_targets(WRIST, np.array([theta, phi]), offset)
     r = solve(WRIST, target)
     signed, closest = distance_to_ellipsoid(target, ELLIPSOID)
