@@ -108,6 +108,23 @@ class _Residual:
         obj.__dict__[self.name] = value
 
 
+class _Coefficients:
+    """An Ellipsoid's ``coefficients``, derived from its geometry when first read: a fit
+    builds its result from the geometry, and most callers never read them."""
+
+    def __get__(self, obj, objtype=None):
+        if obj is None:
+            return None
+        if "coefficients" not in obj.__dict__:
+            coefficients = _quadric_from_geometry(obj.center, obj.radii, obj.axes)
+            coefficients.setflags(write=False)
+            obj.__dict__["coefficients"] = coefficients
+        return obj.__dict__["coefficients"]
+
+    def __set__(self, obj, value):
+        raise AttributeError("the coefficients are derived from the geometry")
+
+
 def pending_residuals(shape, prepared):
     """``shape`` fitted to ``prepared`` points: kept for a refinement, residuals on first read."""
     shape.__dict__.pop("rms", None)
@@ -149,7 +166,7 @@ class Ellipsoid(_Shape):
     center: np.ndarray
     radii: np.ndarray
     axes: np.ndarray
-    coefficients: np.ndarray = field(init=False, repr=False)
+    coefficients: np.ndarray = field(init=False, repr=False, default=_Coefficients())
     rms: float = _Residual()
     max_abs: float = _Residual()
     n_points: int = 0
@@ -172,10 +189,9 @@ class Ellipsoid(_Shape):
 
     def _set(self, center, radii, axes):
         """Store the geometry (arrays of this object's own, made read-only here)."""
-        coefficients = _quadric_from_geometry(center, radii, axes)
-        for array in (center, radii, axes, coefficients):
+        for array in (center, radii, axes):
             array.setflags(write=False)
-        self.__dict__.update(center=center, radii=radii, axes=axes, coefficients=coefficients)
+        self.__dict__.update(center=center, radii=radii, axes=axes)
 
     @classmethod
     def _fitted(cls, center, radii, axes, prepared, **diagnostics) -> Ellipsoid:
