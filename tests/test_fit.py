@@ -272,7 +272,9 @@ def _fit_both_ways(points, monkeypatch):
 
     fast = fit_ellipsoid(points)
     with monkeypatch.context() as patched:
-        patched.setattr(direct, "reduce_linear_block", direct._reduce_by_qr)
+        patched.setattr(direct, "reduce_linear_block",
+                        lambda design, _, n_quadratic, what:
+                        direct._reduce_by_qr(design, n_quadratic, what))
         return fast, fit_ellipsoid(points)
 
 

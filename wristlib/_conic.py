@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._direct import constrained_fit
-from ._points import prepare, rows
+from ._points import checked_scatter, prepare, rows
 from ._shapes import (
     Ellipse,
     _ellipse_geometry,
@@ -140,9 +140,10 @@ def fit_ellipse(xy, *, nan_policy: str = "raise") -> Ellipse:
     FitError
         Wrong shape, NaN, fewer than 5 points, collinear points.
     """
-    prepared = prepare(xy, 2, 5, "ellipse", nan_policy)
-    unit_coefficients = constrained_fit(
-        _conic_design(prepared.unit), 3, ellipse_constraint_matrix()[:3, :3], "ellipse")
+    prepared = prepare(xy, 2, 5, "ellipse", nan_policy, spread=False)
+    design = _conic_design(prepared.unit)
+    unit_coefficients = constrained_fit(design, checked_scatter(design, prepared, 3, "ellipse"),
+                                        3, ellipse_constraint_matrix()[:3, :3], "ellipse")
     center, semi, angle = _ellipse_geometry(unit_coefficients)
     ellipse = Ellipse(center=prepared.mean + prepared.scale * center,
                       semi_axes=prepared.scale * semi, angle=angle,

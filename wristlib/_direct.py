@@ -63,7 +63,7 @@ def tall_r_factor(a: np.ndarray) -> np.ndarray:
     return np.linalg.qr(a, mode="r")
 
 
-def reduce_linear_block(design: np.ndarray, n_quadratic: int,
+def reduce_linear_block(design: np.ndarray, scatter: np.ndarray, n_quadratic: int,
                         what: str) -> tuple[np.ndarray, np.ndarray]:
     """Eliminate the linear coefficients: the Schur complement and ``T`` with ``v = -T u``.
 
@@ -81,6 +81,8 @@ def reduce_linear_block(design: np.ndarray, n_quadratic: int,
     ----------
     design : ndarray, shape (n, m)
         Best in Fortran order (contiguous columns), as the fits lay it out.
+    scatter : ndarray, shape (m, m)
+        ``D^T D``.
     n_quadratic : int
     what : str
 
@@ -91,7 +93,6 @@ def reduce_linear_block(design: np.ndarray, n_quadratic: int,
     t : ndarray, shape (m - n_quadratic, n_quadratic)
         ``S22^-1 S21``.
     """
-    scatter = design.T @ design
     s12, s22 = scatter[:n_quadratic, n_quadratic:], scatter[n_quadratic:, n_quadratic:]
     values, vectors = _eigh(s22)
     if values[0] * _LINEAR_COND > values[-1]:
@@ -172,14 +173,16 @@ def choose(eigenvalues: np.ndarray, constraint_values: np.ndarray, what: str) ->
     return min(candidates, key=values.__getitem__)
 
 
-def constrained_fit(design: np.ndarray, n_quadratic: int, constraint: np.ndarray,
-                    what: str) -> np.ndarray:
+def constrained_fit(design: np.ndarray, scatter: np.ndarray, n_quadratic: int,
+                    constraint: np.ndarray, what: str) -> np.ndarray:
     """Minimise ``||D a||^2`` subject to ``a^T C a = 1`` with ``C`` nonzero in one block.
 
     Parameters
     ----------
     design : ndarray, shape (n, m)
         Rows are the design vectors of the points (eq. (3) for a quadric).
+    scatter : ndarray, shape (m, m)
+        ``D^T D``.
     n_quadratic : int
         Number of leading (quadratic) coefficients; ``C`` is ``constraint`` there, 0 elsewhere.
     constraint : ndarray, shape (n_quadratic, n_quadratic)
@@ -192,7 +195,7 @@ def constrained_fit(design: np.ndarray, n_quadratic: int, constraint: np.ndarray
     ndarray, shape (m,)
         The minimiser ``a``, scaled so that ``a^T C a = 1``.
     """
-    schur, t = reduce_linear_block(design, n_quadratic, what)
+    schur, t = reduce_linear_block(design, scatter, n_quadratic, what)
     eigenvalues, vectors, constraint_values = eigensystem(schur, constraint)
     best = choose(eigenvalues, constraint_values, what)
     u = vectors[:, best] / np.sqrt(constraint_values[best])

@@ -45,8 +45,8 @@ class Prepared:
     n_dropped: int
 
 
-def prepare(points, dim: int, min_points: int, what: str,
-            nan_policy: str = "raise") -> Prepared:
+def prepare(points, dim: int, min_points: int, what: str, nan_policy: str = "raise",
+            spread: bool = True) -> Prepared:
     """Validate ``points`` (n, dim) for fitting ``what`` and normalise them.
 
     The coordinates are copied once into rows (``dim`` x n, contiguous), where the sums, the
@@ -65,6 +65,10 @@ def prepare(points, dim: int, min_points: int, what: str,
         Name of the shape, for the messages.
     nan_policy : {"raise", "omit"}
         ``"raise"`` refuses rows with NaN or infinity; ``"omit"`` drops them and counts them.
+    spread : bool
+        False leaves the test for points on a line or a plane to the caller, who runs it
+        (:func:`checked_scatter`) before anything else can fail: an algebraic fit has the
+        Gram matrix of the points as a block of its scatter matrix.
 
     Raises
     ------
@@ -96,7 +100,6 @@ def prepare(points, dim: int, min_points: int, what: str,
     mean = total / n
     coordinates -= mean[:, None]
     with np.errstate(over="ignore", invalid="ignore"):  # huge coordinates are refused below
-        gram = coordinates @ coordinates.T
         # The RMS distance from the mean, added up point by point: the geometric sphere stops
         # on its cost's relative change, free to about 1e-9 of itself, and the stored
         # comparisons (data/compare_*.json, to nine digits) follow the last digit of the scale.
@@ -109,7 +112,8 @@ def prepare(points, dim: int, min_points: int, what: str,
     require(scale > 0, f"all {n} points coincide: {_article(what)} {what} cannot be fitted to "
             f"one point", FitError)
     coordinates /= scale
-    _check_spread(gram, coordinates, what)
+    if spread:
+        _check_spread(coordinates @ coordinates.T, coordinates, what)
     return Prepared(points=array, unit=coordinates.T, mean=mean, scale=scale, n_dropped=n_bad)
 
 
@@ -144,6 +148,17 @@ def _check_distinct(array: np.ndarray, min_points: int, what: str) -> None:
     require(distinct >= min_points, f"only {distinct} distinct points among {len(array)}; "
             f"{_article(what)} {what} has {min_points} free parameters, so it needs at least "
             f"{min_points} distinct points", FitError)
+
+
+def checked_scatter(design: np.ndarray, prepared: Prepared, linear: int,
+                    what: str) -> np.ndarray:
+    """``D^T D`` of the ``design`` matrix (n, m) of ``prepared`` points, after the spread test
+    that ``prepare(..., spread=False)`` left: columns ``linear`` to ``linear + dim`` of ``D``
+    are the points times a constant, so that block of ``D^T D`` is their Gram matrix."""
+    scatter = design.T @ design
+    block = slice(linear, linear + prepared.unit.shape[1])
+    _check_spread(scatter[block, block], prepared.unit.T, what)
+    return scatter
 
 
 def _check_spread(gram: np.ndarray, coordinates: np.ndarray, what: str) -> None:

@@ -35,7 +35,7 @@ from ._conic import (
 )
 from ._direct import choose, constrained_fit, eigensystem, reduce_linear_block
 from ._noise import noise_covariance
-from ._points import prepare, rows
+from ._points import checked_scatter, prepare, rows
 from ._shapes import (
     Ellipse,
     Ellipsoid,
@@ -190,8 +190,8 @@ def _check_k(k) -> float:
     return k
 
 
-def _fit_unit(unit: np.ndarray, k: float) -> np.ndarray:
-    return constrained_fit(_design_matrix(unit), 6, _constraint(k), "ellipsoid")
+def _fit_unit(design: np.ndarray, scatter: np.ndarray, k: float) -> np.ndarray:
+    return constrained_fit(design, scatter, 6, _constraint(k), "ellipsoid")
 
 
 @dataclass(frozen=True)
@@ -240,9 +240,11 @@ def reduced_eigensystem(points, k: float = 4.0, *, nan_policy: str = "raise"):
     -------
     ReducedEigensystem
     """
-    prepared = prepare(points, 3, 9, "ellipsoid", nan_policy)
+    prepared = prepare(points, 3, 9, "ellipsoid", nan_policy, spread=False)
+    design = _design_matrix(prepared.unit)
+    scatter = checked_scatter(design, prepared, 6, "ellipsoid")
     constraint = _constraint(_check_k(k))
-    schur, _ = reduce_linear_block(_design_matrix(prepared.unit), 6, "ellipsoid")
+    schur, _ = reduce_linear_block(design, scatter, 6, "ellipsoid")
     eigenvalues, vectors, constraint_values = eigensystem(schur, constraint)
     return ReducedEigensystem(eigenvalues=eigenvalues, vectors=vectors,
                               constraint_values=constraint_values,
@@ -259,7 +261,8 @@ def _is_ellipsoid(coefficients: np.ndarray) -> bool:
     return True
 
 
-def _search_k(unit: np.ndarray, k_max: float) -> tuple[np.ndarray, float]:
+def _search_k(design: np.ndarray, scatter: np.ndarray,
+              k_max: float) -> tuple[np.ndarray, float]:
     """Li–Griffiths' search: the largest ``k`` in ``[4, k_max]`` whose fit is an ellipsoid.
 
     A larger ``k`` loosens the constraint ``kJ - I^2 = 1`` (for large ``k`` it is nearly the
@@ -267,16 +270,16 @@ def _search_k(unit: np.ndarray, k_max: float) -> tuple[np.ndarray, float]:
     through, but it no longer guarantees one. Halve ``k`` from ``k_max`` until the fit is an
     ellipsoid (``k = 4`` always is), then bisect between that ``k`` and the next failure.
     """
-    coefficients, good, bad = _fit_unit(unit, k_max), k_max, k_max
+    coefficients, good, bad = _fit_unit(design, scatter, k_max), k_max, k_max
     while good > 4 and not _is_ellipsoid(coefficients):
         bad, good = good, max(good / 2, 4.0)
-        coefficients = _fit_unit(unit, good)
+        coefficients = _fit_unit(design, scatter, good)
     if not _is_ellipsoid(coefficients):  # not even k = 4: the caller says why
         return coefficients, good
     # A relative bracket of 1e-3 is far finer than the change of the fit with k.
     while bad - good > 1e-3 * good:
         middle = 0.5 * (good + bad)
-        trial = _fit_unit(unit, middle)
+        trial = _fit_unit(design, scatter, middle)
         if _is_ellipsoid(trial):
             good, coefficients = middle, trial
         else:
@@ -334,17 +337,20 @@ def fit_ellipsoid(points, k: float | str = 4.0, *, nan_policy: str = "raise",
     >>> fit.radii.round(6), bool(abs(fit.center).max() < 1e-9)
     (array([0.11  , 0.0773, 0.0614]), True)
     """
-    return _fit_ellipsoid(prepare(points, 3, 9, "ellipsoid", nan_policy), k, k_max)
+    return _fit_ellipsoid(prepare(points, 3, 9, "ellipsoid", nan_policy, spread=False), k, k_max)
 
 
 def _fit_ellipsoid(prepared, k, k_max) -> Ellipsoid:
-    """The kernel of :func:`fit_ellipsoid` on checked, centred and scaled points."""
+    """The kernel of :func:`fit_ellipsoid` on checked (but for their spread), centred and
+    scaled points."""
+    design = _design_matrix(prepared.unit)
+    scatter = checked_scatter(design, prepared, 6, "ellipsoid")
     if isinstance(k, str):
         require(k == "search", f"k must be a number > 3 or 'search', got {k!r}", FitError)
-        unit_coefficients, k_used = _search_k(prepared.unit, _check_k(k_max))
+        unit_coefficients, k_used = _search_k(design, scatter, _check_k(k_max))
     else:
         k_used = _check_k(k)
-        unit_coefficients = _fit_unit(prepared.unit, k_used)
+        unit_coefficients = _fit_unit(design, scatter, k_used)
     try:
         center, radii, axes = _ellipsoid_geometry(unit_coefficients)
     except FitError as err:
