@@ -141,9 +141,9 @@ def fit_ellipse(xy, *, nan_policy: str = "raise") -> Ellipse:
         Wrong shape, NaN, fewer than 5 points, collinear points.
     """
     prepared = prepare(xy, 2, 5, "ellipse", nan_policy, spread=False)
-    design = _conic_design(prepared.unit)
-    unit_coefficients = constrained_fit(design, checked_scatter(design, prepared, 3, "ellipse"),
-                                        3, ellipse_constraint_matrix()[:3, :3], "ellipse")
+    design, scatter = checked_scatter(prepared, _conic_design, 3, "ellipse")
+    unit_coefficients = constrained_fit(design, scatter, 3, ellipse_constraint_matrix()[:3, :3],
+                                        "ellipse")
     center, semi, angle = _ellipse_geometry(unit_coefficients)
     ellipse = Ellipse(center=prepared.mean + prepared.scale * center,
                       semi_axes=prepared.scale * semi, angle=angle,

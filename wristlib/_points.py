@@ -150,15 +150,15 @@ def _check_distinct(array: np.ndarray, min_points: int, what: str) -> None:
             f"{min_points} distinct points", FitError)
 
 
-def checked_scatter(design: np.ndarray, prepared: Prepared, linear: int,
-                    what: str) -> np.ndarray:
-    """``D^T D`` of the ``design`` matrix (n, m) of ``prepared`` points, after the spread test
-    that ``prepare(..., spread=False)`` left: columns ``linear`` to ``linear + dim`` of ``D``
-    are the points times a constant, so that block of ``D^T D`` is their Gram matrix."""
+def checked_scatter(prepared: Prepared, design_matrix, linear: int, what: str):
+    """``D = design_matrix(prepared.unit)`` (n, m) and ``D^T D``, after the spread test that
+    ``prepare(..., spread=False)`` left: columns ``linear`` to ``linear + dim`` of ``D`` are
+    the points times a constant, so that block of ``D^T D`` is their Gram matrix."""
+    design = design_matrix(prepared.unit)
     scatter = design.T @ design
     block = slice(linear, linear + prepared.unit.shape[1])
     _check_spread(scatter[block, block], prepared.unit.T, what)
-    return scatter
+    return design, scatter
 
 
 def _check_spread(gram: np.ndarray, coordinates: np.ndarray, what: str) -> None:

@@ -11,6 +11,7 @@ paper reports (11.0, 7.73, 6.14 cm), and the axes form a right-handed frame.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
+from functools import cached_property
 
 import numpy as np
 from scipy.linalg import lapack
@@ -108,21 +109,11 @@ class _Residual:
         obj.__dict__[self.name] = value
 
 
-class _Coefficients:
-    """An Ellipsoid's ``coefficients``, derived from its geometry when first read: a fit
-    builds its result from the geometry, and most callers never read them."""
-
-    def __get__(self, obj, objtype=None):
-        if obj is None:
-            return None
-        if "coefficients" not in obj.__dict__:
-            coefficients = _quadric_from_geometry(obj.center, obj.radii, obj.axes)
-            coefficients.setflags(write=False)
-            obj.__dict__["coefficients"] = coefficients
-        return obj.__dict__["coefficients"]
-
-    def __set__(self, obj, value):
-        raise AttributeError("the coefficients are derived from the geometry")
+def _derived_coefficients(geometry):
+    """The ``coefficients`` field of a shape, ``geometry(shape)`` computed when first read: a
+    fit builds its result from the geometry, and most callers never read them."""
+    return field(init=False, repr=False,
+                 default=cached_property(lambda shape: _frozen(geometry(shape))))
 
 
 def pending_residuals(shape, prepared):
@@ -166,7 +157,8 @@ class Ellipsoid(_Shape):
     center: np.ndarray
     radii: np.ndarray
     axes: np.ndarray
-    coefficients: np.ndarray = field(init=False, repr=False, default=_Coefficients())
+    coefficients: np.ndarray = _derived_coefficients(
+        lambda e: _quadric_from_geometry(e.center, e.radii, e.axes))
     rms: float = _Residual()
     max_abs: float = _Residual()
     n_points: int = 0
@@ -252,7 +244,8 @@ class Ellipse(_Shape):
     center: np.ndarray
     semi_axes: np.ndarray
     angle: float
-    coefficients: np.ndarray = field(init=False, repr=False)
+    coefficients: np.ndarray = _derived_coefficients(
+        lambda e: _conic_from_geometry(e.center, e.semi_axes, e.angle))
     rms: float = _Residual()
     max_abs: float = _Residual()
     n_points: int = 0
@@ -271,8 +264,6 @@ class Ellipse(_Shape):
         object.__setattr__(self, "center", _frozen(center))
         object.__setattr__(self, "semi_axes", _frozen(semi))
         object.__setattr__(self, "angle", angle)
-        object.__setattr__(self, "coefficients",
-                           _frozen(_conic_from_geometry(center, semi, angle)))
 
     @property
     def axes(self) -> np.ndarray:

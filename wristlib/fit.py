@@ -241,16 +241,14 @@ def reduced_eigensystem(points, k: float = 4.0, *, nan_policy: str = "raise"):
     ReducedEigensystem
     """
     prepared = prepare(points, 3, 9, "ellipsoid", nan_policy, spread=False)
-    design = _design_matrix(prepared.unit)
-    scatter = checked_scatter(design, prepared, 6, "ellipsoid")
+    design, scatter = checked_scatter(prepared, _design_matrix, 6, "ellipsoid")
     constraint = _constraint(_check_k(k))
     schur, _ = reduce_linear_block(design, scatter, 6, "ellipsoid")
     eigenvalues, vectors, constraint_values = eigensystem(schur, constraint)
-    return ReducedEigensystem(eigenvalues=eigenvalues, vectors=vectors,
-                              constraint_values=constraint_values,
-                              objectives=np.sum(vectors * (schur @ vectors), axis=0),
-                              chosen=choose(eigenvalues, constraint_values, "ellipsoid"),
-                              mean=prepared.mean, scale=prepared.scale)
+    return ReducedEigensystem(eigenvalues, vectors, constraint_values,
+                              np.sum(vectors * (schur @ vectors), axis=0),
+                              choose(eigenvalues, constraint_values, "ellipsoid"),
+                              prepared.mean, prepared.scale)
 
 
 def _is_ellipsoid(coefficients: np.ndarray) -> bool:
@@ -343,8 +341,7 @@ def fit_ellipsoid(points, k: float | str = 4.0, *, nan_policy: str = "raise",
 def _fit_ellipsoid(prepared, k, k_max) -> Ellipsoid:
     """The kernel of :func:`fit_ellipsoid` on checked (but for their spread), centred and
     scaled points."""
-    design = _design_matrix(prepared.unit)
-    scatter = checked_scatter(design, prepared, 6, "ellipsoid")
+    design, scatter = checked_scatter(prepared, _design_matrix, 6, "ellipsoid")
     if isinstance(k, str):
         require(k == "search", f"k must be a number > 3 or 'search', got {k!r}", FitError)
         unit_coefficients, k_used = _search_k(design, scatter, _check_k(k_max))
