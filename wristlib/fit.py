@@ -185,7 +185,7 @@ def _check_k(k) -> float:
         k = float(k)
     except (TypeError, ValueError):
         raise FitError(f"k must be a number > 3 or 'search', got {k!r}") from None
-    require(np.isfinite(k) and k > 3, f"k must be > 3 (for k <= 3 the constraint "
+    require(3 < k < np.inf, f"k must be > 3 (for k <= 3 the constraint "
             f"kJ - I^2 = 1 has no ellipsoid), got {k}", FitError)
     return k
 
