@@ -70,8 +70,8 @@ def run() -> dict:
     results["fit_ellipsoid_3600"] = _entry(
         ours, scatter, "forming D^T D (lower bound)",
         "checks, centring/scaling, D and one D^T D (the bound's own work), the 6+4 "
-        "reduction and 6x6 eig, the result; the exact orthogonal residuals (rms, max_abs) "
-        "are computed when first read, see the next entry")
+        "reduction and 6x6 eig, the result; its coefficients and exact orthogonal residuals "
+        "(rms, max_abs) are computed when first read (the residuals: see the next entry)")
     with_rms = best_time(lambda: fit_ellipsoid(points).rms, REPEATS)
     results["fit_ellipsoid_with_rms_3600"] = _entry(
         with_rms, scatter, "forming D^T D (lower bound)",

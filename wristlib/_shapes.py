@@ -138,7 +138,8 @@ class Ellipsoid(_Shape):
         Columns are the unit axis directions, in the order of ``radii``; right-handed.
     coefficients : ndarray, shape (10,)
         ``(a, b, c, f, g, h, p, q, r, d)`` of eq. (2) in the order of eq. (3), scaled so that
-        the quadric equals -1 at the centre; derived from the geometry (not an argument).
+        the quadric equals -1 at the centre; derived from the geometry when first read (not
+        an argument).
     rms : float
         Root-mean-square signed orthogonal distance of the fitted points (m); NaN when the
         ellipsoid was not fitted. A fit computes it (and ``max_abs``) when first read.
@@ -233,7 +234,8 @@ class Ellipse(_Shape):
         Angle (rad) from the x axis to the major axis, in ``(-pi/2, pi/2]``.
     coefficients : ndarray, shape (6,)
         ``(a, b, c, d, e, f)`` of ``a x^2 + b xy + c y^2 + d x + e y + f = 0`` (Fitzgibbon's
-        order), scaled so that the conic equals -1 at the centre; derived, not an argument.
+        order), scaled so that the conic equals -1 at the centre; derived when first read,
+        not an argument.
     rms, max_abs : float
         Orthogonal-distance residuals of the fitted points; NaN when not fitted. A fit
         computes them when first read.
