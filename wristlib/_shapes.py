@@ -11,6 +11,7 @@ paper reports (11.0, 7.73, 6.14 cm), and the axes form a right-handed frame.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
+from functools import cached_property
 
 import numpy as np
 from scipy.linalg import lapack
@@ -108,6 +109,13 @@ class _Residual:
         obj.__dict__[self.name] = value
 
 
+def _derived_coefficients(geometry):
+    """The ``coefficients`` field of a shape, ``geometry(shape)`` computed when first read: a
+    fit builds its result from the geometry, and most callers never read them."""
+    return field(init=False, repr=False,
+                 default=cached_property(lambda shape: _frozen(geometry(shape))))
+
+
 def pending_residuals(shape, prepared):
     """``shape`` fitted to ``prepared`` points: kept for a refinement, residuals on first read."""
     shape.__dict__.pop("rms", None)
@@ -130,7 +138,8 @@ class Ellipsoid(_Shape):
         Columns are the unit axis directions, in the order of ``radii``; right-handed.
     coefficients : ndarray, shape (10,)
         ``(a, b, c, f, g, h, p, q, r, d)`` of eq. (2) in the order of eq. (3), scaled so that
-        the quadric equals -1 at the centre; derived from the geometry (not an argument).
+        the quadric equals -1 at the centre; derived from the geometry when first read (not
+        an argument).
     rms : float
         Root-mean-square signed orthogonal distance of the fitted points (m); NaN when the
         ellipsoid was not fitted. A fit computes it (and ``max_abs``) when first read.
@@ -149,7 +158,8 @@ class Ellipsoid(_Shape):
     center: np.ndarray
     radii: np.ndarray
     axes: np.ndarray
-    coefficients: np.ndarray = field(init=False, repr=False)
+    coefficients: np.ndarray = _derived_coefficients(
+        lambda e: _quadric_from_geometry(e.center, e.radii, e.axes))
     rms: float = _Residual()
     max_abs: float = _Residual()
     n_points: int = 0
@@ -172,10 +182,9 @@ class Ellipsoid(_Shape):
 
     def _set(self, center, radii, axes):
         """Store the geometry (arrays of this object's own, made read-only here)."""
-        coefficients = _quadric_from_geometry(center, radii, axes)
-        for array in (center, radii, axes, coefficients):
+        for array in (center, radii, axes):
             array.setflags(write=False)
-        self.__dict__.update(center=center, radii=radii, axes=axes, coefficients=coefficients)
+        self.__dict__.update(center=center, radii=radii, axes=axes)
 
     @classmethod
     def _fitted(cls, center, radii, axes, prepared, **diagnostics) -> Ellipsoid:
@@ -225,7 +234,8 @@ class Ellipse(_Shape):
         Angle (rad) from the x axis to the major axis, in ``(-pi/2, pi/2]``.
     coefficients : ndarray, shape (6,)
         ``(a, b, c, d, e, f)`` of ``a x^2 + b xy + c y^2 + d x + e y + f = 0`` (Fitzgibbon's
-        order), scaled so that the conic equals -1 at the centre; derived, not an argument.
+        order), scaled so that the conic equals -1 at the centre; derived when first read,
+        not an argument.
     rms, max_abs : float
         Orthogonal-distance residuals of the fitted points; NaN when not fitted. A fit
         computes them when first read.
@@ -236,7 +246,8 @@ class Ellipse(_Shape):
     center: np.ndarray
     semi_axes: np.ndarray
     angle: float
-    coefficients: np.ndarray = field(init=False, repr=False)
+    coefficients: np.ndarray = _derived_coefficients(
+        lambda e: _conic_from_geometry(e.center, e.semi_axes, e.angle))
     rms: float = _Residual()
     max_abs: float = _Residual()
     n_points: int = 0
@@ -255,8 +266,6 @@ class Ellipse(_Shape):
         object.__setattr__(self, "center", _frozen(center))
         object.__setattr__(self, "semi_axes", _frozen(semi))
         object.__setattr__(self, "angle", angle)
-        object.__setattr__(self, "coefficients",
-                           _frozen(_conic_from_geometry(center, semi, angle)))
 
     @property
     def axes(self) -> np.ndarray:
