@@ -43,15 +43,10 @@ _JOINT = ("dof", "G", "S")
 
 def _entries(x, name: str) -> tuple:
     """``x`` (one entry per joint) as a tuple; a generator is read once."""
-    if isinstance(x, str | bytes | dict) or not hasattr(x, "__iter__"):
-        raise WristlibError(f"{name} must be a sequence with one entry per joint (a list of one "
-                            f"for a single joint); got {type(x).__name__}.")
+    _checks.require(hasattr(x, "__iter__") and not isinstance(x, str | bytes | dict),
+                    f"{name} must be a sequence with one entry per joint (a list of one for a "
+                    f"single joint); got {type(x).__name__}.")
     return tuple(x)
-
-
-def _poses(T, name: str) -> np.ndarray:
-    """``T`` (..., 4, 4) checked as rigid transforms (SE(3), eq. 9)."""
-    return lie._checked_pose(T, lie.ROTATION_ATOL, name)
 
 
 def body_twist(T, T_dot) -> np.ndarray:
@@ -86,13 +81,13 @@ def body_twist(T, T_dot) -> np.ndarray:
     >>> body_twist(T, T_dot)
     array([0., 0., 1., 0., 1., 0.])
     """
-    T = _poses(T, "T")
+    T = lie._checked_pose(T, name="T")
     Td = _checks.shaped(T_dot, (4, 4), "T_dot", "pose derivatives")
     _checks.broadcast(T=T.shape[:-2], T_dot=Td.shape[:-2])
     X = lie._inv_se3(T) @ Td
     try:
         return lie.twist_vee(X, atol=1e-6)
-    except lie.WristlibError as err:
+    except WristlibError as err:
         raise WristlibError(f"T⁻¹ Ṫ is not a twist, so T_dot is not the derivative of a rigid "
                             f"motion T: {err}") from None
 
@@ -119,15 +114,13 @@ def body_twist_trajectory(T, time) -> np.ndarray:
     ndarray, shape (n, 6)
         Body twists (ω, v) in rad/s and m/s.
     """
-    T = _poses(T, "T")
-    if T.ndim != 3 or len(T) < 2:
-        raise WristlibError(f"T must be a trajectory of shape (n, 4, 4) with n >= 2; got "
-                            f"{T.shape}.")
+    T = lie._checked_pose(T, name="T")
+    _checks.require(T.ndim == 3 and len(T) >= 2, f"T must be a trajectory of shape (n, 4, 4) "
+                    f"with n >= 2; got {T.shape}.")
     t = _checks.shaped(time, (len(T),), "time", "sample times, one time per pose", leading=0)
     dt = np.diff(t)
-    if np.any(dt <= 0):
-        raise WristlibError(f"time must increase strictly; it does not at sample "
-                            f"{int(np.argmax(dt <= 0)) + 1}.")
+    _checks.require(np.all(dt > 0), f"time must increase strictly; it does not at sample "
+                    f"{int(np.argmax(dt <= 0)) + 1}.")
     inv = lie._inv_se3(T)
     out = np.empty((len(T), 6))
     out[0] = lie._log_se3(inv[0] @ T[1]) / dt[0]
@@ -164,7 +157,7 @@ def transport(G, twist) -> np.ndarray:
     >>> transport(G, [0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
     array([0., 0., 1., 0., 1., 0.])
     """
-    G = _poses(G, "G")
+    G = lie._checked_pose(G)
     v = _checks.shaped(twist, (6,), "twist", "twists (ω, v)")
     _checks.broadcast(G=G.shape[:-2], twist=v.shape[:-1])
     return _transport(G, v)
@@ -333,11 +326,10 @@ def chain_kinematics(base_pose, base_twist, joints: Sequence, q: Sequence,
     (array([0., 1., 0.]), array([0., 0., 1., 0., 0., 0.]))
     """
     joints, q, q_dot = _entries(joints, "joints"), _entries(q, "q"), _entries(q_dot, "q_dot")
-    if not (len(joints) == len(q) == len(q_dot)):
-        raise WristlibError(f"joints, q and q_dot must have one entry per joint; got "
-                            f"{len(joints)}, {len(q)} and {len(q_dot)}. For one joint pass lists "
-                            f"of one: [joint], [q], [q_dot].")
-    T = _poses(base_pose, "base_pose")
+    _checks.require(len(joints) == len(q) == len(q_dot), f"joints, q and q_dot must have one "
+                    f"entry per joint; got {len(joints)}, {len(q)} and {len(q_dot)}. For one "
+                    f"joint pass lists of one: [joint], [q], [q_dot].")
+    T = lie._checked_pose(base_pose, name="base_pose")
     v = _checks.shaped(base_twist, (6,), "base_twist", "the base link's body twist (ω, v)")
     frames = {"base_pose": T.shape[:-2], "base_twist": v.shape[:-1]}
     links = []
@@ -357,11 +349,10 @@ def chain_kinematics(base_pose, base_twist, joints: Sequence, q: Sequence,
     # twists, into a state whose links have different numbers of frames. Only "one for all
     # frames" (no leading axes) is a meaningful broadcast here.
     shapes = {shape for shape in frames.values() if shape != ()}
-    if len(shapes) > 1:
-        listed = ", ".join(f"{name} {shape}" for name, shape in frames.items())
-        raise WristlibError(f"the leading (frame) shapes of the chain's inputs must agree; got "
-                            f"{listed}. Give each one entry per frame (or a single one, with no "
-                            f"leading axes, for every frame).")
+    listed = ", ".join(f"{name} {shape}" for name, shape in frames.items())
+    _checks.require(len(shapes) <= 1, f"the leading (frame) shapes of the chain's inputs must "
+                    f"agree; got {listed}. Give each one entry per frame (or a single one, with "
+                    f"no leading axes, for every frame).")
     lead = shapes.pop() if shapes else ()
     poses, twists = [T], [v]
     for G, S, qd in links:

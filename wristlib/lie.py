@@ -15,7 +15,6 @@ from __future__ import annotations
 import numpy as np
 
 from . import _checks
-from .errors import WristlibError
 
 __all__ = [
     "ROTATION_ATOL",
@@ -67,13 +66,11 @@ def _norm(w: np.ndarray, name: str) -> np.ndarray:
     """``‖ω‖`` as shape (..., 1, 1), refused above :data:`_MAX_ANGLE`."""
     with np.errstate(over="ignore"):  # ‖ω‖ overflowing to inf is refused just below
         length = np.linalg.norm(w, axis=-1)[..., None, None]
-    if length.size and not length.max() <= _MAX_ANGLE:  # also catches an overflowed inf
-        biggest = float(length.max())
-        size = f"{biggest:.3g} rad" if np.isfinite(biggest) else "beyond the float64 range"
-        raise WristlibError(f"{name} has a rotation angle ‖ω‖ of {size}; above "
-                            f"{_MAX_ANGLE:.0e} rad the exponential's products overflow "
-                            f"floating point. Reduce the angle mod 2π first (is it in the unit "
-                            f"you meant?).")
+    biggest = float(np.max(length, initial=0.0))  # an overflowed inf is refused too
+    size = f"{biggest:.3g} rad" if np.isfinite(biggest) else "beyond the float64 range"
+    _checks.require(biggest <= _MAX_ANGLE, f"{name} has a rotation angle ‖ω‖ of {size}; above "
+                    f"{_MAX_ANGLE:.0e} rad the exponential's products overflow floating point. "
+                    f"Reduce the angle mod 2π first (is it in the unit you meant?).")
     return length
 
 
@@ -82,14 +79,13 @@ def _rotation(R, name: str, atol) -> np.ndarray:
     return _checks.rotation(R, name, "a rotation matrix", atol=_tolerance(atol), rtol=0.0)
 
 
-def _checked_pose(G, atol, name: str = "G") -> np.ndarray:
+def _checked_pose(G, atol=ROTATION_ATOL, name: str = "G") -> np.ndarray:
     """``G`` (..., 4, 4) checked as homogeneous rigid transforms (eq. 9)."""
     G = _checks.shaped(G, (4, 4), name, "a 4x4 SE(3) matrix")
     atol = _tolerance(atol)
-    bottom = np.abs(G[..., 3, :] - np.array([0.0, 0.0, 0.0, 1.0]))
-    if bottom.size and np.max(bottom) > atol:
-        raise WristlibError(f"{name} must have the last row [0, 0, 0, 1] of a rigid transform "
-                            f"in SE(3) (eq. 9); got a row up to {float(np.max(bottom)):.3g} away.")
+    bottom = np.max(np.abs(G[..., 3, :] - np.array([0.0, 0.0, 0.0, 1.0])), initial=0.0)
+    _checks.require(bottom <= atol, f"{name} must have the last row [0, 0, 0, 1] of a rigid "
+                    f"transform in SE(3) (eq. 9); got a row up to {bottom:.3g} away.")
     _rotation(G[..., :3, :3], f"the rotation block of {name} (a rigid transform, SE(3))", atol)
     return G
 
@@ -97,14 +93,17 @@ def _checked_pose(G, atol, name: str = "G") -> np.ndarray:
 def _skew_part(W: np.ndarray, name: str, atol) -> np.ndarray:
     """Check that ``W`` (..., 3, 3) is skew-symmetric to ``atol`` relative to its size."""
     atol = _tolerance(atol)
-    sym = W + np.swapaxes(W, -1, -2)
-    if sym.size:
-        err = np.max(np.abs(sym), axis=(-2, -1)) / (1.0 + np.max(np.abs(W), axis=(-2, -1)))
-        if np.any(err > atol):
-            raise WristlibError(f"{name} is not skew-symmetric: max |W + W^T| relative to "
-                                f"|W| is {float(np.max(err)):.3g} (allowed {atol:g}). Only "
-                                f"elements of so(3) have a vee.")
+    err = _relative(W + np.swapaxes(W, -1, -2), W)
+    _checks.require(err <= atol, f"{name} is not skew-symmetric: max |W + W^T| relative to |W| "
+                    f"is {err:.3g} (allowed {atol:g}). Only elements of so(3) have a vee.")
     return W
+
+
+def _relative(part: np.ndarray, whole: np.ndarray) -> float:
+    """``max |part| / (1 + max |whole|)`` per matrix of ``whole`` (..., m, m): the worst, or 0."""
+    size = np.max(np.abs(part), axis=tuple(range(whole.ndim - 2, part.ndim)), initial=0.0)
+    scale = 1.0 + np.max(np.abs(whole), axis=(-2, -1), initial=0.0)
+    return float(np.max(size / scale, initial=0.0))
 
 
 # --------------------------------------------------------------------------------------------
@@ -317,10 +316,9 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
         for k in range(1, terms):
             term = term @ W / k  # (ω̂θ)^k / k! from the previous term, no factorial overflow
             total = total + term
-    if not np.all(np.isfinite(total)):
-        raise WristlibError(f"the series overflows for a rotation angle of "
-                            f"{float(np.max(length)):.3g} rad: its terms grow to about e^θ "
-                            f"before they shrink. Use exp_so3, or reduce the angle mod 2π.")
+    _checks.require(np.all(np.isfinite(total)), f"the series overflows for a rotation angle of "
+                    f"{float(np.max(length, initial=0.0)):.3g} rad: its terms grow to about e^θ "
+                    f"before they shrink. Use exp_so3, or reduce the angle mod 2π.")
     return total
 
 
@@ -423,9 +421,8 @@ def twist_hat(xi) -> np.ndarray:
     ndarray, shape (..., 4, 4)
     """
     x = _checks.shaped(xi, (6,), "xi", "a twist (ω, v)")
-    out = np.zeros(x.shape[:-1] + (4, 4))
-    out[..., :3, :3] = _hat(x[..., :3])
-    out[..., :3, 3] = x[..., 3:]
+    out = _se3(_hat(x[..., :3]), x[..., 3:])
+    out[..., 3, 3] = 0.0
     return out
 
 
@@ -444,31 +441,23 @@ def twist_vee(Xi, *, atol: float = 1e-8) -> np.ndarray:
     """
     X = _checks.shaped(Xi, (4, 4), "Xi", "a 4x4 se(3) matrix")
     atol = _tolerance(atol)
-    if X.size:
-        scale = 1.0 + np.max(np.abs(X), axis=(-2, -1))
-        row = np.max(np.abs(X[..., 3, :]), axis=-1) / scale
-        if np.any(row > atol):
-            raise WristlibError(f"Xi must have a zero last row to be in se(3); it is up to "
-                                f"{float(np.max(row)):.3g} (relative) away. Did you pass a "
-                                f"pose G instead of G⁻¹ dG?")
+    row = _relative(X[..., 3, :], X)
+    _checks.require(row <= atol, f"Xi must have a zero last row to be in se(3); it is up to "
+                    f"{row:.3g} (relative) away. Did you pass a pose G instead of G⁻¹ dG?")
     w = _vee(_skew_part(X[..., :3, :3], "the rotation block of Xi", atol))
     return np.concatenate([w, X[..., :3, 3]], axis=-1)
 
 
-def _exp_se3_coefficients(t: np.ndarray):
-    """``(sin θ/θ, (1-cos θ)/θ², (θ - sin θ)/θ³)`` for the SE(3) exponential."""
-    a = _sin_over(t)
-    b = _one_minus_cos_over_sq(t)
+def _theta_minus_sin_over_cube(t: np.ndarray) -> np.ndarray:
+    """``(θ - sin θ) / θ³``, by its Taylor series below :data:`_SMALL_ANGLE`."""
     small = t < _SMALL_ANGLE
     ts = np.where(small, 1.0, t)  # keeps the discarded branch free of 0/0
     t2 = np.where(small, t * t, 0.0)  # and this one free of overflow for large angles
     # Above θ ≈ 5e102 (angles the exponentials still accept) ts³ overflows to inf; the
     # quotient's limit there, 0, is the right coefficient.
     with np.errstate(over="ignore"):
-        c = np.where(small,
-                     1 / 6 - t2 / 120 + t2 * t2 / 5040 - t2 ** 3 / 362880,
-                     (ts - np.sin(ts)) / ts ** 3)
-    return a, b, c
+        return np.where(small, 1 / 6 - t2 / 120 + t2 * t2 / 5040 - t2 ** 3 / 362880,
+                        (ts - np.sin(ts)) / ts ** 3)
 
 
 def exp_se3(xi, theta=None) -> np.ndarray:
@@ -500,19 +489,14 @@ def exp_se3(xi, theta=None) -> np.ndarray:
     t = _norm(w, "the ω part of xi" if theta is None else "the ω part of xi * theta")
     W = _hat(w)
     W2 = w[..., :, None] * w[..., None, :] - t * t * np.eye(3)  # ω̂², as in _exp_so3
-    a, b, c = _exp_se3_coefficients(t)
-    eye = np.eye(3)
-    G = np.zeros(x.shape[:-1] + (4, 4))
-    G[..., :3, :3] = eye + a * W + b * W2
+    b = _one_minus_cos_over_sq(t)
     with np.errstate(over="ignore", invalid="ignore"):  # reported below, once
-        G[..., :3, 3] = ((eye + b * W + c * W2) @ v[..., None])[..., 0]
+        p = ((np.eye(3) + b * W + _theta_minus_sin_over_cube(t) * W2) @ v[..., None])[..., 0]
     # The rotation block is bounded by the angle check; the translation V v can still
     # overflow for |v| near the float64 limit, or v θ can have overflowed already.
-    if not np.all(np.isfinite(G[..., :3, 3])):
-        raise WristlibError("the translation of exp_se3 overflows floating point: the v part "
-                            "of xi (times theta) is near 1e308. Is it in metres?")
-    G[..., 3, 3] = 1.0
-    return G
+    _checks.require(np.all(np.isfinite(p)), "the translation of exp_se3 overflows floating "
+                    "point: the v part of xi (times theta) is near 1e308. Is it in metres?")
+    return _se3(np.eye(3) + _sin_over(t) * W + b * W2, p)
 
 
 def log_se3(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
@@ -570,11 +554,7 @@ def inv_se3(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
 def _inv_se3(G: np.ndarray) -> np.ndarray:
     """The kernel of :func:`inv_se3`: ``G`` (..., 4, 4) checked rigid transforms."""
     Rt = np.swapaxes(G[..., :3, :3], -1, -2)
-    out = np.zeros_like(G)
-    out[..., :3, :3] = Rt
-    out[..., :3, 3] = -(Rt @ G[..., :3, 3, None])[..., 0]
-    out[..., 3, 3] = 1.0
-    return out
+    return _se3(Rt, -(Rt @ G[..., :3, 3, None])[..., 0])
 
 
 def adjoint(G, *, atol: float = ROTATION_ATOL) -> np.ndarray:
