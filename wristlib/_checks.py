@@ -14,22 +14,6 @@ import numpy as np
 
 from .errors import WristlibError
 
-__all__ = [
-    "real_array",
-    "points",
-    "shaped",
-    "number",
-    "positive",
-    "is_count",
-    "count",
-    "choice",
-    "rotation",
-    "mapping",
-    "joint",
-    "lengths",
-    "broadcast",
-]
-
 
 def real_array(x, name: str, what: str) -> np.ndarray:
     """``x`` as a float array (any shape), or a WristlibError naming ``name`` and ``what``.
@@ -47,18 +31,16 @@ def real_array(x, name: str, what: str) -> np.ndarray:
     except (TypeError, ValueError) as err:
         raise WristlibError(f"{name} must be an array of numbers ({what}); got "
                             f"{type(x).__name__}: {err}") from None
-    if not real:
-        raise WristlibError(f"{name} must be real ({what}); got complex numbers. Pass the real "
-                            f"part explicitly if the imaginary one is only rounding.")
+    require(real, f"{name} must be real ({what}); got complex numbers. Pass the real part "
+            f"explicitly if the imaginary one is only rounding.")
     return a
 
 
 def _finite(a: np.ndarray, name: str, what: str, nan: bool) -> np.ndarray:
     """``a`` if its entries are finite (NaN allowed with ``nan``: a missing value)."""
     if nan:
-        if np.isinf(a).any():
-            raise WristlibError(f"{name} contains infinite values ({what}); use NaN for a "
-                                f"missing one")
+        require(not np.isinf(a).any(), f"{name} contains infinite values ({what}); use NaN for "
+                f"a missing one")
     elif not np.isfinite(a).all():
         bad = int(np.count_nonzero(~np.isfinite(a)))
         raise WristlibError(f"{name} contains NaN or infinity ({bad} of {a.size} values; "
@@ -119,15 +101,14 @@ def positive(value, name: str, what: str, *, zero: bool | None = False) -> float
 
     Bools, strings, None, complex numbers and arrays are refused.
     """
-    result = None
-    if not isinstance(value, str | bytes | bool | np.bool_ | complex) and value is not None \
+    result = np.nan
+    if not isinstance(value, str | bytes | bool | np.bool_ | complex | None) \
             and np.ndim(value) == 0:
         try:
             result = float(value)
         except (TypeError, ValueError):
-            result = None
-    if result is None or not np.isfinite(result) or (zero is not None and (
-            result < 0 or (result == 0 and not zero))):
+            pass  # refused just below, as NaN is
+    if not (np.isfinite(result) and (zero is None or result > 0 or (zero and result == 0))):
         bound = {None: "", True: " >= 0", False: " > 0"}[zero]
         raise WristlibError(f"{name} must be a finite number{bound} ({what}); got "
                             f"{type(value).__name__} {value!r}")
@@ -142,10 +123,9 @@ def is_count(value) -> bool:
 def count(value, name: str, what: str = "a count", *, minimum: int = 0,
           maximum: int | None = None) -> int:
     """``value`` as an int in ``[minimum, maximum]``; floats and bools are refused."""
-    if not is_count(value) or value < minimum or (maximum is not None and value > maximum):
-        bounds = f">= {minimum}" if maximum is None else f"from {minimum} to {maximum}"
-        raise WristlibError(f"{name} must be an integer {bounds} ({what}); got "
-                            f"{type(value).__name__} {value!r}")
+    bounds = f">= {minimum}" if maximum is None else f"from {minimum} to {maximum}"
+    require(is_count(value) and minimum <= value <= (value if maximum is None else maximum),
+            f"{name} must be an integer {bounds} ({what}); got {type(value).__name__} {value!r}")
     return int(value)
 
 
@@ -190,9 +170,8 @@ def rotation(x, name: str, what: str = "a rotation matrix", *, atol: float = 1e-
 
 def mapping(value, name: str, what: str) -> Mapping:
     """``value`` if it is a mapping of labels to ``what``, else a WristlibError."""
-    if not isinstance(value, Mapping):
-        raise WristlibError(f"{name} must be a mapping of label to {what}, e.g. "
-                            f"{{'ellipsoid': ...}}; got {type(value).__name__}")
+    require(isinstance(value, Mapping), f"{name} must be a mapping of label to {what}, e.g. "
+            f"{{'ellipsoid': ...}}; got {type(value).__name__}")
     return value
 
 
@@ -205,15 +184,11 @@ def joint(value, name: str, needs: tuple[str, ...]) -> int:
         raise WristlibError(f"{name} must be a joint object, e.g. {value.__name__}(...) with "
                             f"its parameters; got the class {value.__name__} itself")
     missing = [attr for attr in needs if not hasattr(value, attr)]
-    if missing:
-        raise WristlibError(f"{name} must be a joint of wristlib.joints (with "
-                            f"{', '.join(needs)}); got {type(value).__name__}, which has no "
-                            f"{', '.join(missing)}")
-    dof = value.dof
-    if not is_count(dof) or dof < 1:
-        raise WristlibError(f"{name}.dof must be a positive integer (the number of joint "
-                            f"variables); got {dof!r}")
-    return int(dof)
+    require(not missing, f"{name} must be a joint of wristlib.joints (with {', '.join(needs)}); "
+            f"got {type(value).__name__}, which has no {', '.join(missing)}")
+    require(is_count(value.dof) and value.dof >= 1, f"{name}.dof must be a positive integer (the "
+            f"number of joint variables); got {value.dof!r}")
+    return int(value.dof)
 
 
 def require(condition, message: str, error: type[WristlibError] = WristlibError) -> None:
@@ -230,10 +205,10 @@ def lengths(x, shape: tuple[int, ...], name: str, what: str = "lengths in metres
             zero: bool = False) -> np.ndarray:
     """``x`` as a finite float array of exactly ``shape``, every entry ``> 0`` (``>= 0``)."""
     a = shaped(x, shape, name, what, leading=0)
-    if np.any(a < 0) or (not zero and np.any(a == 0)):
-        bound = "non-negative (>= 0)" if zero else "positive (> 0)"
-        raise WristlibError(f"{name} must be {bound} ({what}); got {a.tolist()}. A zero or "
-                            f"negative length describes no curve or surface (from a failed fit?)")
+    bound = "non-negative (>= 0)" if zero else "positive (> 0)"
+    require(np.all(a >= 0 if zero else a > 0), f"{name} must be {bound} ({what}); got "
+            f"{a.tolist()}. A zero or negative length describes no curve or surface (from a "
+            f"failed fit?)")
     return a
 
 
