@@ -158,10 +158,10 @@ def test_wrong_q_shapes_raise(joint):
 
 @given(angle=arrays(float, 6, elements=st.floats(-10, 10)))
 def test_axis_rotation_is_rodrigues(angle):
-    from wristlib.joints.base import axis_hat, axis_rotation
+    from wristlib.joints.base import axis_hat
 
     for axis in range(3):
-        assert np.allclose(axis_rotation(axis, angle), lie.exp_so3(np.eye(3)[axis], angle))
+        assert np.allclose(lie._exp_so3_axis(axis, angle), lie.exp_so3(np.eye(3)[axis], angle))
         assert np.allclose(axis_hat(axis), lie.hat(np.eye(3)[axis]))
 
 

@@ -18,58 +18,13 @@ kernel, which the joint classes call with the parameters they checked when they 
 - :mod:`.two_axis`: :class:`TwoAxisJoint`, two offset revolute axes (the biomechanical wrist).
 """
 
+from . import planar, simbody, spatial, two_axis
 from .base import Joint
-from .planar import (
-    ELLIPSE_ORIENTATIONS,
-    CircleJoint,
-    EllipseJoint,
-    HingeJoint,
-    circle,
-    ellipse,
-    ellipse_normal_angle,
-    hinge,
-    scaled_point_angle,
-    scaled_point_angle_as_printed,
-)
-from .simbody import SimbodyEllipsoidJoint
-from .spatial import (
-    ELLIPSOID_ORIENTATIONS,
-    NEUTRAL_Q,
-    SPHERE_ORIENTATIONS,
-    EllipsoidJoint,
-    SphereJoint,
-    ellipsoid,
-    polar_direction,
-    sphere,
-    sphere_rotation_as_printed,
-    wrist_angles,
-    wrist_q,
-)
-from .two_axis import TwoAxisJoint
 
-__all__ = [
-    "Joint",
-    "HingeJoint",
-    "CircleJoint",
-    "EllipseJoint",
-    "SphereJoint",
-    "EllipsoidJoint",
-    "SimbodyEllipsoidJoint",
-    "TwoAxisJoint",
-    "ELLIPSE_ORIENTATIONS",
-    "SPHERE_ORIENTATIONS",
-    "ELLIPSOID_ORIENTATIONS",
-    "NEUTRAL_Q",
-    "hinge",
-    "circle",
-    "ellipse",
-    "sphere_rotation_as_printed",
-    "sphere",
-    "ellipsoid",
-    "scaled_point_angle",
-    "scaled_point_angle_as_printed",
-    "ellipse_normal_angle",
-    "polar_direction",
-    "wrist_q",
-    "wrist_angles",
-]
+# Each module's __all__ lists its public names once; they are all re-exported here.
+from .planar import *  # noqa: F403
+from .simbody import *  # noqa: F403
+from .spatial import *  # noqa: F403
+from .two_axis import *  # noqa: F403
+
+__all__ = ["Joint", *planar.__all__, *simbody.__all__, *spatial.__all__, *two_axis.__all__]

@@ -26,15 +26,6 @@ def length(value, name: str, *, zero: bool = False) -> float:
                             zero=zero)
 
 
-def axis_rotation(axis: int, angle: np.ndarray) -> np.ndarray:
-    """``e^{ê_axis angle}`` (..., 3, 3): Rodrigues' formula (eq. 12) about a coordinate axis.
-
-    The kernel of :func:`wristlib.lie.exp_so3` for a coordinate axis; the joints have checked
-    their ``q``.
-    """
-    return lie._exp_so3_axis(axis, np.asarray(angle, dtype=float))
-
-
 #: ``ê_x, ê_y, ê_z``, the skew matrices of eq. (11) of the coordinate axes.
 _AXIS_HATS = lie._hat(np.eye(3))
 _AXIS_HATS.flags.writeable = False
@@ -263,9 +254,10 @@ class Joint:
 
     def normal_deviation(self, q) -> np.ndarray:
         """Angle (radians) between :meth:`child_axis` and :meth:`surface_normal`, shape (...)."""
-        c = np.sum(self.child_axis(q) * self.surface_normal(q), axis=-1)
-        s = np.linalg.norm(np.cross(self.child_axis(q), self.surface_normal(q)), axis=-1)
-        return np.arctan2(s, c)  # accurate near 0, where arccos of the dot product is not
+        axis, normal = self.child_axis(q), self.surface_normal(q)
+        # atan2 is accurate near 0, where arccos of the dot product is not
+        return np.arctan2(np.linalg.norm(np.cross(axis, normal), axis=-1),
+                          np.sum(axis * normal, axis=-1))
 
     def axis_deviations(self, q) -> np.ndarray:
         """Angles (radians) of the child's six signed body axes from :meth:`surface_normal`.

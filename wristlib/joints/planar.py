@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _checks, lie
-from .base import Joint, axis_hat, axis_rotation, check_q, length, real_array
+from .base import Joint, axis_hat, check_q, length, real_array
 
 __all__ = [
     "HingeJoint",
@@ -166,7 +166,7 @@ def _angle_rate(t: np.ndarray, a: float, b: float) -> np.ndarray:
 
 def _planar(angle, rate, p, dp):
     """``R = Rz(angle)`` and the derivatives for a one-variable joint; shapes (..., 1)."""
-    R = axis_rotation(_Z, angle)
+    R = lie._exp_so3_axis(_Z, angle)
     dR = (axis_hat(_Z) @ R * rate[..., None, None])[..., None, :, :]
     return R, p, dR, dp[..., None, :]
 
@@ -334,8 +334,7 @@ class CircleJoint(Joint):
         return _circle(q[..., 0], self.radius)
 
     def _normal_local(self, q):
-        t = q[..., 0]
-        return np.stack([np.cos(t), np.sin(t), np.zeros_like(t)], axis=-1)
+        return _on_ellipse(q[..., 0], 1.0, 1.0)[0]
 
 
 class EllipseJoint(Joint):
@@ -374,6 +373,5 @@ class EllipseJoint(Joint):
         return _ellipse(q[..., 0], self.a, self.b, self.orientation)
 
     def _normal_local(self, q):
-        t = q[..., 0]
-        n = np.stack([np.cos(t) / self.a, np.sin(t) / self.b, np.zeros_like(t)], axis=-1)
+        n = _on_ellipse(q[..., 0], 1.0 / self.a, 1.0 / self.b)[0]  # the gradient's direction
         return n / np.linalg.norm(n, axis=-1, keepdims=True)

@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _checks
-from .base import Joint, axis_hat, axis_rotation
+from .. import _checks, lie
+from .base import Joint, axis_hat
 
 __all__ = ["SimbodyEllipsoidJoint"]
 
@@ -44,9 +44,7 @@ class SimbodyEllipsoidJoint(Joint):
         return f"radii={self.radii.tolist()!r}"
 
     def _local(self, q):
-        Rx = axis_rotation(_X, q[..., 0])
-        Ry = axis_rotation(_Y, q[..., 1])
-        Rz = axis_rotation(_Z, q[..., 2])
+        Rx, Ry, Rz = (lie._exp_so3_axis(axis, q[..., axis]) for axis in (_X, _Y, _Z))
         R = Rx @ Ry @ Rz
         dR = np.stack([axis_hat(_X) @ R, Rx @ axis_hat(_Y) @ Ry @ Rz, R @ axis_hat(_Z)],
                       axis=-3)

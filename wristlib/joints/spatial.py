@@ -44,7 +44,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _checks, lie
-from .base import Joint, WristlibError, axis_hat, axis_rotation, check_q, length, real_array
+from .base import Joint, axis_hat, check_q, length, real_array
 from .frames import frame_from_axis
 from .planar import _angle_rate, _scaled_point_angle_as_printed
 
@@ -153,7 +153,7 @@ def _polar(q):
 
 def _sphere_rotation(q):
     """``R = Rz(φ) Ry(θ)`` (z axis = u) and its derivatives, the rotation of eq. (22*)."""
-    Rz, Ry = axis_rotation(_Z, q[..., 1]), axis_rotation(_Y, q[..., 0])
+    Rz, Ry = lie._exp_so3_axis(_Z, q[..., 1]), lie._exp_so3_axis(_Y, q[..., 0])
     R = Rz @ Ry
     dR = np.stack([Rz @ axis_hat(_Y) @ Ry, axis_hat(_Z) @ R], axis=-3)
     return R, dR
@@ -161,7 +161,7 @@ def _sphere_rotation(q):
 
 def _sphere_rotation_as_printed(q):
     """``R = e^{ω̂1 θ} e^{ω̂2 φ} = Rx(θ) Rz(φ)`` of eq. (20) and its derivatives."""
-    Rx, Rz = axis_rotation(_X, q[..., 0]), axis_rotation(_Z, q[..., 1])
+    Rx, Rz = lie._exp_so3_axis(_X, q[..., 0]), lie._exp_so3_axis(_Z, q[..., 1])
     R = Rx @ Rz
     dR = np.stack([axis_hat(_X) @ R, R @ axis_hat(_Z)], axis=-3)
     return R, dR
@@ -177,8 +177,8 @@ def _sphere(q, radius: float, orientation: str):
 def _ellipsoid_rotation_as_printed(q, a: float, b: float):
     """Eq. (23)'s rotation, literally: the same (a, b) and ``atan`` in both factors."""
     th, ph = q[..., 0], q[..., 1]
-    A = axis_rotation(_X, _scaled_point_angle_as_printed(th, a, b))
-    B = axis_rotation(_Z, _scaled_point_angle_as_printed(ph, a, b))
+    A = lie._exp_so3_axis(_X, _scaled_point_angle_as_printed(th, a, b))
+    B = lie._exp_so3_axis(_Z, _scaled_point_angle_as_printed(ph, a, b))
     dA = axis_hat(_X) @ A * _angle_rate(th, a, b)[..., None, None]
     dB = B @ axis_hat(_Z) * _angle_rate(ph, a, b)[..., None, None]
     return A @ B, np.stack([dA @ B, A @ dB], axis=-3)
@@ -292,13 +292,6 @@ def ellipsoid(q, radii, orientation: str = "normal") -> np.ndarray:
     return lie._se3(*_ellipsoid(q, _checks.lengths(radii, (3,), "radii"), orientation)[:2])
 
 
-def _from_direction(d):
-    """``(θ, φ)`` with ``u(θ, φ) = d / |d|``; θ ∈ [0, π], φ ∈ (-π, π], shape (..., 2)."""
-    theta = np.arctan2(np.hypot(d[..., 0], d[..., 1]), d[..., 2])
-    phi = np.arctan2(d[..., 1], d[..., 0])
-    return np.stack([theta, phi], axis=-1)
-
-
 class _PolarJoint(Joint):
     """Shared parts of the polar-parametrised joints: ``p = M u(q)`` and its inverse."""
 
@@ -323,13 +316,23 @@ class _PolarJoint(Joint):
         ndarray, shape (..., 2)
             ``(θ, φ)`` with θ ∈ [0, π], φ ∈ (-π, π].
         """
+        # only a sphere joint can have zero radii: the one of eq. (21)
+        _checks.require(np.all(self.radii > 0), "a zero-radius sphere joint (eq. 21) maps every q "
+                        "to the centre; q cannot be recovered from a position.")
         x = _checks.points(points, "points")
-        local = x @ self._G0_inv[:3, :3].T + self._G0_inv[:3, 3]
-        d = local / self.radii
-        if np.any(np.linalg.norm(d, axis=-1) < 1e-12):
-            raise WristlibError("a point lies at the joint's centre, where every direction is the "
-                                "same distance away; its q is undefined.")
-        return _from_direction(d)
+        d = (x @ self._G0_inv[:3, :3].T + self._G0_inv[:3, 3]) / self.radii
+        _checks.require(np.all(np.linalg.norm(d, axis=-1) >= 1e-12), "a point lies at the "
+                        "joint's centre, where every direction is the same distance away; its q "
+                        "is undefined.")
+        # (θ, φ) with u(θ, φ) = d / |d|
+        theta = np.arctan2(np.hypot(d[..., 0], d[..., 1]), d[..., 2])
+        return np.stack([theta, np.arctan2(d[..., 1], d[..., 0])], axis=-1)
+
+    def _normal_local(self, q):
+        _checks.require(np.all(self.radii > 0), "a zero-radius sphere joint (eq. 21) keeps its "
+                        "child at the centre: there is no surface, so no surface normal.")
+        n = _polar(q)[0] / self.radii  # the gradient of |M⁻¹ x|², ∝ M⁻¹ u
+        return n / np.linalg.norm(n, axis=-1, keepdims=True)
 
 
 class SphereJoint(_PolarJoint):
@@ -361,19 +364,6 @@ class SphereJoint(_PolarJoint):
     def _local(self, q):
         return _sphere(q, self.radius, self.orientation)
 
-    def _normal_local(self, q):
-        if self.radius == 0:
-            raise WristlibError("a zero-radius sphere joint (eq. 21) keeps its child at the "
-                                "centre: there is no surface, so no surface normal.")
-        return _polar(q)[0]
-
-    def q_from_position(self, points) -> np.ndarray:  # noqa: D102 - documented in the base
-        if self.radius == 0:
-            raise WristlibError("a zero-radius sphere joint (eq. 21) maps every q to the centre; "
-                                "q cannot be recovered from a position.")
-        return super().q_from_position(points)
-
-    q_from_position.__doc__ = _PolarJoint.q_from_position.__doc__
 
 
 class EllipsoidJoint(_PolarJoint):
@@ -402,7 +392,3 @@ class EllipsoidJoint(_PolarJoint):
 
     def _local(self, q):
         return _ellipsoid(q, self.radii, self.orientation)
-
-    def _normal_local(self, q):
-        n = _polar(q)[0] / self.radii
-        return n / np.linalg.norm(n, axis=-1, keepdims=True)

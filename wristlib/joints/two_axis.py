@@ -25,7 +25,6 @@ import numpy as np
 from wristlib import lie
 
 from .. import _checks
-from ..errors import WristlibError
 from .base import Joint
 
 __all__ = ["TwoAxisJoint"]
@@ -34,8 +33,8 @@ __all__ = ["TwoAxisJoint"]
 def _vector(value, name: str, unit: bool = False) -> np.ndarray:
     v = _checks.shaped(value, (3,), name, "three coordinates: a direction" if unit else
                        "three coordinates in metres", leading=0)
-    if unit and np.linalg.norm(v) < 1e-12:
-        raise WristlibError(f"{name} is the zero vector; an axis needs a direction.")
+    _checks.require(not unit or np.linalg.norm(v) >= 1e-12,
+                    f"{name} is the zero vector; an axis needs a direction.")
     return v / np.linalg.norm(v) if unit else v
 
 
@@ -73,9 +72,9 @@ class TwoAxisJoint(Joint):
         self.deviation_axis = _vector(deviation_axis, "deviation_axis", unit=True)
         self.marker_rest = _vector(marker_rest, "marker_rest")
         lever = self.marker_rest - self.deviation_axis_point
-        if np.linalg.norm(np.cross(self.deviation_axis, lever)) < 1e-9:
-            raise WristlibError("marker_rest lies on the deviation axis: the child would not move "
-                             "when the axis turns")
+        _checks.require(np.linalg.norm(np.cross(self.deviation_axis, lever)) >= 1e-9,
+                        "marker_rest lies on the deviation axis: the child would not move when "
+                        "the axis turns")
         for array in (self.flexion_axis_point, self.flexion_axis, self.deviation_axis_point,
                       self.deviation_axis, self.marker_rest):
             array.flags.writeable = False
