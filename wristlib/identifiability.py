@@ -44,7 +44,7 @@ from scipy.optimize import least_squares
 
 from . import _checks, lie
 from .distance import distance_to_ellipsoid
-from .fit import Ellipsoid, FitError, Sphere, _left_jacobian_so3, fit_sphere
+from .fit import Ellipsoid, FitError, Sphere, _OrthogonalDistance, fit_sphere
 
 __all__ = ["Identifiability", "diagnose", "fit_radius_held", "fit_with_prior", "Z_IDENTIFIED"]
 
@@ -53,7 +53,9 @@ Z_IDENTIFIED = 2.0
 _CELLS = 412  # equal-area cells of the sphere of directions for the coverage (~10 deg each)
 _PARAMETERS = ("c_x", "c_y", "c_z", "A_xx", "A_yy", "A_zz", "A_yz", "A_xz", "A_xy")
 _NUDGE = 0.05  # log-radius offset of the start from the sphere (5 %)
-_PAIRS = ((0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1))
+# The entries of the symmetric A in _PARAMETERS' order; an off-diagonal one counts twice in eᵀAe.
+_I, _J = np.array([0, 1, 2, 1, 0, 0]), np.array([0, 1, 2, 2, 2, 1])
+_WEIGHT = np.where(_I == _J, 1.0, 2.0)
 
 
 def _points(points) -> np.ndarray:
@@ -157,9 +159,7 @@ def _shape_jacobian(unit: np.ndarray, center: np.ndarray, radius: float) -> np.n
     shape = np.eye(3) / radius**2
     gradient = 2 * w @ shape
     norm = np.linalg.norm(gradient, axis=1, keepdims=True)
-    columns = [gradient] + [-(w[:, i] * w[:, j] * (1 if i == j else 2))[:, None]
-                            for i, j in _PAIRS]
-    return np.hstack(columns) / norm
+    return np.hstack([gradient, -w[:, _I] * w[:, _J] * _WEIGHT]) / norm
 
 
 def diagnose(points) -> Identifiability:
@@ -185,67 +185,44 @@ def diagnose(points) -> Identifiability:
     jacobian = _shape_jacobian(unit, center, radius)
     singular = np.linalg.svd(jacobian, compute_uv=False)
     noise = sphere.rms / scale
-    covariance = noise**2 * np.linalg.pinv(jacobian.T @ jacobian)
-    z = []
-    for k in range(3):
-        e = frame[:, k]
-        gradient = np.zeros(9)
-        gradient[3:] = [e[i] * e[j] * (1 if i == j else 2) for i, j in _PAIRS]
-        z.append((1 / radius**2) / np.sqrt(gradient @ covariance @ gradient))
+    covariance = noise**2 * np.linalg.pinv(jacobian.T @ jacobian)[3:, 3:]
+    # the curvature eᵀAe along each column e of the frame depends on A alone
+    gradient = frame[_I].T * frame[_J].T * _WEIGHT
+    z = (1 / radius**2) / np.sqrt(np.einsum("ki,ij,kj->k", gradient, covariance, gradient))
     return Identifiability(sphere, float(sphere.rms), frame, _direction_coverage(directions), spans,
-                           singular, np.array(z), len(points))
+                           singular, z, len(points))
 
 
 class _Problem:
-    """Orthogonal distances to the ellipsoid (centre, log radii, rotation about ``axes0``),
-    with the radius of axis 3 held or under a prior; residuals in units of ``noise``."""
+    """The orthogonal distances of :func:`wristlib.fit.refine_ellipsoid` (centre, log radii,
+    rotation about ``axes0``) in units of ``noise``, with the radius of axis 3 held (``held``,
+    its log; the parameter left out) or a log-normal prior on the radii (``prior``: log r0,
+    sd)."""
 
     def __init__(self, points, axes0, noise, held=None, prior=None):
-        self.points, self.axes0, self.noise = points, axes0, noise
-        self.held, self.prior = held, prior  # held: log r3; prior: (log r0, sd)
+        self.points, self.noise, self.held, self.prior = points, noise, held, prior
+        self.distance = _OrthogonalDistance(points, axes0)
 
-    def unpack(self, x):
-        log_radii = np.append(x[3:5], self.held) if self.held is not None else x[3:6]
-        rotvec = x[5:8] if self.held is not None else x[6:9]
-        return x[:3], np.exp(log_radii), rotvec
+    def full(self, x) -> np.ndarray:
+        """The nine parameters of the unconstrained problem."""
+        return x if self.held is None else np.concatenate([x[:5], [self.held], x[5:]])
 
     def ellipsoid(self, x) -> Ellipsoid:
-        center, radii, rotvec = self.unpack(x)
-        return Ellipsoid(center=center, radii=radii,
-                         axes=lie._exp_so3(rotvec) @ self.axes0)
-
-    def _terms(self, x):
-        center, radii, rotvec = self.unpack(x)
-        axes = lie._exp_so3(rotvec) @ self.axes0
-        local = (self.points - center) @ axes
-        e = Ellipsoid(center=np.zeros(3), radii=radii, axes=np.eye(3))
-        signed, closest = distance_to_ellipsoid(local, e)
-        normal = closest / radii**2
-        normal /= np.linalg.norm(normal, axis=1, keepdims=True)
-        jac_c = -normal @ axes.T
-        jac_r = -normal * closest
-        moment = np.cross(closest @ axes.T, normal @ axes.T)
-        jac_w = -moment @ _left_jacobian_so3(rotvec)
-        if self.held is not None:
-            jac_r = jac_r[:, :2]
-        return signed, np.hstack([jac_c, jac_r, jac_w])
+        p = self.full(x)
+        return Ellipsoid(center=p[:3], radii=np.exp(p[3:6]),
+                         axes=lie._exp_so3(p[6:]) @ self.distance.axes0)
 
     def residuals(self, x):
-        signed, _ = self._terms(x)
-        out = signed / self.noise
-        if self.prior is not None:
-            log_r0, sd = self.prior
-            out = np.append(out, (x[3:6] - log_r0) / sd)
-        return out
+        out = self.distance.residuals(self.full(x)) / self.noise
+        if self.prior is None:
+            return out
+        return np.append(out, (x[3:6] - self.prior[0]) / self.prior[1])
 
     def jacobian(self, x):
-        _, jac = self._terms(x)
-        jac = jac / self.noise
-        if self.prior is not None:
-            extra = np.zeros((3, jac.shape[1]))
-            extra[:, 3:6] = np.eye(3) / self.prior[1]
-            jac = np.vstack([jac, extra])
-        return jac
+        jac = self.distance.jacobian(self.full(x)) / self.noise
+        if self.held is not None:
+            return np.delete(jac, 5, axis=1)
+        return jac if self.prior is None else np.vstack([jac, np.eye(3, 9, 3) / self.prior[1]])
 
 
 def _solve_problem(problem: _Problem, x0: np.ndarray, method: str, max_nfev: int) -> Ellipsoid:
@@ -260,12 +237,6 @@ def _solve_problem(problem: _Problem, x0: np.ndarray, method: str, max_nfev: int
                              n_points=len(problem.points), method=method)
 
 
-def _initial_fit(points):
-    report = diagnose(points)
-    sphere = report.sphere
-    return report, sphere.center, np.log(sphere.radius), report.frame
-
-
 def fit_radius_held(points, radius_m: float | None = None, *, max_nfev: int = 200) -> Ellipsoid:
     """Orthogonal-distance ellipsoid with the radius along the patch's normal **held**.
 
@@ -274,13 +245,14 @@ def fit_radius_held(points, radius_m: float | None = None, *, max_nfev: int = 20
     estimated, and the result's ``method`` says so.
     """
     points = _points(points)
-    report, center, log_r, frame = _initial_fit(points)
+    report = diagnose(points)
     held = report.sphere.radius if radius_m is None else _checks.positive(
         radius_m, "radius_m", "the held radius in metres")
-    problem = _Problem(points, frame, report.noise_m, held=np.log(held))
+    problem = _Problem(points, report.frame, report.noise_m, held=np.log(held))
     # The sphere is a stationary point of the held problem (its symmetry makes every
     # rotation and the split of the two free radii neutral), so start just off it.
-    x0 = np.concatenate([center, [log_r + _NUDGE, log_r - _NUDGE], np.zeros(3)])
+    log_r = np.log(report.sphere.radius)
+    x0 = np.concatenate([report.sphere.center, [log_r + _NUDGE, log_r - _NUDGE], np.zeros(3)])
     method = (f"orthogonal distance, radius along the patch normal held at "
               f"{1000 * held:.1f} mm (not estimated)")
     return _solve_problem(problem, x0, method, max_nfev)
@@ -297,9 +269,11 @@ def fit_with_prior(points, radius_m: float, log_sd: float = 0.5, *,
     points = _points(points)
     radius_m = _checks.positive(radius_m, "radius_m", "the prior's median radius in metres")
     log_sd = _checks.positive(log_sd, "log_sd", "the prior's log standard deviation")
-    report, center, log_r, frame = _initial_fit(points)
-    problem = _Problem(points, frame, report.noise_m, prior=(np.log(radius_m), log_sd))
-    x0 = np.concatenate([center, [log_r + _NUDGE, log_r - _NUDGE, log_r], np.zeros(3)])
+    report = diagnose(points)
+    problem = _Problem(points, report.frame, report.noise_m, prior=(np.log(radius_m), log_sd))
+    log_r = np.log(report.sphere.radius)
+    x0 = np.concatenate([report.sphere.center, [log_r + _NUDGE, log_r - _NUDGE, log_r],
+                         np.zeros(3)])
     method = (f"MAP: orthogonal distance with a log-normal prior on each radius (median "
               f"{1000 * radius_m:.1f} mm, log sd {log_sd:g}); the prior sets what the data "
               "leave free")
