@@ -25,8 +25,6 @@ header, in a way the reader could still make sense of; ``strict=True`` turns the
 :class:`FileFormatError`).
 """
 
-from __future__ import annotations
-
 __all__ = [
     "WristlibError",
     "FileFormatError",

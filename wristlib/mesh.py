@@ -19,7 +19,6 @@ import trimesh
 
 from . import _checks
 from ._shapes import Ellipsoid, Sphere
-from .errors import WristlibError
 
 __all__ = ["ellipsoid_mesh", "mesh_deviation", "export_surface", "sample_surface"]
 
@@ -27,11 +26,9 @@ _FORMATS = {".glb": "glb", ".stl": "stl"}
 
 
 def _center_radii_axes(shape) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    if isinstance(shape, Sphere):
-        return shape.center, shape.radii, np.eye(3)
-    if isinstance(shape, Ellipsoid):
-        return shape.center, shape.radii, shape.axes
-    raise WristlibError(f"expected an Ellipsoid or a Sphere, got {type(shape).__name__}")
+    _checks.require(isinstance(shape, Ellipsoid | Sphere),
+                    f"expected an Ellipsoid or a Sphere, got {type(shape).__name__}")
+    return shape.center, shape.radii, shape.axes  # a Sphere has radii (r, r, r) and axes I
 
 
 def _unit_icosphere(subdivisions: int) -> trimesh.Trimesh:
@@ -100,8 +97,8 @@ def export_surface(shape: Ellipsoid | Sphere, path, subdivisions: int = 4) -> Pa
     """
     path = Path(path)
     file_type = _FORMATS.get(path.suffix.lower())
-    if file_type is None:
-        raise WristlibError(f"export_surface writes {sorted(_FORMATS)} files; got {path.name!r}")
+    _checks.require(file_type is not None,
+                    f"export_surface writes {sorted(_FORMATS)} files; got {path.name!r}")
     path.parent.mkdir(parents=True, exist_ok=True)
     data = ellipsoid_mesh(shape, subdivisions).export(file_type=file_type)
     path.write_bytes(data if isinstance(data, bytes) else data.encode())
@@ -142,26 +139,22 @@ def sample_surface(shape: Ellipsoid | Sphere, n: int, *, cap_half_angle: float =
     center, radii, axes = _center_radii_axes(shape)
     n = _checks.count(n, "n", "the number of points", minimum=1)
     cap_half_angle = _checks.number(cap_half_angle, "cap_half_angle", "radians")
-    if not (0 < cap_half_angle <= np.pi):
-        raise WristlibError(f"cap_half_angle must be in (0, pi] radians, got {cap_half_angle}"
-                         + (" (degrees?)" if cap_half_angle > np.pi else ""))
+    _checks.require(0 < cap_half_angle <= np.pi, f"cap_half_angle must be in (0, pi] radians, "
+                    f"got {cap_half_angle}" + (" (degrees?)" if cap_half_angle > np.pi else ""))
     axis = _checks.count(axis, "axis", "the ellipsoid axis at the cap's pole", maximum=2)
     noise = _checks.positive(noise, "noise", "a standard deviation in the units of the shape",
                              zero=True)
-    if not (seed is None or (_checks.is_count(seed) and seed >= 0)
-            or isinstance(seed, np.random.Generator | np.random.SeedSequence)):
-        raise WristlibError(f"seed must be None, an integer >= 0 or a numpy.random.Generator, "
-                            f"got {seed!r}")
+    _checks.require(seed is None or (_checks.is_count(seed) and seed >= 0)
+                    or isinstance(seed, np.random.Generator | np.random.SeedSequence),
+                    f"seed must be None, an integer >= 0 or a numpy.random.Generator, got {seed!r}")
     rng = np.random.default_rng(seed)
     # Uniform on the cap: cos(polar angle) is uniform on [cos(half angle), 1].
     cos_polar = rng.uniform(np.cos(cap_half_angle), 1.0, n)
     azimuth = rng.uniform(0.0, 2 * np.pi, n)
     sin_polar = np.sqrt(1 - cos_polar**2)
-    local = np.empty((n, 3))
-    others = [i for i in range(3) if i != axis]
-    local[:, axis] = cos_polar
-    local[:, others[0]] = sin_polar * np.cos(azimuth)
-    local[:, others[1]] = sin_polar * np.sin(azimuth)
+    # the pole's coordinate goes in column ``axis``, the other two keep their order
+    local = np.insert(sin_polar[:, None] * np.column_stack([np.cos(azimuth), np.sin(azimuth)]),
+                      axis, cos_polar, axis=1)
     points = center + (local * radii) @ axes.T
     if noise:
         points = points + rng.normal(scale=noise, size=points.shape)

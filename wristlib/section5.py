@@ -21,7 +21,6 @@ import numpy as np
 from . import _checks, ik, lie
 from .capture import Capture, hand_in_forearm
 from .distance import distance_to_ellipsoid, distance_to_sphere
-from .errors import WristlibError
 from .fit import Ellipsoid, Sphere, fit_ellipsoid, fit_sphere, refine_ellipsoid
 from .joints import EllipsoidJoint, SphereJoint
 from .synth import CaptureTruth, segment_mask
@@ -70,9 +69,9 @@ def joints_from_fits(ellipsoid: Ellipsoid, sphere: Sphere) -> tuple[EllipsoidJoi
     -------
     (EllipsoidJoint, SphereJoint)
     """
-    if not isinstance(ellipsoid, Ellipsoid) or not isinstance(sphere, Sphere):
-        raise WristlibError(f"joints_from_fits needs an Ellipsoid and a Sphere; got "
-                            f"{type(ellipsoid).__name__} and {type(sphere).__name__}.")
+    _checks.require(isinstance(ellipsoid, Ellipsoid) and isinstance(sphere, Sphere),
+                    f"joints_from_fits needs an Ellipsoid and a Sphere; got "
+                    f"{type(ellipsoid).__name__} and {type(sphere).__name__}.")
     wrist = EllipsoidJoint(ellipsoid.radii, G0=lie.se3(ellipsoid.axes, ellipsoid.center))
     ball = SphereJoint(sphere.radius, G0=lie.se3(ellipsoid.axes, sphere.center))
     return wrist, ball
