@@ -81,7 +81,7 @@ class Joint:
     def __init__(self, G0=None):
         G0 = np.eye(4) if G0 is None else np.array(_checks.shaped(
             G0, (4, 4), "G0", "one 4x4 SE(3) matrix, the initial pose of eq. 19", leading=0))
-        self._G0_inv = lie._inv_se3(lie._checked_pose(G0, lie.ROTATION_ATOL, "G0"))
+        self._G0_inv = lie._inv_se3(lie._checked_pose(G0, name="G0"))
         G0.flags.writeable = False
         self._G0 = G0
 
@@ -249,8 +249,7 @@ class Joint:
         -------
         ndarray, shape (..., 3)
         """
-        a = self._q(q)
-        return (self._G0[:3, :3] @ self._normal_local(a)[..., None])[..., 0]
+        return self._normal_local(self._q(q)) @ self._G0[:3, :3].T
 
     def normal_deviation(self, q) -> np.ndarray:
         """Angle (radians) between :meth:`child_axis` and :meth:`surface_normal`, shape (...)."""

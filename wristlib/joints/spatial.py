@@ -159,12 +159,20 @@ def _sphere_rotation(q):
     return R, dR
 
 
+def _x_then_z(alpha, alpha_rate, beta, beta_rate):
+    """``R = Rx(α) Rz(β)`` and ``∂R/∂(θ, φ)`` for ``α(θ)``, ``β(φ)``: eqs. (20), (23) as printed.
+
+    The rates ``dα/dθ`` and ``dβ/dφ`` are arrays of the angles' shape, or 1.
+    """
+    A, B = lie._exp_so3_axis(_X, alpha), lie._exp_so3_axis(_Z, beta)
+    dA = axis_hat(_X) @ A * np.asarray(alpha_rate)[..., None, None]
+    dB = B @ axis_hat(_Z) * np.asarray(beta_rate)[..., None, None]
+    return A @ B, np.stack([dA @ B, A @ dB], axis=-3)
+
+
 def _sphere_rotation_as_printed(q):
     """``R = e^{ω̂1 θ} e^{ω̂2 φ} = Rx(θ) Rz(φ)`` of eq. (20) and its derivatives."""
-    Rx, Rz = lie._exp_so3_axis(_X, q[..., 0]), lie._exp_so3_axis(_Z, q[..., 1])
-    R = Rx @ Rz
-    dR = np.stack([axis_hat(_X) @ R, R @ axis_hat(_Z)], axis=-3)
-    return R, dR
+    return _x_then_z(q[..., 0], 1.0, q[..., 1], 1.0)
 
 
 def _sphere(q, radius: float, orientation: str):
@@ -177,11 +185,8 @@ def _sphere(q, radius: float, orientation: str):
 def _ellipsoid_rotation_as_printed(q, a: float, b: float):
     """Eq. (23)'s rotation, literally: the same (a, b) and ``atan`` in both factors."""
     th, ph = q[..., 0], q[..., 1]
-    A = lie._exp_so3_axis(_X, _scaled_point_angle_as_printed(th, a, b))
-    B = lie._exp_so3_axis(_Z, _scaled_point_angle_as_printed(ph, a, b))
-    dA = axis_hat(_X) @ A * _angle_rate(th, a, b)[..., None, None]
-    dB = B @ axis_hat(_Z) * _angle_rate(ph, a, b)[..., None, None]
-    return A @ B, np.stack([dA @ B, A @ dB], axis=-3)
+    return _x_then_z(_scaled_point_angle_as_printed(th, a, b), _angle_rate(th, a, b),
+                     _scaled_point_angle_as_printed(ph, a, b), _angle_rate(ph, a, b))
 
 
 def _ellipsoid(q, radii: np.ndarray, orientation: str):
