@@ -448,16 +448,22 @@ def twist_vee(Xi, *, atol: float = 1e-8) -> np.ndarray:
     return np.concatenate([w, X[..., :3, 3]], axis=-1)
 
 
-def _theta_minus_sin_over_cube(t: np.ndarray) -> np.ndarray:
-    """``(θ - sin θ) / θ³``, by its Taylor series below :data:`_SMALL_ANGLE`."""
+def _closed_or_series(t: np.ndarray, closed, series: tuple[float, ...]) -> np.ndarray:
+    """``closed(θ)``, or below :data:`_SMALL_ANGLE` the Taylor series ``Σ series[k] θ^{2k}``.
+
+    Each branch is evaluated on the angles it is used for only (the other sees 1 or 0), which
+    keeps the discarded one free of 0/0 at θ = 0 and of overflow at large θ.
+    """
     small = t < _SMALL_ANGLE
-    ts = np.where(small, 1.0, t)  # keeps the discarded branch free of 0/0
-    t2 = np.where(small, t * t, 0.0)  # and this one free of overflow for large angles
-    # Above θ ≈ 5e102 (angles the exponentials still accept) ts³ overflows to inf; the
-    # quotient's limit there, 0, is the right coefficient.
+    series = np.polynomial.polynomial.polyval(np.where(small, t * t, 0.0), series)
     with np.errstate(over="ignore"):
-        return np.where(small, 1 / 6 - t2 / 120 + t2 * t2 / 5040 - t2 ** 3 / 362880,
-                        (ts - np.sin(ts)) / ts ** 3)
+        return np.where(small, series, closed(np.where(small, 1.0, t)))
+
+
+def _theta_minus_sin_over_cube(t: np.ndarray) -> np.ndarray:
+    """``(θ - sin θ) / θ³``; above θ ≈ 5e102 θ³ overflows to inf and the quotient to its limit 0."""
+    return _closed_or_series(t, lambda s: (s - np.sin(s)) / s**3,
+                             (1 / 6, -1 / 120, 1 / 5040, -1 / 362880))
 
 
 def exp_se3(xi, theta=None) -> np.ndarray:
@@ -525,11 +531,9 @@ def _log_se3(G: np.ndarray) -> np.ndarray:
     w = _log_so3(G[..., :3, :3])
     t = np.linalg.norm(w, axis=-1)[..., None, None]
     W = _hat(w)
-    half = np.where(t < _SMALL_ANGLE, 1.0, t / 2)  # discarded branch kept finite
-    t2 = t * t
-    d = np.where(t < _SMALL_ANGLE,
-                 1 / 12 + t2 / 720 + t2 * t2 / 30240 + t2 ** 3 / 1209600,
-                 (1 - half / np.tan(half)) / np.where(t < _SMALL_ANGLE, 1.0, t2))
+    # (1 - (θ/2) cot(θ/2)) / θ²
+    d = _closed_or_series(t, lambda s: (1 - (s / 2) / np.tan(s / 2)) / s**2,
+                          (1 / 12, 1 / 720, 1 / 30240, 1 / 1209600))
     Vinv = np.eye(3) - 0.5 * W + d * (W @ W)
     v = (Vinv @ G[..., :3, 3, None])[..., 0]
     return np.concatenate([w, v], axis=-1)

@@ -290,7 +290,14 @@ def ellipse(q, a, b, orientation: str = "normal") -> np.ndarray:
     return lie._se3(*_ellipse(t, length(a, "a"), length(b, "b"), orientation)[:2])
 
 
-class HingeJoint(Joint):
+class _PlanarJoint(Joint):
+    """The joints of eqs. (13)–(18): one variable, the child's direction its x axis."""
+
+    dof = 1
+    child_axis_index = 0
+
+
+class HingeJoint(_PlanarJoint):
     """The hinge of eq. (13): ``G = [[e^{ω̂ q}, 0], [0, 1]]`` with ``ω = (0, 0, 1)``.
 
     Parameters
@@ -299,14 +306,11 @@ class HingeJoint(Joint):
         Initial pose, eq. (19).
     """
 
-    dof = 1
-    child_axis_index = 0
-
     def _local(self, q):
         return _hinge(q[..., 0])
 
 
-class CircleJoint(Joint):
+class CircleJoint(_PlanarJoint):
     """The circle joint of eq. (14): ``[[e^{ω̂ q}, r (cos q, sin q, 0)], [0, 1]]``.
 
     The child moves on the circle of radius ``r`` about the origin in the xy plane; its x axis
@@ -319,9 +323,6 @@ class CircleJoint(Joint):
     G0 : array_like, shape (4, 4), optional
         Initial pose, eq. (19).
     """
-
-    dof = 1
-    child_axis_index = 0
 
     def __init__(self, radius, G0=None):
         super().__init__(G0)
@@ -337,7 +338,7 @@ class CircleJoint(Joint):
         return _on_ellipse(q[..., 0], 1.0, 1.0)[0]
 
 
-class EllipseJoint(Joint):
+class EllipseJoint(_PlanarJoint):
     """The ellipse joint of eqs. (15)–(18), with translation ``M p^circle = (a cos q, b sin q, 0)``.
 
     The translation is eq. (15) with eq. (14)'s ``p^circle`` (eq. (18) prints its sine and
@@ -353,9 +354,6 @@ class EllipseJoint(Joint):
     G0 : array_like, shape (4, 4), optional
         Initial pose, eq. (19).
     """
-
-    dof = 1
-    child_axis_index = 0
 
     def __init__(self, a, b, orientation: str = "normal", G0=None):
         super().__init__(G0)
