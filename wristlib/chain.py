@@ -342,8 +342,7 @@ def chain_kinematics(base_pose, base_twist, joints: Sequence, q: Sequence,
                                 f"{err}") from None
         qd = _checks.shaped(qdi, (dof,), f"q_dot[{i}]",
                             f"rates of joints[{i}]'s {dof} variable(s)")
-        frames[f"q[{i}]"] = G.shape[:-2]
-        frames[f"q_dot[{i}]"] = qd.shape[:-1]
+        frames[f"q[{i}]"], frames[f"q_dot[{i}]"] = G.shape[:-2], qd.shape[:-1]
         links.append((G, S, qd))
     # NumPy would broadcast a q_dot of 1 frame against a q of 5, or 3 base poses against 2
     # twists, into a state whose links have different numbers of frames. Only "one for all
@@ -356,10 +355,9 @@ def chain_kinematics(base_pose, base_twist, joints: Sequence, q: Sequence,
     lead = shapes.pop() if shapes else ()
     poses, twists = [T], [v]
     for G, S, qd in links:
-        T = T @ G
-        v = _transport(G, v) + (S @ qd[..., None])[..., 0]  # eq. (26), u = S q̇ of eq. (28)
-        poses.append(T)
-        twists.append(v)
+        poses.append(poses[-1] @ G)  # eq. (8)
+        # eq. (26), u = S q̇ of eq. (28)
+        twists.append(_transport(G, twists[-1]) + (S @ qd[..., None])[..., 0])
     return ChainState(poses=tuple(_frames(T, lead + (4, 4)) for T in poses),
                       twists=tuple(_frames(v, lead + (6,)) for v in twists))
 

@@ -460,12 +460,6 @@ def _closed_or_series(t: np.ndarray, closed, series: tuple[float, ...]) -> np.nd
         return np.where(small, series, closed(np.where(small, 1.0, t)))
 
 
-def _theta_minus_sin_over_cube(t: np.ndarray) -> np.ndarray:
-    """``(θ - sin θ) / θ³``; above θ ≈ 5e102 θ³ overflows to inf and the quotient to its limit 0."""
-    return _closed_or_series(t, lambda s: (s - np.sin(s)) / s**3,
-                             (1 / 6, -1 / 120, 1 / 5040, -1 / 362880))
-
-
 def exp_se3(xi, theta=None) -> np.ndarray:
     """The exponential of a twist, ``e^{ξ̂θ}``: Rodrigues (eq. 12) for SE(3).
 
@@ -496,8 +490,11 @@ def exp_se3(xi, theta=None) -> np.ndarray:
     W = _hat(w)
     W2 = w[..., :, None] * w[..., None, :] - t * t * np.eye(3)  # ω̂², as in _exp_so3
     b = _one_minus_cos_over_sq(t)
+    # (θ - sin θ) / θ³; above θ ≈ 5e102 θ³ overflows to inf and the quotient to its limit, 0
+    c = _closed_or_series(t, lambda s: (s - np.sin(s)) / s**3,
+                          (1 / 6, -1 / 120, 1 / 5040, -1 / 362880))
     with np.errstate(over="ignore", invalid="ignore"):  # reported below, once
-        p = ((np.eye(3) + b * W + _theta_minus_sin_over_cube(t) * W2) @ v[..., None])[..., 0]
+        p = ((np.eye(3) + b * W + c * W2) @ v[..., None])[..., 0]
     # The rotation block is bounded by the angle check; the translation V v can still
     # overflow for |v| near the float64 limit, or v θ can have overflowed already.
     _checks.require(np.all(np.isfinite(p)), "the translation of exp_se3 overflows floating "
