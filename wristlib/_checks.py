@@ -81,9 +81,8 @@ def shaped(x, trailing: tuple[int, ...], name: str, what: str, *, leading: int |
     """
     a = real_array(x, name, what)
     k = len(trailing)
-    ok = a.ndim >= k and a.shape[a.ndim - k:] == tuple(trailing)
-    if ok and leading is not None:
-        ok = a.ndim == k + leading
+    ok = a.ndim >= k and a.shape[a.ndim - k:] == tuple(trailing) and (
+        leading is None or a.ndim == k + leading)
     if not ok:
         dims = (["..."] if leading is None else ["n"] * leading) + [str(t) for t in trailing]
         want = "(" + ", ".join(dims) + ("," if len(dims) == 1 else "") + ")"

@@ -61,8 +61,8 @@ _WEIGHT = np.where(_I == _J, 1.0, 2.0)
 def _points(points) -> np.ndarray:
     array = _checks.shaped(points, (3,), "points", "the hand path in metres", leading=1, nan=True)
     array = array[np.isfinite(array).all(axis=1)]
-    if len(array) < 9:
-        raise FitError(f"an ellipsoid needs at least 9 points with no NaN, got {len(array)}")
+    _checks.require(len(array) >= 9, f"an ellipsoid needs at least 9 points with no NaN, got "
+                    f"{len(array)}", FitError)
     return array
 
 
