@@ -106,10 +106,9 @@ def reproduce(capture: Capture, truth: CaptureTruth, *, segment: str = "flexion_
     sphere = fit_sphere(points[valid])
     frames = segment_mask(truth, segment) & valid
     targets = points[frames]
-    if method == "ik":
-        wrist, ball = joints_from_fits(ellipsoid, sphere)
-        signed_e = ik.signed_error(wrist, ik.track(wrist, targets), targets)
-        signed_s = ik.signed_error(ball, ik.track(ball, targets), targets)
+    if method == "ik":  # the wrist joint, then the ball
+        signed_e, signed_s = (ik.signed_error(joint, ik.track(joint, targets), targets)
+                              for joint in joints_from_fits(ellipsoid, sphere))
     else:
         signed_e = distance_to_ellipsoid(targets, ellipsoid)[0]
         signed_s = distance_to_sphere(targets, sphere)[0]
