@@ -153,11 +153,9 @@ class Joint:
         ndarray, shape (..., dof, 4, 4)
             ``dG[..., k, :, :] = G0 [[∂R/∂q_k, ∂p/∂q_k], [0, 0]]``.
         """
-        a = self._q(q)
-        _, _, dR, dp = self._local(a)
-        D = np.zeros(a.shape[:-1] + (self.dof, 4, 4))
-        D[..., :3, :3] = dR
-        D[..., :3, 3] = dp
+        _, _, dR, dp = self._local(self._q(q))
+        D = lie._se3(dR, dp)
+        D[..., 3, 3] = 0.0  # the last row of G is constant
         return self._G0 @ D
 
     def S(self, q) -> np.ndarray:
@@ -190,8 +188,7 @@ class Joint:
                [0.1],
                [0. ]])
         """
-        a = self._q(q)
-        R, _, dR, dp = self._local(a)
+        R, _, dR, dp = self._local(self._q(q))
         Rt = np.swapaxes(R, -1, -2)[..., None, :, :]  # broadcast over the dof axis
         # Rᵀ ∂R is in so(3) because RᵀR = I (skew to rounding): its vee is ω, (..., dof, 3)
         omega = lie._vee(Rt @ dR)
