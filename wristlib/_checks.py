@@ -150,8 +150,6 @@ def rotation(x, name: str, what: str = "a rotation matrix", *, atol: float = 1e-
     ``rtol=0``. A batch names the index of its first bad matrix.
     """
     R = shaped(x, (3, 3), name, what)
-    if R.size == 0:
-        return R
     error = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)) - rtol * np.eye(3)
     off = np.max(error, axis=(-2, -1))
     det = np.linalg.det(R)
