@@ -51,9 +51,9 @@ __all__ = ["Identifiability", "diagnose", "fit_radius_held", "fit_with_prior", "
 # A curvature less than two standard errors from zero cannot be told from a flat direction.
 Z_IDENTIFIED = 2.0
 _CELLS = 412  # equal-area cells of the sphere of directions for the coverage (~10 deg each)
-_PARAMETERS = ("c_x", "c_y", "c_z", "A_xx", "A_yy", "A_zz", "A_yz", "A_xz", "A_xy")
 _NUDGE = 0.05  # log-radius offset of the start from the sphere (5 %)
-# The entries of the symmetric A in _PARAMETERS' order; an off-diagonal one counts twice in eᵀAe.
+# The Jacobian's 9 columns are c_x, c_y, c_z, A_xx, A_yy, A_zz, A_yz, A_xz, A_xy: the entries of
+# the symmetric A in that order; an off-diagonal one counts twice in eᵀAe.
 _I, _J = np.array([0, 1, 2, 1, 0, 0]), np.array([0, 1, 2, 2, 2, 1])
 _WEIGHT = np.where(_I == _J, 1.0, 2.0)
 
