@@ -100,10 +100,6 @@ def _scaled_point_angle_as_printed(t: np.ndarray, a: float, b: float) -> np.ndar
         return np.arctan(np.divide(b * np.sin(t), a * np.cos(t)))
 
 
-def _ellipse_normal_angle(t: np.ndarray, a: float, b: float) -> np.ndarray:
-    return np.arctan2(a * np.sin(t), b * np.cos(t))
-
-
 def scaled_point_angle_as_printed(theta, a, b) -> np.ndarray:
     """Eq. (17) as printed: ``θ′ = atan(b sin θ / (a cos θ))``, in [-π/2, π/2].
 
@@ -156,7 +152,8 @@ def ellipse_normal_angle(theta, a, b) -> np.ndarray:
     >>> round(float(np.degrees(ellipse_normal_angle(np.radians(45), 2.0, 1.0))), 4)
     63.4349
     """
-    return _ellipse_normal_angle(*_angle_arguments(theta, a, b))
+    theta, a, b = _angle_arguments(theta, a, b)
+    return _scaled_point_angle(theta, b, a)  # the scaled point's angle, a and b exchanged
 
 
 def _angle_rate(t: np.ndarray, a: float, b: float) -> np.ndarray:
@@ -192,11 +189,10 @@ def _circle(t, radius: float):
 
 def _ellipse_angle(t, a: float, b: float, orientation: str):
     """The child's angle ψ(q) about z and its rate dψ/dq, for each ``orientation``."""
-    angle = {"as_printed": _scaled_point_angle_as_printed, "radial": _scaled_point_angle,
-             "normal": _ellipse_normal_angle}[orientation]
-    # the normal's angle is the radial one with a and b exchanged, and so is its rate
-    return angle(t, a, b), (_angle_rate(t, b, a) if orientation == "normal" else
-                            _angle_rate(t, a, b))
+    if orientation == "normal":  # the radial angle with a and b exchanged, and so its rate
+        a, b = b, a
+    angle = _scaled_point_angle_as_printed if orientation == "as_printed" else _scaled_point_angle
+    return angle(t, a, b), _angle_rate(t, a, b)
 
 
 def _ellipse(t, a: float, b: float, orientation: str):
