@@ -63,6 +63,4 @@ def frame_from_axis(n, dn, t, dt):
     e1, de1 = _unit_and_rate(w, dw)
     e2 = _cross(e3, e1)
     de2 = _cross(de3, e1[..., None, :]) + _cross(e3_k, de1)
-    R = np.stack([e1, e2, e3], axis=-1)
-    dR = np.stack([de1, de2, de3], axis=-1)
-    return R, dR
+    return np.stack([e1, e2, e3], axis=-1), np.stack([de1, de2, de3], axis=-1)

@@ -48,9 +48,7 @@ class SimbodyEllipsoidJoint(Joint):
         R = Rx @ Ry @ Rz
         dR = np.stack([axis_hat(_X) @ R, Rx @ axis_hat(_Y) @ Ry @ Rz, R @ axis_hat(_Z)],
                       axis=-3)
-        p = self.radii * R[..., :, _Z]
-        dp = self.radii * dR[..., :, _Z]
-        return R, p, dR, dp
+        return R, self.radii * R[..., :, _Z], dR, self.radii * dR[..., :, _Z]  # p = M R e_z
 
     def _normal_local(self, q):
         n = self._local(q)[0][..., :, _Z] / self.radii

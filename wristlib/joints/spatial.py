@@ -155,8 +155,7 @@ def _sphere_rotation(q):
     """``R = Rz(φ) Ry(θ)`` (z axis = u) and its derivatives, the rotation of eq. (22*)."""
     Rz, Ry = lie._exp_so3_axis(_Z, q[..., 1]), lie._exp_so3_axis(_Y, q[..., 0])
     R = Rz @ Ry
-    dR = np.stack([Rz @ axis_hat(_Y) @ Ry, axis_hat(_Z) @ R], axis=-3)
-    return R, dR
+    return R, np.stack([Rz @ axis_hat(_Y) @ Ry, axis_hat(_Z) @ R], axis=-3)
 
 
 def _x_then_z(alpha, alpha_rate, beta, beta_rate):
