@@ -148,8 +148,7 @@ def _direction_coverage(directions: np.ndarray) -> float:
     z = 1 - 2 * k / _CELLS
     phi = np.pi * (1 + 5**0.5) * k
     cells = np.column_stack([np.sqrt(1 - z**2) * np.cos(phi), np.sqrt(1 - z**2) * np.sin(phi), z])
-    occupied = np.unique(np.argmax(directions @ cells.T, axis=1))
-    return occupied.size / _CELLS
+    return np.unique(np.argmax(directions @ cells.T, axis=1)).size / _CELLS  # occupied cells
 
 
 def _shape_jacobian(unit: np.ndarray, center: np.ndarray, radius: float) -> np.ndarray:

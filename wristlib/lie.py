@@ -531,8 +531,7 @@ def _log_se3(G: np.ndarray) -> np.ndarray:
     # (1 - (θ/2) cot(θ/2)) / θ²
     d = _closed_or_series(t, lambda s: (1 - (s / 2) / np.tan(s / 2)) / s**2,
                           (1 / 12, 1 / 720, 1 / 30240, 1 / 1209600))
-    Vinv = np.eye(3) - 0.5 * W + d * (W @ W)
-    v = (Vinv @ G[..., :3, 3, None])[..., 0]
+    v = ((np.eye(3) - 0.5 * W + d * (W @ W)) @ G[..., :3, 3, None])[..., 0]  # V⁻¹ p
     return np.concatenate([w, v], axis=-1)
 
 
