@@ -271,9 +271,8 @@ class Joint:
         ndarray, shape (..., 6)
             Columns ``+x, −x, +y, −y, +z, −z``.
         """
-        R = self.rotation(q)
-        n = self.surface_normal(q)
-        cosines = np.einsum("...ij,...i->...j", R, n)  # n along each body axis, shape (..., 3)
+        # the normal along each body axis, shape (..., 3)
+        cosines = np.einsum("...ij,...i->...j", self.rotation(q), self.surface_normal(q))
         signed = np.stack([cosines, -cosines], axis=-1).reshape(cosines.shape[:-1] + (6,))
         return np.arccos(np.clip(signed, -1.0, 1.0))
 
