@@ -175,15 +175,17 @@ def _vee(W: np.ndarray) -> np.ndarray:
 # SO(3)
 
 
-def _rotation_vector(x, theta, name: str, trailing: int = 3) -> np.ndarray:
-    """``x`` (..., trailing) checked, times the checked angles ``θ`` (...) when given."""
+def _rotation_vector(x, theta, name: str, trailing: int = 3):
+    """``x`` (..., trailing) checked, times the checked angles ``θ`` (...) when given, and
+    the length ``‖ω‖`` (..., 1, 1) of its first three entries (see :func:`_norm`)."""
     x = _checks.shaped(x, (trailing,), name, "a rotation axis, rotation vector or twist")
-    if theta is None:
-        return x
-    t = _checks.shaped(theta, (), "theta", "angles in radians")
-    _checks.broadcast(theta=t.shape, **{name: x.shape[:-1]})
-    with np.errstate(over="ignore"):  # an overflow becomes inf, refused by the caller
-        return x * t[..., None]
+    if theta is not None:
+        t = _checks.shaped(theta, (), "theta", "angles in radians")
+        _checks.broadcast(theta=t.shape, **{name: x.shape[:-1]})
+        with np.errstate(over="ignore"):  # an overflow becomes inf, refused by _norm
+            x = x * t[..., None]
+    omega = name if trailing == 3 else f"the ω part of {name}"
+    return x, _norm(x[..., :3], omega if theta is None else f"{omega} * theta")
 
 
 def _sin_over(theta: np.ndarray) -> np.ndarray:
@@ -229,8 +231,7 @@ def exp_so3(omega, theta=None) -> np.ndarray:
     >>> (R @ [1.0, 0.0, 0.0]).round(12) + 0.0
     array([0., 1., 0.])
     """
-    w = _rotation_vector(omega, theta, "omega")
-    return _exp_so3(w, _norm(w, "omega" if theta is None else "omega * theta"))
+    return _exp_so3(*_rotation_vector(omega, theta, "omega"))
 
 
 def _exp_so3(w: np.ndarray, t: np.ndarray | None = None) -> np.ndarray:
@@ -305,8 +306,7 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
     terms = _checks.count(terms, "terms", "the number of series terms kept, 1 meaning just I; "
                           "double precision is reached after about e·θ + 40 terms, use exp_so3 "
                           "for the limit", minimum=1, maximum=_MAX_TERMS)
-    w = _rotation_vector(omega, theta, "omega")
-    length = _norm(w, "omega" if theta is None else "omega * theta")
+    w, length = _rotation_vector(omega, theta, "omega")
     W = _hat(w)
     term = np.broadcast_to(np.eye(3), W.shape).copy()
     total = term.copy()
@@ -484,9 +484,8 @@ def exp_se3(xi, theta=None) -> np.ndarray:
         For NaN, infinite, complex or non-numeric input, ``‖ω θ‖ > 1e150``, or a translation
         that overflows.
     """
-    x = _rotation_vector(xi, theta, "xi", 6)
+    x, t = _rotation_vector(xi, theta, "xi", 6)
     w, v = x[..., :3], x[..., 3:]
-    t = _norm(w, "the ω part of xi" if theta is None else "the ω part of xi * theta")
     W = _hat(w)
     W2 = w[..., :, None] * w[..., None, :] - t * t * np.eye(3)  # ω̂², as in _exp_so3
     b = _one_minus_cos_over_sq(t)
