@@ -151,14 +151,15 @@ def _direction_coverage(directions: np.ndarray) -> float:
     return np.unique(np.argmax(directions @ cells.T, axis=1)).size / _CELLS  # occupied cells
 
 
-def _shape_jacobian(unit: np.ndarray, center: np.ndarray, radius: float) -> np.ndarray:
-    """d(distance)/d(c, A) at the sphere, first order at the closest points: (n, 9)."""
-    offset = unit - center
-    w = radius * offset / np.linalg.norm(offset, axis=1, keepdims=True)  # closest - centre
-    shape = np.eye(3) / radius**2
-    gradient = 2 * w @ shape
-    norm = np.linalg.norm(gradient, axis=1, keepdims=True)
-    return np.hstack([gradient, -w[:, _I] * w[:, _J] * _WEIGHT]) / norm
+def _shape_jacobian(directions: np.ndarray, radius: float) -> np.ndarray:
+    """d(distance)/d(c, A) at the sphere, first order at the closest points: (n, 9).
+
+    At the closest point ``c + w``, ``w = r d``, the gradient of ``(x - c)ᵀA(x - c)`` with
+    ``A = I / r²`` is ``2 w / r²``, of length ``2 / r``: the distance moves by the gradient
+    over its length, ``d`` per unit of ``c`` and ``-w_i w_j r / 2`` per unit of ``A_ij``.
+    """
+    w = radius * directions
+    return np.hstack([directions, -w[:, _I] * w[:, _J] * _WEIGHT * (radius / 2)])
 
 
 def diagnose(points) -> Identifiability:
@@ -181,7 +182,7 @@ def diagnose(points) -> Identifiability:
     local = directions @ frame
     angles = np.degrees(np.arctan2(local[:, :2], local[:, 2:]))
     spans = np.percentile(angles, 95, axis=0) - np.percentile(angles, 5, axis=0)
-    jacobian = _shape_jacobian(unit, center, radius)
+    jacobian = _shape_jacobian(directions, radius)
     singular = np.linalg.svd(jacobian, compute_uv=False)
     noise = sphere.rms / scale
     covariance = noise**2 * np.linalg.pinv(jacobian.T @ jacobian)[3:, 3:]
