@@ -84,9 +84,8 @@ def body_twist(T, T_dot) -> np.ndarray:
     T = lie._checked_pose(T, name="T")
     Td = _checks.shaped(T_dot, (4, 4), "T_dot", "pose derivatives")
     _checks.broadcast(T=T.shape[:-2], T_dot=Td.shape[:-2])
-    X = lie._inv_se3(T) @ Td
     try:
-        return lie.twist_vee(X, atol=1e-6)
+        return lie.twist_vee(lie._inv_se3(T) @ Td, atol=1e-6)
     except WristlibError as err:
         raise WristlibError(f"T⁻¹ Ṫ is not a twist, so T_dot is not the derivative of a rigid "
                             f"motion T: {err}") from None

@@ -184,8 +184,8 @@ def diagnose(points) -> Identifiability:
     spans = np.percentile(angles, 95, axis=0) - np.percentile(angles, 5, axis=0)
     jacobian = _shape_jacobian(directions, radius)
     singular = np.linalg.svd(jacobian, compute_uv=False)
-    noise = sphere.rms / scale
-    covariance = noise**2 * np.linalg.pinv(jacobian.T @ jacobian)[3:, 3:]
+    # the scatter about the sphere, in the scaled units, stands for the noise
+    covariance = (sphere.rms / scale) ** 2 * np.linalg.pinv(jacobian.T @ jacobian)[3:, 3:]
     # the curvature eᵀAe along each column e of the frame depends on A alone
     gradient = frame[_I].T * frame[_J].T * _WEIGHT
     z = (1 / radius**2) / np.sqrt(np.einsum("ki,ij,kj->k", gradient, covariance, gradient))

@@ -347,8 +347,7 @@ def _log_so3(R: np.ndarray) -> np.ndarray:
     """The kernel of :func:`log_so3`: ``R`` (..., 3, 3) checked rotations."""
     s = _vee(R)  # sin θ · axis; and c = cos θ
     c = np.clip(0.5 * (np.trace(R, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0)
-    sin_t = np.linalg.norm(s, axis=-1)
-    theta = np.arctan2(sin_t, c)
+    theta = np.arctan2(np.linalg.norm(s, axis=-1), c)  # ‖s‖ = sin θ
 
     # θ ≤ π/2: the axis comes from the skew part, ω = s θ / sin θ, with θ/sin θ → 1 at 0.
     small = s / _sin_over(np.where(c < 0, 0.0, theta))[..., None]  # guard the unused branch

@@ -52,8 +52,8 @@ def ellipsoid_mesh(shape: Ellipsoid | Sphere, subdivisions: int = 4) -> trimesh.
     """
     center, radii, axes = _center_radii_axes(shape)
     sphere = _unit_icosphere(subdivisions)
-    vertices = center + (sphere.vertices * radii) @ axes.T
-    return trimesh.Trimesh(vertices=vertices, faces=sphere.faces, process=False)
+    return trimesh.Trimesh(vertices=center + (sphere.vertices * radii) @ axes.T,
+                           faces=sphere.faces, process=False)
 
 
 def mesh_deviation(shape: Ellipsoid | Sphere, subdivisions: int = 4) -> float:
