@@ -21,7 +21,6 @@ import numpy as np
 from . import _checks, ik, lie
 from .capture import Capture, hand_in_forearm
 from .distance import distance_to_ellipsoid, distance_to_sphere
-from .errors import WristlibError
 from .fit import Ellipsoid, Sphere, fit_ellipsoid, fit_sphere, refine_ellipsoid
 from .joints import EllipsoidJoint, SphereJoint
 from .synth import CaptureTruth, segment_mask
@@ -70,9 +69,9 @@ def joints_from_fits(ellipsoid: Ellipsoid, sphere: Sphere) -> tuple[EllipsoidJoi
     -------
     (EllipsoidJoint, SphereJoint)
     """
-    if not isinstance(ellipsoid, Ellipsoid) or not isinstance(sphere, Sphere):
-        raise WristlibError(f"joints_from_fits needs an Ellipsoid and a Sphere; got "
-                            f"{type(ellipsoid).__name__} and {type(sphere).__name__}.")
+    _checks.require(isinstance(ellipsoid, Ellipsoid) and isinstance(sphere, Sphere),
+                    f"joints_from_fits needs an Ellipsoid and a Sphere; got "
+                    f"{type(ellipsoid).__name__} and {type(sphere).__name__}.")
     wrist = EllipsoidJoint(ellipsoid.radii, G0=lie.se3(ellipsoid.axes, ellipsoid.center))
     ball = SphereJoint(sphere.radius, G0=lie.se3(ellipsoid.axes, sphere.center))
     return wrist, ball
@@ -107,10 +106,9 @@ def reproduce(capture: Capture, truth: CaptureTruth, *, segment: str = "flexion_
     sphere = fit_sphere(points[valid])
     frames = segment_mask(truth, segment) & valid
     targets = points[frames]
-    if method == "ik":
-        wrist, ball = joints_from_fits(ellipsoid, sphere)
-        signed_e = ik.signed_error(wrist, ik.track(wrist, targets), targets)
-        signed_s = ik.signed_error(ball, ik.track(ball, targets), targets)
+    if method == "ik":  # the wrist joint, then the ball
+        signed_e, signed_s = (ik.signed_error(joint, ik.track(joint, targets), targets)
+                              for joint in joints_from_fits(ellipsoid, sphere))
     else:
         signed_e = distance_to_ellipsoid(targets, ellipsoid)[0]
         signed_s = distance_to_sphere(targets, sphere)[0]

@@ -26,15 +26,6 @@ def length(value, name: str, *, zero: bool = False) -> float:
                             zero=zero)
 
 
-def axis_rotation(axis: int, angle: np.ndarray) -> np.ndarray:
-    """``e^{ê_axis angle}`` (..., 3, 3): Rodrigues' formula (eq. 12) about a coordinate axis.
-
-    The kernel of :func:`wristlib.lie.exp_so3` for a coordinate axis; the joints have checked
-    their ``q``.
-    """
-    return lie._exp_so3_axis(axis, np.asarray(angle, dtype=float))
-
-
 #: ``ê_x, ê_y, ê_z``, the skew matrices of eq. (11) of the coordinate axes.
 _AXIS_HATS = lie._hat(np.eye(3))
 _AXIS_HATS.flags.writeable = False
@@ -90,7 +81,7 @@ class Joint:
     def __init__(self, G0=None):
         G0 = np.eye(4) if G0 is None else np.array(_checks.shaped(
             G0, (4, 4), "G0", "one 4x4 SE(3) matrix, the initial pose of eq. 19", leading=0))
-        self._G0_inv = lie._inv_se3(lie._checked_pose(G0, lie.ROTATION_ATOL, "G0"))
+        self._G0_inv = lie._inv_se3(lie._checked_pose(G0, name="G0"))
         G0.flags.writeable = False
         self._G0 = G0
 
@@ -162,11 +153,9 @@ class Joint:
         ndarray, shape (..., dof, 4, 4)
             ``dG[..., k, :, :] = G0 [[∂R/∂q_k, ∂p/∂q_k], [0, 0]]``.
         """
-        a = self._q(q)
-        _, _, dR, dp = self._local(a)
-        D = np.zeros(a.shape[:-1] + (self.dof, 4, 4))
-        D[..., :3, :3] = dR
-        D[..., :3, 3] = dp
+        _, _, dR, dp = self._local(self._q(q))
+        D = lie._se3(dR, dp)
+        D[..., 3, 3] = 0.0  # the last row of G is constant
         return self._G0 @ D
 
     def S(self, q) -> np.ndarray:
@@ -199,8 +188,7 @@ class Joint:
                [0.1],
                [0. ]])
         """
-        a = self._q(q)
-        R, _, dR, dp = self._local(a)
+        R, _, dR, dp = self._local(self._q(q))
         Rt = np.swapaxes(R, -1, -2)[..., None, :, :]  # broadcast over the dof axis
         # Rᵀ ∂R is in so(3) because RᵀR = I (skew to rounding): its vee is ω, (..., dof, 3)
         omega = lie._vee(Rt @ dR)
@@ -258,14 +246,14 @@ class Joint:
         -------
         ndarray, shape (..., 3)
         """
-        a = self._q(q)
-        return (self._G0[:3, :3] @ self._normal_local(a)[..., None])[..., 0]
+        return self._normal_local(self._q(q)) @ self._G0[:3, :3].T
 
     def normal_deviation(self, q) -> np.ndarray:
         """Angle (radians) between :meth:`child_axis` and :meth:`surface_normal`, shape (...)."""
-        c = np.sum(self.child_axis(q) * self.surface_normal(q), axis=-1)
-        s = np.linalg.norm(np.cross(self.child_axis(q), self.surface_normal(q)), axis=-1)
-        return np.arctan2(s, c)  # accurate near 0, where arccos of the dot product is not
+        axis, normal = self.child_axis(q), self.surface_normal(q)
+        # atan2 is accurate near 0, where arccos of the dot product is not
+        return np.arctan2(np.linalg.norm(np.cross(axis, normal), axis=-1),
+                          np.sum(axis * normal, axis=-1))
 
     def axis_deviations(self, q) -> np.ndarray:
         """Angles (radians) of the child's six signed body axes from :meth:`surface_normal`.
@@ -283,9 +271,8 @@ class Joint:
         ndarray, shape (..., 6)
             Columns ``+x, −x, +y, −y, +z, −z``.
         """
-        R = self.rotation(q)
-        n = self.surface_normal(q)
-        cosines = np.einsum("...ij,...i->...j", R, n)  # n along each body axis, shape (..., 3)
+        # the normal along each body axis, shape (..., 3)
+        cosines = np.einsum("...ij,...i->...j", self.rotation(q), self.surface_normal(q))
         signed = np.stack([cosines, -cosines], axis=-1).reshape(cosines.shape[:-1] + (6,))
         return np.arccos(np.clip(signed, -1.0, 1.0))
 

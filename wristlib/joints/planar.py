@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _checks, lie
-from .base import Joint, axis_hat, axis_rotation, check_q, length, real_array
+from .base import Joint, axis_hat, check_q, length, real_array
 
 __all__ = [
     "HingeJoint",
@@ -100,10 +100,6 @@ def _scaled_point_angle_as_printed(t: np.ndarray, a: float, b: float) -> np.ndar
         return np.arctan(np.divide(b * np.sin(t), a * np.cos(t)))
 
 
-def _ellipse_normal_angle(t: np.ndarray, a: float, b: float) -> np.ndarray:
-    return np.arctan2(a * np.sin(t), b * np.cos(t))
-
-
 def scaled_point_angle_as_printed(theta, a, b) -> np.ndarray:
     """Eq. (17) as printed: ``θ′ = atan(b sin θ / (a cos θ))``, in [-π/2, π/2].
 
@@ -156,7 +152,8 @@ def ellipse_normal_angle(theta, a, b) -> np.ndarray:
     >>> round(float(np.degrees(ellipse_normal_angle(np.radians(45), 2.0, 1.0))), 4)
     63.4349
     """
-    return _ellipse_normal_angle(*_angle_arguments(theta, a, b))
+    theta, a, b = _angle_arguments(theta, a, b)
+    return _scaled_point_angle(theta, b, a)  # the scaled point's angle, a and b exchanged
 
 
 def _angle_rate(t: np.ndarray, a: float, b: float) -> np.ndarray:
@@ -166,7 +163,7 @@ def _angle_rate(t: np.ndarray, a: float, b: float) -> np.ndarray:
 
 def _planar(angle, rate, p, dp):
     """``R = Rz(angle)`` and the derivatives for a one-variable joint; shapes (..., 1)."""
-    R = axis_rotation(_Z, angle)
+    R = lie._exp_so3_axis(_Z, angle)
     dR = (axis_hat(_Z) @ R * rate[..., None, None])[..., None, :, :]
     return R, p, dR, dp[..., None, :]
 
@@ -192,11 +189,10 @@ def _circle(t, radius: float):
 
 def _ellipse_angle(t, a: float, b: float, orientation: str):
     """The child's angle ψ(q) about z and its rate dψ/dq, for each ``orientation``."""
-    angle = {"as_printed": _scaled_point_angle_as_printed, "radial": _scaled_point_angle,
-             "normal": _ellipse_normal_angle}[orientation]
-    # the normal's angle is the radial one with a and b exchanged, and so is its rate
-    return angle(t, a, b), (_angle_rate(t, b, a) if orientation == "normal" else
-                            _angle_rate(t, a, b))
+    if orientation == "normal":  # the radial angle with a and b exchanged, and so its rate
+        a, b = b, a
+    angle = _scaled_point_angle_as_printed if orientation == "as_printed" else _scaled_point_angle
+    return angle(t, a, b), _angle_rate(t, a, b)
 
 
 def _ellipse(t, a: float, b: float, orientation: str):
@@ -290,7 +286,14 @@ def ellipse(q, a, b, orientation: str = "normal") -> np.ndarray:
     return lie._se3(*_ellipse(t, length(a, "a"), length(b, "b"), orientation)[:2])
 
 
-class HingeJoint(Joint):
+class _PlanarJoint(Joint):
+    """The joints of eqs. (13)–(18): one variable, the child's direction its x axis."""
+
+    dof = 1
+    child_axis_index = 0
+
+
+class HingeJoint(_PlanarJoint):
     """The hinge of eq. (13): ``G = [[e^{ω̂ q}, 0], [0, 1]]`` with ``ω = (0, 0, 1)``.
 
     Parameters
@@ -299,14 +302,11 @@ class HingeJoint(Joint):
         Initial pose, eq. (19).
     """
 
-    dof = 1
-    child_axis_index = 0
-
     def _local(self, q):
         return _hinge(q[..., 0])
 
 
-class CircleJoint(Joint):
+class CircleJoint(_PlanarJoint):
     """The circle joint of eq. (14): ``[[e^{ω̂ q}, r (cos q, sin q, 0)], [0, 1]]``.
 
     The child moves on the circle of radius ``r`` about the origin in the xy plane; its x axis
@@ -320,9 +320,6 @@ class CircleJoint(Joint):
         Initial pose, eq. (19).
     """
 
-    dof = 1
-    child_axis_index = 0
-
     def __init__(self, radius, G0=None):
         super().__init__(G0)
         self.radius = length(radius, "radius")
@@ -334,11 +331,10 @@ class CircleJoint(Joint):
         return _circle(q[..., 0], self.radius)
 
     def _normal_local(self, q):
-        t = q[..., 0]
-        return np.stack([np.cos(t), np.sin(t), np.zeros_like(t)], axis=-1)
+        return _on_ellipse(q[..., 0], 1.0, 1.0)[0]
 
 
-class EllipseJoint(Joint):
+class EllipseJoint(_PlanarJoint):
     """The ellipse joint of eqs. (15)–(18), with translation ``M p^circle = (a cos q, b sin q, 0)``.
 
     The translation is eq. (15) with eq. (14)'s ``p^circle`` (eq. (18) prints its sine and
@@ -354,9 +350,6 @@ class EllipseJoint(Joint):
     G0 : array_like, shape (4, 4), optional
         Initial pose, eq. (19).
     """
-
-    dof = 1
-    child_axis_index = 0
 
     def __init__(self, a, b, orientation: str = "normal", G0=None):
         super().__init__(G0)
@@ -374,6 +367,5 @@ class EllipseJoint(Joint):
         return _ellipse(q[..., 0], self.a, self.b, self.orientation)
 
     def _normal_local(self, q):
-        t = q[..., 0]
-        n = np.stack([np.cos(t) / self.a, np.sin(t) / self.b, np.zeros_like(t)], axis=-1)
+        n = _on_ellipse(q[..., 0], 1.0 / self.a, 1.0 / self.b)[0]  # the gradient's direction
         return n / np.linalg.norm(n, axis=-1, keepdims=True)
