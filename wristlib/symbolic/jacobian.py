@@ -39,6 +39,9 @@ def _pose(G, name: str) -> sp.Matrix:
 def simplify_matrix(M, *, method: str = "trigsimp") -> sp.Matrix:
     """Simplify every entry of ``M``: ``"trigsimp"`` (fast, default), ``"simplify"`` or ``"none"``.
 
+    ``"trigsimp"`` reduces a polynomial in sines and cosines by sin² + cos² = 1 alone (exact)
+    and hands a quotient or a root to ``sympy.trigsimp``.
+
     Parameters
     ----------
     M : sympy.Matrix
@@ -58,11 +61,48 @@ def simplify_matrix(M, *, method: str = "trigsimp") -> sp.Matrix:
 
 
 def _trigsimp(e: sp.Expr) -> sp.Expr:
-    # A polynomial in sines and cosines (the entries of a pose and of its derivatives) is
-    # simplified from its expansion, about twice as fast as from sp.cancel to the same form; a
-    # quotient or a root needs the cancellation.
-    quotient = any(p.exp.is_negative or not p.exp.is_integer for p in e.atoms(sp.Pow))
-    return sp.trigsimp(sp.cancel(e) if quotient else sp.expand(e))
+    # A quotient or a root needs SymPy's trigsimp after cancelling. A polynomial in sines and
+    # cosines (the entries of a pose and of its derivatives) needs only sin² + cos² = 1, which
+    # _pythagoras applies exactly and some twenty times faster than trigsimp (to the same form,
+    # or one as short). A numeric angle (a printed joint's 1 rad) keeps trigsimp's cos(q - 1).
+    if any(p.exp.is_negative or not p.exp.is_integer for p in e.atoms(sp.Pow)):
+        return sp.trigsimp(sp.cancel(e))
+    if any(f.args[0].is_number for f in e.atoms(sp.sin, sp.cos)):
+        return sp.trigsimp(sp.expand(e))
+    return _pythagoras(e)
+
+
+def _pythagoras(e: sp.Expr) -> sp.Expr:
+    """A polynomial in sines and cosines, reduced by sin² + cos² = 1 angle by angle.
+
+    Per angle, the shortest of three exact forms: every sin² lowered to 1 - cos², every cos² to
+    1 - sin², or every term raised to one degree in (sin, cos) with factors sin² + cos².
+    """
+    e = sp.expand(e)
+    for u in sorted({f.args[0] for f in e.atoms(sp.sin)} & {f.args[0] for f in e.atoms(sp.cos)},
+                    key=sp.default_sort_key):
+        s, c = sp.sin(u), sp.cos(u)
+        lowered = [sp.expand(e.replace(*_lower(f, g))) for f, g in ((s, c), (c, s))]
+        e = min([*lowered, _homogeneous(lowered[0], s, c)], key=sp.count_ops)
+    return sp.factor_terms(e)
+
+
+def _lower(f: sp.Expr, g: sp.Expr):
+    # the rule f**k -> f**(k % 2) (1 - g**2)**(k // 2), for Expr.replace
+    return (lambda x: x.is_Pow and x.base == f and x.exp.is_Integer and x.exp >= 2,
+            lambda x: f ** (x.exp % 2) * (1 - g**2) ** (x.exp // 2))
+
+
+def _homogeneous(e: sp.Expr, s: sp.Expr, c: sp.Expr) -> sp.Expr:
+    try:
+        terms = sp.Poly(e, s, c).terms()
+    except sp.PolynomialError:  # s or c inside another function: left as it is
+        return e
+    top = max(i + j for (i, j), _ in terms)
+    if any((top - i - j) % 2 for (i, j), _ in terms):
+        return e
+    return sp.expand(sum(k * s**i * c**j * (s**2 + c**2) ** ((top - i - j) // 2)
+                         for (i, j), k in terms))
 
 
 def body_twist(T, t: sp.Symbol, *, simplify: str = "trigsimp") -> sp.Matrix:
