@@ -39,8 +39,9 @@ def _pose(G, name: str) -> sp.Matrix:
 def simplify_matrix(M, *, method: str = "trigsimp") -> sp.Matrix:
     """Simplify every entry of ``M``: ``"trigsimp"`` (fast, default), ``"simplify"`` or ``"none"``.
 
-    ``"trigsimp"`` reduces a polynomial in sines and cosines by sin² + cos² = 1 alone (exact)
-    and hands a quotient or a root to ``sympy.trigsimp``.
+    ``"trigsimp"`` uses sin² + cos² = 1 alone, exactly: a polynomial in sines and cosines is
+    reduced by it, a quotient or a root cancelled with it; an angle that is a number goes to
+    ``sympy.trigsimp``.
 
     Parameters
     ----------
@@ -61,15 +62,21 @@ def simplify_matrix(M, *, method: str = "trigsimp") -> sp.Matrix:
 
 
 def _trigsimp(e: sp.Expr) -> sp.Expr:
-    # A quotient or a root needs SymPy's trigsimp after cancelling. A polynomial in sines and
-    # cosines (the entries of a pose and of its derivatives) needs only sin² + cos² = 1, which
-    # _pythagoras applies exactly and some twenty times faster than trigsimp (to the same form,
-    # or one as short). A numeric angle (a printed joint's 1 rad) keeps trigsimp's cos(q - 1).
-    if any(p.exp.is_negative or not p.exp.is_integer for p in e.atoms(sp.Pow)):
-        return sp.trigsimp(sp.cancel(e))
+    # SymPy's trigsimp searches many rewritings; the entries of a pose, its derivatives and
+    # twists need only sin² + cos² = 1, applied exactly by _pythagoras some ten to twenty times
+    # faster, to trigsimp's form or a shorter one. A numeric angle (a printed joint's 1 rad)
+    # keeps trigsimp, for its cos(q - 1).
+    quotient = any(p.exp.is_negative or not p.exp.is_integer for p in e.atoms(sp.Pow))
     if any(f.args[0].is_number for f in e.atoms(sp.sin, sp.cos)):
-        return sp.trigsimp(sp.expand(e))
-    return _pythagoras(e)
+        return sp.trigsimp(sp.cancel(e) if quotient else sp.expand(e))
+    if not quotient:
+        return _pythagoras(e)
+    # a quotient or a root: cancelled with every sin² lowered to 1 - cos² (so that equal
+    # factors look equal), then each sum in its shortest form
+    e = sp.cancel(e)
+    for u in sorted({f.args[0] for f in e.atoms(sp.sin)}, key=sp.default_sort_key):
+        e = sp.cancel(e.replace(*_lower(sp.sin(u), sp.cos(u))))
+    return e.replace(lambda x: x.is_Add and x.has(sp.sin, sp.cos), _pythagoras)
 
 
 def _pythagoras(e: sp.Expr) -> sp.Expr:
@@ -79,8 +86,7 @@ def _pythagoras(e: sp.Expr) -> sp.Expr:
     1 - sin², or every term raised to one degree in (sin, cos) with factors sin² + cos².
     """
     e = sp.expand(e)
-    for u in sorted({f.args[0] for f in e.atoms(sp.sin)} & {f.args[0] for f in e.atoms(sp.cos)},
-                    key=sp.default_sort_key):
+    for u in sorted({f.args[0] for f in e.atoms(sp.sin, sp.cos)}, key=sp.default_sort_key):
         s, c = sp.sin(u), sp.cos(u)
         lowered = [sp.expand(e.replace(*_lower(f, g))) for f, g in ((s, c), (c, s))]
         e = min([*lowered, _homogeneous(lowered[0], s, c)], key=sp.count_ops)
