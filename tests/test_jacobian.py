@@ -150,8 +150,7 @@ def test_S_against_sympy(name, joint, G, variables, values):
 def test_S_of_the_normal_ellipsoid_against_sympy_unsimplified():
     """The book's default convention: too large to simplify, so compare it unsimplified."""
     G = sj.ellipsoid(th_, ph_, (a_, b_, c_), "normal")
-    S = joint_jacobian(G, [th_, ph_], simplify="none")
-    f = sp.lambdify([th_, ph_, a_, b_, c_], S, modules="numpy", cse=True)
+    f = lambdify_jacobian(G, [th_, ph_], (a_, b_, c_), simplify="none")
     joint = EllipsoidJoint(RADII, "normal")
     q = sample_q(joint, 6)
     expected = np.stack([np.asarray(f(*qi, *RADII), dtype=float) for qi in q])
@@ -165,7 +164,7 @@ def test_sphere_jacobian_in_closed_form():
     S = joint_jacobian(sj.sphere(th_, ph_, r_), [th_, ph_])
     expected = sp.Matrix([[0, -sp.sin(th_)], [1, 0], [0, sp.cos(th_)],
                           [r_, 0], [0, r_ * sp.sin(th_)], [0, 0]])
-    assert sp.simplify(S - expected) == sp.zeros(6, 2)
+    assert S == expected
 
 
 def test_ellipse_jacobian_in_closed_form():
@@ -174,4 +173,4 @@ def test_ellipse_jacobian_in_closed_form():
     S = joint_jacobian(sj.ellipse(q_, a_, b_, "normal"), [q_])
     speed = sp.sqrt(a_**2 * sp.sin(q_)**2 + b_**2 * sp.cos(q_)**2)
     expected = sp.Matrix([0, 0, a_ * b_ / speed**2, 0, speed, 0])
-    assert sp.simplify(S - expected) == sp.zeros(6, 1)
+    assert S == expected

@@ -17,7 +17,10 @@ rng = np.random.default_rng(13)
 
 
 def _numeric(expr, variables, values):
-    f = sp.lambdify(variables, expr, "numpy", cse=True)  # cse: the frames are long expressions
+    # cse: the frames are long expressions; lambdify is handed the shared form, as
+    # lambdify_jacobian does, since walking the whole tree again is most of its time
+    shared = sp.cse(expr, list=False)
+    f = sp.lambdify(variables, shared[1], "numpy", cse=lambda _: shared)
     return np.array([np.array(f(*v), dtype=float) for v in values])
 
 
@@ -169,16 +172,16 @@ def test_eq_19_moves_the_joint_rigidly_and_leaves_S_unchanged():
     placed = G0 * local
     # The child's point and axes move by the one rigid motion G0 ...
     moved = G0[:3, :3] * local[:3, 3] + p0
-    assert (placed[:3, 3] - moved).applyfunc(sp.simplify) == sp.zeros(3, 1)
-    assert (placed[:3, :3] - G0[:3, :3] * local[:3, :3]).applyfunc(sp.simplify) == sp.zeros(3, 3)
+    # (products of sums: equal once expanded)
+    assert (placed[:3, 3] - moved).applyfunc(sp.expand) == sp.zeros(3, 1)
+    assert (placed[:3, :3] - G0[:3, :3] * local[:3, :3]).applyfunc(sp.expand) == sp.zeros(3, 3)
     # ... the initial pose is G0 times the ellipse joint's rest, the child at (a, 0, 0) ...
     rest = placed.subs(x, 0)
     at_rest = G0[:3, :3] * sp.Matrix([a, 0, 0]) + p0
-    assert (rest[:3, 3] - at_rest).applyfunc(sp.simplify) == sp.zeros(3, 1)
+    assert (rest[:3, 3] - at_rest).applyfunc(sp.expand) == sp.zeros(3, 1)
     # ... and the twist in the child's frame, S = (G⁻¹ ∂G/∂q)^∨, does not see G0.
-    S_placed = sj.joint_jacobian(placed, [x], simplify="simplify")
-    S_local = sj.joint_jacobian(local, [x], simplify="simplify")
-    assert (S_placed - S_local).applyfunc(sp.simplify) == sp.zeros(6, 1)
+    # (simplified, β and p0 are gone from S_placed: the two are the same expression)
+    assert sj.joint_jacobian(placed, [x]) == sj.joint_jacobian(local, [x])
 
 
 def test_eq_20_is_a_rotation_and_turns_the_childs_axes():

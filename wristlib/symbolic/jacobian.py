@@ -224,4 +224,10 @@ def lambdify_jacobian(G, q: Sequence[sp.Symbol] | sp.Symbol, params: Sequence = 
     parameters = symbols(params, "params", "SymPy symbols (the parameters left in G, such as "
                          "radii; substitute numbers into G with G.subs instead)", minimum=0)
     S = joint_jacobian(G, q, simplify=simplify)
-    return sp.lambdify([*symbols(q, "q", _VARIABLES), *parameters], S, modules="numpy", cse=cse)
+    arguments = [*symbols(q, "q", _VARIABLES), *parameters]
+    if not cse:
+        return sp.lambdify(arguments, S, modules="numpy")
+    # lambdify is handed the shared form: given S itself, it walks S's whole tree twice more
+    # (for its symbols and functions), which for an unsimplified S is most of its time
+    shared = sp.cse(S, list=False)
+    return sp.lambdify(arguments, shared[1], modules="numpy", cse=lambda _: shared)
