@@ -93,24 +93,28 @@ def test_erratum_1_p_prime_is_invariant_under_every_rigid_motion():
     # lengths (and the normalisation) are unchanged, and so is each row times p - q1.
     qa, qb, qc, qd = sp.symbols("q_a q_b q_c q_d", real=True)
     n2 = qa**2 + qb**2 + qc**2 + qd**2
-    Q = sp.Matrix([
+    # Q = P / n2, and every claim about Q below is a polynomial identity about P (n2 > 0),
+    # proven by expansion: Q rotates because PᵀP = n2² I and det P = n2³.
+    P = sp.Matrix([
         [qa**2 + qb**2 - qc**2 - qd**2, 2 * (qb * qc - qa * qd), 2 * (qb * qd + qa * qc)],
         [2 * (qb * qc + qa * qd), qa**2 - qb**2 + qc**2 - qd**2, 2 * (qc * qd - qa * qb)],
         [2 * (qb * qd - qa * qc), 2 * (qc * qd + qa * qb), qa**2 - qb**2 - qc**2 + qd**2],
-    ]) / n2
-    assert (Q.T * Q - sp.eye(3)).applyfunc(sp.cancel) == sp.zeros(3, 3)
-    assert sp.cancel(Q.det()) == 1
+    ])
+    assert (P.T * P - n2**2 * sp.eye(3)).applyfunc(sp.expand) == sp.zeros(3, 3)
+    assert sp.expand(P.det() - n2**3) == 0
     u, v = (sp.Matrix(sp.symbols(f"{n}1:4", real=True)) for n in ("u", "v"))
     X, N = u, u.cross(v)  # q2 - q1 and the normal
     Z = X.cross(N)
-    X2, N2 = Q * u, (Q * u).cross(Q * v)  # the translation cancels in differences
+    # n2 X2, n2² N2, n2³ Z2 for the moved markers (the translation cancels in differences)
+    X2, N2 = P * u, (P * u).cross(P * v)
     Z2 = X2.cross(N2)
-    for new, old in ((X2, X), (N2, N), (Z2, Z)):
-        assert (new - Q * old).applyfunc(lambda e: sp.cancel(sp.together(e))) == sp.zeros(3, 1)
+    # X2 = Q X, N2 = Q N, Z2 = Q Z, each multiplied through by its power of n2
+    for new, old, power in ((X2, X, 0), (N2, N, 1), (Z2, Z, 2)):
+        assert (new - n2**power * P * old).applyfunc(sp.expand) == sp.zeros(3, 1)
     # Each axis turns by Q and so does w: with QᵀQ = I every length and every row · w, hence
     # the normalised rows of eq. (1*) times p - q1, is unchanged: (Qa)·(Qb) = aᵀQᵀQb = a·b.
     a_, b_ = sp.Matrix(sp.symbols("a1:4", real=True)), sp.Matrix(sp.symbols("b1:4", real=True))
-    assert sp.cancel((Q * a_).dot(Q * b_) - a_.dot(b_)) == 0
+    assert sp.expand((P * a_).dot(P * b_) - n2**2 * a_.dot(b_)) == 0
 
 
 def test_erratum_1_wristlib_fixes_the_normal_by_the_marker_order():
@@ -220,7 +224,8 @@ def test_note_eq12_rodrigues_with_the_angle_folded_in_is_eq10():
     printed = slie.exp_so3(u * th)  # eq. (12): e^{ω̂} with ω = θ u
     W = slie.hat(u)
     eq10 = sp.eye(3) + W * sp.sin(th) + W * W * (1 - sp.cos(th))
-    difference = (printed - eq10).applyfunc(sp.simplify)
+    # expanded, ‖θu‖ = sqrt(θ²) = θ, and the two are the same expression
+    difference = (printed - eq10).applyfunc(sp.expand)
     assert difference == sp.zeros(3, 3)
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wristlib import lie
@@ -89,6 +89,9 @@ def test_S_is_the_vee_of_G_inverse_dG(joint):
 ], ids=["sphere", "ellipsoid-normal", "simbody", "ellipse-radial"])
 @given(xi=st.lists(st.floats(-2, 2), min_size=6, max_size=6),
        seed=st.integers(0, 2**16))
+# A dependence on G0 would show for almost every G0 and q (it is not a property of special
+# poses), so 25 examples of 8 configurations each falsify it as surely as the default 100.
+@settings(max_examples=25)
 def test_S_does_not_depend_on_G0(make, xi, seed):
     """G0 cancels in G⁻¹ ∂G/∂q (eq. 19 into eq. 29): body twists see only the joint."""
     base = make(None)

@@ -44,8 +44,8 @@ def test_twists_do_not_simply_add():
     G = sj.circle(qt, r)
     naive = body_twist(T_parent, t) + body_twist(G, t)
     exact = body_twist(T_parent * G, t)
-    assert sp.simplify(exact - naive) != sp.zeros(6, 1)
-    assert sp.simplify(exact - transport(G, body_twist(T_parent, t)) - body_twist(G, t)) \
+    assert simplify_matrix(exact - naive) != sp.zeros(6, 1)
+    assert simplify_matrix(exact - transport(G, body_twist(T_parent, t)) - body_twist(G, t)) \
         == sp.zeros(6, 1)
 
 
@@ -53,7 +53,7 @@ def test_body_twist_of_a_screw_motion():
     """Eq. (24) for T(t) = exp(ξ̂ t): the constant twist ξ (Murray et al.)."""
     xi = sp.Matrix([0, 0, 1, 0, 0, sp.Rational(1, 2)])  # a screw about z of pitch 1/2
     T = slie.exp_se3(xi, t)
-    assert sp.simplify(body_twist(T, t) - xi) == sp.zeros(6, 1)
+    assert simplify_matrix(body_twist(T, t) - xi) == sp.zeros(6, 1)
 
 
 def test_columns_are_in_se3_and_stack_to_S():
@@ -61,7 +61,7 @@ def test_columns_are_in_se3_and_stack_to_S():
     cols = joint_jacobian_columns(G, [th, ph])
     for X in cols:
         assert X[3, :] == sp.zeros(1, 4)
-        assert sp.simplify(X[:3, :3] + X[:3, :3].T) == sp.zeros(3, 3)
+        assert simplify_matrix(X[:3, :3] + X[:3, :3].T) == sp.zeros(3, 3)
     S = joint_jacobian(G, [th, ph])
     assert S.shape == (6, 2)
     assert S == sp.Matrix.hstack(*[slie.twist_vee(X) for X in cols])
@@ -70,13 +70,14 @@ def test_columns_are_in_se3_and_stack_to_S():
 def test_position_jacobian_is_the_derivative_of_the_translation():
     for G, v in ((sj.sphere(th, ph, r), [th, ph]), (sj.ellipse(q, a, b, "normal"), [q])):
         J = position_jacobian(G, v)
-        assert sp.simplify(J - G[:3, 3].jacobian(v)) == sp.zeros(3, len(v))
+        assert simplify_matrix(J - G[:3, 3].jacobian(v)) == sp.zeros(3, len(v))
 
 
 def test_transport_against_the_adjoint_and_numbers():
     xi = sp.Matrix(sp.symbols("w1 w2 w3 v1 v2 v3", real=True))
     G = sj.sphere(th, ph, r)
-    assert sp.simplify(transport(G, xi) - slie.adjoint(slie.inv_se3(G)) * xi) == sp.zeros(6, 1)
+    assert simplify_matrix(transport(G, xi) - slie.adjoint(slie.inv_se3(G)) * xi) \
+        == sp.zeros(6, 1)
     values = {th: 0.7, ph: -1.1, r: 0.0456}
     x = np.array([0.3, -0.2, 0.5, 0.01, 0.02, -0.03])
     sym = transport(G.subs(values), sp.Matrix(x))
@@ -98,6 +99,27 @@ def test_simplify_methods_agree():
     for other in S[1:]:
         assert sp.simplify(other - S[0]) == sp.zeros(6, 1)
     assert S[1] == sp.Matrix([0, 0, 1, 0, r, 0])
+
+
+def test_trigsimp_uses_only_sin2_plus_cos2_and_keeps_the_value():
+    """The default simplification: exact (the same values), and zero exactly on the identity."""
+    x, y = sp.symbols("x y", real=True)
+    s, c = sp.sin(x), sp.cos(x)
+    assert simplify_matrix([s**2 + c**2 - 1, s**4 - c**4 - s**2 + c**2]) == sp.zeros(2, 1)
+    assert simplify_matrix([a**2 * s**2 + a**2 * c**2]) == sp.Matrix([a**2])
+    M = sp.Matrix([s**3 * sp.cos(y) ** 2 + s * c**2 * sp.cos(y) ** 2 - s**2,
+                   a * b / (a**2 * s**4 + a**2 * s**2 * c**2 + b**2 * c**2),
+                   sp.sqrt(a**2 * s**2 + b**2 - b**2 * s**2) * c / (1 - s**2),
+                   s**2 - c**2])
+    simplified = simplify_matrix(M)
+    assert sp.expand(simplified[0]) == s * sp.cos(y) ** 2 - s**2  # s³ + s c² = s
+    assert simplified[1] == a * b / (a**2 * s**2 + b**2 * c**2)
+    assert simplified[3] != 0
+    values = np.random.default_rng(3).uniform(-3, 3, (20, 4))
+    f, g = (sp.lambdify([x, y, a, b], m, "numpy") for m in (M, simplified))
+    for v in values:
+        np.testing.assert_allclose(np.asarray(g(*v), float), np.asarray(f(*v), float),
+                                   rtol=1e-9)
 
 
 def test_numeric_S_equals_numeric_body_twist():
@@ -143,10 +165,10 @@ def test_eq_27_is_the_chain_rule_and_gives_eq_28():
     G = sp.Matrix(4, 4, entries)
     along = {q1: Q1, q2: Q2}
     chain_rule = G.diff(q1).subs(along) * Q1.diff(t) + G.diff(q2).subs(along) * Q2.diff(t)
-    assert (G.subs(along).diff(t) - chain_rule).applyfunc(sp.simplify) == sp.zeros(4, 4)
+    assert G.subs(along).diff(t) - chain_rule == sp.zeros(4, 4)  # term by term, no simplify
     # For the sphere joint, G⁻¹ Ġ of the moving joint is S(q) q̇ (eq. (28) with q̇, eq. (29)).
     G_sphere = sj.sphere(th, ph, r)
     moving = G_sphere.subs({th: Q1, ph: Q2})
     S = joint_jacobian(G_sphere, [th, ph]).subs({th: Q1, ph: Q2})
     rates = sp.Matrix([Q1.diff(t), Q2.diff(t)])
-    assert (body_twist(moving, t) - S * rates).applyfunc(sp.simplify) == sp.zeros(6, 1)
+    assert simplify_matrix(body_twist(moving, t) - S * rates) == sp.zeros(6, 1)
