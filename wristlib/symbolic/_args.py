@@ -10,7 +10,7 @@ import sympy as sp
 
 from ..errors import WristlibError
 
-__all__ = ["WristlibError", "matrix", "symbols", "rigid"]
+__all__ = ["WristlibError", "matrix", "symbols", "rigid", "pose"]
 
 
 def matrix(x, shape: tuple[int, int], name: str) -> sp.Matrix:
@@ -71,3 +71,8 @@ def rigid(G: sp.Matrix, name: str) -> sp.Matrix:
     if wrong:
         raise WristlibError(f"{name} is not a rigid transform: {'; '.join(wrong)}.")
     return G
+
+
+def pose(G, name: str) -> sp.Matrix:
+    """``G`` as a 4x4 ``sympy.Matrix`` that is a rigid transform (see :func:`rigid`)."""
+    return rigid(matrix(G, (4, 4), name), name)

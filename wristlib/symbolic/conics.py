@@ -14,21 +14,10 @@ import sympy as sp
 from ._args import WristlibError, matrix
 
 __all__ = [
-    "QUADRIC_SYMBOLS",
-    "CONIC_SYMBOLS",
-    "coefficient_vector",
-    "design_vector",
-    "quadric",
-    "quadric_matrix",
-    "constraint_matrix",
-    "invariants",
-    "ellipsoid_constraint",
-    "constraint_in_eigenvalues",
-    "constraint_in_radii",
-    "conic_coefficient_vector",
-    "conic_design_vector",
-    "conic",
-    "ellipse_constraint_matrix",
+    "QUADRIC_SYMBOLS", "CONIC_SYMBOLS",
+    "coefficient_vector", "design_vector", "quadric", "quadric_matrix", "constraint_matrix",
+    "invariants", "ellipsoid_constraint", "constraint_in_eigenvalues", "constraint_in_radii",
+    "conic_coefficient_vector", "conic_design_vector", "conic", "ellipse_constraint_matrix",
 ]
 
 #: The coefficients of eq. (2), in the order of eq. (3): a, b, c, f, g, h, p, q, r, d.
@@ -64,9 +53,8 @@ def design_vector(x, y, z) -> sp.Matrix:
 
 def quadric(x, y, z, coefficients=None) -> sp.Expr:
     """The quadric ``F(x, y, z)`` of eq. (2)."""
-    a, b, c, f, g, h, p, q, r, d = coefficient_vector(coefficients)
-    return (a * x**2 + b * y**2 + c * z**2 + 2 * f * y * z + 2 * g * x * z + 2 * h * x * y
-            + 2 * p * x + 2 * q * y + 2 * r * z + d)
+    # a x² + b y² + c z² + 2f yz + 2g xz + 2h xy + 2p x + 2q y + 2r z + d
+    return (design_vector(x, y, z).T * coefficient_vector(coefficients))[0, 0]
 
 
 def quadric_matrix(coefficients=None) -> sp.Matrix:
@@ -91,13 +79,9 @@ def constraint_matrix(k=4) -> sp.Matrix:
     if bad:
         raise WristlibError(f"k must be a real number > 3, as in wristlib.fit.constraint_matrix, "
                             f"or a SymPy symbol to study every k; got {k!r}.")
-    C1 = sp.zeros(6, 6)
-    for i in range(3):
-        for j in range(3):
-            C1[i, j] = -1 if i == j else k / 2 - 1
-        C1[3 + i, 3 + i] = -k
     C = sp.zeros(10, 10)
-    C[:6, :6] = C1
+    C[:3, :3] = (k / 2 - 1) * sp.ones(3, 3) - k / 2 * sp.eye(3)  # -1 on the diagonal
+    C[3:6, 3:6] = -k * sp.eye(3)
     return C
 
 

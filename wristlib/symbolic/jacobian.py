@@ -13,27 +13,17 @@ from collections.abc import Sequence
 import sympy as sp
 
 from .. import _checks
-from ._args import matrix, rigid, symbols
+from ._args import pose, symbols
 from .lie import inv_se3, twist_hat, twist_vee
 
 __all__ = [
-    "simplify_matrix",
-    "body_twist",
-    "joint_jacobian",
-    "joint_jacobian_columns",
-    "position_jacobian",
-    "transport",
-    "chain_twist_residual",
-    "lambdify_jacobian",
+    "simplify_matrix", "body_twist", "joint_jacobian", "joint_jacobian_columns",
+    "position_jacobian", "transport", "chain_twist_residual", "lambdify_jacobian",
 ]
 
 
 _TIME = "the SymPy symbol of time the poses depend on"
 _VARIABLES = "a SymPy symbol or a sequence of symbols (the joint variables)"
-
-
-def _pose(G, name: str) -> sp.Matrix:
-    return rigid(matrix(G, (4, 4), name), name)
 
 
 def simplify_matrix(M, *, method: str = "trigsimp") -> sp.Matrix:
@@ -128,7 +118,7 @@ def body_twist(T, t: sp.Symbol, *, simplify: str = "trigsimp") -> sp.Matrix:
     -------
     sympy.Matrix, shape (6, 1)
     """
-    T = _pose(T, "T")
+    T = pose(T, "T")
     t = symbols(t, "t", _TIME, many=False)[0]
     # The six entries of the twist are simplified, not the sixteen of T⁻¹ Ṫ: its diagonal and
     # last row are zero, its other entries pairwise opposite.
@@ -137,7 +127,7 @@ def body_twist(T, t: sp.Symbol, *, simplify: str = "trigsimp") -> sp.Matrix:
 
 def joint_jacobian_columns(G, q, *, simplify: str = "trigsimp") -> list[sp.Matrix]:
     """The matrices ``G⁻¹ ∂G/∂q_k`` of eq. (27), one per joint variable (each in se(3))."""
-    G = _pose(G, "G")
+    G = pose(G, "G")
     Ginv = inv_se3(G)
     qs = symbols(q, "q", _VARIABLES)
     return [simplify_matrix(Ginv * G.diff(s), method=simplify) for s in qs]
@@ -163,10 +153,9 @@ def joint_jacobian(G, q, *, simplify: str = "trigsimp") -> sp.Matrix:
     sympy.Matrix, shape (6, n)
         Twists (ω, v) in the child's frame.
     """
-    G = _pose(G, "G")
-    Ginv = inv_se3(G)
-    S = sp.Matrix.hstack(*[twist_vee(Ginv * G.diff(s)) for s in symbols(q, "q", _VARIABLES)])
-    return simplify_matrix(S, method=simplify)  # the twists' entries, as in body_twist
+    columns = joint_jacobian_columns(G, q, simplify="none")
+    # the twists' entries are simplified, not the columns', as in body_twist
+    return simplify_matrix(sp.Matrix.hstack(*map(twist_vee, columns)), method=simplify)
 
 
 def position_jacobian(G, q, *, simplify: str = "trigsimp") -> sp.Matrix:
@@ -174,14 +163,14 @@ def position_jacobian(G, q, *, simplify: str = "trigsimp") -> sp.Matrix:
 
     Equal to differentiating the translation of ``G`` directly; the chapter shows both.
     """
-    G = _pose(G, "G")
+    G = pose(G, "G")
     S = joint_jacobian(G, q, simplify=simplify)
     return simplify_matrix(G[:3, :3] * S[3:, :], method=simplify)
 
 
 def transport(G, xi) -> sp.Matrix:
     """The first term of eq. (25): ``(G⁻¹ ξ̂ G)^∨``, a twist carried into the child's frame."""
-    G = _pose(G, "G")
+    G = pose(G, "G")
     return twist_vee(inv_se3(G) * twist_hat(xi) * G)
 
 
@@ -202,8 +191,8 @@ def chain_twist_residual(T_parent, G, t: sp.Symbol, *, simplify: str = "trigsimp
     sympy.Matrix, shape (4, 4)
         The residual, simplified (the zero matrix when eq. (25) holds).
     """
-    T = _pose(T_parent, "T_parent")
-    G = _pose(G, "G")
+    T = pose(T_parent, "T_parent")
+    G = pose(G, "G")
     t = symbols(t, "t", _TIME, many=False)[0]
     Ti = T * G
     lhs = inv_se3(Ti) * Ti.diff(t)

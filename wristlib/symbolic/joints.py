@@ -18,37 +18,18 @@ from ._args import WristlibError, symbols
 from .jacobian import joint_jacobian  # eq. (29), re-exported beside the joints it differentiates
 
 __all__ = [
-    "rotation_about",
-    "hinge",
-    "hinge_as_printed",
-    "circle_translation",
-    "circle",
+    "rotation_about", "hinge", "hinge_as_printed", "circle_translation", "circle",
     "circle_as_printed",
-    "scale_matrix",
-    "scale_matrix_as_printed",
-    "ellipse_translation",
+    "scale_matrix", "scale_matrix_as_printed", "ellipse_translation",
     "ellipse_translation_as_printed",
-    "scaled_point_angle",
-    "scaled_point_angle_as_printed",
-    "ellipse_normal",
-    "ellipse_normal_angle",
-    "ellipse",
-    "polar_direction",
-    "sphere_rotation",
-    "sphere_rotation_as_printed",
-    "sphere",
-    "ellipsoid_rotation_as_printed",
-    "ellipsoid_normal",
-    "ellipsoid",
-    "simbody_ellipsoid",
+    "scaled_point_angle", "scaled_point_angle_as_printed", "ellipse_normal",
+    "ellipse_normal_angle", "ellipse",
+    "polar_direction", "sphere_rotation", "sphere_rotation_as_printed", "sphere",
+    "ellipsoid_rotation_as_printed", "ellipsoid_normal", "ellipsoid", "simbody_ellipsoid",
     "joint_jacobian",
 ]
 
 _E = sp.eye(3)
-
-
-def _col(i: int) -> sp.Matrix:
-    return _E[:, i]
 
 
 def rotation_about(axis: int, angle) -> sp.Matrix:
@@ -62,7 +43,7 @@ def rotation_about(axis: int, angle) -> sp.Matrix:
     # A Python index would take -1 as z silently and 3 as an IndexError.
     if not _checks.is_count(axis) or axis not in (0, 1, 2):
         raise WristlibError(f"axis must be 0, 1 or 2 (x, y or z); got {axis!r}.")
-    e = _col(int(axis))
+    e = _E[:, int(axis)]
     c = sp.cos(angle)
     return c * sp.eye(3) + (1 - c) * e * e.T + sp.sin(angle) * slie.hat(e)
 
@@ -74,7 +55,7 @@ def hinge(q) -> sp.Matrix:
 
 def hinge_as_printed() -> sp.Matrix:
     """Eq. (13) as printed, ``e^{ω̂}`` with ω = e_z: a constant turn by 1 rad, no variable."""
-    return slie.se3(slie.exp_so3(_col(2)), sp.zeros(3, 1))
+    return slie.se3(slie.exp_so3(_E[:, 2]), sp.zeros(3, 1))
 
 
 def circle_translation(q, r) -> sp.Matrix:
@@ -89,7 +70,7 @@ def circle(q, r) -> sp.Matrix:
 
 def circle_as_printed(q, r) -> sp.Matrix:
     """Eq. (14) as printed: the rotation ``e^{ω̂}`` lacks q, only the translation moves."""
-    return slie.se3(slie.exp_so3(_col(2)), circle_translation(q, r))
+    return slie.se3(slie.exp_so3(_E[:, 2]), circle_translation(q, r))
 
 
 def scale_matrix(a, b, c=1) -> sp.Matrix:

@@ -10,20 +10,11 @@ from __future__ import annotations
 import sympy as sp
 
 from .. import _checks
-from ._args import matrix, rigid
+from ._args import matrix, pose, rigid
 
 __all__ = [
-    "hat",
-    "vee",
-    "exp_so3",
-    "exp_so3_series",
-    "series_coefficients",
-    "se3",
-    "twist_hat",
-    "twist_vee",
-    "exp_se3",
-    "inv_se3",
-    "adjoint",
+    "hat", "vee", "exp_so3", "exp_so3_series", "series_coefficients",
+    "se3", "twist_hat", "twist_vee", "exp_se3", "inv_se3", "adjoint",
 ]
 
 
@@ -74,13 +65,9 @@ def series_coefficients(terms: int, theta):
     ``sin θ`` and ``1 - cos θ`` up to degree ``terms - 1``; their limits give eq. (12).
     """
     terms = _checks.count(terms, "terms", "the number of terms of the series", minimum=1)
-    b = sp.Integer(0)
-    c = sp.Integer(0)
-    for k in range(1, terms):
-        if k % 2:  # ω̂^k = (-1)^((k-1)/2) ω̂
-            b += sp.Integer(-1) ** ((k - 1) // 2) * theta**k / sp.factorial(k)
-        else:  # ω̂^k = (-1)^((k-2)/2) ω̂²
-            c += sp.Integer(-1) ** ((k - 2) // 2) * theta**k / sp.factorial(k)
+    # ω̂^k = (-1)^((k-1)/2) ω̂ for odd k, (-1)^((k-2)/2) ω̂² for even k ≥ 2
+    b = sp.Add(*[(-1) ** ((k - 1) // 2) * theta**k / sp.factorial(k) for k in range(1, terms, 2)])
+    c = sp.Add(*[(-1) ** ((k - 2) // 2) * theta**k / sp.factorial(k) for k in range(2, terms, 2)])
     return b, c
 
 
@@ -129,14 +116,14 @@ def inv_se3(G) -> sp.Matrix:
     rotation, raises :class:`~wristlib.errors.WristlibError`: the formula is the inverse
     of rigid transforms only.
     """
-    G = rigid(matrix(G, (4, 4), "G"), "G")
+    G = pose(G, "G")
     R, p = G[:3, :3], G[:3, 3]
     return se3(R.T, -R.T * p)
 
 
 def adjoint(G) -> sp.Matrix:
     """``Ad_G = [[R, 0], [p̂ R, R]]`` acting on (ω, v) twists (``G`` checked as in inv_se3)."""
-    G = rigid(matrix(G, (4, 4), "G"), "G")
+    G = pose(G, "G")
     R, p = G[:3, :3], G[:3, 3]
     return sp.Matrix.vstack(sp.Matrix.hstack(R, sp.zeros(3, 3)),
                             sp.Matrix.hstack(hat(p) * R, R))
