@@ -130,7 +130,9 @@ def joint_jacobian_columns(G, q, *, simplify: str = "trigsimp") -> list[sp.Matri
     G = pose(G, "G")
     Ginv = inv_se3(G)
     qs = symbols(q, "q", _VARIABLES)
-    return [simplify_matrix(Ginv * G.diff(s), method=simplify) for s in qs]
+    # entry by entry: Matrix.diff's array-derivative machinery adds a tenth for a large G
+    return [simplify_matrix(Ginv * G.applyfunc(lambda e, s=s: e.diff(s)), method=simplify)
+            for s in qs]
 
 
 def joint_jacobian(G, q, *, simplify: str = "trigsimp") -> sp.Matrix:
