@@ -9,6 +9,7 @@ import sympy as sp
 from wristlib import lie
 from wristlib.errors import WristlibError
 from wristlib.symbolic import lie as slie
+from wristlib.symbolic.jacobian import simplify_matrix  # sin² + cos² = 1, exactly
 
 w1, w2, w3, v1, v2, v3 = sp.symbols("omega1:4 v1:4", real=True)
 theta = sp.Symbol("theta", real=True)
@@ -108,13 +109,13 @@ def test_adjoint_identity_symbolically():
     a, b = sp.symbols("a b", real=True)
     p = sp.Matrix(sp.symbols("p1:4", real=True))
     R = slie.exp_so3(sp.Matrix([0, 0, 1]), a) * slie.exp_so3(sp.Matrix([1, 0, 0]), b)
-    R = sp.simplify(R)
+    R = simplify_matrix(R)
     G = slie.se3(R, p)
     xi = sp.Matrix([w1, w2, w3, v1, v2, v3])
     lhs = slie.adjoint(G) * xi
     rhs = slie.twist_vee(G * slie.twist_hat(xi) * slie.inv_se3(G))
-    assert sp.simplify(lhs - rhs) == sp.zeros(6, 1)
-    assert sp.simplify(slie.inv_se3(G) * G) == sp.eye(4)
+    assert simplify_matrix(lhs - rhs) == sp.zeros(6, 1)
+    assert simplify_matrix(slie.inv_se3(G) * G) == sp.eye(4)
 
 
 def test_adjoint_agrees_with_numeric():
@@ -195,8 +196,8 @@ def test_eq_8_composes_two_eq_9_poses_into_an_eq_9_pose():
     # G_i = T_{i-1}^-1 T_i recovers the joint from the two link poses when R1 is a rotation.
     R1_rot = slie.exp_so3(sp.Matrix([1, 2, 2]) / 3, theta)
     T1_rot = slie.se3(R1_rot, p1)
-    recovered = (slie.inv_se3(T1_rot) * (T1_rot * T2)).applyfunc(sp.simplify)
-    assert (recovered - T2).applyfunc(sp.simplify) == sp.zeros(4, 4)
+    recovered = slie.inv_se3(T1_rot) * (T1_rot * T2)
+    assert simplify_matrix(recovered - T2) == sp.zeros(4, 4)
 
 
 def test_eq_9_inverse_and_closure():
