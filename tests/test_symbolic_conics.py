@@ -74,7 +74,7 @@ def test_invariants_are_trace_and_sum_of_principal_minors():
 def test_k4_condition_in_radii_is_the_triangle_inequality_of_inverse_radii():
     r = sp.symbols("r1:4", positive=True)
     in_eigenvalues = sc.constraint_in_eigenvalues(4, [1 / ri**2 for ri in r])
-    assert sp.simplify(in_eigenvalues - sc.constraint_in_radii(r)) == 0
+    assert sp.cancel(in_eigenvalues - sc.constraint_in_radii(r)) == 0  # rational functions
     # The paper's radii (cm) pass: 1/6.14 < 1/11.0 + 1/7.73.
     paper = sc.constraint_in_radii([sp.Rational(110, 10), sp.Rational(773, 100),
                                     sp.Rational(614, 100)])
