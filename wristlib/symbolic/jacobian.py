@@ -72,15 +72,33 @@ def _trigsimp(e: sp.Expr) -> sp.Expr:
 def _pythagoras(e: sp.Expr) -> sp.Expr:
     """A polynomial in sines and cosines, reduced by sin² + cos² = 1 angle by angle.
 
-    Per angle, the shortest of three exact forms: every sin² lowered to 1 - cos², every cos² to
-    1 - sin², or every term raised to one degree in (sin, cos) with factors sin² + cos².
+    Zero if it is zero (every sin² lowered to 1 - cos² is the canonical remainder); otherwise,
+    per angle, the shortest form of :func:`_shortest`, the terms also taken in groups that share
+    their other factors (``b cos²θ - b cos²φ cos²θ`` becomes ``b sin²φ cos²θ``).
     """
     e = sp.expand(e)
-    for u in sorted({f.args[0] for f in e.atoms(sp.sin, sp.cos)}, key=sp.default_sort_key):
+    angles = sorted({f.args[0] for f in e.atoms(sp.sin, sp.cos)}, key=sp.default_sort_key)
+    canonical = e
+    for u in angles:
+        canonical = sp.expand(canonical.replace(*_lower(sp.sin(u), sp.cos(u))))
+    if canonical == 0:
+        return canonical
+    for u in angles:
         s, c = sp.sin(u), sp.cos(u)
-        lowered = [sp.expand(e.replace(*_lower(f, g))) for f, g in ((s, c), (c, s))]
-        e = min([*lowered, _homogeneous(lowered[0], s, c)], key=sp.count_ops)
+        groups = {}
+        for term in sp.Add.make_args(e):
+            rest, trig = term.as_independent(s, c, as_Add=False)
+            groups[rest] = groups.get(rest, 0) + trig
+        grouped = sp.expand(sp.Add(*[rest * _shortest(p, s, c) for rest, p in groups.items()]))
+        e = min([_shortest(e, s, c), grouped], key=sp.count_ops)
     return sp.factor_terms(e)
+
+
+def _shortest(e: sp.Expr, s: sp.Expr, c: sp.Expr) -> sp.Expr:
+    # the shortest of three exact forms: every s² lowered to 1 - c², every c² to 1 - s², or
+    # every term raised to one degree in (s, c) with factors s² + c²
+    lowered = [sp.expand(e.replace(*_lower(f, g))) for f, g in ((s, c), (c, s))]
+    return min([*lowered, _homogeneous(lowered[0], s, c)], key=sp.count_ops)
 
 
 def _lower(f: sp.Expr, g: sp.Expr):
