@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wristlib import lie
@@ -89,6 +89,9 @@ def test_S_is_the_vee_of_G_inverse_dG(joint):
 ], ids=["sphere", "ellipsoid-normal", "simbody", "ellipse-radial"])
 @given(xi=st.lists(st.floats(-2, 2), min_size=6, max_size=6),
        seed=st.integers(0, 2**16))
+# A dependence on G0 would show for almost every G0 and q (it is not a property of special
+# poses), so 25 examples of 8 configurations each falsify it as surely as the default 100.
+@settings(max_examples=25)
 def test_S_does_not_depend_on_G0(make, xi, seed):
     """G0 cancels in G⁻¹ ∂G/∂q (eq. 19 into eq. 29): body twists see only the joint."""
     base = make(None)
@@ -150,8 +153,7 @@ def test_S_against_sympy(name, joint, G, variables, values):
 def test_S_of_the_normal_ellipsoid_against_sympy_unsimplified():
     """The book's default convention: too large to simplify, so compare it unsimplified."""
     G = sj.ellipsoid(th_, ph_, (a_, b_, c_), "normal")
-    S = joint_jacobian(G, [th_, ph_], simplify="none")
-    f = sp.lambdify([th_, ph_, a_, b_, c_], S, modules="numpy", cse=True)
+    f = lambdify_jacobian(G, [th_, ph_], (a_, b_, c_), simplify="none")
     joint = EllipsoidJoint(RADII, "normal")
     q = sample_q(joint, 6)
     expected = np.stack([np.asarray(f(*qi, *RADII), dtype=float) for qi in q])
@@ -165,7 +167,7 @@ def test_sphere_jacobian_in_closed_form():
     S = joint_jacobian(sj.sphere(th_, ph_, r_), [th_, ph_])
     expected = sp.Matrix([[0, -sp.sin(th_)], [1, 0], [0, sp.cos(th_)],
                           [r_, 0], [0, r_ * sp.sin(th_)], [0, 0]])
-    assert sp.simplify(S - expected) == sp.zeros(6, 2)
+    assert S == expected
 
 
 def test_ellipse_jacobian_in_closed_form():
@@ -174,4 +176,4 @@ def test_ellipse_jacobian_in_closed_form():
     S = joint_jacobian(sj.ellipse(q_, a_, b_, "normal"), [q_])
     speed = sp.sqrt(a_**2 * sp.sin(q_)**2 + b_**2 * sp.cos(q_)**2)
     expected = sp.Matrix([0, 0, a_ * b_ / speed**2, 0, speed, 0])
-    assert sp.simplify(S - expected) == sp.zeros(6, 1)
+    assert S == expected

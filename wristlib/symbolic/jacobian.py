@@ -13,18 +13,12 @@ from collections.abc import Sequence
 import sympy as sp
 
 from .. import _checks
-from ._args import matrix, rigid, symbols
+from ._args import pose, symbols
 from .lie import inv_se3, twist_hat, twist_vee
 
 __all__ = [
-    "simplify_matrix",
-    "body_twist",
-    "joint_jacobian",
-    "joint_jacobian_columns",
-    "position_jacobian",
-    "transport",
-    "chain_twist_residual",
-    "lambdify_jacobian",
+    "simplify_matrix", "body_twist", "joint_jacobian", "joint_jacobian_columns",
+    "position_jacobian", "transport", "chain_twist_residual", "lambdify_jacobian",
 ]
 
 
@@ -32,12 +26,12 @@ _TIME = "the SymPy symbol of time the poses depend on"
 _VARIABLES = "a SymPy symbol or a sequence of symbols (the joint variables)"
 
 
-def _pose(G, name: str) -> sp.Matrix:
-    return rigid(matrix(G, (4, 4), name), name)
-
-
 def simplify_matrix(M, *, method: str = "trigsimp") -> sp.Matrix:
     """Simplify every entry of ``M``: ``"trigsimp"`` (fast, default), ``"simplify"`` or ``"none"``.
+
+    ``"trigsimp"`` uses sin² + cos² = 1 alone, exactly: a polynomial in sines and cosines is
+    reduced by it, a quotient or a root cancelled with it; an angle that is a number goes to
+    ``sympy.trigsimp``.
 
     Parameters
     ----------
@@ -58,11 +52,71 @@ def simplify_matrix(M, *, method: str = "trigsimp") -> sp.Matrix:
 
 
 def _trigsimp(e: sp.Expr) -> sp.Expr:
-    # A polynomial in sines and cosines (the entries of a pose and of its derivatives) is
-    # simplified from its expansion, about twice as fast as from sp.cancel to the same form; a
-    # quotient or a root needs the cancellation.
+    # SymPy's trigsimp searches many rewritings; the entries of a pose, its derivatives and
+    # twists need only sin² + cos² = 1, applied exactly by _pythagoras some ten to twenty times
+    # faster, to trigsimp's form or a shorter one. A numeric angle (a printed joint's 1 rad)
+    # keeps trigsimp, for its cos(q - 1).
     quotient = any(p.exp.is_negative or not p.exp.is_integer for p in e.atoms(sp.Pow))
-    return sp.trigsimp(sp.cancel(e) if quotient else sp.expand(e))
+    if any(f.args[0].is_number for f in e.atoms(sp.sin, sp.cos)):
+        return sp.trigsimp(sp.cancel(e) if quotient else sp.expand(e))
+    if not quotient:
+        return _pythagoras(e)
+    # a quotient or a root: cancelled with every sin² lowered to 1 - cos² (so that equal
+    # factors look equal), then each sum in its shortest form
+    e = sp.cancel(e)
+    for u in sorted({f.args[0] for f in e.atoms(sp.sin)}, key=sp.default_sort_key):
+        e = sp.cancel(e.replace(*_lower(sp.sin(u), sp.cos(u))))
+    return e.replace(lambda x: x.is_Add and x.has(sp.sin, sp.cos), _pythagoras)
+
+
+def _pythagoras(e: sp.Expr) -> sp.Expr:
+    """A polynomial in sines and cosines, reduced by sin² + cos² = 1 angle by angle.
+
+    Zero if it is zero (every sin² lowered to 1 - cos² is the canonical remainder); otherwise,
+    per angle, the shortest form of :func:`_shortest`, the terms also taken in groups that share
+    their other factors (``b cos²θ - b cos²φ cos²θ`` becomes ``b sin²φ cos²θ``).
+    """
+    e = sp.expand(e)
+    angles = sorted({f.args[0] for f in e.atoms(sp.sin, sp.cos)}, key=sp.default_sort_key)
+    canonical = e
+    for u in angles:
+        canonical = sp.expand(canonical.replace(*_lower(sp.sin(u), sp.cos(u))))
+    if canonical == 0:
+        return canonical
+    for u in angles:
+        s, c = sp.sin(u), sp.cos(u)
+        groups = {}
+        for term in sp.Add.make_args(e):
+            rest, trig = term.as_independent(s, c, as_Add=False)
+            groups[rest] = groups.get(rest, 0) + trig
+        grouped = sp.expand(sp.Add(*[rest * _shortest(p, s, c) for rest, p in groups.items()]))
+        e = min([_shortest(e, s, c), grouped], key=sp.count_ops)
+    return sp.factor_terms(e)
+
+
+def _shortest(e: sp.Expr, s: sp.Expr, c: sp.Expr) -> sp.Expr:
+    # the shortest of three exact forms: every s² lowered to 1 - c², every c² to 1 - s², or
+    # every term raised to one degree in (s, c) with factors s² + c²
+    lowered = [sp.expand(e.replace(*_lower(f, g))) for f, g in ((s, c), (c, s))]
+    return min([*lowered, _homogeneous(lowered[0], s, c)], key=sp.count_ops)
+
+
+def _lower(f: sp.Expr, g: sp.Expr):
+    # the rule f**k -> f**(k % 2) (1 - g**2)**(k // 2), for Expr.replace
+    return (lambda x: x.is_Pow and x.base == f and x.exp.is_Integer and x.exp >= 2,
+            lambda x: f ** (x.exp % 2) * (1 - g**2) ** (x.exp // 2))
+
+
+def _homogeneous(e: sp.Expr, s: sp.Expr, c: sp.Expr) -> sp.Expr:
+    try:
+        terms = sp.Poly(e, s, c).terms()
+    except sp.PolynomialError:  # s or c inside another function: left as it is
+        return e
+    top = max(i + j for (i, j), _ in terms)
+    if any((top - i - j) % 2 for (i, j), _ in terms):
+        return e
+    return sp.expand(sum(k * s**i * c**j * (s**2 + c**2) ** ((top - i - j) // 2)
+                         for (i, j), k in terms))
 
 
 def body_twist(T, t: sp.Symbol, *, simplify: str = "trigsimp") -> sp.Matrix:
@@ -82,7 +136,7 @@ def body_twist(T, t: sp.Symbol, *, simplify: str = "trigsimp") -> sp.Matrix:
     -------
     sympy.Matrix, shape (6, 1)
     """
-    T = _pose(T, "T")
+    T = pose(T, "T")
     t = symbols(t, "t", _TIME, many=False)[0]
     # The six entries of the twist are simplified, not the sixteen of T⁻¹ Ṫ: its diagonal and
     # last row are zero, its other entries pairwise opposite.
@@ -91,10 +145,12 @@ def body_twist(T, t: sp.Symbol, *, simplify: str = "trigsimp") -> sp.Matrix:
 
 def joint_jacobian_columns(G, q, *, simplify: str = "trigsimp") -> list[sp.Matrix]:
     """The matrices ``G⁻¹ ∂G/∂q_k`` of eq. (27), one per joint variable (each in se(3))."""
-    G = _pose(G, "G")
+    G = pose(G, "G")
     Ginv = inv_se3(G)
     qs = symbols(q, "q", _VARIABLES)
-    return [simplify_matrix(Ginv * G.diff(s), method=simplify) for s in qs]
+    # entry by entry: Matrix.diff's array-derivative machinery adds a tenth for a large G
+    return [simplify_matrix(Ginv * G.applyfunc(lambda e, s=s: e.diff(s)), method=simplify)
+            for s in qs]
 
 
 def joint_jacobian(G, q, *, simplify: str = "trigsimp") -> sp.Matrix:
@@ -117,10 +173,9 @@ def joint_jacobian(G, q, *, simplify: str = "trigsimp") -> sp.Matrix:
     sympy.Matrix, shape (6, n)
         Twists (ω, v) in the child's frame.
     """
-    G = _pose(G, "G")
-    Ginv = inv_se3(G)
-    S = sp.Matrix.hstack(*[twist_vee(Ginv * G.diff(s)) for s in symbols(q, "q", _VARIABLES)])
-    return simplify_matrix(S, method=simplify)  # the twists' entries, as in body_twist
+    columns = joint_jacobian_columns(G, q, simplify="none")
+    # the twists' entries are simplified, not the columns', as in body_twist
+    return simplify_matrix(sp.Matrix.hstack(*map(twist_vee, columns)), method=simplify)
 
 
 def position_jacobian(G, q, *, simplify: str = "trigsimp") -> sp.Matrix:
@@ -128,14 +183,14 @@ def position_jacobian(G, q, *, simplify: str = "trigsimp") -> sp.Matrix:
 
     Equal to differentiating the translation of ``G`` directly; the chapter shows both.
     """
-    G = _pose(G, "G")
+    G = pose(G, "G")
     S = joint_jacobian(G, q, simplify=simplify)
     return simplify_matrix(G[:3, :3] * S[3:, :], method=simplify)
 
 
 def transport(G, xi) -> sp.Matrix:
     """The first term of eq. (25): ``(G⁻¹ ξ̂ G)^∨``, a twist carried into the child's frame."""
-    G = _pose(G, "G")
+    G = pose(G, "G")
     return twist_vee(inv_se3(G) * twist_hat(xi) * G)
 
 
@@ -156,8 +211,8 @@ def chain_twist_residual(T_parent, G, t: sp.Symbol, *, simplify: str = "trigsimp
     sympy.Matrix, shape (4, 4)
         The residual, simplified (the zero matrix when eq. (25) holds).
     """
-    T = _pose(T_parent, "T_parent")
-    G = _pose(G, "G")
+    T = pose(T_parent, "T_parent")
+    G = pose(G, "G")
     t = symbols(t, "t", _TIME, many=False)[0]
     Ti = T * G
     lhs = inv_se3(Ti) * Ti.diff(t)
@@ -178,4 +233,10 @@ def lambdify_jacobian(G, q: Sequence[sp.Symbol] | sp.Symbol, params: Sequence = 
     parameters = symbols(params, "params", "SymPy symbols (the parameters left in G, such as "
                          "radii; substitute numbers into G with G.subs instead)", minimum=0)
     S = joint_jacobian(G, q, simplify=simplify)
-    return sp.lambdify([*symbols(q, "q", _VARIABLES), *parameters], S, modules="numpy", cse=cse)
+    arguments = [*symbols(q, "q", _VARIABLES), *parameters]
+    if not cse:
+        return sp.lambdify(arguments, S, modules="numpy")
+    # lambdify is handed the shared form: given S itself, it walks S's whole tree twice more
+    # (for its symbols and functions), which for an unsimplified S is most of its time
+    shared = sp.cse(S, list=False)
+    return sp.lambdify(arguments, shared[1], modules="numpy", cse=lambda _: shared)
