@@ -9,20 +9,30 @@ jupyter-cache; the build that follows finds every chapter there by the hash of i
 kernel, and executes none again. A chapter whose cell raises is not stored: the command prints
 its traceback and fails, and so does ``make test``, as nbval would.
 
+When the cache is complete, the command leaves a stamp in it: the hashes of ``_config.yml``
+and of every chapter's bytes, and the cache records they matched. A warm ``make book`` whose
+files hash the same and whose records are all still there stops at that comparison (a few
+milliseconds), without importing nbformat and jupyter-cache or reading the chapters (about
+2.5 s of CPU, most of it the import of jsonschema's IRI grammar).
+
 Usage: ``python -m _support.execute [--jobs N] ROOT`` (ROOT holds ``_config.yml``).
 """
 
 from __future__ import annotations
 
 import argparse
+import hashlib
+import json
 import os
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-import nbformat
 import yaml
+
+#: In the cache folder, so that it goes when the cache is cleared.
+STAMP = "wristbook-complete.json"
 
 
 def _settings(root: Path) -> tuple[Path, int]:
@@ -32,8 +42,27 @@ def _settings(root: Path) -> tuple[Path, int]:
     return root / execute.get("cache", "_build/.jupyter_cache"), int(execute.get("timeout", 30))
 
 
-def _run(path: str, timeout: int) -> tuple[str, nbformat.NotebookNode, float, str | None]:
+def _hashes(root: Path, chapters: list[Path]) -> dict[str, str]:
+    """The SHA-256 of the config's and of every chapter's bytes, by path under ``root``."""
+    files = [root / "_config.yml", *chapters]
+    return {p.relative_to(root).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in files}
+
+
+def _complete(folder: Path, hashes: dict[str, str]) -> bool:
+    """Whether the stamp says the cache was complete for these very files, and the cache
+    records it names are all still there (a cleared or pruned cache is checked afresh)."""
+    try:
+        stamp = json.loads((folder / STAMP).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    return stamp.get("files") == hashes and all(
+        (folder / "executed" / key / "base.ipynb").is_file() for key in stamp["records"])
+
+
+def _run(path: str, timeout: int):
     """Execute one chapter in a fresh kernel, in its own folder (a pool worker)."""
+    import nbformat
     from jupyter_cache.executors.utils import single_nb_execution
 
     notebook = nbformat.read(path, as_version=4)
@@ -44,12 +73,18 @@ def _run(path: str, timeout: int) -> tuple[str, nbformat.NotebookNode, float, st
 
 def execute(root: Path, chapters: list[Path], jobs: int) -> list[str]:
     """Execute the chapters the cache lacks, ``jobs`` at a time, longest first; return the
-    names of those that failed (their tracebacks printed to stderr)."""
+    names of those that failed (their tracebacks printed to stderr). Stamp a complete cache."""
+    folder, timeout = _settings(root)
+    hashes = _hashes(root, chapters)
+    if _complete(folder, hashes):
+        print(f"every chapter is in the cache as it is now ({STAMP}): nothing to execute")
+        return []
+    import nbformat
     from jupyter_cache import get_cache
     from jupyter_cache.base import CacheBundleIn
 
-    folder, timeout = _settings(root)
     cache = get_cache(str(folder))
+    (folder / STAMP).unlink(missing_ok=True)
     todo = []
     for path in chapters:
         try:
@@ -72,6 +107,11 @@ def execute(root: Path, chapters: list[Path], jobs: int) -> list[str]:
                 CacheBundleIn(notebook, path, data={"execution_seconds": seconds}),
                 check_validity=False, overwrite=True)
             print(f"{name} executed in {seconds:.1f} s")
+    if not failed:
+        records = [cache.match_cache_notebook(nbformat.read(p, as_version=4)).hashkey
+                   for p in chapters]
+        (folder / STAMP).write_text(json.dumps({"files": hashes, "records": records}),
+                                    encoding="utf-8")
     return failed
 
 

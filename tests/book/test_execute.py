@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import nbformat
-from _support.execute import main
+from _support.execute import STAMP, main
 from jupyter_cache import get_cache
 
 
@@ -56,3 +56,20 @@ def test_a_cell_that_raises_fails_and_the_rest_is_cached_for_the_build(tmp_path,
     out = capsys.readouterr().out
     assert "bad.ipynb executed" in out and "good.ipynb" not in out
     assert len(cache.list_cache_records()) == 2
+    # Complete, the cache is stamped: the next run stops at the stamp and executes nothing.
+    assert (tmp_path / "_build" / ".jupyter_cache" / STAMP).is_file()
+    assert main([str(tmp_path)]) == 0
+    assert "nothing to execute" in capsys.readouterr().out
+    # A changed chapter is executed again, and only it.
+    good.cells[1].source = "print(x + 1)"
+    nbformat.write(good, tmp_path / "book" / "good.ipynb")
+    assert main([str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "good.ipynb executed" in out and "bad.ipynb" not in out
+    _, merged = cache.merge_match_into_notebook(good)
+    assert merged.cells[1].outputs[0]["text"] == "43\n"
+    # A record gone from the cache (pruned, or removed by hand) is seen despite the stamp.
+    cache.remove_cache(cache.match_cache_notebook(bad).pk)
+    assert main([str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "bad.ipynb executed" in out and "good.ipynb" not in out
