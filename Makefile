@@ -50,15 +50,17 @@ lint: $(STAMP_TEST)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check --line-length 79 book/*.ipynb
 
-# Two workers, each test module on one of them (tests/conftest.py): on two cores about half the
-# time of one; `make unit XDIST=` runs them in one process.
-XDIST ?= -n 2 --dist loadgroup
+# Two workers, each test module on one of them, the costliest groups handed out first
+# (tests/conftest.py; xdist would order them by their number of tests): on two cores about half
+# the time of one; `make unit XDIST=` runs them in one process. No test here needs the nbval
+# plugin, whose import of nbformat costs each worker about 2 s (tests/conftest.py says why).
+XDIST ?= -n 2 --dist loadgroup --no-loadscope-reorder
 
 unit: $(STAMP_TEST)
-	$(BIN)/python -m pytest tests -q --ignore=tests/rendered $(XDIST)
+	$(BIN)/python -m pytest tests -q --ignore=tests/rendered -p no:nbval $(XDIST)
 	# The docstrings' examples; a run of their own, since doctest collection of tests/ would
 	# import its two conftest.py files as one module.
-	$(BIN)/python -m pytest -q --doctest-modules wristlib
+	$(BIN)/python -m pytest -q -p no:nbval --doctest-modules wristlib
 
 # Every chapter executed once, afresh, from an empty _build: a cell that raises fails here, as
 # under nbval (`pytest --nbval-lax`), with its traceback. The executed chapters go to the build's

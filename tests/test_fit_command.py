@@ -9,6 +9,10 @@ import pytest
 
 from wristlib.cli import main
 
+# The same capture with the same options is fitted once (tests/conftest.py): the text and the
+# JSON of one fit are tested apart without refining its ellipsoid twice.
+pytestmark = pytest.mark.usefixtures("fit_each_capture_once")
+
 
 @pytest.fixture
 def in_tmp(tmp_path, monkeypatch):
@@ -124,11 +128,13 @@ def test_a_hand_marker_that_does_not_move_is_named(repo, in_tmp, capsys):
     from wristlib.capture import Capture, read_capture, write_capture
 
     book = read_capture(repo / "data" / "wrist_capture.csv")
-    # A fourth marker rigid with the forearm, 10 cm beyond q2: it is not on the hand.
-    q1, q2 = book.marker("q1"), book.marker("q2")
-    still = {**{name: book.marker(name) for name in ("q1", "q2", "q3")},
+    # A fourth marker rigid with the forearm, 10 cm beyond q2: it is not on the hand. The first
+    # 10 s of the capture: the forearm moves as much, and fitting the noise costs a sixth.
+    first = slice(0, 600)
+    q1, q2 = book.marker("q1")[first], book.marker("q2")[first]
+    still = {**{name: book.marker(name)[first] for name in ("q1", "q2", "q3")},
              "p": q2 + (q2 - q1) / np.linalg.norm(q2 - q1, axis=1)[:, None] * 0.1}
-    write_capture(in_tmp / "still.csv", Capture(book.time, still, book.rate_hz))
+    write_capture(in_tmp / "still.csv", Capture(book.time[first], still, book.rate_hz))
     assert main(["fit", "still.csv", "--no-figure"]) == 0
     assert "is 'p' on the hand?" in capsys.readouterr().err
 

@@ -13,6 +13,9 @@ from wristlib.cli import main
 from wristlib.fit import FitError, ellipsoid_intervals
 from wristlib.synth import simulate_capture
 
+# The book's capture is fitted once through `wristlib fit --ci` (tests/conftest.py).
+pytestmark = pytest.mark.usefixtures("fit_each_capture_once")
+
 
 @pytest.fixture(scope="module")
 def book():

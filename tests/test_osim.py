@@ -33,12 +33,12 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from wristlib import ik
+from wristlib import fit_command, ik
 from wristlib import osim as wo
 from wristlib.capture import read_capture
 from wristlib.cli import main
 from wristlib.errors import FileFormatError, MarkerNotFoundError, WristlibError
-from wristlib.fit_command import _MIRROR, _unmirrored, fit_capture
+from wristlib.fit_command import _MIRROR, _unmirrored
 from wristlib.joints import SimbodyEllipsoidJoint
 
 _PRINTED = 1e-7
@@ -47,9 +47,14 @@ _TOLERANCE_M = 1e-4
 _FRAMES = slice(1200, 1320)
 
 
+# The same capture with the same options is fitted once (tests/conftest.py): through the command
+# and through fit_command.fit_capture, as the tests below do both.
+pytestmark = pytest.mark.usefixtures("fit_each_capture_once")
+
+
 @pytest.fixture(scope="module")
-def fitted(repo):
-    result = fit_capture(repo / "data" / "wrist_capture.csv")
+def fitted(repo, fit_each_capture_once):
+    result = fit_command.fit_capture(repo / "data" / "wrist_capture.csv")
     model = wo.wrist_model(result["refined"], result["capture"], result["points"])
     return result, model
 
@@ -235,7 +240,7 @@ def test_real_capture_with_dropouts(peer, real_captures, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     path = real_captures / "kinematics_racing_full.c3d"
     forearm, hand = ("ForearmR1", "ForearmR2", "ForearmR3"), "GloveR1"
-    result = fit_capture(path, forearm=forearm, hand=hand)
+    result = fit_command.fit_capture(path, forearm=forearm, hand=hand)
     best = result["refined"] or result["algebraic"]
     model = wo.wrist_model(best, result["capture"], result["points"], forearm=forearm, hand=hand)
     wo.write_osim("real.osim", model)
@@ -266,9 +271,9 @@ def test_a_left_arm_model_is_its_unmirrored_fit(real_captures, tmp_path, capsys)
                    "--side", "L", "--osim", str(left)])
     assert status == 0
     assert "unmirrored" in capsys.readouterr().out
-    mirrored = fit_capture(capture, markerset="plugingait", side="L")
+    mirrored = fit_command.fit_capture(capture, markerset="plugingait", side="L")
     markers = mirrored["markers"]
-    plain = fit_capture(capture, forearm=markers.forearm, hand=markers.hand)
+    plain = fit_command.fit_capture(capture, forearm=markers.forearm, hand=markers.hand)
     assert mirrored["refined"] is None and plain["refined"] is None  # both runaway: algebraic
     ours = wo.wrist_model(_unmirrored(mirrored["algebraic"]), mirrored["capture"],
                           mirrored["points"] * _MIRROR, markers.forearm, markers.hand)

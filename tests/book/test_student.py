@@ -166,9 +166,27 @@ def test_no_cell_but_a_check_reads_what_a_solution_computed(path):
             stubbed.pop(name, None)
 
 
+def _always_bound(source: str) -> set[str]:
+    """The names a cell binds whenever it runs to its end: its top-level imports, definitions
+    and plain assignments (not those inside an ``if``, a loop or a ``try``, nor ``x += 1``)."""
+    names: set[str] = set()
+    for node in ast.parse(source).body:
+        if isinstance(node, ast.Import | ast.ImportFrom):
+            names |= {(alias.asname or alias.name).split(".")[0] for alias in node.names}
+        elif isinstance(node, ast.FunctionDef | ast.ClassDef):
+            names.add(node.name)
+        elif isinstance(node, ast.Assign | ast.AnnAssign) and node.value is not None:
+            targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+            names |= {n.id for target in targets for n in ast.walk(target)
+                      if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)}
+    return names
+
+
 def _checks_and_what_they_need(notebook) -> nbformat.NotebookNode:
     """The notebook cut to its stubs, its check cells and the cells those read from (a backward
-    slice over the names the cells bind and read), in their order."""
+    slice over the names the cells bind and read), in their order. A name that a kept cell
+    always binds is no longer needed from the cells before it (unless that cell reads it
+    first): the stubs' ``...`` and a check's own inputs hide the chapter's earlier values."""
     cells = notebook.cells
     keep = [False] * len(cells)
     needed: set[str] = set()
@@ -181,7 +199,7 @@ def _checks_and_what_they_need(notebook) -> nbformat.NotebookNode:
         stub = cell.source.startswith("# Your answer")
         if "check" in _tags(cell) or stub or magic or binds & needed:
             keep[index] = True
-            needed |= reads
+            needed = (needed - _always_bound(_code(cell))) | reads
     cut = nbformat.v4.new_notebook(metadata=notebook.metadata)
     cut.cells = [cell for cell, kept in zip(cells, keep, strict=True) if kept]
     return cut
