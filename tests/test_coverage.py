@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from wristlib.coverage import WristlibError, capture_hits, coverage_study, load_study
+from wristlib.coverage import WristlibError, coverage_study, load_study
 
 #: The sampling error of a rate over 100 captures when the true coverage is 95 %.
 SAMPLING_ERROR_AT_95 = np.sqrt(0.95 * 0.05 / 100)
@@ -42,19 +42,6 @@ def test_the_stored_coverage_is_95_percent_within_its_sampling_error(stored):
         assert np.all(np.abs(summary["mean_z"]) < 3 * np.array(summary["sd_z"]) / 10), key
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("index", [0, 1])
-def test_rerunning_a_capture_of_the_study_gives_the_stored_hits(stored, index):
-    """A small part of the study, rerun: each capture's hits and z-scores are deterministic."""
-    record = stored["captures"][index]
-    again = capture_hits(record["seed"], stored["level"], stored["method"],
-                         stored["correct_bias"])
-    assert {k: again[k] for k in ("seed", "radii", "center", "error")} == \
-        {k: record[k] for k in ("seed", "radii", "center", "error")}
-    for key in ("radii_z", "center_z"):
-        np.testing.assert_allclose(again[key], record[key], atol=2e-3)
-
-
 def test_a_bad_study_is_refused():
     with pytest.raises(ValueError, match="n_captures"):
         coverage_study(n_captures=0)
@@ -76,7 +63,11 @@ def test_a_study_file_that_is_not_one_says_so(tmp_path):
 
 
 @pytest.mark.slow
-def test_the_documented_command_writes_a_study(repo, tmp_path, capsys):
+def test_the_documented_command_writes_a_study_whose_captures_are_the_stored_ones(
+        stored, repo, tmp_path, capsys):
+    """The command on two captures; they are the first two of the stored study (its seeds
+    and settings are the command's defaults), so this is also a small part of the study,
+    rerun: each capture's hits and z-scores are deterministic."""
     from wristlib.cli import main
 
     assert "wristlib coverage data/coverage_study.json" in (repo / "data" / "README.md").read_text()
@@ -87,3 +78,10 @@ def test_the_documented_command_writes_a_study(repo, tmp_path, capsys):
     rate = np.array(study["coverage"]["radii"]["rate"])
     np.testing.assert_allclose(study["coverage"]["radii"]["standard_error"],
                                np.sqrt(rate * (1 - rate) / 2))
+    settings = ("level", "method", "correct_bias", "first_seed")
+    assert {k: study[k] for k in settings} == {k: stored[k] for k in settings}
+    for again, record in zip(study["captures"], stored["captures"][:2], strict=True):
+        assert {k: again[k] for k in ("seed", "radii", "center", "error")} == \
+            {k: record[k] for k in ("seed", "radii", "center", "error")}
+        for key in ("radii_z", "center_z"):
+            np.testing.assert_allclose(again[key], record[key], atol=2e-3)
