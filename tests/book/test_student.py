@@ -105,7 +105,9 @@ def test_every_chapter_has_three_exercises_with_checks():
         assert checks >= exercises, f"{path.name}: {exercises} exercises, {checks} self-checks"
 
 
-@pytest.fixture(scope="module")
+# Once per process: the groups of this module that read it (below) may run apart under xdist,
+# each of which would otherwise write it again; no test changes its notebooks.
+@pytest.fixture(scope="session")
 def edition(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("student")
     write_student_edition(REPO / "book", out)
