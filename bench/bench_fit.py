@@ -71,7 +71,14 @@ def run() -> dict:
         ours, scatter, "forming D^T D (lower bound)",
         "checks, centring/scaling, D and one D^T D (the bound's own work), the 6+4 "
         "reduction and 6x6 eig, the result; its coefficients and exact orthogonal residuals "
-        "(rms, max_abs) are computed when first read (the residuals: see the next entry)")
+        "(rms, max_abs) are computed when first read (the residuals: see the next entry). "
+        "Target 3x the bound (ratio >= 0.33). What bounds the rest: the checks, copy, "
+        "centring and scaling of the points (about 0.06 ms) and some sixty calls of 1-5 us "
+        "each (the 6+4 reduction, the small eigenproblems by LAPACK directly, the geometry), "
+        "per-call overhead rather than arithmetic. Tried: one D^T D in place of CholeskyQR2, "
+        "LAPACK without numpy's wrappers, the flatness test on a block of D^T D (all kept); "
+        "dsyrk for D^T D (slower than the product here); without the distinct-rows test "
+        "(4-8 us) or also the flatness test (ratio 0.30): checks kept")
     with_rms = best_time(lambda: fit_ellipsoid(points).rms, REPEATS)
     results["fit_ellipsoid_with_rms_3600"] = _entry(
         with_rms, scatter, "forming D^T D (lower bound)",
