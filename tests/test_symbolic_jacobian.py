@@ -122,6 +122,17 @@ def test_trigsimp_uses_only_sin2_plus_cos2_and_keeps_the_value():
                                    rtol=1e-9)
 
 
+def test_trigsimp_reduces_a_sum_that_another_angle_frees():
+    """A rotation's Gram matrix is the identity: cos²φ + sin²φ cos²θ + sin²φ sin²θ becomes
+    cos²φ + sin²φ only after the pass over θ, and must still reach 1."""
+    th_, ph_ = sp.symbols("theta phi", real=True)
+    R = sj.sphere_rotation_as_printed(th_, ph_)
+    assert simplify_matrix(R.T * R) == sp.eye(3)
+    s, c = sp.sin(ph_), sp.cos(ph_)
+    assert simplify_matrix([c**2 + s**2 * sp.cos(th_) ** 2 + s**2 * sp.sin(th_) ** 2]) \
+        == sp.Matrix([1])
+
+
 def test_numeric_S_equals_numeric_body_twist():
     """S(q)q̇ from the symbolic form equals eq. (24) applied to the numeric pose."""
     f = lambdify_jacobian(sj.sphere(th, ph, r), [th, ph], (r,))

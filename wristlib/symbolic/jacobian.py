@@ -83,15 +83,29 @@ def _pythagoras(e: sp.Expr) -> sp.Expr:
         canonical = sp.expand(canonical.replace(*_lower(sp.sin(u), sp.cos(u))))
     if canonical == 0:
         return canonical
+    e = _passes(e, angles)
+    # A pass over one angle can free a sum in another that was passed already (cos²φ +
+    # sin²φ cos²θ + sin²φ sin²θ becomes cos²φ + sin²φ only at θ): the passes repeat while
+    # they shorten it, and the canonical remainder competes too.
+    while sp.count_ops(shorter := _passes(e, angles)) < sp.count_ops(e):
+        e = shorter
+    return sp.factor_terms(min([e, canonical], key=sp.count_ops))
+
+
+def _passes(e: sp.Expr, angles) -> sp.Expr:
     for u in angles:
-        s, c = sp.sin(u), sp.cos(u)
-        groups = {}
-        for term in sp.Add.make_args(e):
-            rest, trig = term.as_independent(s, c, as_Add=False)
-            groups[rest] = groups.get(rest, 0) + trig
-        grouped = sp.expand(sp.Add(*[rest * _shortest(p, s, c) for rest, p in groups.items()]))
-        e = min([_shortest(e, s, c), grouped], key=sp.count_ops)
-    return sp.factor_terms(e)
+        e = _shortest_by_groups(e, sp.sin(u), sp.cos(u))
+    return e
+
+
+def _shortest_by_groups(e: sp.Expr, s: sp.Expr, c: sp.Expr) -> sp.Expr:
+    # the shorter of e's shortest form in (s, c) and the sum of its groups' shortest forms
+    groups = {}
+    for term in sp.Add.make_args(e):
+        rest, trig = term.as_independent(s, c, as_Add=False)
+        groups[rest] = groups.get(rest, 0) + trig
+    grouped = sp.expand(sp.Add(*[rest * _shortest(p, s, c) for rest, p in groups.items()]))
+    return min([_shortest(e, s, c), grouped], key=sp.count_ops)
 
 
 def _shortest(e: sp.Expr, s: sp.Expr, c: sp.Expr) -> sp.Expr:
