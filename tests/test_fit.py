@@ -300,6 +300,17 @@ def test_the_scatter_matrix_gives_the_qr_fit_far_below_what_the_noise_moves(half
     assert max(gaps) < 1e-11 and max(gaps) < 1e-7 * spread
 
 
+@pytest.mark.parametrize("half_angle_deg", [3, 5, 10])
+def test_narrow_noise_free_caps_are_fitted_by_the_qr(half_angle_deg, monkeypatch):
+    """Exact points on a narrow cap: the scatter matrix would lose the digits such data have
+    (1e-6 m on 3 degrees, against the QR's 3e-8 m), so the fit takes the QR itself."""
+    points = sample_surface(PAPER, 3600, cap_half_angle=np.radians(half_angle_deg), noise=0.0,
+                            seed=1)
+    fast, qr = _fit_both_ways(points, monkeypatch)
+    assert _largest_difference(fast, qr) == 0.0
+    assert _largest_difference(fast, PAPER) < 1e-7
+
+
 def test_the_scatter_matrix_gives_the_qr_fit_on_real_hand_paths(real_captures, monkeypatch):
     """Two real hand paths in the forearm frame: the reductions agree to ~1e-15 m (measured),
     while fitting the even and the odd frames apart moves the fit by millimetres."""

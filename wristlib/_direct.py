@@ -31,6 +31,11 @@ _GRAM_FLOOR = 1e-6
 # Condition number of the linear columns' Gram matrix ``S22`` up to which it is inverted
 # (on a joint's cap it is about 1e2; nearly flat points go to the QR).
 _LINEAR_COND = 1e8
+# Second-smallest over largest eigenvalue of the Schur complement below which its squaring costs
+# digits that matter: noise-free caps of 3 to 10 degrees came out 5 to 30 times less accurate
+# than by the QR (3e-8 against 1e-6 m on 3 degrees); noisy caps and real hand paths sit at
+# 1e-3 to 4e-2, a curve shared by several quadrics at 1e-12 and below.
+_SCHUR_FLOOR = 1e-4
 
 # Rows of the blocks of tall_r_factor: below the size at which OpenBLAS runs LAPACK's QR on
 # several threads.
@@ -73,9 +78,10 @@ def reduce_linear_block(design: np.ndarray, scatter: np.ndarray, n_quadratic: in
     only in proportion to ``||S11|| / ||S11 - S12 T||``, which the centring and scaling keep
     small: on noisy caps of 30 to 70 degrees and on real captures the fitted ellipsoid agrees
     with a QR of ``D`` to far below what the noise moves it (``tests/test_fit.py``). Where
-    ``S22`` is ill conditioned (nearly flat points) or the Gram matrix cannot tell whether the
-    points lie on a curve, a Householder QR of ``D`` decides, as exactly as floating point
-    allows (:func:`_reduce_by_qr`).
+    ``S22`` is ill conditioned (nearly flat points), or the Schur complement's two smallest
+    eigenvalues are nearly zero against its largest (narrow, nearly noise-free caps, or points
+    on a curve), a Householder QR of ``D`` decides, as exactly as floating point allows
+    (:func:`_reduce_by_qr`).
 
     Parameters
     ----------
@@ -100,7 +106,7 @@ def reduce_linear_block(design: np.ndarray, scatter: np.ndarray, n_quadratic: in
         schur = scatter[:n_quadratic, :n_quadratic] - s12 @ t
         schur = (schur + schur.T) / 2
         spread = _eigh(schur, vectors=False)
-        if spread[1] > _GRAM_FLOOR**2 * spread[-1]:  # singular values: not on a curve
+        if spread[1] > _SCHUR_FLOOR * spread[-1]:
             return schur, t
     return _reduce_by_qr(design, n_quadratic, what)
 
