@@ -44,7 +44,11 @@ def test_twists_do_not_simply_add():
     G = sj.circle(qt, r)
     naive = body_twist(T_parent, t) + body_twist(G, t)
     exact = body_twist(T_parent * G, t)
-    assert simplify_matrix(exact - naive) != sp.zeros(6, 1)
+    # at one configuration, so that the claim does not rest on what the simplifier leaves
+    rates = {alpha.diff(t): 1, qt.diff(t): sp.Rational(1, 2)}
+    gap = (exact - naive).subs(rates).subs({alpha: sp.Rational(1, 5), qt: sp.Rational(3, 10),
+                                            r: 1})
+    assert max(abs(float(value)) for value in gap) > 0.1
     assert simplify_matrix(exact - transport(G, body_twist(T_parent, t)) - body_twist(G, t)) \
         == sp.zeros(6, 1)
 

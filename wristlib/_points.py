@@ -173,12 +173,14 @@ def _check_spread(gram: np.ndarray, coordinates: np.ndarray, what: str) -> None:
         singular = np.linalg.svd(tall_r_factor(coordinates.T), compute_uv=False).tolist()
     ratio = [value / singular[0] for value in singular]
     if ratio[1] < FLAT_TOLERANCE:  # (not require: the message prints an array, which is slow)
+        shown = ", ".join(f"{value:.3g}" for value in singular)
         raise FitError(f"the points lie on a line (singular values of the centred points "
-                       f"{singular}); {_article(what)} {what} needs points spread over a "
+                       f"[{shown}]); {_article(what)} {what} needs points spread over a "
                        + ("curve" if len(gram) == 2 else "surface"))
     require(ratio[-1] >= FLAT_TOLERANCE, f"the points lie on a plane (relative thickness "
-            f"{ratio[-1]:.2g}); an {what} through them is not unique. Record motion that leaves "
-            f"the plane (e.g. both flexion-extension and radial-ulnar deviation)", FitError)
+            f"{ratio[-1]:.2g}); {_article(what)} {what} through them is not unique. Record "
+            f"motion that leaves the plane (e.g. both flexion-extension and radial-ulnar "
+            f"deviation)", FitError)
 
 
 # Points for a distance query: shape (..., dim), any number of leading axes, NaN and infinity

@@ -151,7 +151,7 @@ def constraint_matrix(k: float = 4.0) -> np.ndarray:
            [ 0.,  0.,  0.,  0.,  0., -4.]])
     """
     constraint = np.zeros((10, 10))
-    constraint[:6, :6] = _constraint(_check_k(k))
+    constraint[:6, :6] = _constraint(_check_k(k, search=False))
     return constraint
 
 
@@ -180,12 +180,13 @@ def quadric_invariants(coefficients) -> tuple[float, float]:
     return float(a + b + c), float(a * b + b * c + c * a - f * f - g * g - h * h)
 
 
-def _check_k(k) -> float:
+def _check_k(k, name: str = "k", search: bool = True) -> float:
     try:
         k = float(k)
     except (TypeError, ValueError):
-        raise FitError(f"k must be a number > 3 or 'search', got {k!r}") from None
-    require(3 < k < np.inf, f"k must be > 3 (for k <= 3 the constraint "
+        raise FitError(f"{name} must be a number > 3" + (" or 'search'" if search else "")
+                       + f", got {k!r}") from None
+    require(3 < k < np.inf, f"{name} must be > 3 (for k <= 3 the constraint "
             f"kJ - I^2 = 1 has no ellipsoid), got {k}", FitError)
     return k
 
@@ -242,7 +243,7 @@ def reduced_eigensystem(points, k: float = 4.0, *, nan_policy: str = "raise"):
     """
     prepared = prepare(points, 3, 9, "ellipsoid", nan_policy, spread=False)
     design, scatter = checked_scatter(prepared, _design_matrix, 6, "ellipsoid")
-    constraint = _constraint(_check_k(k))
+    constraint = _constraint(_check_k(k, search=False))
     schur, _ = reduce_linear_block(design, scatter, 6, "ellipsoid")
     eigenvalues, vectors, constraint_values = eigensystem(schur, constraint)
     return ReducedEigensystem(eigenvalues, vectors, constraint_values,
@@ -344,7 +345,8 @@ def _fit_ellipsoid(prepared, k, k_max) -> Ellipsoid:
     design, scatter = checked_scatter(prepared, _design_matrix, 6, "ellipsoid")
     if isinstance(k, str):
         require(k == "search", f"k must be a number > 3 or 'search', got {k!r}", FitError)
-        unit_coefficients, k_used = _search_k(design, scatter, _check_k(k_max))
+        k_max = _check_k(k_max, "k_max", search=False)
+        unit_coefficients, k_used = _search_k(design, scatter, k_max)
     else:
         k_used = _check_k(k)
         unit_coefficients = _fit_unit(design, scatter, k_used)
