@@ -37,28 +37,28 @@ __all__ = ["distance_to_ellipse", "distance_to_ellipsoid", "distance_to_sphere"]
 # Eberly's bound on bisection steps for float64, enough to reach adjacent floats from any
 # bracket; with the Newton steps below, 5–15 steps suffice and finished points leave.
 _MAX_STEPS = 1100
+_EPS = np.finfo(float).eps
 
 
-def _solve_secular(numerators: np.ndarray, offsets: np.ndarray, lower: np.ndarray,
-                   upper: np.ndarray, start: np.ndarray) -> np.ndarray:
-    """Root of ``F(t) = sum_i (n_i / (t + d_i))^2 = 1`` in ``[lower, upper]``, per row.
+def _solve_secular(numerators: np.ndarray, offsets: np.ndarray, t0: np.ndarray,
+                   t1: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Root of ``F(t) = sum_i (n_i / (t + d_i))^2 = 1`` in ``[t0, t1]``, per row.
 
     ``numerators`` has shape (m, k) and ``offsets`` ``d`` shape (k,), ``d >= 0`` and
-    ``lower > 0``, so no denominator vanishes; ``F`` decreases in ``t``. Eberly's bisection,
+    ``t0 > 0``, so no denominator vanishes; ``F`` decreases in ``t``. Eberly's bisection,
     accelerated: each step is a Newton step on ``H(t) = F(t)^(-1/2)``, which is exactly linear
     in ``t`` when one term dominates and nearly so otherwise, unless that step would leave the
     current bracket, in which case it is a bisection. A row is done when its step is below
     rounding or its bracket has shrunk to adjacent floats; finished rows leave the arrays.
-    The steps start at ``start``, a point of the bracket.
+    The steps start at ``t``, a point of the bracket; ``t0``, ``t1`` and ``t`` (float arrays
+    (m,)) are overwritten.
     """
-    eps = np.finfo(float).eps
-    root = np.empty(len(lower))
-    index = np.arange(len(lower))
+    root = np.empty(len(t))
+    index = np.arange(len(t))
     columns = [np.ascontiguousarray(numerators[:, i]) for i in range(numerators.shape[1])]
-    t0 = np.array(lower, dtype=float)
-    t1 = np.array(upper, dtype=float)
-    t = np.array(start, dtype=float)
     for _ in range(_MAX_STEPS):
+        if index.size == 0:
+            break
         with np.errstate(over="ignore", invalid="ignore"):
             # For a point almost on a principal plane, t starts near 0 and a term of F can
             # overflow: then F = inf > 1 places t left of the root, correctly, and the Newton
@@ -70,30 +70,25 @@ def _solve_secular(numerators: np.ndarray, offsets: np.ndarray, lower: np.ndarra
         np.copyto(t0, t, where=F >= 1)
         np.copyto(t1, t, where=F <= 1)
         new = t + step
-        outside = ~((new > t0) & (new < t1))
         middle = 0.5 * (t0 + t1)
         # A Newton step below rounding ends the row: from the left of the root Newton
         # converges monotonically, and its last step may land on t0, which must not restart
         # a bisection of the whole bracket (30 more steps on a quarter of a cap's points).
-        small = np.abs(step) <= 2 * eps * t
-        new = np.where(outside & ~small, middle, new)
+        small = np.abs(step) <= 2 * _EPS * t
+        t = np.where(~((new > t0) & (new < t1)) & ~small, middle, new)  # outside: bisect
         done = small | (middle == t0) | (middle == t1)
-        t = new
         if done.any():
             root[index[done]] = t[done]
             keep = ~done
             index, t, t0, t1 = index[keep], t[keep], t0[keep], t1[keep]
             columns = [column[keep] for column in columns]
-            if index.size == 0:
-                break
     root[index] = t
     return root
 
 
 def _secular_terms(columns, offsets, t):
     """``F(t) = Σ (n_i / (t + d_i))²`` and ``G(t) = Σ n_i² / (t + d_i)³``, per row."""
-    F = 0.0
-    G = 0.0
+    F = G = 0.0
     for column, offset in zip(columns, offsets, strict=True):
         shifted = t + offset
         term = column / shifted
@@ -137,73 +132,36 @@ def _sum_columns(v: np.ndarray) -> np.ndarray:
     return total
 
 
-def _ellipse_octant(e0: float, e1: float, y: np.ndarray) -> np.ndarray:
-    """Closest point on the ellipse with semi-axes ``e0 >= e1 > 0`` to ``y >= 0``, (m, 2)."""
-    x = np.empty_like(y)
-    y0, y1 = y[:, 0], y[:, 1]
-    interior_quadrant = (y0 > 0) & (y1 > 0)
-    on_minor = (y0 == 0) & (y1 > 0)
-    on_major = y1 == 0
-
-    idx = np.flatnonzero(interior_quadrant)
-    if idx.size:
-        x[idx] = _secular_closest(np.array([e0, e1]), y[idx])
-
-    x[on_minor] = (0.0, e1)
-
-    idx = np.flatnonzero(on_major)
-    if idx.size:
-        numer0 = e0 * y0[idx]
-        denom0 = e0**2 - e1**2
-        inside_evolute = numer0 < denom0
-        xde0 = np.where(inside_evolute, numer0 / denom0 if denom0 > 0 else 0.0, 1.0)
-        x[idx, 0] = e0 * xde0
-        x[idx, 1] = np.where(inside_evolute, e1 * np.sqrt(np.maximum(1 - xde0**2, 0.0)), 0.0)
-    return x
-
-
-def _ellipsoid_octant(e: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """Closest point on the ellipsoid with semi-axes ``e0 >= e1 >= e2 > 0`` to ``y >= 0``."""
-    e0, e1, e2 = e
-    x = np.empty_like(y)
-    y0, y1, y2 = y[:, 0], y[:, 1], y[:, 2]
+def _octant(e: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Closest point on the ellipse or ellipsoid with semi-axes ``e`` (descending, > 0) to
+    points ``y >= 0`` (m, k); ``k = 1`` is the end of a segment, the case of a point on the
+    major axis of an ellipse beyond its evolute."""
+    if len(e) == 1:
+        return np.full_like(y, e[0])
     positive = y > 0
-
-    idx = np.flatnonzero(positive.all(axis=1))
-    if idx.size == len(y):  # the common case: no point on a principal plane
+    interior = positive.all(axis=1)
+    if interior.all():  # the common case: no point on a principal plane
         return _secular_closest(e, y)
-    if idx.size:
-        x[idx] = _secular_closest(e, y[idx])
-
-    # y2 > 0 with one zero among y0, y1: the closest point keeps that coordinate 0.
-    for zero, other in ((0, 1), (1, 0)):
-        sel = np.flatnonzero((y2 > 0) & (y[:, zero] == 0) & (y[:, other] > 0))
-        if sel.size:
-            x[sel, zero] = 0.0
-            x[np.ix_(sel, [other, 2])] = _ellipse_octant(e[other], e2, y[np.ix_(sel, [other, 2])])
-    case = (y2 > 0) & (y0 == 0) & (y1 == 0)
-    x[case] = (0.0, 0.0, e2)
-
-    # y2 == 0: an interior point near the plane may have its closest point off the plane.
-    idx = np.flatnonzero(y2 == 0)
-    if idx.size:
-        d0 = e0**2 - e2**2
-        d1 = e1**2 - e2**2
-        n0 = e0 * y0[idx]
-        n1 = e1 * y1[idx]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            xde0 = np.where(d0 > 0, n0 / d0, np.inf)
-            xde1 = np.where(d1 > 0, n1 / d1, np.inf)
-        discr = 1.0 - xde0**2 - xde1**2
-        off_plane = (n0 < d0) & (n1 < d1) & (discr > 0)
-        sel = idx[off_plane]
-        x[sel, 0] = e0 * xde0[off_plane]
-        x[sel, 1] = e1 * xde1[off_plane]
-        x[sel, 2] = e2 * np.sqrt(discr[off_plane])
-        sel = idx[~off_plane]
-        if sel.size:
-            x[sel, 2] = 0.0
-            x[sel, :2] = _ellipse_octant(e0, e1, y[sel, :2])
+    x = np.zeros_like(y)
+    x[interior] = _secular_closest(e, y[interior])
+    # y_last > 0 with zeros among the others: the closest point keeps those coordinates 0 and
+    # is the closest point of the shape spanned by the other axes.
+    for keep in np.unique(positive[~interior & positive[:, -1]], axis=0):
+        rows = np.flatnonzero(np.all(positive == keep, axis=1))
+        x[np.ix_(rows, keep)] = _octant(e[keep], y[np.ix_(rows, keep)])
+    # y_last == 0: an interior point near that plane may have its closest point off the plane.
+    idx = np.flatnonzero(~positive[:, -1])
+    d = e[:-1] ** 2 - e[-1] ** 2
+    n = e[:-1] * y[idx, :-1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xde = np.where(d > 0, n / d, np.inf)
+    discr = 1.0 - xde[:, 0] ** 2
+    for column in xde[:, 1:].T:
+        discr -= column**2
+    off_plane = np.all(n < d, axis=1) & (discr > 0)
+    x[idx[off_plane], :-1] = e[:-1] * xde[off_plane]
+    x[idx[off_plane], -1] = e[-1] * np.sqrt(discr[off_plane])
+    x[idx[~off_plane], :-1] = _octant(e[:-1], y[idx[~off_plane], :-1])
     return x
 
 
@@ -213,8 +171,7 @@ def _closest_in_frame(local: np.ndarray, semi: np.ndarray) -> tuple[np.ndarray, 
     sorted_already = np.array_equal(order, np.arange(len(semi)))  # a fit's radii usually are
     e = semi[order]
     y = local if sorted_already else local[:, order]
-    ya = np.abs(y)
-    x = _ellipse_octant(e[0], e[1], ya) if len(e) == 2 else _ellipsoid_octant(e, ya)
+    x = _octant(e, np.abs(y))
     x[y < 0] *= -1.0
     if not sorted_already:
         x = x[:, np.argsort(order)]
@@ -227,8 +184,7 @@ def _closest_in_frame(local: np.ndarray, semi: np.ndarray) -> tuple[np.ndarray, 
 # What each function needs of its shape, and the function that takes a shape of each kind.
 _NEEDS = {"ellipsoid": ("center", "radii", "axes"), "ellipse": ("center", "semi_axes", "axes"),
           "sphere": ("center", "radius")}
-_FUNCTION_FOR = {Ellipsoid: "distance_to_ellipsoid", Ellipse: "distance_to_ellipse",
-                 Sphere: "distance_to_sphere"}
+_SHAPES = (Ellipsoid, Ellipse, Sphere)  # the one for each: distance_to_<class name, lower case>
 
 
 def _an(word: str) -> str:
@@ -245,13 +201,13 @@ def _shape_fields(shape, kind: str, dim: int) -> list[np.ndarray]:
     needs = _NEEDS[kind]
     missing = [name for name in needs if not hasattr(shape, name)]
     if missing:
-        other = _FUNCTION_FOR.get(type(shape))
+        other = type(shape) in _SHAPES and f"distance_to_{type(shape).__name__.lower()}"
         wanted = _an(kind.capitalize())
         hint = (f"; for {_an(type(shape).__name__)} call {other}" if other else
                 f"; pass {wanted} (or an object with {', '.join(needs)})")
         raise WristlibError(f"{kind} must be {wanted}, got {type(shape).__name__} without "
                             f"{', '.join(missing)}{hint}")
-    if isinstance(shape, Ellipsoid | Ellipse | Sphere):
+    if isinstance(shape, _SHAPES):
         return [getattr(shape, name) for name in needs]
     center = _checks.shaped(shape.center, (dim,), f"the {kind}'s center", "metres", leading=0)
     size = _checks.lengths(getattr(shape, needs[1]), (dim,) if kind != "sphere" else (),
@@ -260,25 +216,22 @@ def _shape_fields(shape, kind: str, dim: int) -> list[np.ndarray]:
         return [center, float(size)]
     axes = _checks.shaped(shape.axes, (dim, dim), f"the {kind}'s axes", "unit axis directions",
                           leading=0)
-    if not np.allclose(axes.T @ axes, np.eye(dim), atol=1e-9):
-        raise WristlibError(f"the {kind}'s axes must be a {dim}x{dim} matrix with orthonormal "
-                            f"columns (the unit axis directions); got {axes.tolist()}")
+    _checks.require(np.allclose(axes.T @ axes, np.eye(dim), atol=1e-9), f"the {kind}'s axes "
+                    f"must be a {dim}x{dim} matrix with orthonormal columns (the unit axis "
+                    f"directions); got {axes.tolist()}")
     return [center, size, axes]
 
 
 def _distance_to_quadric(points, center, semi, axes, dim):
     points = as_query_points(points, dim)
-    lead = points.shape[:-1]
     flat = points.reshape(-1, dim)
     finite = np.all(np.isfinite(flat), axis=1)
     signed = np.full(len(flat), np.nan)
     closest = np.full_like(flat, np.nan)
-    if finite.any():
-        local = (flat[finite] - center) @ axes
-        d, x_local = _closest_in_frame(local, np.asarray(semi, dtype=float))
-        signed[finite] = d
-        closest[finite] = center + x_local @ axes.T
-    return signed.reshape(lead), closest.reshape(points.shape)
+    local = (flat[finite] - center) @ axes
+    signed[finite], x_local = _closest_in_frame(local, np.asarray(semi, dtype=float))
+    closest[finite] = center + x_local @ axes.T
+    return signed.reshape(points.shape[:-1]), closest.reshape(points.shape)
 
 
 def distance_to_ellipsoid(points, ellipsoid: Ellipsoid) -> tuple[np.ndarray, np.ndarray]:
@@ -364,7 +317,7 @@ def distance_to_sphere(points, sphere: Sphere) -> tuple[np.ndarray, np.ndarray]:
     finite = np.all(np.isfinite(offset), axis=-1)
     offset = np.where(finite[..., None], offset, np.nan)
     norm = np.linalg.norm(offset, axis=-1)
-    direction = np.where((norm > 0)[..., None], offset / np.where(norm > 0, norm, 1.0)[..., None],
-                         np.array([1.0, 0.0, 0.0]))
-    direction = np.where(finite[..., None], direction, np.nan)
+    with np.errstate(divide="ignore", invalid="ignore"):  # at the centre, replaced by +x
+        direction = np.where((norm == 0)[..., None], np.array([1.0, 0.0, 0.0]),
+                             offset / norm[..., None])
     return norm - radius, center + radius * direction
