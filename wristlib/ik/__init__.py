@@ -31,24 +31,17 @@ A joint is any object with ``dof``, ``G(q)`` (..., 4, 4), ``S(q)`` (..., 6, dof)
 ``position(q)`` (..., 3), as the joints of :mod:`wristlib.joints`.
 
 The package: :mod:`.solver` holds the damped least-squares step and its loop (and
-:func:`solve`); around it, :mod:`.derivatives` (the position Jacobian of eq. (29) and its
-differences), :mod:`.saddle` (the second-order test and the way out of a saddle),
-:mod:`.guess` (:func:`grid_guess`) and :mod:`.tracking` (:func:`track`, :func:`signed_error`).
+:func:`solve`, :class:`IKResult` and :data:`REASONS`); around it, :mod:`.derivatives` (the
+position Jacobian of eq. (29) and its differences), :mod:`.saddle` (the second-order test and
+the way out of a saddle), :mod:`.guess` (:func:`grid_guess`) and :mod:`.tracking`
+(:func:`track`, :func:`signed_error`).
 Arguments are checked once, in :mod:`._inputs`, where they enter.
 """
 
-from ._result import REASONS, IKResult
 from .derivatives import position_jacobian
 from .guess import grid_guess
-from .solver import solve
+from .solver import REASONS, IKResult, solve
 from .tracking import signed_error, track
 
-__all__ = [
-    "IKResult",
-    "REASONS",
-    "position_jacobian",
-    "grid_guess",
-    "solve",
-    "track",
-    "signed_error",
-]
+__all__ = ["IKResult", "REASONS", "position_jacobian", "grid_guess", "solve", "track",
+           "signed_error"]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .. import _checks
@@ -11,28 +13,50 @@ from ..errors import WristlibError
 _MAX_NORMAL_TOL = 1e-2
 
 
+@dataclass(frozen=True)
+class _Options:
+    """The checked options of a solve, shared by every target: limits ``lower``, ``upper``."""
+
+    dof: int
+    damping: float
+    tol: float
+    normal_tol: float
+    max_iterations: int
+    lower: np.ndarray
+    upper: np.ndarray
+    curvature: bool
+
+    @property
+    def bounded(self) -> bool:
+        return bool(np.any(np.isfinite(self.lower)) or np.any(np.isfinite(self.upper)))
+
 def _check_joint(joint) -> int:
     # dG is optional: without it the position Jacobian comes from S.
     return _checks.joint(joint, "joint", ("dof", "G", "S", "position"))
 
 
-def _as_points(x, name: str) -> np.ndarray:
-    """Target points (..., 3); NaN rows are left to :func:`_check_finite_targets` or ``omit``."""
-    return _checks.points(x, name, "target points in metres", nan=True)
+def _as_points(x, name: str, finite: bool = True) -> np.ndarray:
+    """Target points (..., 3); NaN rows are refused with ``finite``, else kept."""
+    t = _checks.points(x, name, "target points in metres", nan=True)
+    if finite:
+        _check_finite_targets(t, name)
+    return t
 
 
 def _check_finite_targets(t: np.ndarray, name: str) -> None:
     bad = ~np.all(np.isfinite(t), axis=-1)
-    if np.any(bad):
-        where = np.argwhere(np.atleast_1d(bad))[:5].tolist()
-        raise WristlibError(f"{name} has {int(np.count_nonzero(bad))} NaN point(s) (first at "
-                            f"index {where}); drop or interpolate missing frames first, or "
-                            f"call track(..., nan_policy='omit').")
+    where = np.argwhere(np.atleast_1d(bad))[:5].tolist()
+    _checks.require(not np.any(bad), f"{name} has {int(np.count_nonzero(bad))} NaN point(s) "
+                    f"(first at index {where}); drop or interpolate missing frames first, or "
+                    f"call track(..., nan_policy='omit').")
 
 
-def _as_q(q, dof: int, lead: tuple[int, ...], name: str) -> np.ndarray:
+def _as_q(q, dof: int, lead: tuple[int, ...] | None, name: str) -> np.ndarray:
+    """Coordinates (..., dof), broadcast to ``lead + (dof,)`` unless ``lead`` is None."""
     a = _checks.shaped(q, (dof,), name, f"joint coordinates in radians, for a joint with {dof} "
                        f"degree(s) of freedom")
+    if lead is None:
+        return a
     try:
         return np.broadcast_to(a, lead + (dof,)).copy()
     except ValueError:
@@ -45,28 +69,25 @@ def _as_limits(limits, dof: int) -> tuple[np.ndarray, np.ndarray]:
         return np.full(dof, -np.inf), np.full(dof, np.inf)
     lim = _checks.real_array(limits, "limits", f"(lower, upper) per coordinate in radians, "
                              f"shape ({dof}, 2)")
-    if lim.shape != (dof, 2):
-        raise WristlibError(f"limits must have shape ({dof}, 2): (lower, upper) per "
-                            f"coordinate; got shape {lim.shape}. Use ±inf for an unbounded "
-                            f"coordinate.")
-    if np.any(np.isnan(lim)):
-        raise WristlibError("limits contain NaN; use -inf / inf for an unbounded side.")
-    if np.any(lim[:, 0] >= lim[:, 1]):
-        k = int(np.argmax(lim[:, 0] >= lim[:, 1]))
-        raise WristlibError(f"limits of coordinate {k} are not increasing: lower "
-                            f"{lim[k, 0]} >= upper {lim[k, 1]}.")
+    _checks.require(lim.shape == (dof, 2), f"limits must have shape ({dof}, 2): (lower, upper) "
+                    f"per coordinate; got shape {lim.shape}. Use ±inf for an unbounded "
+                    f"coordinate.")
+    _checks.require(not np.any(np.isnan(lim)), "limits contain NaN; use -inf / inf for an "
+                    "unbounded side.")
+    k = int(np.argmax(lim[:, 0] >= lim[:, 1]))
+    _checks.require(lim[k, 0] < lim[k, 1], f"limits of coordinate {k} are not increasing: "
+                    f"lower {lim[k, 0]} >= upper {lim[k, 1]}.")
     return lim[:, 0].copy(), lim[:, 1].copy()
 
 
-def _options(joint, damping, tol, normal_tol, max_iterations, limits):
+def _options(joint, damping, tol, normal_tol, max_iterations, limits, curvature) -> _Options:
     dof = _check_joint(joint)
     normal = _checks.positive(normal_tol, "normal_tol", "a sine of an angle")
-    if normal >= _MAX_NORMAL_TOL:
-        # ‖Jᵀe‖ ≤ ‖J‖‖e‖ always (Cauchy–Schwarz): a sine of 1 or more would certify any start.
-        raise WristlibError(f"normal_tol is the sine of the angle the residual may make with "
-                            f"the surface normal at a closest point; it must be below "
-                            f"{_MAX_NORMAL_TOL} (default 1e-10), got {normal_tol!r}.")
-    return (dof, _checks.positive(damping, "damping", "the relative damping λ"),
-            _checks.positive(tol, "tol", "a distance in metres"), normal,
-            _checks.count(max_iterations, "max_iterations", "iterations per target"),
-            *_as_limits(limits, dof))
+    # ‖Jᵀe‖ ≤ ‖J‖‖e‖ always (Cauchy–Schwarz): a sine of 1 or more would certify any start.
+    _checks.require(normal < _MAX_NORMAL_TOL, f"normal_tol is the sine of the angle the "
+                    f"residual may make with the surface normal at a closest point; it must be "
+                    f"below {_MAX_NORMAL_TOL} (default 1e-10), got {normal_tol!r}.")
+    return _Options(dof, _checks.positive(damping, "damping", "the relative damping λ"),
+                    _checks.positive(tol, "tol", "a distance in metres"), normal,
+                    _checks.count(max_iterations, "max_iterations", "iterations per target"),
+                    *_as_limits(limits, dof), bool(curvature))

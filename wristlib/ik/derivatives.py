@@ -27,19 +27,6 @@ def _jacobian_from_S(joint, q: np.ndarray) -> np.ndarray:
     return G[..., :3, :3] @ S[..., 3:, :]
 
 
-def _jacobian_from_dG(joint, q: np.ndarray) -> np.ndarray:
-    """``∂p/∂q`` (..., 3, dof): the translation columns of ``∂G/∂q_k``.
-
-    The same numbers as :func:`_jacobian_from_S` (``R v_k`` is that column), read straight
-    from the analytic ``dG`` so that the solver skips forming ``G⁻¹ ∂G/∂q_k``. A joint
-    without ``dG`` gets them from ``S``.
-    """
-    if not hasattr(joint, "dG"):
-        return _jacobian_from_S(joint, q)
-    dG = np.asarray(joint.dG(q), dtype=float)
-    return np.swapaxes(dG[..., :3, 3], -1, -2)
-
-
 def position_jacobian(joint, q) -> np.ndarray:
     """The position rows of the joint Jacobian, from eq. (29): ``∂p/∂q_k = R(q) v_k(q)``.
 
@@ -58,29 +45,26 @@ def position_jacobian(joint, q) -> np.ndarray:
     ndarray, shape (..., 3, dof)
         Column ``k`` is ``∂p/∂q_k`` in metres per radian, in the parent frame.
     """
-    dof = _check_joint(joint)
-    q = np.asarray(q, dtype=float)
-    qa = _as_q(q, dof, q.shape[:-1] if q.ndim else (), "q")
-    return _jacobian_from_S(joint, qa)
-
-
-def _plain(joint) -> bool:
-    """Whether ``joint`` is a :class:`~wristlib.joints.Joint` whose pose is ``G0 G_local(q)``."""
-    kind = type(joint)
-    return isinstance(joint, Joint) and all(getattr(kind, name) is getattr(Joint, name)
-                                            for name in ("G", "dG", "position"))
+    return _jacobian_from_S(joint, _as_q(q, _check_joint(joint), None, "q"))
 
 
 def _evaluate(joint, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``p(q)`` (..., 3) and ``J = ∂p/∂q`` (..., 3, dof), from one evaluation of the joint.
 
-    A joint of :mod:`wristlib.joints` computes its local pose and its derivatives together,
-    so both come from one call (``Joint._position_and_jacobian``). Any other joint, or one
-    that redefines its pose, is asked for ``position`` and ``dG`` (or ``S``).
+    A joint of :mod:`wristlib.joints` whose pose is ``G0 G_local(q)`` computes its local pose
+    and its derivatives together, so both come from one call (``Joint._position_and_jacobian``).
+    Any other joint, or one that redefines its pose, is asked for ``position`` and for the
+    translation columns of ``∂G/∂q_k`` (``R v_k``, read from its analytic ``dG`` so that
+    ``G⁻¹ ∂G/∂q_k`` is not formed), or, without ``dG``, for ``S``.
     """
-    if _plain(joint):
+    kind = type(joint)
+    if isinstance(joint, Joint) and all(getattr(kind, name) is getattr(Joint, name)
+                                        for name in ("G", "dG", "position")):
         return joint._position_and_jacobian(q)
-    return np.asarray(joint.position(q), dtype=float), _jacobian_from_dG(joint, q)
+    p = np.asarray(joint.position(q), dtype=float)
+    if not hasattr(joint, "dG"):
+        return p, _jacobian_from_S(joint, q)
+    return p, np.swapaxes(np.asarray(joint.dG(q), dtype=float)[..., :3, 3], -1, -2)
 
 
 def _derivatives(joint, q: np.ndarray, second: bool):
@@ -125,23 +109,27 @@ class _State:
     qD2: np.ndarray
 
     @classmethod
+    def empty(cls, m: int, dof: int) -> _State:
+        return cls(np.zeros((m, dof)), np.zeros((m, 3)), np.zeros((m, 3, dof)),
+                   np.zeros((m, dof, 3, dof)), np.full((m, dof), np.nan))
+
+    @classmethod
     def at(cls, joint, q: np.ndarray, second: bool) -> _State:
+        # The arrays keep the memory layout the joint gives them: einsum's rounding, and so
+        # the last bits of every answer, depend on it.
         q = np.array(q, dtype=float)
-        m, dof = q.shape
         p, J, D2 = _derivatives(joint, q, second)
-        if D2 is None:
-            D2, qD2 = np.zeros((m, dof, 3, dof)), np.full((m, dof), np.nan)
-        else:
-            qD2 = q.copy()
+        qD2 = q.copy()
+        if not second:
+            D2, qD2 = np.zeros(q.shape + (3, q.shape[1])), np.full(q.shape, np.nan)
         return cls(q, np.array(p), np.array(J), D2, qD2)
 
     def take(self, index) -> _State:
-        return _State(self.q[index], self.p[index], self.J[index], self.D2[index],
-                      self.qD2[index])
+        return _State(*(a[index] for a in vars(self).values()))
 
     def put(self, index, other: _State) -> None:
-        for name in ("q", "p", "J", "D2", "qD2"):
-            getattr(self, name)[index] = getattr(other, name)
+        for name, a in vars(other).items():
+            getattr(self, name)[index] = a
 
     def refresh(self, joint, index, second: bool) -> None:
         """Re-evaluate ``J`` (and ``D2`` with ``second``) at the current ``q`` of ``index``."""
@@ -150,8 +138,3 @@ class _State:
             self.J[index] = J
             if second:
                 self.D2[index], self.qD2[index] = D2, self.q[index]
-
-
-def _stale(state: _State, index) -> np.ndarray:
-    """Rows of ``index`` whose ``D2`` was not taken at their present ``q``."""
-    return ~np.all(state.qD2[index] == state.q[index], axis=-1)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .derivatives import _STALE, _curvature_term, _stale
+from .derivatives import _STALE, _curvature_term
 
 # A stationary point whose Hessian of ½‖e‖² has an eigenvalue below −_SADDLE_MARGIN · tr(JᵀJ)/dof
 # is not a minimum: the differences of the Jacobian are good to ~1e-10 relative, so this margin
@@ -20,38 +20,6 @@ _SADDLE_MARGIN = 1e-6
 _CLEAR = 0.25
 # Trial lengths (rad) of the step along the most negative curvature out of a saddle.
 _ESCAPE_STEPS = (1e-3, 1e-2, 1e-1, 0.3, 1.0)
-
-
-def _escape_saddles(joint, targets, q, e, J, D2, cost, lower, upper):
-    """Second-order test at stationary points, and a way out of those that are not minima.
-
-    ``D2`` must be the second derivatives at ``q`` itself. Returns ``not_minimum`` (m,),
-    ``escaped`` (m,) and, for the escaped ones, the new ``q`` and ``p``: a step along the
-    eigenvector of the most negative curvature, of the first of :data:`_ESCAPE_STEPS` lengths
-    (either sign) that lowers the distance.
-    """
-    m, dof = q.shape
-    JtJ = np.einsum("ikj,ikl->ijl", J, J)
-    scale = np.trace(JtJ, axis1=1, axis2=2) / dof
-    w, V = np.linalg.eigh(JtJ - _curvature_term(D2, e))
-    not_minimum = w[:, 0] < -_SADDLE_MARGIN * scale
-    escaped = np.zeros(m, dtype=bool)
-    q_new, p_new = q.copy(), np.zeros((m, 3))
-    idx = np.flatnonzero(not_minimum)
-    if idx.size:
-        lengths = np.array([sign * step for step in _ESCAPE_STEPS for sign in (1.0, -1.0)])
-        trial = q[idx, None, :] + lengths[None, :, None] * V[idx, None, :, 0]
-        trial = np.clip(trial, lower, upper)
-        pt = np.asarray(joint.position(trial), dtype=float)
-        ct = np.sum((targets[idx, None, :] - pt) ** 2, axis=-1)
-        lower_cost = ct < cost[idx, None] * (1 - 1e-12)
-        first = np.argmax(lower_cost, axis=1)
-        ok = lower_cost[np.arange(idx.size), first]
-        chosen = idx[ok]
-        escaped[chosen] = True
-        q_new[chosen] = trial[ok, first[ok]]
-        p_new[chosen] = pt[ok, first[ok]]
-    return not_minimum, escaped, q_new, p_new
 
 
 def _clear_minimum(state, targets, ids) -> np.ndarray:
@@ -74,27 +42,43 @@ def _clear_minimum(state, targets, ids) -> np.ndarray:
     return taken & (np.linalg.norm(term, axis=(1, 2)) <= _CLEAR * smallest)
 
 
-def _second_order(joint, state, targets, active, candidate, cost, lam, iterations, damping,
-                  lower, upper, curvature):
-    """Second-order test of the candidates; moves the escaped ones. Returns (saddle, escaped)."""
+def _second_order(run, active, candidate):
+    """Second-order test of the candidates; moves the escaped ones. Returns (saddle, escaped).
+
+    ``D2`` is taken again at the candidates whose ``D2`` was not taken at their ``q`` and does
+    not settle the test (:func:`_clear_minimum`). A candidate whose Hessian of ½‖e‖² has an
+    eigenvalue clearly below zero is not a minimum; it escapes by a step along that
+    eigenvector, of the first of :data:`_ESCAPE_STEPS` lengths (either sign) that lowers the
+    distance, or else is a saddle. ``run`` is the solver's ``_Run``: the escaped points get
+    their new ``q``, ``p``, ``J``, cost and λ there, and one more iteration.
+    """
+    state, targets, opts = run.state, run.targets, run.opts
     sub = np.flatnonzero(candidate)
     ids = active[sub]
-    stale = ids[_stale(state, ids)]
-    state.refresh(joint, stale[~_clear_minimum(state, targets, stale)], True)
-    e = targets[ids] - state.p[ids]
-    not_minimum, escaped, q_new, p_new = _escape_saddles(
-        joint, targets[ids], state.q[ids], e, state.J[ids], state.D2[ids], cost[ids],
-        lower, upper)
-    saddle = np.zeros_like(candidate)
-    saddle[sub[not_minimum & ~escaped]] = True
-    out = ids[escaped]
-    if out.size:
-        state.q[out], state.p[out] = q_new[escaped], p_new[escaped]
-        state.refresh(joint, out, curvature)
+    stale = ids[~np.all(state.qD2[ids] == state.q[ids], axis=-1)]  # D2 not taken at this q
+    state.refresh(run.joint, stale[~_clear_minimum(state, targets, stale)], True)
+    J = state.J[ids]
+    JtJ = np.einsum("ikj,ikl->ijl", J, J)
+    scale = np.trace(JtJ, axis1=1, axis2=2) / opts.dof
+    w, V = np.linalg.eigh(JtJ - _curvature_term(state.D2[ids], targets[ids] - state.p[ids]))
+    idx = np.flatnonzero(w[:, 0] < -_SADDLE_MARGIN * scale)  # not minima
+    saddle, escaped = np.zeros_like(candidate), np.zeros_like(candidate)
+    if idx.size:
+        lengths = np.array([sign * step for step in _ESCAPE_STEPS for sign in (1.0, -1.0)])
+        trial = state.q[ids[idx], None, :] + lengths[None, :, None] * V[idx, None, :, 0]
+        trial = np.clip(trial, opts.lower, opts.upper)
+        pt = np.asarray(run.joint.position(trial), dtype=float)
+        ct = np.sum((targets[ids[idx], None, :] - pt) ** 2, axis=-1)
+        lower_cost = ct < run.cost[ids[idx], None] * (1 - 1e-12)
+        first = np.argmax(lower_cost, axis=1)
+        ok = lower_cost[np.arange(idx.size), first]
+        saddle[sub[idx[~ok]]] = True
+        escaped[sub[idx[ok]]] = True
+        out = ids[idx[ok]]
+        state.q[out], state.p[out] = trial[ok, first[ok]], pt[ok, first[ok]]
+        state.refresh(run.joint, out, opts.curvature)
         e_out = targets[out] - state.p[out]
-        cost[out] = np.einsum("ij,ij->i", e_out, e_out)
-        lam[out] = damping
-        iterations[out] += 1
-    moved = np.zeros_like(candidate)
-    moved[sub[escaped]] = True
-    return saddle, moved
+        run.cost[out] = np.einsum("ij,ij->i", e_out, e_out)
+        run.lam[out] = opts.damping
+        run.iterations[out] += 1
+    return saddle, escaped

@@ -8,7 +8,8 @@ with ``H = JᵀJ`` completed by the curvature term ``−Σ e_i ∇²p_i`` where 
 definite (:func:`_newton_matrix`). A step that lowers ``‖e‖`` is taken and λ shrinks; otherwise
 λ grows and the step is tried again. A point stops when it reaches the target, or when the
 residual is normal to the surface and the distance is a minimum there (:func:`_classify`, then
-the second-order test of :mod:`.saddle`).
+the second-order test of :mod:`.saddle`). Here too: what a solve returns (:class:`IKResult`)
+and the reasons it stops (:data:`REASONS`).
 """
 
 from __future__ import annotations
@@ -18,10 +19,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import WristlibError
-from ._inputs import _as_points, _as_q, _check_finite_targets, _options
-from ._result import _CODES, _RUNNING, IKResult, _result
+from ._inputs import _as_points, _as_q, _Options, _options
 from .derivatives import _STALE, _curvature_term, _evaluate, _State
-from .guess import grid_guess
+from .guess import _grid_guess
 from .saddle import _second_order
 
 # λ bounds of the Levenberg–Marquardt update. Below _LAMBDA_MIN the step is Gauss–Newton to
@@ -46,6 +46,66 @@ _NORMAL_ROUNDING = 16
 _MAX_STEP = 0.5
 
 
+#: Why a solve stopped. ``converged`` is True for the first two.
+REASONS = {
+    "reached": "the child origin is on the target (error <= tol)",
+    "closest": "the residual is normal to the joint surface and the distance is a local "
+               "minimum there (first- and second-order tests): a local closest point of an "
+               "off-surface target",
+    "at_limit": "the closest point within the joint limits: a coordinate is held at a limit, "
+                "so the residual is not normal to the surface there",
+    "singular": "stopped where the position Jacobian loses rank (a pole of the joint's "
+                "parametrisation, or a joint whose origin does not move); restart from another "
+                "q0 — unless the closest point is the pole itself, where error is still right",
+    "saddle": "the residual is normal to the surface but the distance is not a minimum there "
+              "(a saddle or a farthest point) and no step along the negative curvature lowered "
+              "it; restart from another q0",
+    "max_iterations": "max_iterations reached before the target or a closest point",
+    "nan_target": "the target was NaN (track with nan_policy='omit')",
+}
+_CONVERGED = ("reached", "closest", "at_limit")
+_CODES = {name: code for code, name in enumerate(REASONS)}
+_NAMES = np.array(list(REASONS), dtype=object)
+_RUNNING = -1
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """The outcome of :func:`solve` or :func:`track`.
+
+    Attributes
+    ----------
+    q : ndarray, shape (..., dof)
+        Joint coordinates where the solver stopped (radians).
+    position : ndarray, shape (..., 3)
+        The child origin ``p(q)`` there (metres).
+    error : ndarray, shape (...)
+        ``‖position − target‖`` (metres): the paper's remaining shortest distance.
+    iterations : ndarray of int, shape (...)
+        Levenberg–Marquardt iterations used (accepted and rejected steps).
+    converged : ndarray of bool, shape (...)
+        True when the target was reached or a closest point was certified.
+    reason : ndarray of str, shape (...)
+        One of :data:`REASONS`.
+
+    For a single target ``(3,)`` the leading shape is ``()``: ``error`` is a 0-d array and
+    ``q`` has shape ``(dof,)``.
+    """
+
+    q: np.ndarray
+    position: np.ndarray
+    error: np.ndarray
+    iterations: np.ndarray
+    converged: np.ndarray
+    reason: np.ndarray
+
+
+def _result(q, p, targets, iterations, code) -> IKResult:
+    reason = _NAMES[code.reshape(-1)].reshape(code.shape)  # 0-d stays an array
+    return IKResult(q, p, np.linalg.norm(p - targets, axis=-1), iterations,
+                    np.isin(reason, _CONVERGED), reason.astype(str))
+
+
 def _newton_matrix(JtJ, D2, e, scale, held):
     """The Hessian ``JᵀJ − Σ e_i ∇²p_i`` of ½‖e‖² where safely positive definite, else ``JᵀJ``.
 
@@ -61,16 +121,31 @@ def _newton_matrix(JtJ, D2, e, scale, held):
     return np.where(safe[:, None, None], H, JtJ)
 
 
-def _classify(state, targets, active, cost, lam, lower, upper, tol, normal_tol, bounded):
+@dataclass
+class _Run:
+    """One batch solve: the problem (fixed) and, per point, its state, cost, λ and counters."""
+
+    joint: object
+    targets: np.ndarray
+    opts: _Options
+    state: _State
+    cost: np.ndarray
+    lam: np.ndarray
+    iterations: np.ndarray
+    code: np.ndarray
+
+
+def _classify(run: _Run, active):
     """First-order tests of the active points: gradient, held coordinates, what is finished."""
+    state, targets, opts = run.state, run.targets, run.opts
     Ja, ea = state.J[active], targets[active] - state.p[active]
-    qa, err = state.q[active], np.sqrt(cost[active])
+    qa, err = state.q[active], np.sqrt(run.cost[active])
     g = np.einsum("ikj,ik->ij", Ja, ea)  # Jᵀe: the descent direction of ½‖e‖²
     held = None
-    if bounded:
+    if opts.bounded:
         # A coordinate at a limit whose descent direction points out of the box is held
         # there: it drops out of the projected gradient and of the step.
-        held = ((qa <= lower) & (g < 0)) | ((qa >= upper) & (g > 0))
+        held = ((qa <= opts.lower) & (g < 0)) | ((qa >= opts.upper) & (g > 0))
         g = np.where(held, 0.0, g)
         Ja = np.where(held[:, None, :], 0.0, Ja)
     jnorm = np.sqrt(np.einsum("ikj,ikj->i", Ja, Ja))
@@ -81,9 +156,9 @@ def _classify(state, targets, active, cost, lam, lower, upper, tol, normal_tol, 
     # 1e-8 m off the surface (above tol) was certified or not depending on the last bit.
     floor = _NORMAL_ROUNDING * _EPS * (np.linalg.norm(state.p[active], axis=-1)
                                        + np.linalg.norm(targets[active], axis=-1))
-    reached = err <= tol
-    stationary = ~reached & ((gnorm <= jnorm * (normal_tol * err + floor))
-                             | (lam[active] > _LAMBDA_MAX))
+    reached = err <= opts.tol
+    stationary = ~reached & ((gnorm <= jnorm * (opts.normal_tol * err + floor))
+                             | (run.lam[active] > _LAMBDA_MAX))
     singular = np.zeros_like(stationary)
     if np.any(stationary):
         # The rank test uses the whole Jacobian: a coordinate held at a limit is a
@@ -97,68 +172,39 @@ def _classify(state, targets, active, cost, lam, lower, upper, tol, normal_tol, 
     return Ja, ea, g, held, reached, stationary, singular, at_limit
 
 
-def _step(state, targets, active, Ja, ea, g, held, lam, lower, upper, curvature):
+def _step(run: _Run, active, Ja, ea, g, held):
     """The damped (Newton) step of the active points, capped and clipped to the limits."""
     dof = Ja.shape[-1]
     JtJ = np.einsum("ikj,ikl->ijl", Ja, Ja)
     scale = np.trace(JtJ, axis1=1, axis2=2) / dof
-    H = _newton_matrix(JtJ, state.D2[active], ea, scale, held) if curvature else JtJ
-    A = H + (lam[active] * scale)[:, None, None] * np.eye(dof)
+    H = _newton_matrix(JtJ, run.state.D2[active], ea, scale, held) if run.opts.curvature else JtJ
+    A = H + (run.lam[active] * scale)[:, None, None] * np.eye(dof)
     step = np.linalg.solve(A, g[..., None])[..., 0]
     longest = np.max(np.abs(step), axis=-1)
     step *= np.minimum(1.0, _MAX_STEP / np.maximum(longest, 1e-300))[:, None]
-    return np.clip(state.q[active] + step, lower, upper)
+    return np.clip(run.state.q[active] + step, run.opts.lower, run.opts.upper)
 
 
-@dataclass
-class _Run:
-    """One batch solve: the problem (fixed) and, per point, its state, cost, λ and counters."""
+def _levenberg_marquardt(joint, targets, q, opts: _Options, state: _State | None = None):
+    """Damped least squares on ``m`` independent targets (m, 3) at once, from ``q`` (m, dof).
 
-    joint: object
-    targets: np.ndarray
-    lower: np.ndarray
-    upper: np.ndarray
-    damping: float
-    tol: float
-    normal_tol: float
-    curvature: bool
-    state: _State
-    cost: np.ndarray
-    lam: np.ndarray
-    iterations: np.ndarray
-    code: np.ndarray
-
-    @property
-    def bounded(self) -> bool:
-        return bool(np.any(np.isfinite(self.lower)) or np.any(np.isfinite(self.upper)))
-
-    def classify(self, active):
-        return _classify(self.state, self.targets, active, self.cost, self.lam, self.lower,
-                         self.upper, self.tol, self.normal_tol, self.bounded)
-
-
-def _levenberg_marquardt(joint, targets, q, lower, upper, damping, tol, normal_tol,
-                         max_iterations, curvature, state: _State | None = None):
-    """Damped least squares on ``m`` independent targets at once.
-
-    Each iteration evaluates the joint twice for the points still running: ``p`` at the
-    trial step and ``J`` where it is accepted; ``D2`` is re-taken when a point has moved
-    more than :data:`_STALE` from where it was taken, and at every candidate closest point
-    (the second-order test needs it there). Returns the final :class:`_State`, iterations
-    (m,) and reason codes (m,).
+    ``state``, if given, is the start's own :class:`_State` at ``q`` (it is updated in place),
+    which saves evaluating the joint there. Each iteration evaluates the joint twice for the
+    points still running: ``p`` at the trial step and ``J`` where it is accepted; ``D2`` is
+    re-taken when a point has moved more than :data:`_STALE` from where it was taken, and at
+    every candidate closest point (the second-order test needs it there). Returns the final
+    :class:`_State`, iterations (m,) and reason codes (m,).
     """
     m = len(q)
     if state is None:
-        state = _State.at(joint, q, curvature)
-    else:
-        state = state.take(np.arange(m))  # an own copy: the caller's start stays as it was
+        state = _State.at(joint, q, opts.curvature)
     e = targets - state.p
-    run = _Run(joint, targets, lower, upper, damping, tol, normal_tol, curvature, state,
-               cost=np.einsum("ij,ij->i", e, e), lam=np.full(m, damping),
-               iterations=np.zeros(m, dtype=int), code=np.full(m, _RUNNING))
+    run = _Run(joint, targets, opts, state, cost=np.einsum("ij,ij->i", e, e),
+               lam=np.full(m, opts.damping), iterations=np.zeros(m, dtype=int),
+               code=np.full(m, _RUNNING))
     active = np.arange(m)
-    for k in range(max_iterations + 1):
-        active, gradient = _finish(run, active, last=k == max_iterations)
+    for k in range(opts.max_iterations + 1):
+        active, gradient = _finish(run, active, last=k == opts.max_iterations)
         if active.size == 0:
             break
         _try_step(run, active, *gradient)
@@ -167,41 +213,35 @@ def _levenberg_marquardt(joint, targets, q, lower, upper, damping, tol, normal_t
 
 def _finish(run: _Run, active, last: bool):
     """Give the points that are done their reason; the rest, and their ``J``, ``e``, ``Jᵀe``."""
-    Ja, ea, g, held, reached, stationary, singular, at_limit = run.classify(active)
+    Ja, ea, g, held, reached, stationary, singular, at_limit = _classify(run, active)
     saddle = np.zeros_like(stationary)
     escaped = np.zeros_like(stationary)
     candidate = stationary & ~singular & ~at_limit
     if np.any(candidate):
         # First order is not enough: from the rest pose a target deep inside along the
         # long axis is stationary at the tip, a saddle of the distance. Step out of it.
-        saddle, escaped = _second_order(run.joint, run.state, run.targets, active, candidate,
-                                        run.cost, run.lam, run.iterations, run.damping,
-                                        run.lower, run.upper, run.curvature)
+        saddle, escaped = _second_order(run, active, candidate)
         stationary &= ~escaped
     done = reached | stationary
-    code = run.code
-    code[active[reached]] = _CODES["reached"]
-    code[active[stationary & ~singular & ~at_limit & ~saddle]] = _CODES["closest"]
-    code[active[at_limit]] = _CODES["at_limit"]
-    code[active[saddle]] = _CODES["saddle"]
-    code[active[stationary & singular]] = _CODES["singular"]
+    # The first that applies; a stationary point that is none of the others is a closest point.
+    reasons = {"reached": reached, "singular": stationary & singular, "at_limit": at_limit,
+               "saddle": saddle, "closest": stationary, "max_iterations": ~done & last}
+    run.code[active] = np.select(list(reasons.values()), [_CODES[r] for r in reasons], _RUNNING)
     if last:
-        code[active[~done]] = _CODES["max_iterations"]
         return active[:0], ()
     keep = ~done
     active, Ja, ea, g = active[keep], Ja[keep], ea[keep], g[keep]
     held = None if held is None else held[keep]
     if active.size and np.any(escaped[keep]):
         # The escaped points moved: their Jacobian, residual and gradient are new.
-        Ja, ea, g, held, *_ = run.classify(active)
+        Ja, ea, g, held, *_ = _classify(run, active)
     return active, (Ja, ea, g, held)
 
 
 def _try_step(run: _Run, active, Ja, ea, g, held) -> None:
     """Try the damped step of the active points; keep it where it lowers the distance."""
     state, targets, cost, lam = run.state, run.targets, run.cost, run.lam
-    trial = _step(state, targets, active, Ja, ea, g, held, lam, run.lower, run.upper,
-                  run.curvature)
+    trial = _step(run, active, Ja, ea, g, held)
     pt, Jt = _evaluate(run.joint, trial)
     et = targets[active] - pt
     ct = np.einsum("ij,ij->i", et, et)
@@ -219,20 +259,22 @@ def _try_step(run: _Run, active, Ja, ea, g, held) -> None:
         state.q[moved], state.p[moved], cost[moved] = trial[better], pt[better], ct[better]
         state.J[moved] = Jt[better]
         far = np.max(np.abs(state.q[moved] - state.qD2[moved]), axis=-1) > _STALE
-        far &= run.curvature  # NaN compares False: without curvature D2 is taken only when needed
+        # NaN compares False: without curvature D2 is taken only when needed.
+        far &= run.opts.curvature
         state.refresh(run.joint, moved[far], True)
 
 
-def _first_q(q0, joint, targets, dof, lower, upper, lead):
+def _first_q(q0, joint, t, opts: _Options) -> np.ndarray:
+    """The start (m, dof) for targets ``t`` (..., 3): ``q0`` broadcast, or :func:`grid_guess`."""
     if q0 is None:
-        return grid_guess(joint, targets.reshape(lead + (3,)),
-                          limits=np.stack([lower, upper], axis=-1)).reshape(-1, dof)
-    q = _as_q(q0, dof, lead, "q0").reshape(-1, dof)
-    outside = np.any((q < lower) | (q > upper), axis=-1)
+        return _grid_guess(joint, t.reshape(-1, 3), opts.lower, opts.upper)
+    q = _as_q(q0, opts.dof, t.shape[:-1], "q0").reshape(-1, opts.dof)
+    outside = np.any((q < opts.lower) | (q > opts.upper), axis=-1)
     if np.any(outside):
         i = int(np.argmax(outside))
-        raise WristlibError(f"q0 lies outside the joint limits (first at index {i}: {q[i].tolist()}"
-                            f", limits {np.stack([lower, upper], axis=-1).tolist()}).")
+        limits = np.stack([opts.lower, opts.upper], axis=-1).tolist()
+        raise WristlibError(f"q0 lies outside the joint limits (first at index {i}: "
+                            f"{q[i].tolist()}, limits {limits}).")
     return q
 
 
@@ -282,16 +324,10 @@ def solve(joint, target, q0=None, *, damping: float = 1e-3, tol: float = 1e-10,
     WristlibError
         NaN or wrongly shaped targets, ``q0`` outside the limits, bad options.
     """
-    dof, damping, tol, normal_tol, max_iterations, lower, upper = _options(
-        joint, damping, tol, normal_tol, max_iterations, limits)
+    opts = _options(joint, damping, tol, normal_tol, max_iterations, limits, curvature)
     t = _as_points(target, "target")
-    _check_finite_targets(t, "target")
     lead = t.shape[:-1]
-    flat = t.reshape(-1, 3)
-    q = _first_q(q0, joint, flat, dof, lower, upper, lead)
-    state, it, code = _levenberg_marquardt(joint, flat, q, lower, upper, damping, tol,
-                                           normal_tol, max_iterations, bool(curvature))
-    r = _result(state.q, state.p, flat, it, code)
-    return IKResult(q=r.q.reshape(lead + (dof,)), position=r.position.reshape(lead + (3,)),
-                    error=r.error.reshape(lead), iterations=r.iterations.reshape(lead),
-                    converged=r.converged.reshape(lead), reason=r.reason.reshape(lead))
+    state, it, code = _levenberg_marquardt(joint, t.reshape(-1, 3), _first_q(q0, joint, t, opts),
+                                           opts)
+    return _result(state.q.reshape(lead + (opts.dof,)), state.p.reshape(lead + (3,)), t,
+                   it.reshape(lead), code.reshape(lead))

@@ -5,12 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _checks
-from ..errors import WristlibError
 from ._inputs import _as_points, _as_q, _check_finite_targets, _options
-from ._result import _CODES, _RUNNING, IKResult, _result
 from .derivatives import _State
-from .guess import grid_guess
-from .solver import _first_q, _levenberg_marquardt
+from .solver import _CODES, _RUNNING, IKResult, _first_q, _levenberg_marquardt, _result
 
 # Frames per vectorised solve in track: bounds the memory of a long capture (the joint's
 # arrays for 1 + 2 dof configurations per frame) without costing speed.
@@ -26,42 +23,32 @@ _JUMP = 0.1
 class _Tracker:
     """The frames of one :func:`track` call: their answers, states and where each started."""
 
-    def __init__(self, joint, targets, options, warm_state: bool):
+    def __init__(self, joint, targets, opts, warm_state: bool):
         # warm_state: a frame starts from the whole final state of its source frame (p, J,
         # D2), not only its q, which saves evaluating the joint there again.
-        self.joint, self.targets, self.options = joint, targets, options
+        self.joint, self.targets, self.opts = joint, targets, opts
         self.warm_state = warm_state
         n = len(targets)
-        self.state = None
+        self.state = _State.empty(n, opts.dof)
         self.iterations = np.zeros(n, dtype=int)
         self.code = np.full(n, _RUNNING)
         self.source = np.full(n, -2)  # the frame whose answer started each frame (-1: q0)
-        self.start_q = np.full((n, options[-1]), np.nan)  # ... and that answer
+        self.start_q = np.full((n, opts.dof), np.nan)  # ... and that answer
 
     def run(self, index, q_start=None, source=None):
         """Solve frames ``index``, each from the present answer of frame ``source``."""
-        *opts, curvature, _ = self.options
         for lo in range(0, len(index), _TRACK_BATCH):  # bounded memory on long captures
-            part = index[lo:lo + _TRACK_BATCH]
-            start_state = None
-            if source is None:
-                q = q_start[lo:lo + _TRACK_BATCH]
-            elif self.warm_state:
-                start_state = self.state.take(source[lo:lo + _TRACK_BATCH])
-                q = start_state.q
-            else:
-                q = self.state.q[source[lo:lo + _TRACK_BATCH]]
-            state, it, code = _levenberg_marquardt(self.joint, self.targets[part], q, *opts,
-                                                   curvature, state=start_state)
-            if self.state is None:
-                n, dof = len(self.targets), q.shape[-1]
-                self.state = _State(np.zeros((n, dof)), np.zeros((n, 3)),
-                                    np.zeros((n, 3, dof)), np.zeros((n, dof, 3, dof)),
-                                    np.full((n, dof), np.nan))
+            batch = slice(lo, lo + _TRACK_BATCH)
+            part = index[batch]
+            q = q_start[batch] if source is None else self.state.q[source[batch]]
+            warm = self.warm_state and source is not None
+            start = self.state.take(source[batch]) if warm else None
+            state, it, code = _levenberg_marquardt(self.joint, self.targets[part], q, self.opts,
+                                                   start)
             self.state.put(part, state)
             self.iterations[part], self.code[part] = it, code
             self.start_q[part] = q
-            self.source[part] = -1 if source is None else source[lo:lo + _TRACK_BATCH]
+            self.source[part] = -1 if source is None else source[batch]
 
     def seed(self, first: int, stop: int) -> None:
         """Answers for frames ``first + 1 .. stop - 1`` from frame ``first``'s, by halving.
@@ -86,7 +73,7 @@ class _Tracker:
         return np.flatnonzero(~same) + 1
 
 
-def _track_frames(joint, targets, start, options) -> _Tracker:
+def _track_frames(tracker: _Tracker) -> None:
     """Every frame warm-started from the answer of the frame before it, all frames at once.
 
     The frame-by-frame loop, ``q_j = solve(t_j, from q_{j−1})``, is a fixed point: the answers
@@ -101,9 +88,7 @@ def _track_frames(joint, targets, start, options) -> _Tracker:
     up to the next one took a round per jump on the hollow captures of the
     inverse-kinematics chapter, where far starts land on other local minima).
     """
-    tracker = _Tracker(joint, targets, options, warm_state=True)
-    n = len(targets)
-    tracker.run(np.array([0]), q_start=start[None, :])
+    n = len(tracker.targets)
     tracker.seed(0, n)
     for _ in range(n):
         pending = tracker.pending()
@@ -114,15 +99,12 @@ def _track_frames(joint, targets, start, options) -> _Tracker:
         jumped = pending[np.max(np.abs(tracker.state.q[pending] - before), axis=-1) > _JUMP]
         if jumped.size:
             tracker.seed(int(jumped[0]), n)
-    return tracker
 
 
-def _track_blocks(joint, targets, start, options, chunk: int) -> _Tracker:
+def _track_blocks(tracker: _Tracker, chunk: int) -> None:
     """The blocked scheme of ``track(..., chunk=...)``; ``chunk=n`` is the plain loop."""
-    tracker = _Tracker(joint, targets, options, warm_state=False)
-    n = len(targets)
+    n = len(tracker.targets)
     heads = np.arange(0, n, chunk)
-    tracker.run(heads[:1], q_start=start[None, :])
     for h in heads[1:]:  # the first frame of each block, in order
         tracker.run(np.array([h]), source=np.array([h - chunk]))
     for j in range(1, chunk):  # then every block one frame further, together
@@ -131,7 +113,6 @@ def _track_blocks(joint, targets, start, options, chunk: int) -> _Tracker:
         if index.size == 0:
             break
         tracker.run(index, source=index - 1)
-    return tracker
 
 
 def track(joint, targets, q0=None, *, chunk: int | None = None, nan_policy: str = "raise",
@@ -180,39 +161,30 @@ def track(joint, targets, q0=None, *, chunk: int | None = None, nan_policy: str 
     IKResult
         Fields with leading shape ``(n,)``.
     """
-    dof, damping, tol, normal_tol, max_iterations, lower, upper = _options(
-        joint, damping, tol, normal_tol, max_iterations, limits)
+    opts = _options(joint, damping, tol, normal_tol, max_iterations, limits, curvature)
     t = _checks.shaped(targets, (3,), "targets", "target points in metres, one per frame",
                        leading=1, nan=True)
     _checks.choice(nan_policy, "nan_policy", ("raise", "omit"))
     valid = np.all(np.isfinite(t), axis=-1)
     if nan_policy == "raise":
         _check_finite_targets(t, "targets")
-    n_all = len(t)
-    q_out = np.full((n_all, dof), np.nan)
-    p_out = np.full((n_all, 3), np.nan)
-    it_out = np.zeros(n_all, dtype=int)
-    code_out = np.full(n_all, _CODES["nan_target"])
-    tv = t[valid]
-    n = len(tv)
+    q, p = np.full((len(t), opts.dof), np.nan), np.full((len(t), 3), np.nan)
+    iterations, code = np.zeros(len(t), dtype=int), np.full(len(t), _CODES["nan_target"])
     if chunk is not None:
         chunk = _checks.count(chunk, "chunk", "frames per block", minimum=1)
-    if q0 is not None and not n:
-        _as_q(q0, dof, (), "q0")
-    if n:
-        if q0 is None:
-            start = grid_guess(joint, tv[0], limits=np.stack([lower, upper], axis=-1))
-        else:
-            start = _first_q(q0, joint, tv[:1], dof, lower, upper, ())[0]
-        options = (lower, upper, damping, tol, normal_tol, max_iterations, bool(curvature),
-                   dof)
+    tv = t[valid]
+    if q0 is not None and not len(tv):
+        _as_q(q0, opts.dof, (), "q0")  # checked even when no frame is left to start
+    if len(tv):
+        tracker = _Tracker(joint, tv, opts, warm_state=chunk is None)
+        tracker.run(np.array([0]), q_start=_first_q(q0, joint, tv[0], opts))
         if chunk is None:
-            tracker = _track_frames(joint, tv, start, options)
+            _track_frames(tracker)
         else:
-            tracker = _track_blocks(joint, tv, start, options, int(chunk))
-        q_out[valid], p_out[valid] = tracker.state.q, tracker.state.p
-        it_out[valid], code_out[valid] = tracker.iterations, tracker.code
-    return _result(q_out, p_out, t, it_out, code_out)
+            _track_blocks(tracker, chunk)
+        q[valid], p[valid] = tracker.state.q, tracker.state.p
+        iterations[valid], code[valid] = tracker.iterations, tracker.code
+    return _result(q, p, t, iterations, code)
 
 
 def signed_error(joint, result: IKResult, targets) -> np.ndarray:
@@ -239,16 +211,13 @@ def signed_error(joint, result: IKResult, targets) -> np.ndarray:
         ``"closest"``: at a limit, at a pole, at a saddle, out of iterations), since the side
         of the surface is not defined by such a residual.
     """
-    if not isinstance(result, IKResult):
-        raise WristlibError(f"result must be the IKResult of solve() or track(); got "
-                            f"{type(result).__name__}.")
-    t = _as_points(targets, "targets")
-    if t.shape != np.shape(result.position):
-        raise WristlibError(f"targets of shape {t.shape} do not match the result's positions "
-                            f"of shape {np.shape(result.position)}.")
-    if not hasattr(joint, "surface_normal"):
-        raise WristlibError(f"{type(joint).__name__} has no surface_normal(q), so inside and "
-                            f"outside are undefined.")
+    _checks.require(isinstance(result, IKResult), f"result must be the IKResult of solve() or "
+                    f"track(); got {type(result).__name__}.")
+    t = _as_points(targets, "targets", finite=False)
+    _checks.require(t.shape == np.shape(result.position), f"targets of shape {t.shape} do not "
+                    f"match the result's positions of shape {np.shape(result.position)}.")
+    _checks.require(hasattr(joint, "surface_normal"), f"{type(joint).__name__} has no "
+                    f"surface_normal(q), so inside and outside are undefined.")
     q = np.asarray(result.q, dtype=float)
     # Only where the residual is along the normal does its side tell inside from outside.
     normal_residual = np.isin(np.asarray(result.reason), ("reached", "closest"))
