@@ -25,10 +25,7 @@ class _Options:
     lower: np.ndarray
     upper: np.ndarray
     curvature: bool
-
-    @property
-    def bounded(self) -> bool:
-        return bool(np.any(np.isfinite(self.lower)) or np.any(np.isfinite(self.upper)))
+    bounded: bool  # limits were given (held coordinates are looked for)
 
 def _check_joint(joint) -> int:
     # dG is optional: without it the position Jacobian comes from S.
@@ -70,8 +67,7 @@ def _as_limits(limits, dof: int) -> tuple[np.ndarray, np.ndarray]:
     lim = _checks.real_array(limits, "limits", f"(lower, upper) per coordinate in radians, "
                              f"shape ({dof}, 2)")
     _checks.require(lim.shape == (dof, 2), f"limits must have shape ({dof}, 2): (lower, upper) "
-                    f"per coordinate; got shape {lim.shape}. Use ±inf for an unbounded "
-                    f"coordinate.")
+                    f"per coordinate; got shape {lim.shape}. Use ±inf for an unbounded coordinate.")
     _checks.require(not np.any(np.isnan(lim)), "limits contain NaN; use -inf / inf for an "
                     "unbounded side.")
     k = int(np.argmax(lim[:, 0] >= lim[:, 1]))
@@ -90,4 +86,4 @@ def _options(joint, damping, tol, normal_tol, max_iterations, limits, curvature)
     return _Options(dof, _checks.positive(damping, "damping", "the relative damping λ"),
                     _checks.positive(tol, "tol", "a distance in metres"), normal,
                     _checks.count(max_iterations, "max_iterations", "iterations per target"),
-                    *_as_limits(limits, dof), bool(curvature))
+                    *_as_limits(limits, dof), bool(curvature), limits is not None)

@@ -134,7 +134,6 @@ class _State:
     def refresh(self, joint, index, second: bool) -> None:
         """Re-evaluate ``J`` (and ``D2`` with ``second``) at the current ``q`` of ``index``."""
         if index.size:
-            _, J, D2 = _derivatives(joint, self.q[index], second)
-            self.J[index] = J
+            _, self.J[index], D2 = _derivatives(joint, self.q[index], second)
             if second:
                 self.D2[index], self.qD2[index] = D2, self.q[index]

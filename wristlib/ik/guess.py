@@ -47,8 +47,7 @@ def grid_guess(joint, targets, *, limits=None, samples: int | None = None) -> np
 def _grid_guess(joint, flat, lower, upper, samples: int | None = None) -> np.ndarray:
     """:func:`grid_guess` of checked targets ``flat`` (m, 3): the start (m, dof)."""
     dof = len(lower)
-    if samples is None:
-        samples = 12 if dof <= 2 else 8
+    samples = samples or (12 if dof <= 2 else 8)  # (0 is refused by grid_guess)
     _checks.require(samples ** dof <= _GRID_MAX, f"samples={samples} makes a grid of "
                     f"{samples}^{dof} configurations; at most {_GRID_MAX} are allowed (the "
                     f"solver refines the start anyway).")

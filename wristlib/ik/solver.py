@@ -214,8 +214,7 @@ def _levenberg_marquardt(joint, targets, q, opts: _Options, state: _State | None
 def _finish(run: _Run, active, last: bool):
     """Give the points that are done their reason; the rest, and their ``J``, ``e``, ``Jᵀe``."""
     Ja, ea, g, held, reached, stationary, singular, at_limit = _classify(run, active)
-    saddle = np.zeros_like(stationary)
-    escaped = np.zeros_like(stationary)
+    saddle = escaped = np.zeros_like(stationary)  # (only read unless there are candidates)
     candidate = stationary & ~singular & ~at_limit
     if np.any(candidate):
         # First order is not enough: from the rest pose a target deep inside along the
@@ -255,13 +254,12 @@ def _try_step(run: _Run, active, Ja, ea, g, held) -> None:
     lam[active] = np.where(better, np.maximum(lam[active] * _LAMBDA_DOWN, _LAMBDA_MIN),
                            lam[active] * _LAMBDA_UP)
     moved = active[better]
-    if moved.size:
-        state.q[moved], state.p[moved], cost[moved] = trial[better], pt[better], ct[better]
-        state.J[moved] = Jt[better]
-        far = np.max(np.abs(state.q[moved] - state.qD2[moved]), axis=-1) > _STALE
-        # NaN compares False: without curvature D2 is taken only when needed.
-        far &= run.opts.curvature
-        state.refresh(run.joint, moved[far], True)
+    state.q[moved], state.p[moved], cost[moved] = trial[better], pt[better], ct[better]
+    state.J[moved] = Jt[better]
+    far = np.max(np.abs(state.q[moved] - state.qD2[moved]), axis=-1) > _STALE
+    # NaN compares False: without curvature D2 is taken only when needed.
+    far &= run.opts.curvature
+    state.refresh(run.joint, moved[far], True)
 
 
 def _first_q(q0, joint, t, opts: _Options) -> np.ndarray:

@@ -43,10 +43,9 @@ class _Tracker:
             q = q_start[batch] if source is None else self.state.q[source[batch]]
             warm = self.warm_state and source is not None
             start = self.state.take(source[batch]) if warm else None
-            state, it, code = _levenberg_marquardt(self.joint, self.targets[part], q, self.opts,
-                                                   start)
+            state, self.iterations[part], self.code[part] = _levenberg_marquardt(
+                self.joint, self.targets[part], q, self.opts, start)
             self.state.put(part, state)
-            self.iterations[part], self.code[part] = it, code
             self.start_q[part] = q
             self.source[part] = -1 if source is None else source[batch]
 
@@ -107,11 +106,9 @@ def _track_blocks(tracker: _Tracker, chunk: int) -> None:
     heads = np.arange(0, n, chunk)
     for h in heads[1:]:  # the first frame of each block, in order
         tracker.run(np.array([h]), source=np.array([h - chunk]))
-    for j in range(1, chunk):  # then every block one frame further, together
+    for j in range(1, min(chunk, n)):  # then every block one frame further, together
         index = heads + j
         index = index[index < n]
-        if index.size == 0:
-            break
         tracker.run(index, source=index - 1)
 
 
