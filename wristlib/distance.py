@@ -175,8 +175,7 @@ def _closest_in_frame(local: np.ndarray, semi: np.ndarray) -> tuple[np.ndarray, 
     x[y < 0] *= -1.0
     if not sorted_already:
         x = x[:, np.argsort(order)]
-    offset = local - x
-    dist = np.sqrt(_sum_columns(offset * offset))
+    dist = np.sqrt(_sum_columns((local - x) ** 2))
     inside = _sum_columns((local / semi) ** 2) < 1.0
     return np.where(inside, -dist, dist), x
 

@@ -32,20 +32,17 @@ def _check_joint(joint) -> int:
     return _checks.joint(joint, "joint", ("dof", "G", "S", "position"))
 
 
-def _as_points(x, name: str, finite: bool = True) -> np.ndarray:
-    """Target points (..., 3); NaN rows are refused with ``finite``, else kept."""
-    t = _checks.points(x, name, "target points in metres", nan=True)
-    if finite:
-        _check_finite_targets(t, name)
-    return t
-
-
-def _check_finite_targets(t: np.ndarray, name: str) -> None:
+def _as_points(x, name: str, finite: bool = True, frames: bool = False) -> np.ndarray:
+    """Target points (..., 3), or (n, 3) with ``frames``; NaN rows are refused with ``finite``."""
+    what = ("target points in metres, one per frame" if frames else
+            "x, y, z: target points in metres")  # the wording of _checks.points
+    t = _checks.shaped(x, (3,), name, what, leading=1 if frames else None, nan=True)
     bad = ~np.all(np.isfinite(t), axis=-1)
     where = np.argwhere(np.atleast_1d(bad))[:5].tolist()
-    _checks.require(not np.any(bad), f"{name} has {int(np.count_nonzero(bad))} NaN point(s) "
-                    f"(first at index {where}); drop or interpolate missing frames first, or "
-                    f"call track(..., nan_policy='omit').")
+    _checks.require(not (finite and np.any(bad)), f"{name} has {int(np.count_nonzero(bad))} NaN "
+                    f"point(s) (first at index {where}); drop or interpolate missing frames "
+                    f"first, or call track(..., nan_policy='omit').")
+    return t
 
 
 def _as_q(q, dof: int, lead: tuple[int, ...] | None, name: str) -> np.ndarray:

@@ -18,8 +18,8 @@ _SADDLE_MARGIN = 1e-6
 # Largest curvature term, relative to the smallest eigenvalue of JᵀJ, at which a D2 taken
 # nearby decides the second-order test (see _clear_minimum).
 _CLEAR = 0.25
-# Trial lengths (rad) of the step along the most negative curvature out of a saddle.
-_ESCAPE_STEPS = (1e-3, 1e-2, 1e-1, 0.3, 1.0)
+# Trial lengths (rad) of the step along the most negative curvature out of a saddle, either sign.
+_ESCAPE_STEPS = np.array([sign * step for step in (1e-3, 1e-2, 1e-1, 0.3, 1.0) for sign in (1, -1)])
 
 
 def _clear_minimum(state, targets, ids) -> np.ndarray:
@@ -48,7 +48,7 @@ def _second_order(run, active, candidate):
     ``D2`` is taken again at the candidates whose ``D2`` was not taken at their ``q`` and does
     not settle the test (:func:`_clear_minimum`). A candidate whose Hessian of ½‖e‖² has an
     eigenvalue clearly below zero is not a minimum; it escapes by a step along that
-    eigenvector, of the first of :data:`_ESCAPE_STEPS` lengths (either sign) that lowers the
+    eigenvector, of the first of the :data:`_ESCAPE_STEPS` that lowers the
     distance, or else is a saddle. ``run`` is the solver's ``_Run``: the escaped points get
     their new ``q``, ``p``, ``J``, cost and λ there, and one more iteration.
     """
@@ -64,8 +64,7 @@ def _second_order(run, active, candidate):
     idx = np.flatnonzero(w[:, 0] < -_SADDLE_MARGIN * scale)  # not minima
     saddle, escaped = np.zeros_like(candidate), np.zeros_like(candidate)
     if idx.size:
-        lengths = np.array([sign * step for step in _ESCAPE_STEPS for sign in (1.0, -1.0)])
-        trial = state.q[ids[idx], None, :] + lengths[None, :, None] * V[idx, None, :, 0]
+        trial = state.q[ids[idx], None, :] + _ESCAPE_STEPS[None, :, None] * V[idx, None, :, 0]
         trial = np.clip(trial, opts.lower, opts.upper)
         pt = np.asarray(run.joint.position(trial), dtype=float)
         ct = np.sum((targets[ids[idx], None, :] - pt) ** 2, axis=-1)

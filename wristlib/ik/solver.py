@@ -199,9 +199,9 @@ def _levenberg_marquardt(joint, targets, q, opts: _Options, state: _State | None
     if state is None:
         state = _State.at(joint, q, opts.curvature)
     e = targets - state.p
-    run = _Run(joint, targets, opts, state, cost=np.einsum("ij,ij->i", e, e),
-               lam=np.full(m, opts.damping), iterations=np.zeros(m, dtype=int),
-               code=np.full(m, _RUNNING))
+    # Per point: the cost ‖e‖², λ, the iterations and the reason code.
+    run = _Run(joint, targets, opts, state, np.einsum("ij,ij->i", e, e), np.full(m, opts.damping),
+               np.zeros(m, dtype=int), np.full(m, _RUNNING))
     active = np.arange(m)
     for k in range(opts.max_iterations + 1):
         active, gradient = _finish(run, active, last=k == opts.max_iterations)
@@ -270,9 +270,8 @@ def _first_q(q0, joint, t, opts: _Options) -> np.ndarray:
     outside = np.any((q < opts.lower) | (q > opts.upper), axis=-1)
     if np.any(outside):
         i = int(np.argmax(outside))
-        limits = np.stack([opts.lower, opts.upper], axis=-1).tolist()
-        raise WristlibError(f"q0 lies outside the joint limits (first at index {i}: "
-                            f"{q[i].tolist()}, limits {limits}).")
+        raise WristlibError(f"q0 lies outside the joint limits (first at index {i}: {q[i].tolist()}"
+                            f", limits {np.stack([opts.lower, opts.upper], axis=-1).tolist()}).")
     return q
 
 

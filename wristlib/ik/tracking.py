@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _checks
-from ._inputs import _as_points, _as_q, _check_finite_targets, _options
+from ._inputs import _as_points, _as_q, _options
 from .derivatives import _State
 from .solver import _CODES, _RUNNING, IKResult, _first_q, _levenberg_marquardt, _result
 
@@ -60,8 +60,7 @@ class _Tracker:
         s = 1 << max(span - 1, 1).bit_length() - 1
         while s >= 1:
             index = first + np.arange(s, span, 2 * s)
-            if index.size:
-                self.run(index, source=index - s)
+            self.run(index, source=index - s)
             s //= 2
 
     def pending(self) -> np.ndarray:
@@ -159,12 +158,10 @@ def track(joint, targets, q0=None, *, chunk: int | None = None, nan_policy: str 
         Fields with leading shape ``(n,)``.
     """
     opts = _options(joint, damping, tol, normal_tol, max_iterations, limits, curvature)
-    t = _checks.shaped(targets, (3,), "targets", "target points in metres, one per frame",
-                       leading=1, nan=True)
+    # NaN is refused for nan_policy="raise" (and only then: another policy is refused next).
+    t = _as_points(targets, "targets", finite=nan_policy == "raise", frames=True)
     _checks.choice(nan_policy, "nan_policy", ("raise", "omit"))
     valid = np.all(np.isfinite(t), axis=-1)
-    if nan_policy == "raise":
-        _check_finite_targets(t, "targets")
     q, p = np.full((len(t), opts.dof), np.nan), np.full((len(t), 3), np.nan)
     iterations, code = np.zeros(len(t), dtype=int), np.full(len(t), _CODES["nan_target"])
     if chunk is not None:
