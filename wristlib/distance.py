@@ -111,17 +111,13 @@ def _secular_closest(e: np.ndarray, y: np.ndarray) -> np.ndarray:
     # bounds it for outside points. The points of a fit lie near the surface, so Newton
     # starts at t = 1: two or three steps instead of the five to nine from z_min.
     lower = np.where(g < 0, z[:, -1], np.maximum(z[:, -1], 1.0))
-    upper = np.where(g < 0, 1.0, _robust_norm(numerators))
+    # |n| without overflow (Eberly's RobustLength): its largest entry (> 0, since y > 0) times
+    # the norm of n over that entry.
+    big = np.max(numerators, axis=-1)
+    upper = np.where(g < 0, 1.0, big * np.sqrt(_sum_columns((numerators / big[:, None]) ** 2)))
     t = _solve_secular(numerators, offsets, lower, upper, np.clip(1.0, lower, upper))
     t = np.where(g == 0, 1.0, t)
     return ratios * y / (t[:, None] + offsets)
-
-
-def _robust_norm(v: np.ndarray) -> np.ndarray:
-    """Euclidean norm along the last axis without overflow (Eberly's RobustLength)."""
-    big = np.max(np.abs(v), axis=-1)
-    safe = np.where(big > 0, big, 1.0)
-    return big * np.sqrt(_sum_columns((v / safe[..., None]) ** 2))
 
 
 def _sum_columns(v: np.ndarray) -> np.ndarray:
@@ -227,8 +223,8 @@ def _distance_to_quadric(points, center, semi, axes, dim):
     finite = np.all(np.isfinite(flat), axis=1)
     signed = np.full(len(flat), np.nan)
     closest = np.full_like(flat, np.nan)
-    local = (flat[finite] - center) @ axes
-    signed[finite], x_local = _closest_in_frame(local, np.asarray(semi, dtype=float))
+    # semi: float arrays, from the shape's class or _checks.lengths
+    signed[finite], x_local = _closest_in_frame((flat[finite] - center) @ axes, semi)
     closest[finite] = center + x_local @ axes.T
     return signed.reshape(points.shape[:-1]), closest.reshape(points.shape)
 
@@ -313,8 +309,7 @@ def distance_to_sphere(points, sphere: Sphere) -> tuple[np.ndarray, np.ndarray]:
     offset = points - center
     # A row with NaN or infinity gives NaN, as for the ellipsoid: |inf| - r = inf with a
     # closest point of (nan, 0, 0) is neither a distance nor a point.
-    finite = np.all(np.isfinite(offset), axis=-1)
-    offset = np.where(finite[..., None], offset, np.nan)
+    offset = np.where(np.all(np.isfinite(offset), axis=-1)[..., None], offset, np.nan)
     norm = np.linalg.norm(offset, axis=-1)
     with np.errstate(divide="ignore", invalid="ignore"):  # at the centre, replaced by +x
         direction = np.where((norm == 0)[..., None], np.array([1.0, 0.0, 0.0]),

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -13,8 +13,7 @@ from ..errors import WristlibError
 _MAX_NORMAL_TOL = 1e-2
 
 
-@dataclass(frozen=True)
-class _Options:
+class _Options(NamedTuple):
     """The checked options of a solve, shared by every target: limits ``lower``, ``upper``."""
 
     dof: int
@@ -28,8 +27,7 @@ class _Options:
     bounded: bool  # limits were given (held coordinates are looked for)
 
 def _check_joint(joint) -> int:
-    # dG is optional: without it the position Jacobian comes from S.
-    return _checks.joint(joint, "joint", ("dof", "G", "S", "position"))
+    return _checks.joint(joint, "joint", ("dof", "G", "S", "position"))  # dG is optional
 
 
 def _as_points(x, name: str, finite: bool = True, frames: bool = False) -> np.ndarray:
@@ -45,12 +43,9 @@ def _as_points(x, name: str, finite: bool = True, frames: bool = False) -> np.nd
     return t
 
 
-def _as_q(q, dof: int, lead: tuple[int, ...] | None, name: str) -> np.ndarray:
-    """Coordinates (..., dof), broadcast to ``lead + (dof,)`` unless ``lead`` is None."""
+def _as_q(q, dof: int, lead: tuple[int, ...], name: str) -> np.ndarray:
     a = _checks.shaped(q, (dof,), name, f"joint coordinates in radians, for a joint with {dof} "
                        f"degree(s) of freedom")
-    if lead is None:
-        return a
     try:
         return np.broadcast_to(a, lead + (dof,)).copy()
     except ValueError:

@@ -45,7 +45,7 @@ def position_jacobian(joint, q) -> np.ndarray:
     ndarray, shape (..., 3, dof)
         Column ``k`` is ``∂p/∂q_k`` in metres per radian, in the parent frame.
     """
-    return _jacobian_from_S(joint, _as_q(q, _check_joint(joint), None, "q"))
+    return _jacobian_from_S(joint, _as_q(q, _check_joint(joint), np.shape(q)[:-1], "q"))
 
 
 def _evaluate(joint, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -61,7 +61,6 @@ def _grid_guess(joint, flat, lower, upper, samples: int | None = None) -> np.nda
     best = np.empty(len(flat), dtype=int)
     step = max(1, _GRID_BLOCK // max(1, len(grid_q)))
     for start in range(0, len(flat), step):
-        block = flat[start:start + step]
-        d2 = np.sum((block[:, None, :] - grid_p[None, :, :]) ** 2, axis=-1)
+        d2 = np.sum((flat[start:start + step, None, :] - grid_p[None, :, :]) ** 2, axis=-1)
         best[start:start + step] = np.argmin(d2, axis=1)
     return grid_q[best]

@@ -196,8 +196,7 @@ def _levenberg_marquardt(joint, targets, q, opts: _Options, state: _State | None
     :class:`_State`, iterations (m,) and reason codes (m,).
     """
     m = len(q)
-    if state is None:
-        state = _State.at(joint, q, opts.curvature)
+    state = state or _State.at(joint, q, opts.curvature)
     e = targets - state.p
     # Per point: the cost ‖e‖², λ, the iterations and the reason code.
     run = _Run(joint, targets, opts, state, np.einsum("ij,ij->i", e, e), np.full(m, opts.damping),
@@ -221,14 +220,13 @@ def _finish(run: _Run, active, last: bool):
         # long axis is stationary at the tip, a saddle of the distance. Step out of it.
         saddle, escaped = _second_order(run, active, candidate)
         stationary &= ~escaped
-    done = reached | stationary
+    keep = ~(reached | stationary)  # not done
     # The first that applies; a stationary point that is none of the others is a closest point.
     reasons = {"reached": reached, "singular": stationary & singular, "at_limit": at_limit,
-               "saddle": saddle, "closest": stationary, "max_iterations": ~done & last}
+               "saddle": saddle, "closest": stationary, "max_iterations": keep & last}
     run.code[active] = np.select(list(reasons.values()), [_CODES[r] for r in reasons], _RUNNING)
     if last:
         return active[:0], ()
-    keep = ~done
     active, Ja, ea, g = active[keep], Ja[keep], ea[keep], g[keep]
     held = None if held is None else held[keep]
     if active.size and np.any(escaped[keep]):

@@ -26,8 +26,7 @@ class _Tracker:
     def __init__(self, joint, targets, opts, warm_state: bool):
         # warm_state: a frame starts from the whole final state of its source frame (p, J,
         # D2), not only its q, which saves evaluating the joint there again.
-        self.joint, self.targets, self.opts = joint, targets, opts
-        self.warm_state = warm_state
+        self.joint, self.targets, self.opts, self.warm_state = joint, targets, opts, warm_state
         n = len(targets)
         self.state = _State.empty(n, opts.dof)
         self.iterations = np.zeros(n, dtype=int)
@@ -65,9 +64,8 @@ class _Tracker:
 
     def pending(self) -> np.ndarray:
         """Frames not (yet) started from the present answer of the frame before them."""
-        q = self.state.q
-        same = (self.source[1:] == np.arange(len(q) - 1)) & np.all(
-            np.abs(self.start_q[1:] - q[:-1]) <= _SAME_START, axis=-1)
+        same = (self.source[1:] == np.arange(len(self.targets) - 1)) & np.all(
+            np.abs(self.start_q[1:] - self.state.q[:-1]) <= _SAME_START, axis=-1)
         return np.flatnonzero(~same) + 1
 
 
