@@ -26,6 +26,7 @@ class _Options(NamedTuple):
     curvature: bool
     bounded: bool  # limits were given (held coordinates are looked for)
 
+
 def _check_joint(joint) -> int:
     return _checks.joint(joint, "joint", ("dof", "G", "S", "position"))  # dG is optional
 
