@@ -48,8 +48,8 @@ def _second_order(run, active, candidate):
     ``D2`` is taken again at the candidates whose ``D2`` was not taken at their ``q`` and does
     not settle the test (:func:`_clear_minimum`). A candidate whose Hessian of ½‖e‖² has an
     eigenvalue clearly below zero is not a minimum; it escapes by a step along that
-    eigenvector, of the first of the :data:`_ESCAPE_STEPS` that lowers the
-    distance, or else is a saddle. ``run`` is the solver's ``_Run``: the escaped points get
+    eigenvector, the first of :data:`_ESCAPE_STEPS` that lowers the distance, or else is a
+    saddle. ``run`` is the solver's ``_Run``: the escaped points get
     their new ``q``, ``p``, ``J``, cost and λ there, and one more iteration.
     """
     state, targets, opts = run.state, run.targets, run.opts

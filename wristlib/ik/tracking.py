@@ -35,7 +35,8 @@ class _Tracker:
         self.start_q = np.full((n, opts.dof), np.nan)  # ... and that answer
 
     def run(self, index, q_start=None, source=None):
-        """Solve frames ``index``, each from the present answer of frame ``source``."""
+        """Solve frames ``index``, each from the present answer of frame ``source`` (or, without
+        ``source``, from the coordinates ``q_start``: the first frame)."""
         for lo in range(0, len(index), _TRACK_BATCH):  # bounded memory on long captures
             batch = slice(lo, lo + _TRACK_BATCH)
             part = index[batch]
