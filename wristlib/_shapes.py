@@ -10,6 +10,7 @@ paper reports (11.0, 7.73, 6.14 cm), and the axes form a right-handed frame.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field, fields
 from functools import cached_property
 
@@ -58,12 +59,6 @@ def _eigh(a: np.ndarray, vectors: bool = True):
     return (values, v) if vectors else values
 
 
-def _axes_rotation(axes, dim: int, name: str) -> np.ndarray:
-    """``axes`` as one right-handed rotation, shape (3, 3): columns are unit axis directions."""
-    what = "columns are unit axis directions"
-    return _checks.rotation(_checks.shaped(axes, (dim, dim), name, what, leading=0), name, what)
-
-
 class _Shape:
     """What the three result types share: their JSON form and the implicit function."""
 
@@ -109,11 +104,27 @@ class _Residual:
         obj.__dict__[self.name] = value
 
 
-def _derived_coefficients(geometry):
-    """The ``coefficients`` field of a shape, ``geometry(shape)`` computed when first read: a
-    fit builds its result from the geometry, and most callers never read them."""
+def _derived_coefficients(coefficients):
+    """The ``coefficients`` field of a shape, ``coefficients(shape)`` computed when first read:
+    a fit builds its result from the geometry, and most callers never read them."""
     return field(init=False, repr=False,
-                 default=cached_property(lambda shape: _frozen(geometry(shape))))
+                 default=cached_property(lambda shape: _frozen(coefficients(shape))))
+
+
+def _quadric_coefficients(ellipsoid: Ellipsoid) -> np.ndarray:
+    """The coefficients of eq. (2) in the order of eq. (3), -1 at the centre."""
+    A, center = ellipsoid.shape_matrix, ellipsoid.center
+    b = -A @ center
+    return np.concatenate([A[[0, 1, 2, 1, 0, 0], [0, 1, 2, 2, 2, 1]], b, [-b @ center - 1.0]])
+
+
+def _conic_coefficients(ellipse: Ellipse) -> np.ndarray:
+    """``(a, b, c, d, e, f)`` of the ellipse's conic, -1 at the centre."""
+    axes, center = ellipse.axes, ellipse.center
+    A = (axes / ellipse.semi_axes**2) @ axes.T
+    lin = -2 * A @ center
+    f = float(center @ A @ center) - 1.0
+    return np.array([A[0, 0], 2 * A[0, 1], A[1, 1], *lin, f])
 
 
 def pending_residuals(shape, prepared):
@@ -158,8 +169,7 @@ class Ellipsoid(_Shape):
     center: np.ndarray
     radii: np.ndarray
     axes: np.ndarray
-    coefficients: np.ndarray = _derived_coefficients(
-        lambda e: _quadric_from_geometry(e.center, e.radii, e.axes))
+    coefficients: np.ndarray = _derived_coefficients(_quadric_coefficients)
     rms: float = _Residual()
     max_abs: float = _Residual()
     n_points: int = 0
@@ -170,7 +180,9 @@ class Ellipsoid(_Shape):
     def __post_init__(self):
         center = _checks.shaped(self.center, (3,), "center", "metres", leading=0)
         radii = _checks.lengths(self.radii, (3,), "radii")
-        axes = _axes_rotation(self.axes, 3, "axes")
+        what = "columns are unit axis directions"
+        axes = _checks.rotation(_checks.shaped(self.axes, (3, 3), "axes", what, leading=0),
+                                "axes", what)
         order = np.argsort(-radii, kind="stable")
         if np.any(order != np.arange(3)):
             # Keep the documented order (longest first) whatever the caller passed.
@@ -217,9 +229,7 @@ class Ellipsoid(_Shape):
 
     def replace(self, **changes) -> Ellipsoid:
         """A copy with some fields changed (the coefficients are recomputed)."""
-        values = {f.name: getattr(self, f.name) for f in fields(self) if f.init}
-        values.update(changes)
-        return Ellipsoid(**values)
+        return dataclasses.replace(self, **changes)
 
 @dataclass(frozen=True, eq=False)
 class Ellipse(_Shape):
@@ -246,8 +256,7 @@ class Ellipse(_Shape):
     center: np.ndarray
     semi_axes: np.ndarray
     angle: float
-    coefficients: np.ndarray = _derived_coefficients(
-        lambda e: _conic_from_geometry(e.center, e.semi_axes, e.angle))
+    coefficients: np.ndarray = _derived_coefficients(_conic_coefficients)
     rms: float = _Residual()
     max_abs: float = _Residual()
     n_points: int = 0
@@ -263,9 +272,7 @@ class Ellipse(_Shape):
             angle += np.pi / 2
         # Wrap into (-pi/2, pi/2]: an axis is a line, so angle and angle + pi are one axis.
         angle = float(np.pi / 2 - np.mod(np.pi / 2 - angle, np.pi))
-        object.__setattr__(self, "center", _frozen(center))
-        object.__setattr__(self, "semi_axes", _frozen(semi))
-        object.__setattr__(self, "angle", angle)
+        self.__dict__.update(center=_frozen(center), semi_axes=_frozen(semi), angle=angle)
 
     @property
     def axes(self) -> np.ndarray:
@@ -304,8 +311,7 @@ class Sphere(_Shape):
     def __post_init__(self):
         center = _checks.shaped(self.center, (3,), "center", "metres", leading=0)
         radius = _checks.positive(self.radius, "radius", "a length in metres")
-        object.__setattr__(self, "center", _frozen(center))
-        object.__setattr__(self, "radius", radius)
+        self.__dict__.update(center=_frozen(center), radius=radius)
 
     @property
     def radii(self) -> np.ndarray:
@@ -366,21 +372,6 @@ def conic_matrices(coefficients) -> tuple[np.ndarray, np.ndarray, float]:
     """
     a, b, c, d, e, f = coefficient_vector(coefficients, 6, "conic")
     return np.array([[a, b / 2], [b / 2, c]]), np.array([d, e]), float(f)
-
-
-def _quadric_from_geometry(center, radii, axes) -> np.ndarray:
-    A = (axes / radii**2) @ axes.T
-    b = -A @ center
-    return np.concatenate([A[[0, 1, 2, 1, 0, 0], [0, 1, 2, 2, 2, 1]], b, [-b @ center - 1.0]])
-
-
-def _conic_from_geometry(center, semi, angle) -> np.ndarray:
-    c, s = np.cos(angle), np.sin(angle)
-    axes = np.array([[c, -s], [s, c]])
-    A = (axes / semi**2) @ axes.T
-    lin = -2 * A @ center
-    f = float(center @ A @ center) - 1.0
-    return np.array([A[0, 0], 2 * A[0, 1], A[1, 1], *lin, f])
 
 
 def _center_and_axes(A: np.ndarray, half_linear: np.ndarray, const: float, what: str,

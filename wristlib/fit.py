@@ -648,13 +648,19 @@ def ellipsoid_intervals(points, ellipsoid: Ellipsoid | None = None, *, level: fl
             raise FitError(f"no bias correction: {err}; pass correct_bias=False") from None
         bias = _refinement_bias(prepared.points, ellipsoid, covariance, int(bias_pairs), seed)
     if method == "jacobian":
-        radii, center = _jacobian_interval(prepared, ellipsoid, level)
+        bounds = _jacobian_interval(prepared, ellipsoid, level)
         n_resamples = 0
     else:
-        radii, center = _bootstrap_interval(prepared.points, ellipsoid, level, int(n_resamples),
-                                            int(block_frames), seed)
-    return EllipsoidInterval(ellipsoid, radii - bias[3:, None], center - bias[:3, None],
-                             float(level), method, int(n_resamples), bias[3:], bias[:3])
+        bounds = _bootstrap_interval(prepared.points, ellipsoid, level, int(n_resamples),
+                                     int(block_frames), seed)
+    bounds = bounds - bias[:, None]  # rows: centre (3), radii (3)
+    return EllipsoidInterval(ellipsoid, bounds[3:], bounds[:3], float(level), method,
+                             int(n_resamples), bias[3:], bias[:3])
+
+
+def _estimate(ellipsoid: Ellipsoid) -> np.ndarray:
+    """(6,) what the intervals are about: the centre, then the radii."""
+    return np.concatenate([ellipsoid.center, ellipsoid.radii])
 
 
 def _refinement_bias(points, ellipsoid, covariance, pairs, seed):
@@ -673,8 +679,7 @@ def _refinement_bias(points, ellipsoid, covariance, pairs, seed):
                 raise FitError(f"the bias correction's refit failed ({err}): the points do "
                                f"not determine the ellipsoid well enough for an interval; "
                                f"pass correct_bias=False to see the uncorrected one") from None
-            shifts.append(np.concatenate([refit.center - ellipsoid.center,
-                                          refit.radii - ellipsoid.radii]))
+            shifts.append(_estimate(refit) - _estimate(ellipsoid))
     return np.mean(shifts, axis=0)
 
 
@@ -697,10 +702,8 @@ def _jacobian_interval(prepared, ellipsoid, level):
     inverse = np.linalg.inv(normal)
     meat = (Js * residuals[:, None] ** 2).T @ Js * len(points) / (len(points) - 9)
     covariance = inverse @ meat @ inverse / np.outer(scale, scale)
-    half = norm.ppf((1 + level) / 2) * np.sqrt(np.diag(covariance))
-    estimate = np.concatenate([ellipsoid.center, ellipsoid.radii])
-    bounds = np.column_stack([estimate - half[:6], estimate + half[:6]])
-    return bounds[3:6], bounds[:3]
+    half = norm.ppf((1 + level) / 2) * np.sqrt(np.diag(covariance))[:6]
+    return np.column_stack([_estimate(ellipsoid) - half, _estimate(ellipsoid) + half])
 
 
 def _bootstrap_interval(points, ellipsoid, level, n_resamples, block, seed):
@@ -709,23 +712,20 @@ def _bootstrap_interval(points, ellipsoid, level, n_resamples, block, seed):
         raise FitError(f"{len(starts)} blocks of {block} frames are too few to resample; "
                        f"use shorter blocks or a longer capture")
     rng = np.random.default_rng(seed)
-    radii, centers, failed = [], [], 0
+    refits = []
     for _ in range(n_resamples):
         picked = rng.choice(starts, size=len(starts))
         idx = np.concatenate([np.arange(s, min(s + block, len(points))) for s in picked])
         try:
-            refit = refine_ellipsoid(points[idx], ellipsoid)
+            refits.append(_estimate(refine_ellipsoid(points[idx], ellipsoid)))
         except FitError:
-            failed += 1
-            continue
-        radii.append(refit.radii)
-        centers.append(refit.center)
+            pass  # counted as failed below
+    failed = n_resamples - len(refits)
     if failed > n_resamples / 10:
         raise FitError(f"{failed} of {n_resamples} bootstrap refits failed: the points do not "
                        f"determine the ellipsoid well enough for an interval")
     tail = 100 * (1 - level) / 2
-    return (np.percentile(radii, [tail, 100 - tail], axis=0).T,
-            np.percentile(centers, [tail, 100 - tail], axis=0).T)
+    return np.percentile(refits, [tail, 100 - tail], axis=0).T
 
 
 def fit_sphere(points, method: str = "geometric", *, nan_policy: str = "raise") -> Sphere:
