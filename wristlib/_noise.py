@@ -16,8 +16,6 @@ import numpy as np
 from ._checks import require
 from .errors import FitError
 
-__all__ = ["noise_covariance"]
-
 # Third-difference weights and their white-noise gain.
 _WEIGHTS = np.array([-1.0, 3.0, -3.0, 1.0])
 _GAIN = float(_WEIGHTS @ _WEIGHTS)

@@ -16,7 +16,7 @@ import numpy as np
 
 from ._checks import require
 from ._direct import _GRAM_FLOOR, tall_r_factor
-from ._shapes import FitError, _eigh, _query
+from ._shapes import FitError, _eigh
 
 NAN_POLICIES = ("raise", "omit")
 
@@ -181,8 +181,3 @@ def _check_spread(gram: np.ndarray, coordinates: np.ndarray, what: str) -> None:
             f"{ratio[-1]:.2g}); {_article(what)} {what} through them is not unique. Record "
             f"motion that leaves the plane (e.g. both flexion-extension and radial-ulnar "
             f"deviation)", FitError)
-
-
-# Points for a distance query: shape (..., dim), any number of leading axes, NaN and infinity
-# allowed; the same check as a shape's own evaluation points (a WristlibError, a ValueError).
-as_query_points = _query

@@ -21,8 +21,9 @@ from . import _checks
 from .errors import FitError, WristlibError
 
 
-def _query(points, dim: int) -> np.ndarray:
-    """Points at which to evaluate a shape: shape (..., dim) of real numbers; NaN allowed."""
+def as_query_points(points, dim: int) -> np.ndarray:
+    """Points at which to evaluate a shape or its distance: shape (..., dim) of real numbers,
+    any number of leading axes, NaN and infinity allowed; else a WristlibError."""
     array = _checks.real_array(points, "points", "positions in the shape's units")
     if array.ndim == 0 or array.shape[-1] != dim:
         raise WristlibError(f"points must have shape (..., {dim}), got {array.shape}")
@@ -74,7 +75,7 @@ class _Shape:
         return getattr(distance, f"distance_to_{type(self).__name__.lower()}")(points, self)[0]
 
     def _implicit(self, points, semi: np.ndarray) -> np.ndarray:
-        local = (_query(points, len(semi)) - self.center) @ self.axes / semi
+        local = (as_query_points(points, len(semi)) - self.center) @ self.axes / semi
         return np.sum(local**2, axis=-1) - 1.0
 
 

@@ -28,8 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _checks
-from ._points import as_query_points
-from ._shapes import Ellipse, Ellipsoid, Sphere
+from ._shapes import Ellipse, Ellipsoid, Sphere, as_query_points
 from .errors import WristlibError
 
 __all__ = ["distance_to_ellipse", "distance_to_ellipsoid", "distance_to_sphere"]
