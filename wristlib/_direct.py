@@ -138,8 +138,14 @@ def _reduce_by_qr(design: np.ndarray, n_quadratic: int, what: str):
     return (schur + schur.T) / 2, np.linalg.solve(r11, r12)
 
 
-def eigensystem(schur: np.ndarray, constraint: np.ndarray):
-    """Eigenvectors of ``C1^-1 schur`` with their eigenvalues and ``u^T C1 u``.
+def eigensystem(schur: np.ndarray, constraint: np.ndarray, what: str):
+    """Eigenvectors of ``C1^-1 schur`` with their eigenvalues and ``u^T C1 u``, and the one
+    to use.
+
+    The admissible eigenvector has ``u^T C1 u > 0`` and, among any such, the smallest
+    eigenvalue ``||D a||^2 / (a^T C a)``, which minimises eq. (5). On exact data the wanted
+    eigenvalue is 0 up to rounding and may come out of ``eig`` with either sign, so the sign of
+    the eigenvalue is not a safe test; the sign of the constraint is.
 
     Returns
     -------
@@ -150,6 +156,13 @@ def eigensystem(schur: np.ndarray, constraint: np.ndarray):
         Unit eigenvectors (columns), real parts.
     constraint_values : ndarray, shape (k,)
         ``u^T C1 u`` of each column.
+    chosen : int
+        The column of the admissible eigenvector.
+
+    Raises
+    ------
+    FitError
+        No eigenvector satisfies the constraint.
     """
     # LAPACK's dgeev directly: numpy's eig wrapper costs twice the 6 x 6 solve.
     eigenvalues, imaginary, _, vectors, info = lapack.dgeev(
@@ -160,23 +173,13 @@ def eigensystem(schur: np.ndarray, constraint: np.ndarray):
         pairs = np.flatnonzero(imaginary > 0)
         vectors[:, pairs + 1] = vectors[:, pairs]
         vectors /= np.linalg.norm(vectors, axis=0)
-    return eigenvalues, vectors, np.sum(vectors * (constraint @ vectors), axis=0)
-
-
-def choose(eigenvalues: np.ndarray, constraint_values: np.ndarray, what: str) -> int:
-    """Index of the admissible eigenvector: ``u^T C1 u > 0`` and the smallest eigenvalue.
-
-    On exact data the wanted eigenvalue is 0 up to rounding and may come out of ``eig`` with
-    either sign, so the sign of the eigenvalue is not a safe test; the sign of the constraint
-    is, and among any candidates the smallest eigenvalue ``||D a||^2 / (a^T C a)`` minimises
-    eq. (5).
-    """
+    constraint_values = np.sum(vectors * (constraint @ vectors), axis=0)
     values = eigenvalues.tolist()
     candidates = [j for j, c in enumerate(constraint_values.tolist()) if c > 1e-12]
     if not candidates:
         raise FitError(f"no eigenvector satisfies the {what} constraint: the points are "
                        "degenerate for this fit")
-    return min(candidates, key=values.__getitem__)
+    return eigenvalues, vectors, constraint_values, min(candidates, key=values.__getitem__)
 
 
 def constrained_fit(design: np.ndarray, scatter: np.ndarray, n_quadratic: int,
@@ -202,7 +205,6 @@ def constrained_fit(design: np.ndarray, scatter: np.ndarray, n_quadratic: int,
         The minimiser ``a``, scaled so that ``a^T C a = 1``.
     """
     schur, t = reduce_linear_block(design, scatter, n_quadratic, what)
-    eigenvalues, vectors, constraint_values = eigensystem(schur, constraint)
-    best = choose(eigenvalues, constraint_values, what)
+    eigenvalues, vectors, constraint_values, best = eigensystem(schur, constraint, what)
     u = vectors[:, best] / np.sqrt(constraint_values[best])
     return np.concatenate([u, -t @ u])

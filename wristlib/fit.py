@@ -33,7 +33,7 @@ from ._conic import (
     fit_conic,
     fit_ellipse,
 )
-from ._direct import choose, constrained_fit, eigensystem, reduce_linear_block
+from ._direct import constrained_fit, eigensystem, reduce_linear_block
 from ._noise import noise_covariance
 from ._points import checked_scatter, prepare, rows
 from ._shapes import (
@@ -245,10 +245,9 @@ def reduced_eigensystem(points, k: float = 4.0, *, nan_policy: str = "raise"):
     design, scatter = checked_scatter(prepared, _design_matrix, 6, "ellipsoid")
     constraint = _constraint(_check_k(k, search=False))
     schur, _ = reduce_linear_block(design, scatter, 6, "ellipsoid")
-    eigenvalues, vectors, constraint_values = eigensystem(schur, constraint)
+    eigenvalues, vectors, constraint_values, chosen = eigensystem(schur, constraint, "ellipsoid")
     return ReducedEigensystem(eigenvalues, vectors, constraint_values,
-                              np.sum(vectors * (schur @ vectors), axis=0),
-                              choose(eigenvalues, constraint_values, "ellipsoid"),
+                              np.sum(vectors * (schur @ vectors), axis=0), chosen,
                               prepared.mean, prepared.scale)
 
 
