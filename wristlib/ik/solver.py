@@ -227,12 +227,11 @@ def _finish(run: _Run, active, last: bool):
     run.code[active] = np.select(list(reasons.values()), [_CODES[r] for r in reasons], _RUNNING)
     if last:
         return active[:0], ()
-    active, Ja, ea, g = active[keep], Ja[keep], ea[keep], g[keep]
-    held = None if held is None else held[keep]
-    if active.size and np.any(escaped[keep]):
+    active = active[keep]
+    if np.any(escaped[keep]):
         # The escaped points moved: their Jacobian, residual and gradient are new.
-        Ja, ea, g, held, *_ = _classify(run, active)
-    return active, (Ja, ea, g, held)
+        return active, _classify(run, active)[:4]
+    return active, (Ja[keep], ea[keep], g[keep], None if held is None else held[keep])
 
 
 def _try_step(run: _Run, active, Ja, ea, g, held) -> None:
