@@ -44,6 +44,19 @@ def position_jacobian(joint, q) -> np.ndarray:
     -------
     ndarray, shape (..., 3, dof)
         Column ``k`` is ``∂p/∂q_k`` in metres per radian, in the parent frame.
+
+    Examples
+    --------
+    At θ = π/2, φ = 0 the child origin is at the tip of the x semi-axis of the paper's wrist
+    surface: θ moves it along −z, φ along y, each at the rate of that semi-axis (m/rad).
+
+    >>> import numpy as np
+    >>> from wristlib.joints import EllipsoidJoint
+    >>> J = position_jacobian(EllipsoidJoint([0.110, 0.0773, 0.0614]), [np.pi / 2, 0.0])
+    >>> J.round(6) + 0.0
+    array([[ 0.    ,  0.    ],
+           [ 0.    ,  0.0773],
+           [-0.0614,  0.    ]])
     """
     return _jacobian_from_S(joint, _as_q(q, _check_joint(joint), np.shape(q)[:-1], "q"))
 

@@ -34,6 +34,15 @@ def grid_guess(joint, targets, *, limits=None, samples: int | None = None) -> np
     Returns
     -------
     ndarray, shape (..., dof)
+
+    Examples
+    --------
+    With 4 samples per coordinate the grid's cell centres are at ±π/4 and ±3π/4:
+
+    >>> from wristlib.joints import EllipsoidJoint
+    >>> wrist = EllipsoidJoint([0.110, 0.0773, 0.0614])
+    >>> grid_guess(wrist, wrist.position([1.2, 0.3]), samples=4).round(4)
+    array([0.7854, 0.7854])
     """
     dof = _check_joint(joint)
     t = _as_points(targets, "targets")

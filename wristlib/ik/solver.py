@@ -317,6 +317,21 @@ def solve(joint, target, q0=None, *, damping: float = 1e-3, tol: float = 1e-10,
     ------
     WristlibError
         NaN or wrongly shaped targets, ``q0`` outside the limits, bad options.
+
+    Examples
+    --------
+    A target on the paper's wrist surface is reached; one 10 % farther out ends at the
+    closest surface point, the remaining distance being the error:
+
+    >>> from wristlib.joints import EllipsoidJoint
+    >>> wrist = EllipsoidJoint([0.110, 0.0773, 0.0614])
+    >>> target = wrist.position([1.2, 0.3])
+    >>> result = solve(wrist, target, q0=[1.0, 0.0])
+    >>> str(result.reason), result.q.round(9) + 0.0, bool(result.error <= 1e-10)
+    ('reached', array([1.2, 0.3]), True)
+    >>> far = solve(wrist, 1.1 * target, q0=[1.0, 0.0])
+    >>> str(far.reason), float(far.error.round(6))
+    ('closest', 0.009534)
     """
     opts = _options(joint, damping, tol, normal_tol, max_iterations, limits, curvature)
     t = _as_points(target, "target")

@@ -155,6 +155,18 @@ def track(joint, targets, q0=None, *, chunk: int | None = None, nan_policy: str 
     -------
     IKResult
         Fields with leading shape ``(n,)``.
+
+    Examples
+    --------
+    Five frames of flexion on the paper's wrist surface, from a known start:
+
+    >>> import numpy as np
+    >>> from wristlib.joints import EllipsoidJoint
+    >>> wrist = EllipsoidJoint([0.110, 0.0773, 0.0614])
+    >>> q = np.stack([np.linspace(0.8, 1.6, 5), np.zeros(5)], axis=-1)
+    >>> result = track(wrist, wrist.position(q), q0=[0.8, 0.0])
+    >>> result.reason.tolist(), result.q[:, 0].round(9) + 0.0
+    (['reached', 'reached', 'reached', 'reached', 'reached'], array([0.8, 1. , 1.2, 1.4, 1.6]))
     """
     opts = _options(joint, damping, tol, normal_tol, max_iterations, limits, curvature)
     # NaN is refused for nan_policy="raise" (and only then: another policy is refused next).
@@ -203,6 +215,16 @@ def signed_error(joint, result: IKResult, targets) -> np.ndarray:
         with the residual along the normal (reasons other than ``"reached"`` and
         ``"closest"``: at a limit, at a pole, at a saddle, out of iterations), since the side
         of the surface is not defined by such a residual.
+
+    Examples
+    --------
+    >>> from wristlib.ik import solve
+    >>> from wristlib.joints import EllipsoidJoint
+    >>> wrist = EllipsoidJoint([0.110, 0.0773, 0.0614])
+    >>> target = wrist.position([1.2, 0.3])
+    >>> [float(signed_error(wrist, solve(wrist, t, q0=[1.0, 0.0]), t).round(6))
+    ...  for t in (1.1 * target, 0.9 * target)]  # outside, inside
+    [0.009534, -0.009236]
     """
     _checks.require(isinstance(result, IKResult), f"result must be the IKResult of solve() or "
                     f"track(); got {type(result).__name__}.")
