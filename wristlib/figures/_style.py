@@ -6,8 +6,6 @@ scaled down and its text with it. :data:`LEGEND_PT` at that size is 14.6 px, no 
 body's smallest text (code and outputs, 14 px).
 """
 
-from __future__ import annotations
-
 #: The widest figure (inches) that the book's column shows unscaled at 100 dpi.
 COLUMN_WIDTH_IN = 6.8
 #: The legends' font size (points).
