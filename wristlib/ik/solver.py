@@ -46,7 +46,7 @@ _NORMAL_ROUNDING = 16
 _MAX_STEP = 0.5
 
 
-#: Why a solve stopped. ``converged`` is True for the first two.
+#: Why a solve stopped. ``converged`` is True for the first three.
 REASONS = {
     "reached": "the child origin is on the target (error <= tol)",
     "closest": "the residual is normal to the joint surface and the distance is a local "
