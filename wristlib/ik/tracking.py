@@ -91,7 +91,7 @@ def _track_frames(tracker: _Tracker) -> None:
         pending = tracker.pending()
         if pending.size == 0:
             break
-        before = tracker.state.q[pending].copy()
+        before = tracker.state.q[pending]  # (a copy: pending is an index array)
         tracker.run(pending, source=pending - 1)
         jumped = pending[np.max(np.abs(tracker.state.q[pending] - before), axis=-1) > _JUMP]
         if jumped.size:
