@@ -46,7 +46,7 @@ _NORMAL_ROUNDING = 16
 _MAX_STEP = 0.5
 
 
-#: Why a solve stopped. ``converged`` is True for the first two.
+#: Why a solve stopped. ``converged`` is True for the first three.
 REASONS = {
     "reached": "the child origin is on the target (error <= tol)",
     "closest": "the residual is normal to the joint surface and the distance is a local "
@@ -227,12 +227,11 @@ def _finish(run: _Run, active, last: bool):
     run.code[active] = np.select(list(reasons.values()), [_CODES[r] for r in reasons], _RUNNING)
     if last:
         return active[:0], ()
-    active, Ja, ea, g = active[keep], Ja[keep], ea[keep], g[keep]
-    held = None if held is None else held[keep]
-    if active.size and np.any(escaped[keep]):
+    active = active[keep]
+    if np.any(escaped[keep]):
         # The escaped points moved: their Jacobian, residual and gradient are new.
-        Ja, ea, g, held, *_ = _classify(run, active)
-    return active, (Ja, ea, g, held)
+        return active, _classify(run, active)[:4]
+    return active, (Ja[keep], ea[keep], g[keep], None if held is None else held[keep])
 
 
 def _try_step(run: _Run, active, Ja, ea, g, held) -> None:
@@ -318,6 +317,21 @@ def solve(joint, target, q0=None, *, damping: float = 1e-3, tol: float = 1e-10,
     ------
     WristlibError
         NaN or wrongly shaped targets, ``q0`` outside the limits, bad options.
+
+    Examples
+    --------
+    A target on the paper's wrist surface is reached; one 10 % farther out ends at the
+    closest surface point, the remaining distance being the error:
+
+    >>> from wristlib.joints import EllipsoidJoint
+    >>> wrist = EllipsoidJoint([0.110, 0.0773, 0.0614])
+    >>> target = wrist.position([1.2, 0.3])
+    >>> result = solve(wrist, target, q0=[1.0, 0.0])
+    >>> str(result.reason), result.q.round(9) + 0.0, bool(result.error <= 1e-10)
+    ('reached', array([1.2, 0.3]), True)
+    >>> far = solve(wrist, 1.1 * target, q0=[1.0, 0.0])
+    >>> str(far.reason), float(far.error.round(6))
+    ('closest', 0.009534)
     """
     opts = _options(joint, damping, tol, normal_tol, max_iterations, limits, curvature)
     t = _as_points(target, "target")
