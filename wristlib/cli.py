@@ -198,10 +198,14 @@ def _coverage(args) -> int:
     return 0
 
 
+# design's options: (name, default, help); the chart's command names those not at the default.
+_DESIGN_OPTIONS = (("captures", 1, "captures per protocol (1)"),
+                   ("seed", 2009, "first seed (2009)"))
+
+
 def _add_design(design) -> None:
     design.add_argument("out", metavar="OUT.json")
-    _add_options(design, (("captures", 1, "captures per protocol (1)"),
-                          ("seed", 2009, "first seed (2009)")))
+    _add_options(design, _DESIGN_OPTIONS)
 
 
 def _design(args) -> int:
@@ -209,9 +213,8 @@ def _design(args) -> int:
 
     _folder_exists(args.out)
     chart = design_chart(captures=args.captures, seed=args.seed)
-    options = "".join(f" --{name} {value}" for name, value, default in
-                      (("captures", args.captures, 1), ("seed", args.seed, 2009))
-                      if value != default)
+    options = "".join(f" --{name} {getattr(args, name)}" for name, default, _ in _DESIGN_OPTIONS
+                      if getattr(args, name) != default)
     chart["command"] = f"wristlib design {args.out}{options}"
     write_chart(args.out, chart)
     failed = sum(row["captures"] == 0 for row in chart["rows"])

@@ -292,12 +292,12 @@ def _joints(model_el: ET.Element, model: WristModel) -> None:
     ET.SubElement(wrist, "radii_x_y_z").text = _vec(model.radii)
 
 
-def osim_xml(model: WristModel, name: str = "wrist") -> str:
+def osim_xml(model: WristModel) -> str:
     """The ``.osim`` document (OpenSim 4) of a :class:`WristModel`, as text."""
     require(isinstance(model, WristModel), f"model must be a WristModel (wrist_model()); got "
                                            f"{type(model).__name__}")
     document = ET.Element("OpenSimDocument", Version=OSIM_DOCUMENT_VERSION)
-    model_el = _sub(document, "Model", _check_name(name),
+    model_el = _sub(document, "Model", "wrist",
                     credits="written by wristlib from an ellipsoid fit",
                     notes="Masses and inertias are placeholders, not estimates. The wrist is "
                           "OpenSim's EllipsoidJoint with the fitted radii; its third rotation "
@@ -326,10 +326,10 @@ def _output(path, suffix: str, kind: str, what: str) -> Path:
     return path
 
 
-def write_osim(path, model: WristModel, name: str = "wrist") -> Path:
+def write_osim(path, model: WristModel) -> Path:
     """Write :func:`osim_xml` to ``path`` (``.osim``); returns the path."""
     path = _output(path, ".osim", "an OpenSim model file", "the model")
-    path.write_text(osim_xml(model, name), encoding="utf-8")
+    path.write_text(osim_xml(model), encoding="utf-8")
     return path
 
 

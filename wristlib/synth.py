@@ -79,6 +79,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _checks, lie
+from ._checks import positive, require
 from .capture import Capture
 from .errors import FileFormatError, WristlibError
 
@@ -158,7 +159,12 @@ def _tolist(value):
     return value.tolist()
 
 
-# How a truth file's fields that are neither arrays nor floats are read (by key).
+# How a truth file's fields are read (by key): arrays by their shape ((-1,): one value per
+# frame), the others by a converter, float when the key is in neither table.
+_SHAPES = {"flexion_rad": (-1,), "deviation_rad": (-1,), "flexion_range_rad": (2,),
+           "deviation_range_rad": (2,), "center": (3,), "axes": (3, 3), "radii": (3,),
+           "depression_center_rad": (2,), "flexion_axis_point": (3,), "flexion_axis": (3,),
+           "deviation_axis_point": (3,), "deviation_axis": (3,), "marker_rest": (3,)}
 _CONVERT = {"seed": int, "n_frames": int, "mechanism": str, "parametrisation": str,
             "segments": lambda value: tuple(dict(seg) for seg in value),
             "forearm_markers": lambda value: {str(name): np.asarray(xyz, float).reshape(3)
@@ -170,8 +176,8 @@ class _Truth:
     """What the two truths share: their common fields, reading by key, JSON and its checks.
 
     A subclass is a frozen dataclass whose own fields come first in its files (``_LEAD`` of
-    them before the common ones, the rest after); ``_SHAPES`` gives the shape of its array
-    fields (``(-1,)``: one value per frame), ``_check`` what its fields must satisfy together.
+    them before the common ones, the rest after); ``_check`` says what its fields must satisfy
+    together. A file's fields are read through ``_SHAPES`` and ``_CONVERT``.
     """
 
     noise_m: float
@@ -189,8 +195,6 @@ class _Truth:
     soft_tissue_m: float
     dropout_fraction: float
 
-    _SHAPES = {"flexion_rad": (-1,), "deviation_rad": (-1,), "flexion_range_rad": (2,),
-               "deviation_range_rad": (2,)}
     _LEAD = 0
 
     def __getitem__(self, key: str):
@@ -222,14 +226,13 @@ class _Truth:
         WristlibError
             A field missing, of the wrong type or shape, or inconsistent with the others.
         """
-        require = _checks.require
         require(isinstance(data, dict), f"a truth is a JSON object of fields; got "
                                         f"{type(data).__name__}")
         names = {f.name for f in fields(cls)}
         missing = sorted(names - set(data) - {"parametrisation"})
         kind = "two-axis truth" if cls is TwoAxisTruth else "truth"
         require(not missing, f"the {kind} lacks the field(s) {missing}")
-        values = {key: cls._field(key, data[key]) for key in names & set(data)}
+        values = {key: _read_field(key, data[key]) for key in names & set(data)}
         require(values["rate_hz"] > 0, f"the truth's rate_hz must be positive, got "
                                        f"{values['rate_hz']}")
         n = values["n_frames"]
@@ -241,21 +244,6 @@ class _Truth:
                     f"needs name, start_s and stop_s; got {seg}")
         cls._check(values)
         return cls(**values)
-
-    @classmethod
-    def _field(cls, key: str, value):
-        """One field of a truth file as the dataclass holds it."""
-        shape = (_Truth._SHAPES | cls._SHAPES).get(key)
-        if shape == (-1,):
-            return _checks.shaped(value, (), f"the truth's {key}", "radians, one per frame",
-                                  leading=1)
-        if shape is not None:
-            return _checks.shaped(value, shape, f"the truth's {key}", "SI units", leading=0)
-        try:
-            return _CONVERT.get(key, float)(value)
-        except (TypeError, ValueError, AttributeError) as err:
-            raise WristlibError(f"the truth's field {key!r} is malformed ({value!r:.60}): "
-                                f"{err}") from None
 
     @classmethod
     def _check(cls, values: dict) -> None:
@@ -310,13 +298,12 @@ class CaptureTruth(_Truth):
     parametrisation: str = ("p' = center + axes @ diag(radii) @ (cos(dev) cos(flex), "
                             "cos(dev) sin(flex), sin(dev)) - depression * normal")
 
-    _SHAPES = {"center": (3,), "axes": (3, 3), "radii": (3,), "depression_center_rad": (2,)}
     _LEAD = 3
 
     @classmethod
     def _check(cls, values: dict) -> None:
-        _checks.require(np.all(values["radii"] > 0), f"the truth's radii must be positive, got "
-                                                     f"{values['radii'].tolist()}")
+        require(np.all(values["radii"] > 0), f"the truth's radii must be positive, got "
+                                             f"{values['radii'].tolist()}")
         _checks.rotation(values["axes"], "the truth's axes", "its columns are the unit axes")
 
 
@@ -362,25 +349,30 @@ class TwoAxisTruth(_Truth):
                             "(c1, a1) the flexion axis, (c2, a2) the deviation axis at rest, "
                             "m0 the marker at rest")
 
-    _SHAPES = {"flexion_axis_point": (3,), "flexion_axis": (3,), "deviation_axis_point": (3,),
-               "deviation_axis": (3,), "marker_rest": (3,)}
     _LEAD = 8
 
     @classmethod
     def _check(cls, values: dict) -> None:
-        _checks.require(values["mechanism"] == "two_axis", f"a two-axis truth has mechanism "
-                        f"'two_axis', got {values['mechanism']!r}")
+        require(values["mechanism"] == "two_axis", f"a two-axis truth has mechanism "
+                f"'two_axis', got {values['mechanism']!r}")
         for key in ("flexion_axis", "deviation_axis"):
-            _checks.require(abs(np.linalg.norm(values[key]) - 1) <= 1e-9,
-                            f"the truth's {key} must be a unit vector")
+            require(abs(np.linalg.norm(values[key]) - 1) <= 1e-9,
+                    f"the truth's {key} must be a unit vector")
 
 
-def _check_range(name: str, value) -> np.ndarray:
-    pair = np.asarray(value, dtype=float).reshape(-1)
-    _checks.require(pair.size == 2 and -np.pi / 2 < pair[0] < 0 < pair[1] < np.pi / 2,
-                    f"{name} must be (lowest, highest) radians with -pi/2 < lowest < 0 < "
-                    f"highest < pi/2 (neutral inside), got {value!r}")
-    return pair
+def _read_field(key: str, value):
+    """One field of a truth file as the truths hold it."""
+    shape = _SHAPES.get(key)
+    if shape == (-1,):
+        return _checks.shaped(value, (), f"the truth's {key}", "radians, one per frame",
+                              leading=1)
+    if shape is not None:
+        return _checks.shaped(value, shape, f"the truth's {key}", "SI units", leading=0)
+    try:
+        return _CONVERT.get(key, float)(value)
+    except (TypeError, ValueError, AttributeError) as err:
+        raise WristlibError(f"the truth's field {key!r} is malformed ({value!r:.60}): "
+                            f"{err}") from None
 
 
 def ellipsoid_point(flexion_rad, deviation_rad, center, axes, radii) -> np.ndarray:
@@ -495,8 +487,8 @@ def segment_mask(truth: CaptureTruth, name: str) -> np.ndarray:
     """(n_frames,) bool: the frames of the motion segment ``name`` (e.g. flexion_extension)."""
     time = np.arange(truth.n_frames) / truth.rate_hz
     found = [i for i, seg in enumerate(truth.segments) if seg["name"] == name]
-    _checks.require(found, f"no segment {name!r}; the segments are "
-                           f"{', '.join(seg['name'] for seg in truth.segments)}")
+    require(found, f"no segment {name!r}; the segments are "
+                   f"{', '.join(seg['name'] for seg in truth.segments)}")
     return np.any([_in_segment(truth.segments, i, time) for i in found], axis=0)
 
 
@@ -704,7 +696,6 @@ def _parameters(a: dict) -> dict:
 
     Also ``n_frames``, ``duration_s`` (of whole frames) and ``forearm_markers``.
     """
-    require, positive = _checks.require, _checks.positive
     p = _mechanism(a)
     rate = p["rate_hz"] = positive(a["rate_hz"], "rate_hz", "hertz")
     n = p["n_frames"] = int(round(positive(a["duration_s"], "duration_s", "seconds") * rate))
@@ -746,7 +737,10 @@ def _parameters(a: dict) -> dict:
     require(p["forearm_motion"] <= 3, f"forearm_motion {p['forearm_motion']} is beyond 3 times "
                                       f"a natural sway; the forearm would turn over")
     for name in ("flexion_range_rad", "deviation_range_rad"):
-        p[name] = _check_range(name, a[name])
+        pair = p[name] = np.asarray(a[name], dtype=float).reshape(-1)
+        require(pair.size == 2 and -np.pi / 2 < pair[0] < 0 < pair[1] < np.pi / 2,
+                f"{name} must be (lowest, highest) radians with -pi/2 < lowest < 0 < highest < "
+                f"pi/2 (neutral inside), got {a[name]!r}")
     p["seed"] = _checks.count(a["seed"], "seed", "a non-negative integer")
     p["forearm_markers"] = {m: np.asarray(xyz, float) for m, xyz in FOREARM_MARKERS_M.items()}
     return p
@@ -755,29 +749,28 @@ def _parameters(a: dict) -> dict:
 def _mechanism(a: dict) -> dict:
     """The mechanism's canonical name and offset and skew; the other one's parameters refused."""
     name = a["mechanism"].replace("-", "_") if isinstance(a["mechanism"], str) else a["mechanism"]
-    _checks.require(name in MECHANISMS, f"mechanism must be one of {', '.join(MECHANISMS)} (or "
-                                        f"two-axis), got {a['mechanism']!r}")
-    if name == "ellipsoid":
-        _checks.require(a["offset_m"] == TWO_AXIS_OFFSET_M and a["skew_rad"] == TWO_AXIS_SKEW_RAD,
-                        "offset_m and skew_rad describe the two-axis wrist; pass "
-                        "mechanism='two_axis' to use them")
-        return {"mechanism": name}
-    _checks.require(np.allclose(np.asarray(a["radii_m"], float), PAPER_RADII_M)
-                    and a["depression_depth_m"] == 0, "radii_m and depression_depth_m describe "
-                    "the ellipsoid; the two-axis wrist is set by offset_m and skew_rad")
+    require(name in MECHANISMS, f"mechanism must be one of {', '.join(MECHANISMS)} (or "
+                                f"two-axis), got {a['mechanism']!r}")
     out = {"mechanism": name}
+    if name == "ellipsoid":
+        require(a["offset_m"] == TWO_AXIS_OFFSET_M and a["skew_rad"] == TWO_AXIS_SKEW_RAD,
+                "offset_m and skew_rad describe the two-axis wrist; pass mechanism='two_axis' "
+                "to use them")
+        return out
+    require(np.allclose(np.asarray(a["radii_m"], float), PAPER_RADII_M)
+            and a["depression_depth_m"] == 0, "radii_m and depression_depth_m describe the "
+            "ellipsoid; the two-axis wrist is set by offset_m and skew_rad")
     for label, bound in (("offset_m", 0.05), ("skew_rad", np.pi / 6)):
         out[label] = _checks.number(a[label], label, "SI units")
-        _checks.require(abs(out[label]) < bound, f"{label} must be a finite number of magnitude "
-                        f"below {bound:.3g} (SI units), got {a[label]!r}; did you give "
-                        f"millimetres or degrees?")
+        require(abs(out[label]) < bound, f"{label} must be a finite number of magnitude below "
+                f"{bound:.3g} (SI units), got {a[label]!r}; did you give millimetres or degrees?")
     return out
 
 
 def save_truth(path, truth: CaptureTruth | TwoAxisTruth) -> Path:
     """Write the truth as JSON (arrays as lists, SI units); returns the path."""
-    _checks.require(isinstance(truth, _Truth), f"save_truth needs the CaptureTruth of "
-                                               f"simulate_capture; got {type(truth).__name__}")
+    require(isinstance(truth, _Truth), f"save_truth needs the CaptureTruth of simulate_capture; "
+                                       f"got {type(truth).__name__}")
     path = Path(path)
     # One field per line, each value compact: readable at the top, short for the long arrays.
     items = [f"  {json.dumps(key)}: {json.dumps(value)}" for key, value in truth.to_dict().items()]
