@@ -192,6 +192,12 @@ def forearm_markers(capture: Capture, forearm: Sequence[str]) -> dict[str, np.nd
     each at one place, and the mean is the least-squares one. By eq. (1) ``q1`` is at the
     origin, ``q2`` on ``x'`` and ``q3`` in the ``x'z'`` plane in every frame, so in the mean.
     """
+    return _forearm(capture, forearm)[0]
+
+
+def _forearm(capture: Capture, forearm: Sequence[str]) -> tuple[dict, np.ndarray]:
+    """:func:`forearm_markers` and the forearm's pose (FreeJoint coordinates) in the first
+    frame where the forearm frame is defined."""
     names = [capture.resolve(name) for name in forearm]
     q = [capture.marker(name) for name in names]
     R, origin = forearm_frame(*q)
@@ -199,15 +205,10 @@ def forearm_markers(capture: Capture, forearm: Sequence[str]) -> dict[str, np.nd
     valid = np.all([np.isfinite(p).all(axis=1) for p in local], axis=0)
     require(np.any(valid), "no frame has the three forearm markers and a defined forearm frame, "
                            "so they cannot be placed on the forearm body")
-    return {name: p[valid].mean(axis=0) for name, p in zip(names, local, strict=True)}
-
-
-def _first_forearm_pose(capture: Capture, forearm: Sequence[str]) -> np.ndarray:
-    R, origin = forearm_frame(*(capture.marker(capture.resolve(n)) for n in forearm))
-    valid = np.flatnonzero(np.isfinite(R).all(axis=(1, 2)) & np.isfinite(origin).all(axis=1))
-    first = valid[0]
+    first = np.flatnonzero(valid)[0]
     # eq. (1)'s R has the forearm axes as rows: its transpose is the forearm's orientation
-    return np.concatenate([xyz_angles(R[first].T), origin[first]])
+    pose = np.concatenate([xyz_angles(R[first].T), origin[first]])
+    return {name: p[valid].mean(axis=0) for name, p in zip(names, local, strict=True)}, pose
 
 
 def _check_name(name: str) -> str:
@@ -236,9 +237,8 @@ def wrist_model(ellipsoid: Ellipsoid, capture: Capture, points,
     require(isinstance(capture, Capture), f"capture must be a Capture; got "
                                           f"{type(capture).__name__}")
     try:
-        markers = forearm_markers(capture, forearm)
+        markers, default = _forearm(capture, forearm)
         hand_name = capture.resolve(hand)
-        default = _first_forearm_pose(capture, forearm)
     except WristlibError as err:  # kept a MarkerNotFoundError when it is one
         raise type(err)(f"cannot place the markers on the model: {err}") from None
     for name in (*markers, hand_name):
