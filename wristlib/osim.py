@@ -211,11 +211,10 @@ def _forearm(capture: Capture, forearm: Sequence[str]) -> tuple[dict, np.ndarray
     return {name: p[valid].mean(axis=0) for name, p in zip(names, local, strict=True)}, pose
 
 
-def _check_name(name: str) -> str:
+def _check_name(name: str) -> None:
     require(isinstance(name, str) and name and not any(c in name for c in _BAD_NAME_CHARACTERS),
             f"marker name {name!r} cannot name an OpenSim marker: it must be non-empty and free "
             f"of spaces and of / \\ * +")
-    return name
 
 
 def wrist_model(ellipsoid: Ellipsoid, capture: Capture, points,
