@@ -274,7 +274,7 @@ def main(argv=None) -> int:
     """Run the command line; returns the exit status."""
     parser = build_parser()
     try:
-        args = parser.parse_args(sys.argv[1:] if argv is None else list(argv))
+        args = parser.parse_args(argv)  # None: sys.argv[1:]
     except SystemExit as exit_:
         return int(exit_.code or 0)
     # Warnings are recorded, not left to Python's default display, so that they can be shown

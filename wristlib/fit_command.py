@@ -307,12 +307,12 @@ def _lines(report: dict, result: dict) -> list[str]:
     lines += _describe("sphere", report["sphere"])
     lines.append(f"sphere centre is {report['sphere_center_offset_m'] * 100:.3f} cm from the "
                  f"{'refined' if refined is not None else 'algebraic'} ellipsoid's centre")
-    return lines + _written(report, result["markers"])
+    return lines + _written(report)
 
 
-def _written(report: dict, markers) -> list[str]:
+def _written(report: dict) -> list[str]:
     """One line per file written."""
-    where = " in the left arm's own forearm frame, unmirrored" if markers.mirrored else ""
+    where = " in the left arm's own forearm frame, unmirrored" if report["mirrored"] else ""
     says = {"figure": ("Figure 3", ""), "mesh": ("the joint surface", ""),
             "osim": ("the OpenSim model", f"{where} (masses and inertias are placeholders)"),
             "trc": ("the capture as TRC", "")}
