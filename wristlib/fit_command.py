@@ -96,17 +96,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="also write the capture as a TRC for OpenSim (mm, tab-separated)")
 
 
-def _choose_markers(capture, forearm, hand, markerset, side):
-    from .markersets import explicit, resolve
-
-    if markerset is not None:
-        require(forearm is None and hand is None, "give either a marker set (--markerset) or "
-                "the markers (--forearm, --hand), not both")
-        require(side is not None, f"--markerset {markerset} needs --side R or --side L")
-        return resolve(capture, markerset, side)
-    return explicit(capture, forearm or ("q1", "q2", "q3"), hand or "p", side or "")
-
-
 def read_wrist(path, forearm=None, hand=None, markerset=None, side=None, units=None):
     """Read a capture and its wrist markers (shared with ``wristlib compare``).
 
@@ -122,12 +111,17 @@ def read_wrist(path, forearm=None, hand=None, markerset=None, side=None, units=N
         The warnings of the reader and of the forearm-rigidity check.
     """
     from .capture import read_capture
-    from .markersets import hand_points
+    from .markersets import explicit, hand_points, resolve
 
+    if markerset is not None:
+        require(forearm is None and hand is None, "give either a marker set (--markerset) or "
+                "the markers (--forearm, --hand), not both")
+        require(side is not None, f"--markerset {markerset} needs --side R or --side L")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         capture = read_capture(path, units=units)
-        markers = _choose_markers(capture, forearm, hand, markerset, side)
+        markers = (resolve(capture, markerset, side) if markerset is not None
+                   else explicit(capture, forearm or ("q1", "q2", "q3"), hand or "p", side or ""))
         require(markers.hand not in markers.forearm, f"the hand marker {markers.hand!r} is one "
                 f"of the forearm markers; it does not move relative to the forearm", FitError)
         points, valid = hand_points(capture, markers)
