@@ -192,6 +192,12 @@ def forearm_markers(capture: Capture, forearm: Sequence[str]) -> dict[str, np.nd
     each at one place, and the mean is the least-squares one. By eq. (1) ``q1`` is at the
     origin, ``q2`` on ``x'`` and ``q3`` in the ``x'z'`` plane in every frame, so in the mean.
     """
+    return _forearm(capture, forearm)[0]
+
+
+def _forearm(capture: Capture, forearm: Sequence[str]) -> tuple[dict, np.ndarray]:
+    """:func:`forearm_markers` and the forearm's pose (FreeJoint coordinates) in the first
+    frame where the forearm frame is defined."""
     names = [capture.resolve(name) for name in forearm]
     q = [capture.marker(name) for name in names]
     R, origin = forearm_frame(*q)
@@ -199,22 +205,16 @@ def forearm_markers(capture: Capture, forearm: Sequence[str]) -> dict[str, np.nd
     valid = np.all([np.isfinite(p).all(axis=1) for p in local], axis=0)
     require(np.any(valid), "no frame has the three forearm markers and a defined forearm frame, "
                            "so they cannot be placed on the forearm body")
-    return {name: p[valid].mean(axis=0) for name, p in zip(names, local, strict=True)}
-
-
-def _first_forearm_pose(capture: Capture, forearm: Sequence[str]) -> np.ndarray:
-    R, origin = forearm_frame(*(capture.marker(capture.resolve(n)) for n in forearm))
-    valid = np.flatnonzero(np.isfinite(R).all(axis=(1, 2)) & np.isfinite(origin).all(axis=1))
-    first = valid[0]
+    first = np.flatnonzero(valid)[0]
     # eq. (1)'s R has the forearm axes as rows: its transpose is the forearm's orientation
-    return np.concatenate([xyz_angles(R[first].T), origin[first]])
+    pose = np.concatenate([xyz_angles(R[first].T), origin[first]])
+    return {name: p[valid].mean(axis=0) for name, p in zip(names, local, strict=True)}, pose
 
 
-def _check_name(name: str) -> str:
+def _check_name(name: str) -> None:
     require(isinstance(name, str) and name and not any(c in name for c in _BAD_NAME_CHARACTERS),
             f"marker name {name!r} cannot name an OpenSim marker: it must be non-empty and free "
             f"of spaces and of / \\ * +")
-    return name
 
 
 def wrist_model(ellipsoid: Ellipsoid, capture: Capture, points,
@@ -236,9 +236,8 @@ def wrist_model(ellipsoid: Ellipsoid, capture: Capture, points,
     require(isinstance(capture, Capture), f"capture must be a Capture; got "
                                           f"{type(capture).__name__}")
     try:
-        markers = forearm_markers(capture, forearm)
+        markers, default = _forearm(capture, forearm)
         hand_name = capture.resolve(hand)
-        default = _first_forearm_pose(capture, forearm)
     except WristlibError as err:  # kept a MarkerNotFoundError when it is one
         raise type(err)(f"cannot place the markers on the model: {err}") from None
     for name in (*markers, hand_name):
@@ -292,12 +291,12 @@ def _joints(model_el: ET.Element, model: WristModel) -> None:
     ET.SubElement(wrist, "radii_x_y_z").text = _vec(model.radii)
 
 
-def osim_xml(model: WristModel, name: str = "wrist") -> str:
+def osim_xml(model: WristModel) -> str:
     """The ``.osim`` document (OpenSim 4) of a :class:`WristModel`, as text."""
     require(isinstance(model, WristModel), f"model must be a WristModel (wrist_model()); got "
                                            f"{type(model).__name__}")
     document = ET.Element("OpenSimDocument", Version=OSIM_DOCUMENT_VERSION)
-    model_el = _sub(document, "Model", _check_name(name),
+    model_el = _sub(document, "Model", "wrist",
                     credits="written by wristlib from an ellipsoid fit",
                     notes="Masses and inertias are placeholders, not estimates. The wrist is "
                           "OpenSim's EllipsoidJoint with the fitted radii; its third rotation "
@@ -326,10 +325,10 @@ def _output(path, suffix: str, kind: str, what: str) -> Path:
     return path
 
 
-def write_osim(path, model: WristModel, name: str = "wrist") -> Path:
+def write_osim(path, model: WristModel) -> Path:
     """Write :func:`osim_xml` to ``path`` (``.osim``); returns the path."""
     path = _output(path, ".osim", "an OpenSim model file", "the model")
-    path.write_text(osim_xml(model, name), encoding="utf-8")
+    path.write_text(osim_xml(model), encoding="utf-8")
     return path
 
 
