@@ -16,10 +16,11 @@ import pytest
 
 from wristlib.errors import WristlibError
 from wristlib.figures.fitting import figure3, figure3_data
-from wristlib.figures.joints import PAPER_RADII, circumduction_q, figure8, figure8_data
+from wristlib.figures.joints import circumduction_q, figure8, figure8_data
 from wristlib.fit import Ellipsoid, Sphere
 from wristlib.joints import EllipsoidJoint
 from wristlib.mesh import sample_surface
+from wristlib.synth import PAPER_RADII_M
 
 E = Ellipsoid(center=[0.135, 0.018, 0.004], radii=[0.110, 0.0773, 0.0614], axes=np.eye(3))
 S = Sphere(center=[0.17, 0.01, 0.007], radius=0.069)
@@ -66,8 +67,8 @@ def test_figure3_data_checks_like_figure3():
 
 
 def test_figure8_data_is_the_joint():
-    data = figure8_data(PAPER_RADII, "normal", 6)
-    joint = EllipsoidJoint(PAPER_RADII)
+    data = figure8_data(PAPER_RADII_M, "normal", 6)
+    joint = EllipsoidJoint(PAPER_RADII_M)
     q = circumduction_q(6)
     assert np.allclose(data["q"], q)
     assert np.allclose(data["frames"][:, :3, :3], joint.G(q)[:, :3, :3])
@@ -75,9 +76,9 @@ def test_figure8_data_is_the_joint():
     assert np.allclose(data["path"], joint.position(circumduction_q(120)) * 100)
     x, y, z = data["wireframe"]
     assert np.allclose((x / 11.0) ** 2 + (y / 7.73) ** 2 + (z / 6.14) ** 2, 1.0)
-    assert len(figure8(PAPER_RADII, n_frames=6).axes) == 1
+    assert len(figure8(PAPER_RADII_M, n_frames=6).axes) == 1
     with pytest.raises(WristlibError, match="n_frames"):
-        figure8_data(PAPER_RADII, n_frames=0)
+        figure8_data(PAPER_RADII_M, n_frames=0)
 
 
 def test_interactive_figure3_draws_the_same_numbers(interactive):
@@ -94,7 +95,7 @@ def test_interactive_figure3_draws_the_same_numbers(interactive):
 
 
 def test_interactive_figure8_draws_every_child_frame(interactive):
-    data = figure8_data(PAPER_RADII, "sphere", 5)
+    data = figure8_data(PAPER_RADII_M, "sphere", 5)
     fig = interactive.figure8(data)
     children = [t for t in fig.data if t.legendgroup == "child"]
     assert len(children) == 5 * 3

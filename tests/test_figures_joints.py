@@ -12,6 +12,7 @@ import pytest
 from wristlib.errors import WristlibError
 from wristlib.figures import joints as figures
 from wristlib.joints import HingeJoint, SimbodyEllipsoidJoint
+from wristlib.synth import PAPER_RADII_M
 
 
 @pytest.mark.parametrize("n", [2.5, -1, 0, None, "36", True])
@@ -42,7 +43,7 @@ def test_animation_needs_a_two_variable_ellipsoid_joint_and_a_positive_interval(
     with pytest.raises(WristlibError, match="got HingeJoint"):
         figures.circumduction_animation(HingeJoint())
     with pytest.raises(WristlibError, match="got SimbodyEllipsoidJoint"):
-        figures.circumduction_animation(SimbodyEllipsoidJoint(figures.PAPER_RADII))
+        figures.circumduction_animation(SimbodyEllipsoidJoint(PAPER_RADII_M))
     with pytest.raises(WristlibError, match="interval_ms"):
         figures.circumduction_animation(interval_ms=-5)
 

@@ -27,14 +27,13 @@ from ..joints import (
     scaled_point_angle_as_printed,
     wrist_q,
 )
+from ..synth import PAPER_RADII_M
 from ._style import COLUMN_WIDTH_IN, LEGEND_PT
 
-__all__ = ["PAPER_RADII", "WRIST_FLEXION_RANGE", "WRIST_DEVIATION_RANGE", "circumduction_q",
+__all__ = ["WRIST_FLEXION_RANGE", "WRIST_DEVIATION_RANGE", "circumduction_q",
            "figure5", "figure6", "figure7", "figure8", "figure8_data", "conventions_figure",
            "circumduction_animation"]
 
-#: The paper's fitted semi-axes (Section 3.3), metres.
-PAPER_RADII = (0.110, 0.0773, 0.0614)
 #: Flexion–extension range of the paper's capture (Section 5: about -70° to +60°), radians.
 WRIST_FLEXION_RANGE = (np.radians(-70.0), np.radians(60.0))
 #: A typical abduction–adduction (ulnar/radial deviation) range, radians.
@@ -282,7 +281,7 @@ def figure7(theta: float = np.radians(55.0), phi: float = np.radians(35.0),
     return fig
 
 
-def figure8_data(radii: Sequence[float] = PAPER_RADII, orientation: str = "normal",
+def figure8_data(radii: Sequence[float] = PAPER_RADII_M, orientation: str = "normal",
                  n_frames: int = 8) -> dict:
     """What Figure 8 shows, in centimetres: the data that :func:`figure8` draws.
 
@@ -308,7 +307,7 @@ def figure8_data(radii: Sequence[float] = PAPER_RADII, orientation: str = "norma
             "length": 0.35 * joint.radii.min() * _CM}
 
 
-def figure8(radii: Sequence[float] = PAPER_RADII, orientation: str = "normal",
+def figure8(radii: Sequence[float] = PAPER_RADII_M, orientation: str = "normal",
             n_frames: int = 8) -> Figure:
     """Figure 8: the ellipsoid joint, its centre frame and child frames round a circumduction.
 
@@ -343,7 +342,7 @@ def figure8(radii: Sequence[float] = PAPER_RADII, orientation: str = "normal",
 # the conventions plot and the animation
 
 
-def conventions_figure(radii: Sequence[float] = PAPER_RADII,
+def conventions_figure(radii: Sequence[float] = PAPER_RADII_M,
                        flexion_range=WRIST_FLEXION_RANGE,
                        deviation_range=WRIST_DEVIATION_RANGE, n: int = 181) -> Figure:
     """How far each convention's child axis strays from the surface normal over the wrist's range.
@@ -404,7 +403,7 @@ def circumduction_animation(joint: EllipsoidJoint | None = None, n_frames: int =
     -------
     matplotlib.animation.FuncAnimation
     """
-    joint = EllipsoidJoint(PAPER_RADII) if joint is None else joint
+    joint = EllipsoidJoint(PAPER_RADII_M) if joint is None else joint
     # int(2.9) used to draw 2 frames silently: a count that is not an integer is refused.
     n_frames = _checks.count(n_frames, "n_frames",
                              "frames of an animation embedded in the page, so between 2 and 40",

@@ -11,7 +11,9 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from wristlib import fit
+from wristlib.figures.fitting import PAPER_RADII_CM
 from wristlib.mesh import sample_surface
+from wristlib.synth import DEFAULT_CENTER_M, PAPER_RADII_M
 
 from .feedback import (
     ExerciseWrong,
@@ -32,10 +34,8 @@ __all__ = [
 
 #: The paper's radii (Section 3.3) about a wrist-like centre, slightly turned in the forearm
 #: frame: the ellipsoid the exercises sample.
-PAPER_ELLIPSOID = fit.Ellipsoid(center=[0.135, 0.018, 0.004], radii=[0.110, 0.0773, 0.0614],
+PAPER_ELLIPSOID = fit.Ellipsoid(center=DEFAULT_CENTER_M, radii=PAPER_RADII_M,
                                 axes=Rotation.from_rotvec([0.05, 0.04, 0.15]).as_matrix())
-
-PAPER_RADII_CM = (11.0, 7.73, 6.14)
 
 
 def exercise_cap(half_angle_deg: float = 45.0, noise_mm: float = 0.5, n: int = 1000,

@@ -11,6 +11,7 @@ import numpy as np
 from wristlib import chain, lie
 from wristlib.joints import NEUTRAL_Q, CircleJoint, EllipsoidJoint, SphereJoint
 
+from ..present import PAPER_RADII
 from .feedback import (
     ExerciseWrong,
     Mistake,
@@ -32,8 +33,7 @@ __all__ = [
 #: Exercise 1: the circle joint's radius (m) and the joint variable (rad).
 CIRCLE_RADIUS = 0.05
 CIRCLE_Q = 0.7
-#: Exercise 3: the paper's wrist ellipsoid (Section 3.3) and its least-squares ball (§5), m.
-PAPER_RADII = (0.110, 0.0773, 0.0614)
+#: Exercise 3: the least-squares ball of the paper's wrist (§5), m.
 PAPER_SPHERE_RADIUS = 0.0456
 
 
