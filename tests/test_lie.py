@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import time
 import warnings
+from fractions import Fraction
 
 import numpy as np
 import pytest
 import scipy.linalg
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
@@ -519,7 +520,59 @@ def test_series_refuses_an_angle_whose_terms_overflow():
         warnings.simplefilter("error")
         with pytest.raises(WristlibError, match="overflows"):
             exp_so3_series([800.0, 0, 0], 1000)
-    assert np.all(np.isfinite(exp_so3_series([600.0, 0, 0], 1000)))
+        # finite, but terms up to 1e259 cancelling to entries ≤ 1: no digit right
+        with pytest.raises(WristlibError, match="cannot be summed accurately"):
+            exp_so3_series([600.0, 0, 0], 1000)
+    # few terms at that angle are summed exactly: I + ω̂ + ω̂²/2
+    W = hat([600.0, 0, 0])
+    assert np.array_equal(exp_so3_series([600.0, 0, 0], 3), np.eye(3) + W + W @ W / 2)
+
+
+def _exact_series_about_z(theta: float, terms: int) -> tuple[float, float]:
+    """cos and sin entries of Σ_{k<terms} (ẑθ)^k / k!, summed exactly in fractions."""
+    t, term, cos, sin = Fraction(theta), Fraction(1), Fraction(1), Fraction(0)
+    for k in range(1, terms):
+        term = term * t / k
+        sign = 1 if (k // 2) % 2 == 0 else -1  # the powers of ẑ: ẑ, ẑ², -ẑ, -ẑ², ẑ, ...
+        if k % 2:
+            sin += sign * term
+        else:
+            cos += sign * term
+    return float(cos), float(sin)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.floats(0, 720), st.integers(1, 400))
+def test_series_is_refused_or_accurate(theta, terms):
+    """A silent answer is the partial sum to ROTATION_ATOL; [40, 0, 0] with 400 terms was
+    -3.58 where the sum is -0.667 (cos entry), now refused with the reason."""
+    try:
+        R = exp_so3_series([0.0, 0.0, theta], terms)
+    except WristlibError as err:
+        assert "overflows" in str(err) or "cannot be summed accurately" in str(err)
+        assert "exp_so3" in str(err)  # what to do instead
+        assert theta > 20  # rounding only becomes large past 20 rad: e^20 ε ≈ 1e-7
+        return
+    cos, sin = _exact_series_about_z(theta, terms)
+    scale = max(abs(cos), abs(sin), 1.0)
+    expected = np.array([[cos, -sin, 0], [sin, cos, 0], [0, 0, 1]])
+    assert np.max(np.abs(R - expected)) <= lie.ROTATION_ATOL * scale
+
+
+def test_series_refuses_where_rounding_swamps_the_sum():
+    for omega, terms in (([40.0, 0, 0], 400), ([0, 700.0, 0], 2000), ([25.0, 0, 0], 200)):
+        with pytest.raises(WristlibError, match="cannot be summed accurately.*Use exp_so3"):
+            exp_so3_series(omega, terms)
+    # a batch names the angle of its worst entry
+    with pytest.raises(WristlibError, match="angle of 40 rad with 200 terms"):
+        exp_so3_series([[0, 0, 1.0], [40.0, 0, 0], [0, 30.0, 0]], 200)
+    # 20 rad converges to Rodrigues' formula within the rounding it allows
+    np.testing.assert_allclose(exp_so3_series([20.0, 0, 0], 200), exp_so3([20.0, 0, 0]),
+                               atol=1e-7)
+    # a correct partial sum is not refused for being far from the rotation: at 700 rad the
+    # 400-term sum has entries ~7e268, and that is its exact value
+    cos, sin = _exact_series_about_z(700.0, 400)
+    np.testing.assert_allclose(exp_so3_series([0, 0, 700.0], 400)[:2, 0], [cos, sin], rtol=1e-12)
 
 
 def test_series_refuses_absurd_term_counts_at_once():

@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _checks
+from .errors import WristlibError
 
 __all__ = [
     "ROTATION_ATOL",
@@ -270,7 +271,8 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
 
     For teaching and for checking Rodrigues' formula: the partial sum with ``terms`` terms
     (``terms=1`` is ``I``, ``terms=2`` is ``I + ω̂θ``, ...). It converges to :func:`exp_so3`
-    for every ω, but slowly for large angles and it is never exactly orthonormal.
+    for every ω in exact arithmetic, but slowly for large angles, in floating point only up to
+    about 20 rad (see Raises), and it is never exactly orthonormal.
 
     Parameters
     ----------
@@ -287,8 +289,11 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
     Raises
     ------
     WristlibError
-        For a bad ``terms``, bad input as in :func:`exp_so3`, or an angle so large (above
-        about 700 rad) that the terms overflow before they shrink.
+        For a bad ``terms``, bad input as in :func:`exp_so3`, an angle so large (above
+        about 700 rad) that the terms overflow before they shrink, or an angle and a number
+        of terms for which rounding in the sum (about ``ε Σ_k θ^k/k!``, up to ``ε e^θ``)
+        exceeds :data:`ROTATION_ATOL` of the result's largest entry: past about 20 rad for
+        the converged series.
 
     Examples
     --------
@@ -310,15 +315,33 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
     W = _hat(w)
     term = np.broadcast_to(np.eye(3), W.shape).copy()
     total = term.copy()
+    size = np.ones_like(length)  # θ^k / k!, which bounds the entries of the k-th term
+    bound = size  # their sum over the terms kept
     # θ^k / k! grows up to k ≈ θ, to about e^θ, before it shrinks: beyond θ ≈ 700 it overflows.
     # The overflow is reported once, below, instead of as a stream of RuntimeWarnings.
     with np.errstate(over="ignore", invalid="ignore"):
         for k in range(1, terms):
             term = term @ W / k  # (ω̂θ)^k / k! from the previous term, no factorial overflow
             total = total + term
+            size = size * length / k
+            bound = bound + size
     _checks.require(np.all(np.isfinite(total)), f"the series overflows for a rotation angle of "
                     f"{float(np.max(length, initial=0.0)):.3g} rad: its terms grow to about e^θ "
                     f"before they shrink. Use exp_so3, or reduce the angle mod 2π.")
+    # Summing terms whose entries reach θ^k / k! rounds the result by about ε Σ θ^k / k!, up to
+    # ε e^θ: from θ ≈ 20 rad more than ROTATION_ATOL of the rotation's entries (size ≤ 1), at
+    # 40 rad more than the entries themselves. Against exact sums (fractions, 2 500 angles and
+    # counts), the results let through were within ROTATION_ATOL / 20 of their largest entry.
+    rounding = np.finfo(float).eps * bound / np.max(np.abs(total), axis=(-2, -1), keepdims=True)
+    if np.any(rounding > ROTATION_ATOL):
+        worst = np.unravel_index(np.argmax(rounding), rounding.shape)
+        raise WristlibError(
+            f"the series cannot be summed accurately in floating point for a rotation angle of "
+            f"{float(length[worst]):.3g} rad with {terms} terms: its terms grow to about e^θ "
+            f"before they shrink, and their rounding leaves an error of about "
+            f"{float(rounding[worst]):.2g} relative to the result's largest entry (allowed "
+            f"{ROTATION_ATOL:g}). Use exp_so3 (exact at every angle), reduce the angle mod 2π, "
+            f"or keep fewer terms.")
     return total
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from wristlib import lie
+from wristlib.errors import WristlibError
 
 from .feedback import (
     ExerciseWrong,
@@ -116,7 +117,10 @@ MAX_TERMS = 200
 def _series_error(angle: float, axis, n: int) -> float:
     w = np.asarray(axis, dtype=float)
     w = w / np.linalg.norm(w) * angle
-    return float(np.max(np.abs(lie.exp_so3_series(w, n) - lie.exp_so3(w))))
+    try:
+        return float(np.max(np.abs(lie.exp_so3_series(w, n) - lie.exp_so3(w))))
+    except WristlibError:  # refused: rounding in the sum would exceed its entries' tolerance
+        return np.inf
 
 
 def _smallest_terms(angle: float, tolerance: float, axis) -> int | None:
