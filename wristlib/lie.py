@@ -291,9 +291,9 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
     WristlibError
         For a bad ``terms``, bad input as in :func:`exp_so3`, an angle so large (above
         about 700 rad) that the terms overflow before they shrink, or an angle and a number
-        of terms for which rounding in the sum (about ``ε Σ_k θ^k/k!``, up to ``ε e^θ``)
-        exceeds :data:`ROTATION_ATOL` of the result's largest entry: past about 20 rad for
-        the converged series.
+        of terms for which rounding in the sum (about ε times the sum of the terms' largest
+        entries, up to ``ε e^θ``) exceeds :data:`ROTATION_ATOL` of the result's largest
+        entry: past about 20 rad for the converged series.
 
     Examples
     --------
@@ -315,24 +315,23 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
     W = _hat(w)
     term = np.broadcast_to(np.eye(3), W.shape).copy()
     total = term.copy()
-    size = np.ones_like(length)  # θ^k / k!, which bounds the entries of the k-th term
-    bound = size  # their sum over the terms kept
+    summed = np.ones_like(length)  # the sum of the terms' largest entries
     # θ^k / k! grows up to k ≈ θ, to about e^θ, before it shrinks: beyond θ ≈ 700 it overflows.
     # The overflow is reported once, below, instead of as a stream of RuntimeWarnings.
     with np.errstate(over="ignore", invalid="ignore"):
         for k in range(1, terms):
             term = term @ W / k  # (ω̂θ)^k / k! from the previous term, no factorial overflow
             total = total + term
-            size = size * length / k
-            bound = bound + size
+            summed = summed + np.max(np.abs(term), axis=(-2, -1), keepdims=True)
     _checks.require(np.all(np.isfinite(total)), f"the series overflows for a rotation angle of "
                     f"{float(np.max(length, initial=0.0)):.3g} rad: its terms grow to about e^θ "
                     f"before they shrink. Use exp_so3, or reduce the angle mod 2π.")
-    # Summing terms whose entries reach θ^k / k! rounds the result by about ε Σ θ^k / k!, up to
-    # ε e^θ: from θ ≈ 20 rad more than ROTATION_ATOL of the rotation's entries (size ≤ 1), at
-    # 40 rad more than the entries themselves. Against exact sums (fractions, 2 500 angles and
-    # counts), the results let through were within ROTATION_ATOL / 20 of their largest entry.
-    rounding = np.finfo(float).eps * bound / np.max(np.abs(total), axis=(-2, -1), keepdims=True)
+    # Summing the terms rounds the result by about ε times the sum of their largest entries,
+    # which reach θ^k / k!: up to ε e^θ, from θ ≈ 20 rad more than ROTATION_ATOL of the
+    # rotation's entries (size ≤ 1), at 40 rad more than the entries themselves. Against exact
+    # sums (in fractions about z, 2 500 angles and counts; to 80 digits about 160 random axes),
+    # the results let through were within a tenth of ROTATION_ATOL of their largest entry.
+    rounding = np.finfo(float).eps * summed / np.max(np.abs(total), axis=(-2, -1), keepdims=True)
     if np.any(rounding > ROTATION_ATOL):
         worst = np.unravel_index(np.argmax(rounding), rounding.shape)
         raise WristlibError(
