@@ -124,8 +124,7 @@ def body_twist_trajectory(T, time) -> np.ndarray:
     out = np.empty((len(T), 6))
     out[0] = lie._log_se3(inv[0] @ T[1]) / dt[0]
     out[-1] = -lie._log_se3(inv[-1] @ T[-2]) / dt[-1]
-    if len(T) > 2:
-        out[1:-1] = lie._log_se3(inv[:-2] @ T[2:]) / (t[2:] - t[:-2])[:, None]
+    out[1:-1] = lie._log_se3(inv[:-2] @ T[2:]) / (t[2:] - t[:-2])[:, None]  # none for n = 2
     return out
 
 
