@@ -29,7 +29,6 @@ def test_real_array_refuses_complex_and_text():
 
 def test_points_needs_the_last_axis_and_finite_values():
     assert checks.points(np.zeros((4, 3)), "p").shape == (4, 3)
-    assert checks.points(np.zeros((2, 2)), "p", dim=2).shape == (2, 2)
     with pytest.raises(WristlibError, match=r"p must have shape \(\.\.\., 3\).*\(4, 2\)"):
         checks.points(np.zeros((4, 2)), "p")
     with pytest.raises(WristlibError, match="NaN or infinity .1 of 3"):
@@ -121,11 +120,10 @@ def test_require_raises_the_given_class_with_the_given_message_only_when_false()
 
 def test_lengths_needs_the_exact_shape_and_positive_entries():
     assert checks.lengths([0.11, 0.08, 0.06], (3,), "radii").tolist() == [0.11, 0.08, 0.06]
-    assert checks.lengths([0.0, 1.0], (2,), "offsets", zero=True).tolist() == [0.0, 1.0]
     with pytest.raises(WristlibError, match=r"radii must be positive \(> 0\)"):
         checks.lengths([0.11, 0.0, 0.06], (3,), "radii")
-    with pytest.raises(WristlibError, match=r"offsets must be non-negative \(>= 0\)"):
-        checks.lengths([-1.0, 1.0], (2,), "offsets", zero=True)
+    with pytest.raises(WristlibError, match=r"offsets must be positive \(> 0\)"):
+        checks.lengths([-1.0, 1.0], (2,), "offsets")
     with pytest.raises(WristlibError, match="radii"):
         checks.lengths([[0.11, 0.08, 0.06]], (3,), "radii")
 

@@ -48,22 +48,18 @@ def _finite(a: np.ndarray, name: str, what: str, nan: bool) -> np.ndarray:
     return a
 
 
-def points(x, name: str, what: str = "positions in metres", *, dim: int = 3,
-           nan: bool = False) -> np.ndarray:
-    """``x`` as a float array of points, shape ``(..., dim)``, all finite.
+def points(x, name: str, what: str = "positions in metres", *, nan: bool = False) -> np.ndarray:
+    """``x`` as a float array of points in space, shape ``(..., 3)``, all finite.
 
     Parameters
     ----------
-    x : array_like, shape (..., dim)
+    x : array_like, shape (..., 3)
     name, what : str
         The argument's name and what it holds, for the message.
-    dim : int
-        Coordinates per point (3 in space, 2 in a plane).
     nan : bool
         Allow NaN (a missing marker); infinity is refused either way.
     """
-    axes = ("x, y, z" if dim == 3 else "x, y") if dim in (2, 3) else f"{dim} coordinates"
-    return shaped(x, (dim,), name, f"{axes}: {what}", nan=nan)
+    return shaped(x, (3,), name, f"x, y, z: {what}", nan=nan)
 
 
 def shaped(x, trailing: tuple[int, ...], name: str, what: str, *, leading: int | None = None,
@@ -198,14 +194,11 @@ def require(condition, message: str, error: type[WristlibError] = WristlibError)
         raise error(message)
 
 
-def lengths(x, shape: tuple[int, ...], name: str, what: str = "lengths in metres", *,
-            zero: bool = False) -> np.ndarray:
-    """``x`` as a finite float array of exactly ``shape``, every entry ``> 0`` (``>= 0``)."""
+def lengths(x, shape: tuple[int, ...], name: str, what: str = "lengths in metres") -> np.ndarray:
+    """``x`` as a finite float array of exactly ``shape``, every entry ``> 0``."""
     a = shaped(x, shape, name, what, leading=0)
-    bound = "non-negative (>= 0)" if zero else "positive (> 0)"
-    require(np.all(a >= 0 if zero else a > 0), f"{name} must be {bound} ({what}); got "
-            f"{a.tolist()}. A zero or negative length describes no curve or surface (from a "
-            f"failed fit?)")
+    require(np.all(a > 0), f"{name} must be positive (> 0) ({what}); got {a.tolist()}. A zero "
+            "or negative length describes no curve or surface (from a failed fit?)")
     return a
 
 
