@@ -105,9 +105,7 @@ def constraint_in_eigenvalues(k=4, eigenvalues=None) -> sp.Expr:
     """
     l1, l2, l3 = _three(eigenvalues if eigenvalues is not None
                         else sp.symbols("lambda1:4", positive=True), "eigenvalues")
-    I = l1 + l2 + l3
-    J = l1 * l2 + l2 * l3 + l3 * l1
-    return sp.sympify(k) * J - I**2
+    return ellipsoid_constraint(k, [l1, l2, l3] + [0] * 7)  # the quadric in its principal frame
 
 
 def constraint_in_radii(radii=None) -> sp.Expr:
