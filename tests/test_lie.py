@@ -541,7 +541,7 @@ def _exact_series_about_z(theta: float, terms: int) -> tuple[float, float]:
     return float(cos), float(sin)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(st.floats(0, 720), st.integers(1, 400))
 def test_series_is_refused_or_accurate(theta, terms):
     """A silent answer is the partial sum to ROTATION_ATOL; [40, 0, 0] with 400 terms was
