@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import time
 import warnings
-from fractions import Fraction
 
+import mpmath
 import numpy as np
 import pytest
 import scipy.linalg
@@ -529,19 +529,23 @@ def test_series_refuses_an_angle_whose_terms_overflow():
 
 
 def _exact_series_about_z(theta: float, terms: int) -> tuple[float, float]:
-    """cos and sin entries of Σ_{k<terms} (ẑθ)^k / k!, summed exactly in fractions."""
-    t, term, cos, sin = Fraction(theta), Fraction(1), Fraction(1), Fraction(0)
-    for k in range(1, terms):
-        term = term * t / k
-        sign = 1 if (k // 2) % 2 == 0 else -1  # the powers of ẑ: ẑ, ẑ², -ẑ, -ẑ², ẑ, ...
-        if k % 2:
-            sin += sign * term
-        else:
-            cos += sign * term
-    return float(cos), float(sin)
+    """cos and sin entries of Σ_{k<terms} (ẑθ)^k / k!, summed to 400 digits.
+
+    The terms stay below e^720 ≈ 1e313, so the sum is right to about 1e-87.
+    """
+    with mpmath.workdps(400):
+        t, term, cos, sin = mpmath.mpf(theta), mpmath.mpf(1), mpmath.mpf(1), mpmath.mpf(0)
+        for k in range(1, terms):
+            term = term * t / k
+            sign = 1 if (k // 2) % 2 == 0 else -1  # the powers of ẑ: ẑ, ẑ², -ẑ, -ẑ², ẑ, ...
+            if k % 2:
+                sin += sign * term
+            else:
+                cos += sign * term
+        return float(cos), float(sin)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=60, deadline=None)
 @given(st.floats(0, 720), st.integers(1, 400))
 def test_series_is_refused_or_accurate(theta, terms):
     """A silent answer is the partial sum to ROTATION_ATOL; [40, 0, 0] with 400 terms was
