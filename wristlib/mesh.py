@@ -100,8 +100,8 @@ def export_surface(shape: Ellipsoid | Sphere, path, subdivisions: int = 4) -> Pa
     _checks.require(file_type is not None,
                     f"export_surface writes {sorted(_FORMATS)} files; got {path.name!r}")
     path.parent.mkdir(parents=True, exist_ok=True)
-    data = ellipsoid_mesh(shape, subdivisions).export(file_type=file_type)
-    path.write_bytes(data if isinstance(data, bytes) else data.encode())
+    # both formats are binary: trimesh (>= 4) exports them as bytes
+    path.write_bytes(ellipsoid_mesh(shape, subdivisions).export(file_type=file_type))
     return path
 
 
