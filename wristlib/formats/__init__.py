@@ -30,10 +30,9 @@ from ..errors import DropoutWarning, FileFormatError, FileFormatWarning
 
 __all__ = ["FORMATS", "LENGTH_UNITS", "Recording", "metres_per_unit", "format_for"]
 
-# Each format by extension: its module, the options its reader takes, those its writer takes.
-FORMATS = {".csv": ("_csv", ("strict", "units"), ("units", "decimals")),
-           ".trc": ("_trc", ("strict", "units"), ("units", "decimals")),
-           ".c3d": ("_c3d", ("strict", "units"), ("units",))}
+# Each format's module by extension. The options a format takes are the keywords of its
+# ``read`` and ``write``, so that this table cannot disagree with them.
+FORMATS = {".csv": "_csv", ".trc": "_trc", ".c3d": "_c3d"}
 # Factors to metres for the length units that capture files use.
 LENGTH_UNITS: Mapping[str, float] = MappingProxyType(
     {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "um": 1e-6, "µm": 1e-6}
@@ -59,12 +58,13 @@ def format_for(path, options: Collection[str] = (), kind: str = "reader"):
     suffix = Path(path).suffix.lower()
     require(suffix in FORMATS, f"unknown capture format {suffix or '(no extension)'!r} for "
             f"{path}; supported: {', '.join(FORMATS)}")
-    name, read_options, write_options = FORMATS[suffix]
-    accepted = read_options if kind == "reader" else write_options
+    module = import_module(f"{__name__}.{FORMATS[suffix]}")
+    # Every option of a reader or writer is keyword-only with a default, in signature order.
+    accepted = (module.read if kind == "reader" else module.write).__kwdefaults__
     unknown = sorted(set(options) - set(accepted))
     require(not unknown, f"the {suffix} {kind} does not understand option(s) "
             f"{', '.join(unknown)} (for {path}); it accepts {', '.join(accepted)}")
-    return import_module(f"{__name__}.{name}")
+    return module
 
 
 def metres_per_unit(units: str) -> float:
