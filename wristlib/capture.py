@@ -50,8 +50,6 @@ __all__ = ["Capture", "LENGTH_UNITS", "metres_per_unit", "forearm_frame", "to_fo
 DEFAULT_MIN_SINE = 1e-6
 # Markers closer than this (m) are taken as coincident: 1 µm is far below any marker size.
 DEFAULT_MIN_SEPARATION_M = 1e-6
-_FRAME_OPTIONS = MappingProxyType({"on_degenerate": "warn", "min_sine": DEFAULT_MIN_SINE,
-                                   "min_separation_m": DEFAULT_MIN_SEPARATION_M})
 
 
 def nan_runs(missing: np.ndarray) -> list[tuple[int, int]]:
@@ -294,13 +292,15 @@ def forearm_frame(q1, q2, q3, *, on_degenerate: str = "warn",
 def _frame_options(caller: str, options: Mapping) -> dict:
     """The options of :func:`forearm_frame`, checked, with their defaults filled in.
 
-    NaN would silently switch the degeneracy test off, and ``min_sine <= 0`` would pass exactly
-    collinear markers as a frame (half of it NaN, no warning).
+    The options and their defaults are forearm_frame's keywords. NaN would silently switch the
+    degeneracy test off, and ``min_sine <= 0`` would pass exactly collinear markers as a frame
+    (half of it NaN, no warning).
     """
-    unknown = sorted(set(options) - set(_FRAME_OPTIONS))
+    defaults = forearm_frame.__kwdefaults__
+    unknown = sorted(set(options) - set(defaults))
     require(not unknown, f"{caller} got unknown option(s) {unknown}; it passes only "
-            f"{', '.join(_FRAME_OPTIONS)} to forearm_frame")
-    options = {**_FRAME_OPTIONS, **options}
+            f"{', '.join(defaults)} to forearm_frame")
+    options = {**defaults, **options}
     _checks.choice(options["on_degenerate"], "on_degenerate", ("warn", "raise"))
     sine, separation = (_checks.number(options[key], key, "a threshold")
                         for key in ("min_sine", "min_separation_m"))
