@@ -149,12 +149,20 @@ def _walk(path: Path, section: bytes, offset: int) -> dict:
         where = (f"{'group' if group < 0 else 'parameter'} "
                  f"{name if len(name) <= 32 else name[:32] + '...'} (byte {offset + pos + 1})")
         step = struct.unpack("<H", section[name_end:name_end + 2])[0]
+        at = name_end + 2
         if group < 0:
             groups[-group] = name
-            end = _description_end(path, where, section, name_end + 2)
         else:
-            end, body = _parameter(path, where, section, name_end + 2)
+            at, body = _parameter(path, where, section, at)
             raw.append((group, name, body))
+        # Both kinds of record end with a description: its length byte, then its text.
+        _damaged(at + 1 <= length, path, where, "it runs past the end of the section")
+        # ezc3d reads this byte as signed: a negative length would make it read past the file.
+        _damaged(section[at] <= 127, path, where, "description length {} (at most 127)",
+                 section[at])
+        end = at + 1 + section[at]
+        _damaged(end <= length, path, where, "its description runs past the end of the "
+                 "parameter section")
         if not step:
             break  # the last record points nowhere
         _damaged(name_end + step >= end, path, where, "it says the next record starts at byte {}, "
@@ -171,7 +179,7 @@ def _walk(path: Path, section: bytes, offset: int) -> dict:
 
 
 def _parameter(path: Path, where: str, section: bytes, at: int):
-    """End of a parameter record from ``at`` (its data type), and (type, shape, data)."""
+    """End of a parameter's data from ``at`` (its data type), and (type, shape, data)."""
     _damaged(at + 2 <= len(section), path, where, "it runs past the end of the section")
     kind, dimensions = struct.unpack("bb", section[at:at + 2])
     _damaged(kind in _TYPE_SIZES, path, where, "data type {}; a C3D parameter is -1 (text), "
@@ -186,16 +194,4 @@ def _parameter(path: Path, where: str, section: bytes, at: int):
     data_end = data_start + count * _TYPE_SIZES[kind]
     _damaged(data_end + 1 <= len(section), path, where, "its {} value(s) run past the end of "
              "the parameter section", count)
-    end = _description_end(path, where, section, data_end)
-    return end, (kind, shape, section[data_start:data_end])
-
-
-def _description_end(path: Path, where: str, section: bytes, at: int) -> int:
-    """End of a record whose description length byte is at ``at``."""
-    _damaged(at + 1 <= len(section), path, where, "it runs past the end of the section")
-    # ezc3d reads this byte as signed: a negative length would make it read past the file.
-    _damaged(section[at] <= 127, path, where, "description length {} (at most 127)",
-             section[at])
-    _damaged(at + 1 + section[at] <= len(section), path, where, "its description runs past "
-             "the end of the parameter section")
-    return at + 1 + section[at]
+    return data_end, (kind, shape, section[data_start:data_end])
