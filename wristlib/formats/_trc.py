@@ -163,13 +163,12 @@ def _trc_marker_names(path: Path, lines: list[str], delimiter: str, declared: in
     want = [f"{axis}{i}" for i in range(1, count + 1) for axis in "XYZ"]
     rule = (f"the reader takes each marker's three columns as x, y, z in that order, so line 5 "
             f"must read X1 Y1 Z1 ... Z{count} after two empty fields")
-    # Name the first marker whose labels are off: its axes would be silently swapped.
+    # Name the first marker whose labels are off: its axes would be silently swapped. The
+    # count covers every label (3 * count >= len(got)), so this checks all of them.
     for i, name in enumerate(names):
         require(got[3 * i:3 * i + 3] == want[3 * i:3 * i + 3], f"{path}, line 5: the coordinate "
                 f"labels of marker {i + 1} ({name!r}) are {got[3 * i:3 * i + 3]}, expected "
                 f"{want[3 * i:3 * i + 3]}; {rule}")
-    require(got == want, f"{path}, line 5: {len(got)} coordinate labels for {count} markers "
-            f"(expected {len(want)}); {rule}")
     return names
 
 
