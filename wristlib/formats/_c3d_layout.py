@@ -112,9 +112,10 @@ def layout(path: Path) -> Layout:
         # Intel and DEC both store integers little-endian (DEC differs only in its floats).
         # Header words 4, 5 (first and last frame) and 9 (the data start).
         first_frame, last_frame, data_start = struct.unpack("<6xHH6xH", header[:18])
-        # The records end at the data start or the counted blocks, the further one.
-        end = max(start + blocks * BLOCK if blocks else 0,
-                  (data_start - 1) * BLOCK if data_start >= 2 else 0)
+        # The records end at the data start or the counted blocks, the further one; when
+        # neither is past the section's first 4 bytes (no count, no data start), at the end
+        # of the file.
+        end = max(start + blocks * BLOCK, (data_start - 1) * BLOCK)
         section = file.read((min(end, size) if end > start + 4 else size) - start - 4)
     parameters = _walk(path, section, start + 4)
     return Layout(first_frame, last_frame, data_start, size, parameters, processor)
