@@ -121,9 +121,8 @@ def _check_frame_count(path: Path, layout: Layout, frames: int, c3d, strict: boo
     if per_frame is None or layout.data_start < 2:
         return
     # Up to a block less one of the data section may be the padding of its last block, so
-    # only the frames beyond that are surely there.
-    data_bytes = max(layout.size - (layout.data_start - 1) * BLOCK, 0)
-    at_least = (data_bytes - (BLOCK - 1)) // per_frame
+    # only the frames beyond that are surely there (none, when the file ends before the data).
+    at_least = (layout.size - (layout.data_start - 1) * BLOCK - (BLOCK - 1)) // per_frame
     if at_least <= frames:
         return
     if frames == _LAST_FRAME_MAX:
