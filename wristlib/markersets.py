@@ -145,9 +145,14 @@ def forearm_rigidity(capture: Capture, forearm: Sequence[str]) -> dict:
     return {(a, b): _spread(capture, a, b) for a, b in combinations(full, 2)}
 
 
-def _warn_if_not_rigid(markers: WristMarkers) -> WristMarkers:
-    """Warn, naming the least rigid forearm marker and its spreads, when one is not rigid."""
-    spreads = markers.spreads
+def _measured(capture: Capture, forearm: tuple[str, str, str], hand: str, side: str,
+              markerset: str = "explicit") -> WristMarkers:
+    """The markers, with their forearm's spreads, mirrored on the left side.
+
+    Warns, naming the least rigid forearm marker and its spreads, when one is not rigid.
+    """
+    spreads = forearm_rigidity(capture, forearm)
+    markers = WristMarkers(forearm, hand, side, markerset, side == "L", spreads)
     if spreads and max(spreads.values()) > RIGID_SPREAD_M:
         names = sorted({name for pair in spreads for name in pair})
         # The marker whose two distances vary most is the one off the rigid body.
@@ -210,8 +215,7 @@ def resolve(capture: Capture, markerset: str, side: str) -> WristMarkers:
         matches = "; ".join(matching_sets(capture)) or "no known set"
         raise MarkerNotFoundError(f"marker set {markerset} --side {side}: {err}; this capture "
                                   f"matches: {matches}") from None
-    return _warn_if_not_rigid(WristMarkers(forearm, hand, side, markerset, side == "L",
-                                           forearm_rigidity(capture, forearm)))
+    return _measured(capture, forearm, hand, side, markerset)
 
 
 def explicit(capture: Capture, forearm: Sequence[str], hand: str, side: str = "") -> WristMarkers:
@@ -219,9 +223,7 @@ def explicit(capture: Capture, forearm: Sequence[str], hand: str, side: str = ""
     require(side in ("", *SIDES), f"side must be 'R', 'L' or '' (not mirrored), got {side!r}")
     full = tuple(capture.resolve(name) for name in forearm)
     require(len(full) == 3, f"forearm must name three markers (q1, q2, q3), got {forearm!r}")
-    return _warn_if_not_rigid(WristMarkers(full, capture.resolve(hand), side,
-                                           mirrored=side == "L",
-                                           spreads=forearm_rigidity(capture, full)))
+    return _measured(capture, full, capture.resolve(hand), side)
 
 
 def matching_sets(capture: Capture) -> list[str]:
