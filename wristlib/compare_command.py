@@ -84,12 +84,12 @@ def compare_capture(path, forearm=None, hand=None, folds=None, models=None, *, m
     from .evaluate import MODELS, N_RESAMPLES, block_folds, cross_validate, segment_folds
 
     path = Path(path)
+    capture, markers, points, valid, messages = read_wrist(path, forearm, hand, markerset, side,
+                                                           units)
     segments = _segments_beside(path)
     require(folds != "segments" or segments is not None, f"--folds segments needs the movement "
             f"segments, from a truth file {path.stem}_truth.json beside {path.name}; there is "
             f"none (or it has no segments): use --folds K for K contiguous blocks")
-    capture, markers, points, valid, messages = read_wrist(path, forearm, hand, markerset, side,
-                                                           units)
     if folds is None:
         folds = "segments" if segments is not None else DEFAULT_BLOCKS
     chosen = (segment_folds(segments, capture.time) if folds == "segments"

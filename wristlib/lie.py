@@ -272,7 +272,7 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
     For teaching and for checking Rodrigues' formula: the partial sum with ``terms`` terms
     (``terms=1`` is ``I``, ``terms=2`` is ``I + ω̂θ``, ...). It converges to :func:`exp_so3`
     for every ω in exact arithmetic, but slowly for large angles, in floating point only up to
-    about 20 rad (see Raises), and it is never exactly orthonormal.
+    about 22 rad (see Raises), and it is never exactly orthonormal.
 
     Parameters
     ----------
@@ -293,7 +293,8 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
         about 700 rad) that the terms overflow before they shrink, or an angle and a number
         of terms for which rounding in the sum (about ε times the sum of the terms' largest
         entries, up to ``ε e^θ``) exceeds :data:`ROTATION_ATOL` of the result's largest
-        entry: past about 20 rad for the converged series.
+        entry: past about 22 rad for the converged series. The estimate is a bound, often 10 to
+        40 times the actual rounding.
 
     Examples
     --------
@@ -327,7 +328,7 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
                     f"{float(np.max(length, initial=0.0)):.3g} rad: its terms grow to about e^θ "
                     f"before they shrink. Use exp_so3, or reduce the angle mod 2π.")
     # Summing the terms rounds the result by about ε times the sum of their largest entries,
-    # which reach θ^k / k!: up to ε e^θ, from θ ≈ 20 rad more than ROTATION_ATOL of the
+    # which reach θ^k / k!: up to ε e^θ, from θ ≈ 22 rad more than ROTATION_ATOL of the
     # rotation's entries (size ≤ 1), at 40 rad more than the entries themselves. Against exact
     # sums (in fractions about z, 2 500 angles and counts; to 80 digits about 160 random axes),
     # the results let through were within a tenth of ROTATION_ATOL of their largest entry.
@@ -337,8 +338,8 @@ def exp_so3_series(omega, terms: int, theta=None) -> np.ndarray:
         raise WristlibError(
             f"the series cannot be summed accurately in floating point for a rotation angle of "
             f"{float(length[worst]):.3g} rad with {terms} terms: its terms grow to about e^θ "
-            f"before they shrink, and their rounding leaves an error of about "
-            f"{float(rounding[worst]):.2g} relative to the result's largest entry (allowed "
+            f"before they shrink, and their rounding could leave an error of up to "
+            f"about {float(rounding[worst]):.2g} relative to the result's largest entry (allowed "
             f"{ROTATION_ATOL:g}). Use exp_so3 (exact at every angle), reduce the angle mod 2π, "
             f"or keep fewer terms.")
     return total

@@ -167,7 +167,21 @@ def test_series_terms_unreachable_tolerance_is_explained():
     # at 40 rad the terms reach ~1e16 and their rounding exceeds the rotation's entries
     with pytest.raises(ExerciseWrong) as info:
         check_series_terms(200, angle=40.0, tolerance=1e-6)
-    assert "no number of terms" in flat(str(info.value))
+    message = flat(str(info.value))
+    assert "no number of terms" in message
+    # exp_so3_series refuses those sums: the feedback says so instead of quoting a minimum
+    # over the sums it let through as the closest the series comes
+    assert "from 85 terms on exp_so3_series refuses the sum" in message
+    assert "closest the series comes" not in message
+
+
+def test_series_terms_unreachable_below_the_refusal_quotes_the_closest_sum():
+    # at 6 rad nothing is refused; 1e-17 is below the rounding floor of about 1e-15
+    with pytest.raises(ExerciseWrong) as info:
+        check_series_terms(200, angle=6.0, tolerance=1e-17)
+    message = flat(str(info.value))
+    assert "closest the series comes in floating point" in message
+    assert "refuses" not in message
 
 
 RIGHT_TERMS = smallest_terms(3.0)

@@ -141,11 +141,18 @@ def check_series_terms(terms_needed, angle: float = 3.0, tolerance: float = 1e-6
                             f"got {n!r}.", hint, mistake="type")
     right = _smallest_terms(float(angle), float(tolerance), axis)
     if right is None:
-        best = min(_series_error(float(angle), axis, k) for k in range(1, MAX_TERMS + 1))
+        errors = [_series_error(float(angle), axis, k) for k in range(1, MAX_TERMS + 1)]
+        best = min(errors)
+        # exp_so3_series refuses a sum once the rounding of its terms could spoil it
+        refused = (f" from {errors.index(np.inf) + 1} terms on exp_so3_series refuses the sum, "
+                   f"because the rounding of its terms (up to ε e^θ) could exceed 1e-6 of the "
+                   f"result; the closest sum it returns is {best:.2g} from the exact rotation"
+                   if np.inf in errors else
+                   f" the closest the series comes in floating point is {best:.2g}")
         raise ExerciseWrong(f"at {angle} rad no number of terms up to {MAX_TERMS} gets within "
-                            f"{tolerance:g}: the closest the series comes in floating point is "
-                            f"{best:.2g}. Explain why, then pick a smaller angle or a looser "
-                            f"tolerance to answer the question.", mistake="unreachable")
+                            f"{tolerance:g}:{refused}. Explain why, then pick a smaller angle "
+                            f"or a looser tolerance to answer the question.",
+                            mistake="unreachable")
     if n == right - 1:
         raise ExerciseWrong(f"`terms_needed` is one short: with {n} terms the series is not "
                             f"yet within {tolerance:g}. Are you counting the powers of ω̂ "
