@@ -83,9 +83,13 @@ def test_the_points_geometry_jacobian_is_the_derivative_of_the_point(seed):
     """The analytic ∂p/∂(c1, a1, c2, a2, m0) against central differences of the point.
 
     Twenty random geometries of seven postures each: a wrong term of the Jacobian shows at
-    almost every random geometry, so a larger budget would only repeat the finding."""
+    almost every random geometry, so a larger budget would only repeat the finding. The axes
+    are unit vectors, as the fit's geometry makes them (the derivative along an axis is that
+    of ``exp(θ â)``, a longer axis turning further)."""
     rng = np.random.default_rng(seed)
     geometry = [rng.normal(size=3) for _ in range(5)]
+    for axis in (1, 3):
+        geometry[axis] /= np.linalg.norm(geometry[axis])
     angles = rng.uniform(-1.5, 1.5, size=(7, 2))
     analytic = evaluate._point_geometry_jacobian(geometry, angles)
     flat = np.concatenate(geometry)
@@ -121,6 +125,55 @@ def test_a_fit_whose_sum_of_squares_stops_moving_is_stopped_with_a_warning(monke
     with pytest.warns(WristlibWarning, match="stopped after"):
         fit = fit_two_axis(wide[0])
     assert np.isfinite(fit.rms)
+
+
+def test_the_distance_is_to_the_nearest_point_of_the_surface(real_captures):
+    """On a real capture (an ice-hockey shot's hand marker), at the geometry the fit reached
+    on it before its closest points were searched from the profile: a million points of the
+    surface sampled on a grid of (α, β), and no frame's distance exceeds the nearest sample's.
+    (A closest-point solve started from each axis's turn alone ended at seven frames on a
+    farther stationary point, up to 3.5 mm farther.)"""
+    from scipy.spatial import cKDTree
+
+    from wristlib.capture import read_capture
+    from wristlib.joints import TwoAxisJoint
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", WristlibWarning)  # its drop-outs, reported on reading
+        capture = read_capture(real_captures / "biomechzoo_hockey_ti003.c3d")
+    points, valid = hand_in_forearm(capture, forearm=("RFRM", "RWRA", "RWRB"), hand="RFIN")
+    joint = TwoAxisJoint([0.06068712395908335, 0.005672378857615894, -0.025147805853548658],
+                         [0.7169680467365718, 0.40323180054057534, 0.568648340357686],
+                         [0.09583681466169733, -0.03196829907564359, -0.07713202868173451],
+                         [-0.6831652514590606, 0.2893682106806939, 0.6704858520851368],
+                         [0.10072127820481147, -0.061184348806226585, -0.059546136657760915])
+    fit = evaluate.TwoAxisFit(joint, None, 0.0, 0.0, int(valid.sum()), 0, None)
+    distance, _ = two_axis_distance(points[valid], fit)
+    grid = np.linspace(-np.pi, np.pi, 1000, endpoint=False)
+    samples = joint.position(np.stack(np.meshgrid(grid, grid), axis=-1).reshape(-1, 2))
+    nearest, _ = cKDTree(samples).query(points[valid])
+    assert np.max(distance - nearest) < 1e-12
+
+
+@pytest.mark.slow
+def test_the_fit_does_not_follow_the_rounding_of_its_input(repo):
+    """A nudge of 1e-15 m (about 10 units in the last place) of every coordinate of the
+    two-axis capture: the fit stops in the same flat valley and keeps the same start. Measured:
+    its distances move by 5e-13 m and its axes' angle by 4e-8 rad, where a choice of the
+    better start by any difference of their sums of squares (1e-12 of it) swapped starts and
+    moved the angle by 0.1 rad and the marker at rest by 50 mm."""
+    from wristlib.capture import read_capture
+
+    points, valid = hand_in_forearm(read_capture(repo / "data" / "wrist_capture_two_axis.csv"))
+    points = points[valid]
+    nudged = points + 1e-15 * np.random.default_rng(1).standard_normal(points.shape)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", WristlibWarning)  # it stalls, as documented
+        fit, again = fit_two_axis(points), fit_two_axis(nudged)
+    assert abs(fit.axes_angle - again.axes_angle) < 1e-6
+    assert np.linalg.norm(fit.joint.marker_rest - again.joint.marker_rest) < 1e-6
+    np.testing.assert_allclose(two_axis_distance(points, again)[0],
+                               two_axis_distance(points, fit)[0], rtol=0, atol=1e-11)
 
 
 @pytest.mark.parametrize(("points", "message"), [

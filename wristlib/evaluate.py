@@ -37,7 +37,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import least_squares
-from scipy.spatial.transform import Rotation
 
 from . import _checks
 from ._points import prepare
@@ -45,7 +44,8 @@ from .distance import distance_to_ellipsoid, distance_to_sphere
 from .errors import FitError, WristlibError, WristlibWarning
 from .fit import fit_ellipsoid, fit_sphere, refine_ellipsoid
 from .joints import TwoAxisJoint
-from .lie import _hat
+from .joints.two_axis import _turn
+from .lie import _exp_so3, _hat
 from .synth import _in_segment
 
 __all__ = ["WristlibError", "FitError", "WristlibWarning", "TwoAxisFit", "fit_two_axis",
@@ -76,30 +76,25 @@ def _geometry(theta: np.ndarray, origin: np.ndarray, frame: np.ndarray):
     circle has its centre at (r, 0, z) in the turned frame (its turn about the flexion axis is
     the gauge of α), its normal is −y turned by (nx, 0, nz), and radius ``rho``.
     """
-    B = frame @ Rotation.from_rotvec([theta[0], theta[1], 0.0]).as_matrix()
+    B = frame @ _exp_so3(np.array([theta[0], theta[1], 0.0]))
     c1 = origin + frame @ np.array([theta[2], theta[3], 0.0])
     c2 = c1 + B @ np.array([theta[4], 0.0, theta[5]])
-    a2 = B @ Rotation.from_rotvec([theta[6], 0.0, theta[7]]).as_matrix() @ np.array([0, -1.0, 0])
+    a2 = B @ _exp_so3(np.array([theta[6], 0.0, theta[7]])) @ np.array([0, -1.0, 0])
     e = B[:, 0] - (B[:, 0] @ a2) * a2
     m0 = c2 + theta[8] * e / np.linalg.norm(e)
     return c1, B[:, 2], c2, a2, m0
 
 
-def _turn(axis, angle):
-    K = _hat(axis)
-    angle = np.asarray(angle, float)[..., None, None]
-    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * (K @ K)
-
-
 def _point_and_tangents(geometry, angles):
-    """``p (n, 3)`` and ``∂p/∂(α, β) (n, 3, 2)`` of :class:`TwoAxisJoint`'s eq."""
+    """``p (n, 3)``, ``∂p/∂(α, β) (n, 3, 2)`` of :class:`TwoAxisJoint`'s eq. and the turned
+    deviation axis ``R(a1, α) a2 (n, 3)``."""
     c1, a1, c2, a2, m0 = geometry
     R1, R2 = _turn(a1, angles[:, 0]), _turn(a2, angles[:, 1])
     arm = (R2 @ (m0 - c2))
     p = c1 + np.einsum("nij,nj->ni", R1, (c2 - c1) + arm)
     d_alpha = np.cross(a1, p - c1)
     d_beta = np.einsum("nij,nj->ni", R1, np.cross(a2, arm))
-    return p, np.stack([d_alpha, d_beta], axis=-1)
+    return p, np.stack([d_alpha, d_beta], axis=-1), R1 @ a2
 
 
 def _signed_angle(axis, start, end):
@@ -109,33 +104,98 @@ def _signed_angle(axis, start, end):
     return np.arctan2(np.cross(s, e) @ axis, np.sum(s * e, axis=-1))
 
 
+#: Deviation angles the closest-point solve starts from, radians (every 7.5°).
+_DEVIATION_STARTS = np.linspace(-np.pi, np.pi, 48, endpoint=False)
+
+
 def _initial_angles(geometry, points):
-    """Angles of the closest points to start from: each axis's turn taken alone."""
+    """(n, 2, 2) angles to start each frame's closest-point solve from, twice.
+
+    The surface is the deviation circle turned about the flexion axis, a surface of
+    revolution, so a point's closest point lies in the point's own half-plane through that
+    axis, on the circle's profile: ``(distance from the axis, height along it)`` of the
+    circle's points. The starts are the two nearest profile points of those at
+    :data:`_DEVIATION_STARTS` that are nearer than their neighbours (the same one twice where
+    there is one), turned about the flexion axis into the point's half-plane: a profile can
+    have two nearest points, and a solve from the wrong one ends farther (on a real capture
+    0.17 instead of 0.09, in units of the points' spread, after a change of the geometry by
+    1e-6 tipped a frame from one start to the other).
+    """
     c1, a1, c2, a2, m0 = geometry
-    alpha = _signed_angle(a1, np.broadcast_to(m0 - c1, points.shape), points - c1)
-    back = np.einsum("nji,nj->ni", _turn(a1, alpha), points - c1) + c1  # turn α back
-    beta = _signed_angle(a2, np.broadcast_to(m0 - c2, points.shape), back - c2)
-    return np.column_stack([alpha, beta])
+    circle = c2 + _turn(a2, _DEVIATION_STARTS) @ (m0 - c2) - c1  # (g, 3) from c1
+    height, along = circle @ a1, (points - c1) @ a1
+    radius = np.linalg.norm(circle - height[:, None] * a1, axis=-1)
+    across = np.linalg.norm(points - c1 - along[:, None] * a1, axis=-1)
+    gap = (across - radius[:, None]) ** 2 + (along - height[:, None]) ** 2  # (g, n)
+    local = (gap <= np.roll(gap, 1, axis=0)) & (gap <= np.roll(gap, -1, axis=0))
+    gap[~local] = np.inf
+    frames = np.arange(len(points))
+    first = np.argmin(gap, axis=0)
+    nearest = gap[first, frames]
+    gap[first, frames] = np.inf
+    second = np.argmin(gap, axis=0)
+    # A profile point moves by at most the circle's radius times the angle, so a basin whose
+    # nearest grid point is farther than the first's by more than half a grid step of that
+    # cannot hold a nearer point: no second start there.
+    lever = m0 - c2 - ((m0 - c2) @ a2) * a2
+    reach = np.sqrt(nearest) + np.linalg.norm(lever) * np.pi / len(_DEVIATION_STARTS)
+    best = first, np.where(np.sqrt(gap[second, frames]) < reach, second, first)
+    return np.stack([np.column_stack([_signed_angle(a1, circle[b], points - c1),
+                                      _DEVIATION_STARTS[b]]) for b in best], axis=1)
 
 
-def _closest_angles(geometry, points, angles, iterations: int = 30):
-    """Gauss–Newton on every frame's (α, β) at once: the closest point of the surface."""
+def _closest_angles(geometry, points, iterations: int = 100):
+    """(n, 2) angles of every frame's closest point of the surface: Newton's method from the
+    starts of :func:`_initial_angles` (the second only where it differs), the nearer end kept.
+
+    Newton, not Gauss–Newton: near the flexion axis the surface can curve so tightly that the
+    points lie beyond its centres of curvature, where Gauss–Newton's steps cycle (on a real
+    capture three frames were still 0.01 off stationary after 100 steps, so that the fit's
+    gradient was wrong). Where the Hessian ``TᵀT - r·∂²p`` (``∂²p/∂α² = a1 × ∂p/∂α``,
+    ``∂²p/∂α∂β = a1 × ∂p/∂β``, ``∂²p/∂β² = R(a1, α) a2 × ∂p/∂β``) is not positive definite,
+    far from a minimum, the step is Gauss–Newton's. Each solve is iterated until its own step
+    is at the rounding of the angles, so that the residuals are a smooth function of the
+    geometry (a common limit of 30 steps left two frames of a real capture 0.02 rad off).
+    """
+    starts = _initial_angles(geometry, points)
+    second = np.flatnonzero(np.any(starts[:, 0] != starts[:, 1], axis=1))
+    angles = np.concatenate([starts[:, 0], starts[second, 1]])
+    targets = np.concatenate([points, points[second]])
+    a1 = geometry[1]
+    active = np.arange(len(angles))
     for _ in range(iterations):
-        p, T = _point_and_tangents(geometry, angles)
-        r = points - p
-        JtJ = np.einsum("nki,nkj->nij", T, T) + 1e-12 * np.eye(2)
-        step = np.linalg.solve(JtJ, np.einsum("nki,nk->ni", T, r)[..., None])[..., 0]
-        angles = angles + step
-        if np.max(np.abs(step)) < 1e-13:
+        p, T, turned = _point_and_tangents(geometry, angles[active])
+        r = targets[active] - p
+        bends = np.stack([np.cross(a1, T[..., 0]), np.cross(a1, T[..., 1]),
+                          np.cross(turned, T[..., 1])], axis=1)
+        bend = np.einsum("nk,nik->ni", r, bends)[:, [[0, 1], [1, 2]]]
+        H = np.einsum("nki,nkj->nij", T, T)
+        definite = (H[:, 0, 0] > bend[:, 0, 0]) & (np.linalg.det(H - bend) > 0)
+        H[definite] -= bend[definite]
+        step = np.linalg.solve(H + 1e-12 * np.eye(2),
+                               np.einsum("nki,nk->ni", T, r)[..., None])[..., 0]
+        angles[active] += step
+        active = active[np.max(np.abs(step), axis=1) >= 1e-14]
+        if not len(active):
             break
-    return angles
+    gap = np.sum((targets - _point_and_tangents(geometry, angles)[0]) ** 2, axis=1)
+    n = len(points)
+    nearer = gap[n:] < gap[second]
+    angles[second[nearer]] = angles[n:][nearer]
+    return angles[:n]
 
 
-def _turn_axis_derivative(axis, angle, v):
-    """(n, 3, 3) ``∂(R(a, θ) v)/∂a`` of Rodrigues' ``R = I + sin θ K + (1 - cos θ) K²``."""
+def _turn_axis_derivative(axis, angle, v, turned):
+    """(n, 3, 3) ``∂(R(a, θ) v)/∂a`` of ``R(a, θ) = exp(θ â)`` at a unit axis ``a``.
+
+    Across ``a`` it is that of Rodrigues' ``I + sin θ â + (1 - cos θ) â²``; along ``a`` a longer
+    axis turns further, by ``θ a × R v`` (``turned`` is ``R v``).
+    """
     s, c = np.sin(angle)[:, None, None], (1 - np.cos(angle))[:, None, None]
     V = _hat(v)
-    return -s * V - c * (_hat(np.cross(axis, v)) + _hat(axis) @ V)
+    across = -s * V - c * (_hat(np.cross(axis, v)) + _hat(axis) @ V)
+    along = angle[:, None] * np.cross(axis, turned) - across @ axis
+    return across + along[..., None] * axis
 
 
 def _point_geometry_jacobian(geometry, angles) -> np.ndarray:
@@ -146,9 +206,9 @@ def _point_geometry_jacobian(geometry, angles) -> np.ndarray:
     w = np.einsum("nij,nj->ni", R2, u)
     v = (c2 - c1) + w
     eye = np.eye(3)
-    return np.concatenate([eye - R1, _turn_axis_derivative(a1, angles[:, 0], v),
-                           R1 @ (eye - R2), R1 @ _turn_axis_derivative(a2, angles[:, 1], u),
-                           R1 @ R2], axis=-1)
+    d_a1 = _turn_axis_derivative(a1, angles[:, 0], v, np.einsum("nij,nj->ni", R1, v))
+    d_a2 = R1 @ _turn_axis_derivative(a2, angles[:, 1], u, w)
+    return np.concatenate([eye - R1, d_a1, R1 @ (eye - R2), d_a2, R1 @ R2], axis=-1)
 
 
 def _geometry_jacobian(theta, origin, frame, step: float = 1e-6) -> np.ndarray:
@@ -199,11 +259,11 @@ class _Projected:
         if key == self._key:
             return self._value
         geometry = _geometry(theta, self.origin, self.frame)
-        # Each frame's closest point is found afresh from each axis's turn taken alone, never
+        # Each frame's closest point is found afresh from the profile's starts, never
         # warm-started from the last trial: the residuals must be a function of theta, not of
         # which trial steps the solver happened to try and reject.
-        self.angles = _closest_angles(geometry, self.unit, _initial_angles(geometry, self.unit))
-        p, T = _point_and_tangents(geometry, self.angles)
+        self.angles = _closest_angles(geometry, self.unit)
+        p, T, _ = _point_and_tangents(geometry, self.angles)
         Q = _orthonormal_columns(T)  # (n, 3, 2): the angles' directions
         dp = _point_geometry_jacobian(geometry, self.angles) @ _geometry_jacobian(
             theta, self.origin, self.frame)
@@ -325,8 +385,8 @@ def _solve(unit, origin, frame, theta0, max_nfev):
         theta = theta0.copy()
         theta[6] = tilt
         problem = _Projected(unit, origin, frame)
-        # Tolerances of 1e-10, not machine precision: the closest points are iterated and the
-        # geometry's own derivatives are central differences, both good to about 1e-10.
+        # Tolerances of 1e-10, not machine precision: the geometry's own derivatives are
+        # central differences, good to about 1e-10.
         # Scaled by the Jacobian's columns (the nine parameters mix angles and lengths): SciPy's
         # default for "lm" since 1.16, said here so that older SciPy does the same.
         try:
@@ -338,8 +398,13 @@ def _solve(unit, origin, frame, theta0, max_nfev):
         except _Stalled:
             x, status = problem.best(), "stalled"
         spent += len(problem.history)
-        cost = problem.evaluate(x)[0] @ problem.evaluate(x)[0]
-        if best is None or cost < best[3]:
+        residuals = problem.evaluate(x)[0]
+        cost = residuals @ residuals
+        # A later start is kept only where it fits better by a difference the data can see,
+        # as the stall rule measures it: two starts that end in one flat valley differ by the
+        # rounding of their paths (by 1e-12 of the sum of squares on the two-axis capture, at
+        # axes 0.1 rad apart), and the choice must not follow it.
+        if best is None or cost < best[3] - STALL_FRACTION * cost / (len(residuals) - len(x)):
             best = (problem, x, status, cost)
     problem, x, status, _ = best
     problem.evaluate(x)
@@ -454,8 +519,8 @@ def two_axis_distance(points, fit: TwoAxisFit) -> tuple[np.ndarray, np.ndarray]:
     geometry = (j.flexion_axis_point, j.flexion_axis, j.deviation_axis_point,
                 j.deviation_axis, j.marker_rest)
     points = np.asarray(points, float)
-    angles = _closest_angles(geometry, points, _initial_angles(geometry, points), 50)
-    p, _ = _point_and_tangents(geometry, angles)
+    angles = _closest_angles(geometry, points)
+    p = _point_and_tangents(geometry, angles)[0]
     return np.linalg.norm(points - p, axis=1), angles
 
 
