@@ -83,13 +83,9 @@ def test_the_points_geometry_jacobian_is_the_derivative_of_the_point(seed):
     """The analytic ∂p/∂(c1, a1, c2, a2, m0) against central differences of the point.
 
     Twenty random geometries of seven postures each: a wrong term of the Jacobian shows at
-    almost every random geometry, so a larger budget would only repeat the finding. The axes
-    are unit vectors, as the fit's geometry makes them (the derivative along an axis is that
-    of ``exp(θ â)``, a longer axis turning further)."""
+    almost every random geometry, so a larger budget would only repeat the finding."""
     rng = np.random.default_rng(seed)
     geometry = [rng.normal(size=3) for _ in range(5)]
-    for axis in (1, 3):
-        geometry[axis] /= np.linalg.norm(geometry[axis])
     angles = rng.uniform(-1.5, 1.5, size=(7, 2))
     analytic = evaluate._point_geometry_jacobian(geometry, angles)
     flat = np.concatenate(geometry)

@@ -178,24 +178,19 @@ def _closest_angles(geometry, points, iterations: int = 100):
         active = active[np.max(np.abs(step), axis=1) >= 1e-14]
         if not len(active):
             break
-    gap = np.sum((targets - _point_and_tangents(geometry, angles)[0]) ** 2, axis=1)
     n = len(points)
-    nearer = gap[n:] < gap[second]
+    both = np.concatenate([second, np.arange(n, len(angles))])
+    gap = np.sum((targets[both] - _point_and_tangents(geometry, angles[both])[0]) ** 2, axis=1)
+    nearer = gap[len(second):] < gap[:len(second)]
     angles[second[nearer]] = angles[n:][nearer]
     return angles[:n]
 
 
-def _turn_axis_derivative(axis, angle, v, turned):
-    """(n, 3, 3) ``∂(R(a, θ) v)/∂a`` of ``R(a, θ) = exp(θ â)`` at a unit axis ``a``.
-
-    Across ``a`` it is that of Rodrigues' ``I + sin θ â + (1 - cos θ) â²``; along ``a`` a longer
-    axis turns further, by ``θ a × R v`` (``turned`` is ``R v``).
-    """
+def _turn_axis_derivative(axis, angle, v):
+    """(n, 3, 3) ``∂(R(a, θ) v)/∂a`` of Rodrigues' ``R = I + sin θ K + (1 - cos θ) K²``."""
     s, c = np.sin(angle)[:, None, None], (1 - np.cos(angle))[:, None, None]
     V = _hat(v)
-    across = -s * V - c * (_hat(np.cross(axis, v)) + _hat(axis) @ V)
-    along = angle[:, None] * np.cross(axis, turned) - across @ axis
-    return across + along[..., None] * axis
+    return -s * V - c * (_hat(np.cross(axis, v)) + _hat(axis) @ V)
 
 
 def _point_geometry_jacobian(geometry, angles) -> np.ndarray:
@@ -206,9 +201,9 @@ def _point_geometry_jacobian(geometry, angles) -> np.ndarray:
     w = np.einsum("nij,nj->ni", R2, u)
     v = (c2 - c1) + w
     eye = np.eye(3)
-    d_a1 = _turn_axis_derivative(a1, angles[:, 0], v, np.einsum("nij,nj->ni", R1, v))
-    d_a2 = R1 @ _turn_axis_derivative(a2, angles[:, 1], u, w)
-    return np.concatenate([eye - R1, d_a1, R1 @ (eye - R2), d_a2, R1 @ R2], axis=-1)
+    return np.concatenate([eye - R1, _turn_axis_derivative(a1, angles[:, 0], v),
+                           R1 @ (eye - R2), R1 @ _turn_axis_derivative(a2, angles[:, 1], u),
+                           R1 @ R2], axis=-1)
 
 
 def _geometry_jacobian(theta, origin, frame, step: float = 1e-6) -> np.ndarray:
