@@ -104,8 +104,8 @@ def _signed_angle(axis, start, end):
     return np.arctan2(np.cross(s, e) @ axis, np.sum(s * e, axis=-1))
 
 
-#: Deviation angles the closest-point solve starts from, radians (every 7.5°).
-_DEVIATION_STARTS = np.linspace(-np.pi, np.pi, 48, endpoint=False)
+#: Deviation angles the closest-point solve starts from, radians (every 5°).
+_DEVIATION_STARTS = np.linspace(-np.pi, np.pi, 72, endpoint=False)
 
 
 def _initial_angles(geometry, points):
@@ -175,7 +175,9 @@ def _closest_angles(geometry, points, iterations: int = 100):
         step = np.linalg.solve(H + 1e-12 * np.eye(2),
                                np.einsum("nki,nk->ni", T, r)[..., None])[..., 0]
         angles[active] += step
-        active = active[np.max(np.abs(step), axis=1) >= 1e-14]
+        # Newton converges quadratically: after a step below 1e-10 what is left is of the
+        # order of its square, below the rounding of the angles.
+        active = active[np.max(np.abs(step), axis=1) >= 1e-10]
         if not len(active):
             break
     n = len(points)
