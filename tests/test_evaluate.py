@@ -155,7 +155,7 @@ def test_the_distance_is_to_the_nearest_point_of_the_surface(real_captures):
 def test_the_fit_does_not_follow_the_rounding_of_its_input(repo):
     """A nudge of 1e-15 m (about 10 units in the last place) of every coordinate of the
     two-axis capture: the fit stops in the same flat valley and keeps the same start. Measured:
-    its distances move by 5e-13 m and its axes' angle by 4e-8 rad, where a choice of the
+    its distances move by 9e-13 m and its axes' angle by 7e-8 rad, where a choice of the
     better start by any difference of their sums of squares (1e-12 of it) swapped starts and
     moved the angle by 0.1 rad and the marker at rest by 50 mm."""
     from wristlib.capture import read_capture
