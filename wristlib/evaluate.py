@@ -153,9 +153,10 @@ def _closest_angles(geometry, points, iterations: int = 100):
     capture three frames were still 0.01 off stationary after 100 steps, so that the fit's
     gradient was wrong). Where the Hessian ``TᵀT - r·∂²p`` (``∂²p/∂α² = a1 × ∂p/∂α``,
     ``∂²p/∂α∂β = a1 × ∂p/∂β``, ``∂²p/∂β² = R(a1, α) a2 × ∂p/∂β``) is not positive definite,
-    far from a minimum, the step is Gauss–Newton's. Each solve is iterated until its own step
-    is at the rounding of the angles, so that the residuals are a smooth function of the
-    geometry (a common limit of 30 steps left two frames of a real capture 0.02 rad off).
+    far from a minimum, the step is Gauss–Newton's. Each solve is iterated until what is left
+    of its own error is below the rounding of the angles, so that the residuals are a smooth
+    function of the geometry (a common limit of 30 steps left two frames of a real capture
+    0.02 rad off).
     """
     starts = _initial_angles(geometry, points)
     second = np.flatnonzero(np.any(starts[:, 0] != starts[:, 1], axis=1))
