@@ -123,12 +123,33 @@ def test_a_fit_whose_sum_of_squares_stops_moving_is_stopped_with_a_warning(monke
     assert np.isfinite(fit.rms)
 
 
-def test_the_distance_is_to_the_nearest_point_of_the_surface(real_captures):
-    """On a real capture (an ice-hockey shot's hand marker), at the geometry the fit reached
-    on it before its closest points were searched from the profile: a million points of the
-    surface sampled on a grid of (α, β), and no frame's distance exceeds the nearest sample's.
-    (A closest-point solve started from each axis's turn alone ended at seven frames on a
-    farther stationary point, up to 3.5 mm farther.)"""
+#: Two geometries of the two-axis surface on the ice-hockey shot: the one its fit reached before
+#: the closest points were searched from the profile, and one on the way between the fits of
+#: the capture and of the capture nudged by 1e-13 m, where the deviation circle passes close
+#: to the flexion axis and the profile folds.
+HOCKEY_GEOMETRIES = {
+    "old fit": ([0.06068712395908335, 0.005672378857615894, -0.025147805853548658],
+                [0.7169680467365718, 0.40323180054057534, 0.568648340357686],
+                [0.09583681466169733, -0.03196829907564359, -0.07713202868173451],
+                [-0.6831652514590606, 0.2893682106806939, 0.6704858520851368],
+                [0.10072127820481147, -0.061184348806226585, -0.059546136657760915]),
+    "folded profile": ([0.06292065472478264, -0.005233559398207719, -0.03157273206615012],
+                       [0.6091905817795605, -0.69361734102322, -0.3844240097899174],
+                       [0.041041564620316155, -0.02132077372519837, -0.07427244750052334],
+                       [0.3509865542199017, 0.2832290277638216, 0.8925187710008123],
+                       [-0.011592679054348964, 0.0031150905882335778, -0.06132851545883458]),
+}
+
+
+@pytest.mark.parametrize("geometry", HOCKEY_GEOMETRIES)
+def test_the_distance_is_to_the_nearest_point_of_the_surface(real_captures, geometry):
+    """On a real capture (an ice-hockey shot's hand marker): a million points of the surface
+    sampled on a grid of (α, β), and no frame's distance exceeds the nearest sample's.
+    (At the old fit's geometry a closest-point solve started from each axis's turn alone ended
+    at seven frames on a farther stationary point, up to 3.5 mm farther. On the folded
+    profile, starts from the nearest 5° profile points that are nearer than their neighbours
+    ended at one frame 0.42 mm away instead of 0.19 mm: its profile's two minima, 0.17 rad
+    apart in β, hold one such point between them, 0.09 µm nearer than the next.)"""
     from scipy.spatial import cKDTree
 
     from wristlib.capture import read_capture
@@ -138,11 +159,7 @@ def test_the_distance_is_to_the_nearest_point_of_the_surface(real_captures):
         warnings.simplefilter("ignore", WristlibWarning)  # its drop-outs, reported on reading
         capture = read_capture(real_captures / "biomechzoo_hockey_ti003.c3d")
     points, valid = hand_in_forearm(capture, forearm=("RFRM", "RWRA", "RWRB"), hand="RFIN")
-    joint = TwoAxisJoint([0.06068712395908335, 0.005672378857615894, -0.025147805853548658],
-                         [0.7169680467365718, 0.40323180054057534, 0.568648340357686],
-                         [0.09583681466169733, -0.03196829907564359, -0.07713202868173451],
-                         [-0.6831652514590606, 0.2893682106806939, 0.6704858520851368],
-                         [0.10072127820481147, -0.061184348806226585, -0.059546136657760915])
+    joint = TwoAxisJoint(*HOCKEY_GEOMETRIES[geometry])
     fit = evaluate.TwoAxisFit(joint, None, 0.0, 0.0, int(valid.sum()), 0, None)
     distance, _ = two_axis_distance(points[valid], fit)
     grid = np.linspace(-np.pi, np.pi, 1000, endpoint=False)

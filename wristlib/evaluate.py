@@ -104,49 +104,83 @@ def _signed_angle(axis, start, end):
     return np.arctan2(np.cross(s, e) @ axis, np.sum(s * e, axis=-1))
 
 
-#: Deviation angles the closest-point solve starts from, radians (every 5°).
+#: Deviation angles of the coarse profile search, radians (every 5°), and the finer points
+#: each cell that could hold the nearest point is searched at.
 _DEVIATION_STARTS = np.linspace(-np.pi, np.pi, 72, endpoint=False)
+_CELL_POINTS = 16
+
+
+def _circle(geometry):
+    """``(centre, u, v)`` from ``c1`` of the deviation circle, ``R(a2, β)(m0 - c2) + c2 - c1 =
+    centre + cos β u + sin β v``, with ``u ⊥ a2`` and ``v = a2 × u``."""
+    c1, a1, c2, a2, m0 = geometry
+    w = m0 - c2
+    u = w - (w @ a2) * a2
+    return c2 - c1 + (w @ a2) * a2, u, np.cross(a2, u)
+
+
+def _profile(geometry, turn, offset):
+    """(m, j) distance from the flexion axis and height along it of the deviation circle's
+    points at ``β + δ``, from ``turn = exp(iβ)`` (m,) and ``offset = exp(iδ)`` (j,): both are
+    sums of ``cos`` and ``sin`` terms, ``Re(exp(i(β + δ)) (x - iy)) = x cos + y sin``."""
+    a1 = geometry[1]
+    centre, u, v = _circle(geometry)
+    height = centre @ a1 + np.multiply.outer(turn * complex(u @ a1, -(v @ a1)), offset).real
+    square = np.multiply.outer(turn * complex(centre @ u, -(centre @ v)), 2 * offset).real
+    return np.sqrt(np.maximum(square + centre @ centre + u @ u - height**2, 0.0)), height
 
 
 def _initial_angles(geometry, points):
-    """(n, 2, 2) angles to start each frame's closest-point solve from, twice.
+    """Frame indices (m,) and angles (m, 2) to start the closest-point solves from: every
+    profile point, on a fine grid, that could lie in the basin of the nearest point.
 
     The surface is the deviation circle turned about the flexion axis, a surface of
     revolution, so a point's closest point lies in the point's own half-plane through that
-    axis, on the circle's profile: ``(distance from the axis, height along it)`` of the
-    circle's points. The starts are the two nearest profile points of those at
-    :data:`_DEVIATION_STARTS` that are nearer than their neighbours (the same one twice where
-    there is one), turned about the flexion axis into the point's half-plane: a profile can
-    have two nearest points, and a solve from the wrong one ends farther (on a real capture
-    0.17 instead of 0.09, in units of the points' spread, after a change of the geometry by
-    1e-6 tipped a frame from one start to the other).
+    axis, on the circle's profile ``(distance from the axis, height along it)``. A profile
+    point moves by at most the circle's radius ``ρ`` per radian of ``β``, so the distance in
+    a cell between grid points ``d_k, d_k+1`` apart by ``Δ`` is at least
+    ``(d_k + d_k+1 - ρΔ)/2``. Every 5° cell whose bound is below the nearest grid point is
+    searched at :data:`_CELL_POINTS` finer points, and every fine local minimum within
+    ``ρΔ/2`` of the nearest fine point is a start, turned into the point's half-plane. Where
+    the circle passes close to the flexion axis the profile folds: on a real capture a frame's
+    two minima, 0.17 rad apart in β, held one 5° point nearer than its neighbours between
+    them, the solve from it ended on the farther (0.42 instead of 0.19 mm), and the fit's cost
+    jumped under changes of the geometry.
     """
-    c1, a1, c2, a2, m0 = geometry
-    circle = c2 + _turn(a2, _DEVIATION_STARTS) @ (m0 - c2) - c1  # (g, 3) from c1
-    height, along = circle @ a1, (points - c1) @ a1
-    radius = np.linalg.norm(circle - height[:, None] * a1, axis=-1)
+    c1, a1 = geometry[:2]
+    centre, u, v = _circle(geometry)
+    rho = np.linalg.norm(u)
+    along = (points - c1) @ a1
     across = np.linalg.norm(points - c1 - along[:, None] * a1, axis=-1)
-    gap = (across - radius[:, None]) ** 2 + (along - height[:, None]) ** 2  # (g, n)
-    local = (gap <= np.roll(gap, 1, axis=0)) & (gap <= np.roll(gap, -1, axis=0))
-    gap[~local] = np.inf
-    frames = np.arange(len(points))
-    first = np.argmin(gap, axis=0)
-    nearest = gap[first, frames]
-    gap[first, frames] = np.inf
-    second = np.argmin(gap, axis=0)
-    # A profile point moves by at most the circle's radius times the angle, so a basin whose
-    # nearest grid point is farther than the first's by more than half a grid step of that
-    # cannot hold a nearer point: no second start there.
-    lever = m0 - c2 - ((m0 - c2) @ a2) * a2
-    reach = np.sqrt(nearest) + np.linalg.norm(lever) * np.pi / len(_DEVIATION_STARTS)
-    best = first, np.where(np.sqrt(gap[second, frames]) < reach, second, first)
-    return np.stack([np.column_stack([_signed_angle(a1, circle[b], points - c1),
-                                      _DEVIATION_STARTS[b]]) for b in best], axis=1)
+    turn = np.exp(1j * np.append(_DEVIATION_STARTS, np.pi))  # the first again, to close
+    radius, height = _profile(geometry, turn, np.ones(1))
+    d = np.sqrt((across - radius) ** 2 + (along - height) ** 2)  # (g + 1, n)
+    step = 2 * np.pi / len(_DEVIATION_STARTS)
+    cell, frame = np.nonzero((d[:-1] + d[1:] - rho * step) / 2 <= np.min(d, axis=0))
+    offset = np.exp(1j * np.linspace(0, step, _CELL_POINTS + 1))
+    radius, height = _profile(geometry, turn[cell], offset)  # (m, j)
+    fine = (across[frame, None] - radius) ** 2 + (along[frame, None] - height) ** 2
+    local = np.ones(fine.shape, bool)  # no nearer neighbour in the cell
+    local[:, 1:] &= fine[:, 1:] <= fine[:, :-1]
+    local[:, :-1] &= fine[:, :-1] <= fine[:, 1:]
+    row, col = np.nonzero(local)
+    turn = turn[cell[row]] * offset[col]
+    frame, fine = frame[row], np.sqrt(fine[row, col])
+    nearest = np.full(len(points), np.inf)
+    np.minimum.at(nearest, frame, fine)
+    keep = np.flatnonzero(fine <= nearest[frame] + rho * step / _CELL_POINTS / 2)
+    # a cell's end is also the next cell's start: one start for it
+    size = _CELL_POINTS * len(_DEVIATION_STARTS)
+    index = (cell[row] * _CELL_POINTS + col) % size + frame * size
+    keep = keep[np.unique(index[keep], return_index=True)[1]]
+    frame, turn = frame[keep], turn[keep]
+    circle = centre + turn.real[:, None] * u + turn.imag[:, None] * v
+    return frame, np.column_stack([_signed_angle(a1, circle, points[frame] - c1), np.angle(turn)])
 
 
 def _closest_angles(geometry, points, iterations: int = 100):
     """(n, 2) angles of every frame's closest point of the surface: Newton's method from the
-    starts of :func:`_initial_angles` (the second only where it differs), the nearer end kept.
+    starts of :func:`_initial_angles`, the nearest end of each frame kept.
 
     Newton, not Gauss–Newton: near the flexion axis the surface can curve so tightly that the
     points lie beyond its centres of curvature, where Gauss–Newton's steps cycle (on a real
@@ -158,10 +192,8 @@ def _closest_angles(geometry, points, iterations: int = 100):
     function of the geometry (a common limit of 30 steps left two frames of a real capture
     0.02 rad off).
     """
-    starts = _initial_angles(geometry, points)
-    second = np.flatnonzero(np.any(starts[:, 0] != starts[:, 1], axis=1))
-    angles = np.concatenate([starts[:, 0], starts[second, 1]])
-    targets = np.concatenate([points, points[second]])
+    frame, angles = _initial_angles(geometry, points)
+    targets = points[frame]
     a1 = geometry[1]
     active = np.arange(len(angles))
     for _ in range(iterations):
@@ -181,12 +213,12 @@ def _closest_angles(geometry, points, iterations: int = 100):
         active = active[np.max(np.abs(step), axis=1) >= 1e-10]
         if not len(active):
             break
-    n = len(points)
-    both = np.concatenate([second, np.arange(n, len(angles))])
-    gap = np.sum((targets[both] - _point_and_tangents(geometry, angles[both])[0]) ** 2, axis=1)
-    nearer = gap[len(second):] < gap[:len(second)]
-    angles[second[nearer]] = angles[n:][nearer]
-    return angles[:n]
+    many = np.flatnonzero(np.bincount(frame)[frame] > 1)  # frames with more than one start
+    gap = np.zeros(len(frame))
+    gap[many] = np.sum((targets[many] - _point_and_tangents(geometry, angles[many])[0]) ** 2,
+                       axis=1)
+    order = np.lexsort((gap, frame))
+    return angles[order[np.unique(frame[order], return_index=True)[1]]]
 
 
 def _turn_axis_derivative(axis, angle, v):
