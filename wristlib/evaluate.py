@@ -104,10 +104,12 @@ def _signed_angle(axis, start, end):
     return np.arctan2(np.cross(s, e) @ axis, np.sum(s * e, axis=-1))
 
 
-#: Deviation angles of the coarse profile search, radians (every 5°), and the finer points
-#: each cell that could hold the nearest point is searched at.
-_DEVIATION_STARTS = np.linspace(-np.pi, np.pi, 72, endpoint=False)
-_CELL_POINTS = 16
+#: Deviation angles of the coarse profile search, radians (every 7.5°), and the finer steps
+#: each cell between two of them that could hold the nearest point is searched at (0.94°). Of
+#: the grids tried (24 to 72 cells, 8 or 16 steps) this was the fastest, as fast as the 72
+#: starts without the finer search.
+_DEVIATION_STARTS = np.linspace(-np.pi, np.pi, 48, endpoint=False)
+_CELL_POINTS = 8
 
 
 def _circle(geometry):
@@ -139,7 +141,7 @@ def _initial_angles(geometry, points):
     axis, on the circle's profile ``(distance from the axis, height along it)``. A profile
     point moves by at most the circle's radius ``ρ`` per radian of ``β``, so the distance in
     a cell between grid points ``d_k, d_k+1`` apart by ``Δ`` is at least
-    ``(d_k + d_k+1 - ρΔ)/2``. Every 5° cell whose bound is below the nearest grid point is
+    ``(d_k + d_k+1 - ρΔ)/2``. Every cell whose bound is below the nearest grid point is
     searched at :data:`_CELL_POINTS` finer points, and every fine local minimum within
     ``ρΔ/2`` of the nearest fine point is a start, turned into the point's half-plane. Where
     the circle passes close to the flexion axis the profile folds: on a real capture a frame's
@@ -164,16 +166,22 @@ def _initial_angles(geometry, points):
     local[:, 1:] &= fine[:, 1:] <= fine[:, :-1]
     local[:, :-1] &= fine[:, :-1] <= fine[:, 1:]
     row, col = np.nonzero(local)
-    turn = turn[cell[row]] * offset[col]
-    frame, fine = frame[row], np.sqrt(fine[row, col])
+    gap = np.sqrt(fine[row, col])
     nearest = np.full(len(points), np.inf)
-    np.minimum.at(nearest, frame, fine)
-    keep = np.flatnonzero(fine <= nearest[frame] + rho * step / _CELL_POINTS / 2)
+    np.minimum.at(nearest, frame[row], gap)
+    keep = np.flatnonzero(gap <= nearest[frame[row]] + rho * step / _CELL_POINTS / 2)
     # a cell's end is also the next cell's start: one start for it
     size = _CELL_POINTS * len(_DEVIATION_STARTS)
-    index = (cell[row] * _CELL_POINTS + col) % size + frame * size
+    index = (cell[row] * _CELL_POINTS + col) % size + frame[row] * size
     keep = keep[np.unique(index[keep], return_index=True)[1]]
-    frame, turn = frame[keep], turn[keep]
+    row, col = row[keep], col[keep]
+    # the vertex of the parabola through a point inside a cell and its neighbours: a start
+    # nearer to the minimum saves Newton a step
+    inner = np.clip(col, 1, _CELL_POINTS - 1)
+    low, mid, high = (fine[row, inner + k] for k in (-1, 0, 1))
+    curve = np.where((inner == col) & (low + high > 2 * mid), low - 2 * mid + high, np.inf)
+    shift = np.clip((low - high) / (2 * curve), -0.5, 0.5) * step / _CELL_POINTS
+    frame, turn = frame[row], turn[cell[row]] * offset[col] * np.exp(1j * shift)
     circle = centre + turn.real[:, None] * u + turn.imag[:, None] * v
     return frame, np.column_stack([_signed_angle(a1, circle, points[frame] - c1), np.angle(turn)])
 
