@@ -144,11 +144,10 @@ def _initial_angles(geometry, points):
     ``(d_k + d_k+1 - ρΔ)/2``. Every cell whose bound is below the nearest grid point is
     searched at :data:`_CELL_POINTS` finer steps, and every fine local minimum within ``ρδ/2``
     of the nearest fine point (``δ`` the fine step) is a start, turned into the point's
-    half-plane. Where
-    the circle passes close to the flexion axis the profile folds: on a real capture a frame's
-    two minima, 0.17 rad apart in β, held one 5° point nearer than its neighbours between
-    them, the solve from it ended on the farther (0.42 instead of 0.19 mm), and the fit's cost
-    jumped under changes of the geometry.
+    half-plane. Where the circle passes close to the flexion axis the profile folds: on a real
+    capture a frame's two minima, 0.17 rad apart in β, held one 5° point nearer than its
+    neighbours between them, the solve from it ended on the farther (0.42 instead of 0.19 mm),
+    and the fit's cost jumped under changes of the geometry.
     """
     c1, a1 = geometry[:2]
     centre, u, v = _circle(geometry)
